@@ -1,0 +1,121 @@
+//! The linear baseline: proportional position control with optional
+//! velocity feed-forward, its gain set from a gain margin on the linearised
+//! plant.
+//!
+//! ```text
+//! u = K_p (x_d - x_p) + K_ff x_d'
+//! ```
+//!
+//! **Linearised plant** (valve at null, mid stroke): with the flow gain
+//! `K_q = K_v sqrt((p_S - p_T) / 2)`, the flow-pressure coefficient
+//! `K_ce = K_c + C_L` (`K_c = 0` for a critically centred valve at null) and
+//! `k = beta (1/V_A + 1/V_B)`, the continuity and force equations give
+//!
+//! ```text
+//! x_p / u = A_p k K_q / ( s (M s^2 + (B_t + M k K_ce) s + k (A_p^2 + B_t K_ce)) )
+//! ```
+//!
+//! a pure integrator times the hydraulic resonance
+//! `w_h^2 = k (A_p^2 + B_t K_ce) / M`. Its phase crosses -180 deg at `w_h`,
+//! where the loop gain is `K_p A_p k K_q / ((B_t + M k K_ce) w_h^2)`. A gain
+//! margin `GM` therefore gives
+//!
+//! ```text
+//! K_p = (B_t + M k K_ce) w_h^2 / (GM A_p k K_q)
+//! ```
+//!
+//! The hydraulic damping is tiny (B_t and leakage only), which is why the
+//! gain is small: the conservative linear design of the paper's premise.
+//! The feed-forward `K_ff = A_p / K_q` makes the valve deliver the
+//! reference's displacement flow at the nominal pressure drop.
+
+use crate::control::AxisModel;
+
+/// Gains of the linear baseline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearGains {
+    /// Proportional gain K_p [1/m].
+    pub k_p: f64,
+    /// Velocity feed-forward gain K_ff [s/m]; 0 for pure P control.
+    pub k_ff: f64,
+}
+
+/// The linearised valve-cylinder-mass plant at one operating point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearisedAxis {
+    /// Piston area A_p [m^2].
+    pub area: f64,
+    /// Moving mass M [kg].
+    pub mass: f64,
+    /// Viscous friction B_t [N s/m].
+    pub viscous: f64,
+    /// Flow gain K_q [m^3/s per unit u].
+    pub flow_gain: f64,
+    /// Flow-pressure coefficient K_ce [m^3/(s Pa)].
+    pub flow_pressure: f64,
+    /// Compliance factor k = beta (1/V_A + 1/V_B) [Pa/m^3].
+    pub compliance: f64,
+}
+
+impl LinearisedAxis {
+    /// The model's axis linearised at the valve null and piston position `x_p`.
+    pub fn at(model: &AxisModel, x_p: f64) -> Self {
+        let v_a = model.dead_volume_a + model.piston_area * x_p;
+        let v_b = model.dead_volume_b + model.piston_area * (model.stroke - x_p);
+        LinearisedAxis {
+            area: model.piston_area,
+            mass: model.mass,
+            viscous: model.viscous,
+            flow_gain: model.valve_coefficient * (0.5 * (model.supply_pressure - model.tank_pressure)).sqrt(),
+            flow_pressure: model.leakage,
+            compliance: model.bulk_modulus * (1.0 / v_a + 1.0 / v_b),
+        }
+    }
+
+    /// Hydraulic natural frequency w_h [rad/s].
+    pub fn natural_frequency(&self) -> f64 {
+        (self.compliance * (self.area * self.area + self.viscous * self.flow_pressure) / self.mass).sqrt()
+    }
+
+    /// Damping ratio of the hydraulic resonance [-].
+    pub fn damping_ratio(&self) -> f64 {
+        let c = (self.viscous + self.mass * self.compliance * self.flow_pressure) / self.mass;
+        c / (2.0 * self.natural_frequency())
+    }
+
+    /// Gain margin [-] (a factor, not dB) of the loop under `K_p` [1/m].
+    pub fn gain_margin(&self, k_p: f64) -> f64 {
+        let w = self.natural_frequency();
+        (self.viscous + self.mass * self.compliance * self.flow_pressure) * w * w
+            / (k_p * self.area * self.compliance * self.flow_gain)
+    }
+
+    /// The `K_p` [1/m] that leaves gain margin `margin` (a factor > 1).
+    pub fn gain_for_margin(&self, margin: f64) -> f64 {
+        self.gain_margin(1.0) / margin
+    }
+
+    /// Feed-forward gain `A_p / K_q` [s/m].
+    pub fn feedforward_gain(&self) -> f64 {
+        self.area / self.flow_gain
+    }
+
+    /// Open-loop frequency response `x_p / u` at `w` [rad/s] as `(re, im)`.
+    pub fn response(&self, w: f64) -> (f64, f64) {
+        // Denominator s (M s^2 + c1 s + c0) at s = jw: -c1 w^2 + j (c0 w - M w^3)
+        let c1 = self.viscous + self.mass * self.compliance * self.flow_pressure;
+        let c0 = self.compliance * (self.area * self.area + self.viscous * self.flow_pressure);
+        let (dr, di) = (-c1 * w * w, c0 * w - self.mass * w * w * w);
+        let n = self.area * self.compliance * self.flow_gain;
+        let d2 = dr * dr + di * di;
+        (n * dr / d2, -n * di / d2)
+    }
+}
+
+impl LinearGains {
+    /// `u = K_p (x_d - x_p) + K_ff x_d'`, saturated to [-1, 1].
+    #[inline]
+    pub fn command(&self, position: f64, reference_position: f64, reference_velocity: f64) -> f64 {
+        (self.k_p * (reference_position - position) + self.k_ff * reference_velocity).clamp(-1.0, 1.0)
+    }
+}

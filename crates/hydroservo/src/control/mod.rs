@@ -1,0 +1,169 @@
+//! Controllers: what turns measurements and a reference into valve commands.
+//!
+//! A controller is logic with its own parameter estimates ([`AxisModel`]);
+//! it never sees the plant's state or parameters, only a [`Measurement`].
+//! Its memory (the adaptive estimates of AFLSC) is an explicit
+//! [`ControllerState`] that the simulator advances and logs.
+
+pub mod linear;
+pub mod poles;
+pub mod signal;
+
+use crate::plant::actuator::Actuator;
+use crate::sim::trajectory::RefSample;
+use linear::LinearGains;
+use signal::Signal;
+
+/// What the sensors deliver to a controller at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// Piston position [m].
+    pub position: f64,
+    /// Piston velocity [m/s].
+    pub velocity: f64,
+    /// Piston acceleration [m/s^2], when a sensor provides it.
+    pub acceleration: Option<f64>,
+    /// Chamber A pressure [Pa].
+    pub pressure_a: f64,
+    /// Chamber B pressure [Pa].
+    pub pressure_b: f64,
+}
+
+/// Everything a controller may use at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlInput {
+    /// Sample time [s].
+    pub t: f64,
+    /// Sample period [s].
+    pub dt: f64,
+    /// Reference and its derivatives, when the axis has one.
+    pub reference: Option<RefSample>,
+    /// Measured signals.
+    pub measured: Measurement,
+}
+
+/// A controller's memory between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerState {
+    /// AFLSC: the integral of `e w dt` in its adaptation law. Zero otherwise.
+    pub integral: [f64; 3],
+}
+
+/// What a controller returns at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput {
+    /// Valve command in [-1, 1].
+    pub u: f64,
+    /// Virtual input nu of the feedback-linearising laws (0 for others).
+    pub nu: f64,
+    /// Parameter estimates in use (FLSC/AFLSC: a^1, a^2, a^3; 0 for others).
+    pub a_hat: [f64; 3],
+}
+
+/// The controller's own model of one axis: its estimates, not the truth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisModel {
+    /// Piston area A_p [m^2].
+    pub piston_area: f64,
+    /// Stroke S [m].
+    pub stroke: f64,
+    /// Dead volume V_A0 [m^3].
+    pub dead_volume_a: f64,
+    /// Dead volume V_B0 [m^3].
+    pub dead_volume_b: f64,
+    /// Bulk modulus beta [Pa].
+    pub bulk_modulus: f64,
+    /// Leakage C_L [m^3/(s Pa)].
+    pub leakage: f64,
+    /// Valve coefficient K_v [m^3/(s sqrt(Pa))].
+    pub valve_coefficient: f64,
+    /// Laminar transition pressure of the valve dp_tr [Pa].
+    pub transition_pressure: f64,
+    /// Supply pressure p_S [Pa].
+    pub supply_pressure: f64,
+    /// Tank pressure p_T [Pa].
+    pub tank_pressure: f64,
+    /// Equivalent moving mass M^_eq [kg].
+    pub mass: f64,
+    /// Viscous friction B^_t [N s/m].
+    pub viscous: f64,
+    /// Static load F^_L [N] (positive opposes extension).
+    pub load_force: f64,
+}
+
+impl AxisModel {
+    /// The nominal model of `actuator` with mass and load estimates.
+    pub fn nominal(actuator: &Actuator, mass: f64, load_force: f64) -> Self {
+        let c = &actuator.cylinder;
+        AxisModel {
+            piston_area: c.piston_area,
+            stroke: c.stroke,
+            dead_volume_a: c.dead_volume_a,
+            dead_volume_b: c.dead_volume_b,
+            bulk_modulus: c.bulk_modulus,
+            leakage: c.leakage,
+            valve_coefficient: actuator.valve.k_v(),
+            transition_pressure: actuator.valve.transition_pressure,
+            supply_pressure: actuator.supply.supply_pressure,
+            tank_pressure: actuator.supply.tank_pressure,
+            mass,
+            viscous: actuator.friction.viscous,
+            load_force,
+        }
+    }
+}
+
+/// One axis's control law.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Controller {
+    /// Open loop: `u = signal(t)`.
+    OpenLoop(Signal),
+    /// The linear baseline `u = K_p (x_d - x_p) + K_ff x_d'`.
+    Linear(LinearGains),
+}
+
+impl Controller {
+    /// Short name for tables and titles.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Controller::OpenLoop(_) => "open loop",
+            Controller::Linear(_) => "linear P",
+        }
+    }
+
+    /// Whether the law tracks a reference.
+    pub fn needs_reference(&self) -> bool {
+        !matches!(self, Controller::OpenLoop(_))
+    }
+
+    /// Whether the law needs the piston acceleration.
+    pub fn needs_acceleration(&self) -> bool {
+        false
+    }
+
+    /// The state a run starts from.
+    pub fn initial_state(&self) -> ControllerState {
+        ControllerState::default()
+    }
+
+    /// One control sample: the command and the next controller state.
+    /// Allocation-free; the command is always finite and in [-1, 1].
+    pub fn step(&self, state: &ControllerState, input: &ControlInput) -> (ControllerState, ControlOutput) {
+        let out = match self {
+            Controller::OpenLoop(signal) => ControlOutput { u: signal.value(input.t), ..Default::default() },
+            Controller::Linear(gains) => {
+                let r = input.reference.unwrap_or(RefSample { position: input.measured.position, ..Default::default() });
+                ControlOutput { u: gains.command(input.measured.position, r.position, r.velocity), ..Default::default() }
+            }
+        };
+        (*state, finite_command(out))
+    }
+}
+
+/// Saturates `u` to [-1, 1]; a non-finite command (which only a non-finite
+/// measurement can cause) becomes 0, the valve's safe null.
+#[inline]
+fn finite_command(mut out: ControlOutput) -> ControlOutput {
+    out.u = if out.u.is_finite() { out.u.clamp(-1.0, 1.0) } else { 0.0 };
+    out
+}

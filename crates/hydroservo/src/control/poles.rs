@@ -1,0 +1,154 @@
+//! Gains from closed-loop poles.
+//!
+//! For an error equation `e^(n) + k_{n-1} e^(n-1) + ... + k_0 e = 0` with
+//! desired poles `p1..pn`, the gains are the coefficients of
+//! `prod (s - p_i)`. The pair `-100 ± 40i` gives `s^2 + 200 s + 11600`, so
+//! `k_v = 200` and `k_p = 11600`; adding `-150` gives
+//! `s^3 + 350 s^2 + 41600 s + 1740000` (`k_a, k_v, k_p`).
+
+use nalgebra::Complex;
+
+use crate::error::SimError;
+
+/// Largest imaginary part, relative to the pole's magnitude, still taken as
+/// a real pole.
+const REAL_POLE_TOLERANCE: f64 = 1e-12;
+
+/// Coefficients `[k_{n-1}, ..., k_0]` of the monic polynomial with roots
+/// `poles` (highest power first, leading 1 omitted). Poles must be finite,
+/// strictly in the left half-plane, and complex ones must come with their
+/// conjugates. `key` names the poles in errors.
+pub fn characteristic_coefficients(key: &str, poles: &[Complex<f64>]) -> Result<Vec<f64>, SimError> {
+    let list = || poles.iter().map(|p| format_pole(*p)).collect::<Vec<_>>().join(", ");
+    if poles.is_empty() {
+        return Err(SimError::invalid(key, "[]", "a non-empty list of poles"));
+    }
+    for p in poles {
+        if !(p.re.is_finite() && p.im.is_finite()) || p.re >= 0.0 {
+            return Err(SimError::invalid(key, format!("[{}]", list()), format!("poles with a negative real part (got {})", format_pole(*p))));
+        }
+    }
+    // Every complex pole needs its conjugate: pair them off.
+    let mut unmatched: Vec<Complex<f64>> = Vec::new();
+    for p in poles.iter().filter(|p| !is_real(**p)) {
+        if let Some(i) = unmatched.iter().position(|q| close(*q, p.conj())) {
+            unmatched.swap_remove(i);
+        } else {
+            unmatched.push(*p);
+        }
+    }
+    if let Some(p) = unmatched.first() {
+        return Err(SimError::invalid(
+            key,
+            format!("[{}]", list()),
+            format!("complete conjugate pairs ({} has no partner {})", format_pole(*p), format_pole(p.conj())),
+        ));
+    }
+    // Multiply out prod (s - p_i); coefficients highest power first.
+    let mut c = vec![Complex::new(1.0, 0.0)];
+    for p in poles {
+        let mut next = vec![Complex::new(0.0, 0.0); c.len() + 1];
+        for (i, ci) in c.iter().enumerate() {
+            next[i] += ci;
+            next[i + 1] -= ci * p;
+        }
+        c = next;
+    }
+    Ok(c[1..].iter().map(|z| z.re).collect())
+}
+
+fn is_real(p: Complex<f64>) -> bool {
+    p.im.abs() <= REAL_POLE_TOLERANCE * p.norm().max(1.0)
+}
+
+fn close(a: Complex<f64>, b: Complex<f64>) -> bool {
+    (a - b).norm() <= 1e-9 * a.norm().max(1.0)
+}
+
+/// A pole as `-100+40i`, `-100-40i` or `-150`: the form [`parse_pole`] reads.
+pub fn format_pole(p: Complex<f64>) -> String {
+    if p.im == 0.0 {
+        format!("{}", p.re)
+    } else {
+        format!("{}{}{}i", p.re, if p.im < 0.0 { "-" } else { "+" }, p.im.abs())
+    }
+}
+
+/// Parses `-150`, `-100+40i`, `-100-40i`, `-100 + 40i` or `-20-20j`.
+pub fn parse_pole(text: &str) -> Option<Complex<f64>> {
+    let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+    if s.is_empty() {
+        return None;
+    }
+    let Some(body) = s.strip_suffix('i').or_else(|| s.strip_suffix('j')) else {
+        return s.parse::<f64>().ok().filter(|v| v.is_finite()).map(|re| Complex::new(re, 0.0));
+    };
+    // Split at the last sign that is not the leading one nor an exponent's.
+    let bytes = body.as_bytes();
+    let split = (1..bytes.len())
+        .rev()
+        .find(|&i| (bytes[i] == b'+' || bytes[i] == b'-') && !matches!(bytes[i - 1], b'e' | b'E'));
+    let (re, im) = match split {
+        Some(i) => (body[..i].parse::<f64>().ok()?, parse_imag(&body[i..])?),
+        None => (0.0, parse_imag(body)?),
+    };
+    (re.is_finite() && im.is_finite()).then_some(Complex::new(re, im))
+}
+
+fn parse_imag(s: &str) -> Option<f64> {
+    match s {
+        "+" | "" => Some(1.0),
+        "-" => Some(-1.0),
+        _ => s.parse().ok(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(re: f64, im: f64) -> Complex<f64> {
+        Complex::new(re, im)
+    }
+
+    #[test]
+    fn hand_computed_second_order() {
+        let k = characteristic_coefficients("poles", &[c(-100.0, 40.0), c(-100.0, -40.0)]).unwrap();
+        assert_eq!(k, vec![200.0, 11600.0]);
+        let k = characteristic_coefficients("poles", &[c(-20.0, 20.0), c(-20.0, -20.0)]).unwrap();
+        assert_eq!(k, vec![40.0, 800.0]);
+    }
+
+    #[test]
+    fn hand_computed_third_order() {
+        // (s + 150)(s^2 + 200 s + 11600) = s^3 + 350 s^2 + 41600 s + 1740000
+        let k = characteristic_coefficients("poles", &[c(-150.0, 0.0), c(-100.0, 40.0), c(-100.0, -40.0)]).unwrap();
+        assert_eq!(k, vec![350.0, 41600.0, 1_740_000.0]);
+    }
+
+    #[test]
+    fn rejects_unstable_and_unpaired_poles() {
+        let e = characteristic_coefficients("hss1.control.poles", &[c(10.0, 0.0)]).unwrap_err().to_string();
+        assert!(e.contains("hss1.control.poles") && e.contains("negative real part"), "{e}");
+        let e = characteristic_coefficients("p", &[c(-1.0, 2.0), c(-1.0, 2.0)]).unwrap_err().to_string();
+        assert!(e.contains("conjugate"), "{e}");
+        assert!(characteristic_coefficients("p", &[c(0.0, 1.0), c(0.0, -1.0)]).is_err());
+        assert!(characteristic_coefficients("p", &[]).is_err());
+    }
+
+    #[test]
+    fn parses_the_scenario_forms() {
+        assert_eq!(parse_pole("-100+40i"), Some(c(-100.0, 40.0)));
+        assert_eq!(parse_pole("-100 - 40i"), Some(c(-100.0, -40.0)));
+        assert_eq!(parse_pole("-150"), Some(c(-150.0, 0.0)));
+        assert_eq!(parse_pole("-1e2+4e1j"), Some(c(-100.0, 40.0)));
+        assert_eq!(parse_pole("-2.5e-1-1i"), Some(c(-0.25, -1.0)));
+        assert_eq!(parse_pole("3i"), Some(c(0.0, 3.0)));
+        for bad in ["", "abc", "-1+", "--1", "1+2k", "nan"] {
+            assert_eq!(parse_pole(bad), None, "{bad}");
+        }
+        for p in [c(-100.0, 40.0), c(-100.0, -40.0), c(-150.0, 0.0)] {
+            assert_eq!(parse_pole(&format_pole(p)), Some(p));
+        }
+    }
+}

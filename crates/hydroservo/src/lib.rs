@@ -1,0 +1,53 @@
+//! hydroservo: electro-hydraulic servo plants, feedback-linearising
+//! controllers and a fast closed-loop simulator.
+//!
+//! The plant is a servo valve feeding a double-rod cylinder (paper Eqs. 1-5,
+//! corrected), alone on a mass or driving a two-link arm; the simulator runs
+//! the controllers in discrete time with a zero-order hold and integrates the
+//! plant between samples with RK4 or an adaptive Dormand-Prince method.
+//!
+//! ```
+//! use hydroservo::prelude::*;
+//!
+//! // The reference robot, both cylinders tracking model.md's sweep with the
+//! // linear baseline (gain margin 2 at mid stroke, velocity feed-forward).
+//! let robot = reference::robot();
+//! let axes = robot.axis_models().map(|model| {
+//!     let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
+//!     Axis {
+//!         controller: Controller::Linear(LinearGains { k_p: lin.gain_for_margin(2.0), k_ff: lin.feedforward_gain() }),
+//!         reference: Reference::sweep(model.stroke, reference::SWEEP_PERIOD),
+//!     }
+//! });
+//! let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);
+//! let x0 = robot.rest_state(0.0, &start).unwrap();
+//! let config = SimConfig { sample_rate: 1000.0, duration: 3.0, integrator: Integrator::Rk4 { substeps: 5 }, seed: 0 };
+//! let out = simulate(&robot, x0, &axes, &SensorModel::Ideal, &config).unwrap();
+//! let stats = error_stats(&out.records, 0, Window { start: 1.0, end: 3.0 }).unwrap();
+//! assert!(stats.max_abs < 0.02); // metres
+//! ```
+
+pub mod control;
+pub mod error;
+pub mod math;
+pub mod plant;
+pub mod reference;
+pub mod sensing;
+pub mod sim;
+
+/// The types a closed-loop run needs.
+pub mod prelude {
+    pub use crate::control::linear::{LinearGains, LinearisedAxis};
+    pub use crate::control::signal::Signal;
+    pub use crate::control::{AxisModel, Controller, Measurement};
+    pub use crate::error::SimError;
+    pub use crate::plant::Plant;
+    pub use crate::plant::actuator::ActuatorOnMass;
+    pub use crate::plant::robot::Robot;
+    pub use crate::reference;
+    pub use crate::sensing::SensorModel;
+    pub use crate::sim::closed_loop::{Axis, SimConfig, simulate};
+    pub use crate::sim::integrator::Integrator;
+    pub use crate::sim::metrics::{Window, error_stats};
+    pub use crate::sim::trajectory::Reference;
+}

@@ -1,0 +1,142 @@
+//! One valve-controlled cylinder, and the single actuator on a mass
+//! (paper Eqs. 1-5).
+//!
+//! ```text
+//! M_eq x_p'' = F_p - F_L,    F_p = A_p p_L - B_t x_p' - F_c(x_p') + F_stop
+//! x = [x_p, x_p', p_A, p_B]  (+ spool [u, u'] when the valve has dynamics)
+//! ```
+
+use crate::error::SimError;
+use crate::math::StateVec;
+use crate::plant::cylinder::CylinderParams;
+use crate::plant::friction::{EndStopParams, FrictionParams};
+use crate::plant::valve::{Supply, ValveParams};
+use crate::plant::{CylinderSignals, Plant};
+
+/// A servo valve feeding a double-rod cylinder: the hydraulic half of an axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Actuator {
+    /// Cylinder geometry and fluid.
+    pub cylinder: CylinderParams,
+    /// Servo valve.
+    pub valve: ValveParams,
+    /// Supply and tank pressures.
+    pub supply: Supply,
+    /// Piston friction.
+    pub friction: FrictionParams,
+    /// End stops at 0 and S.
+    pub end_stop: EndStopParams,
+}
+
+impl Actuator {
+    /// Spool position seen by the flow law, and the spool state's rates, for
+    /// spool state `(s, s')` and command `u_cmd`. Without spool dynamics the
+    /// spool is the (clamped) command and its state does not move.
+    #[inline]
+    pub fn spool(&self, s: f64, s_dot: f64, u_cmd: f64) -> (f64, f64, f64) {
+        match &self.valve.spool {
+            None => (u_cmd.clamp(-1.0, 1.0), 0.0, 0.0),
+            Some(sp) => {
+                let (ds, dds) = sp.derivatives(s, s_dot, u_cmd);
+                (s.clamp(-1.0, 1.0), ds, dds)
+            }
+        }
+    }
+
+    /// Pressure rates `(p_A', p_B')` [Pa/s] at spool position `u`.
+    #[inline]
+    pub fn pressure_rates(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, u: f64) -> (f64, f64) {
+        let (q_a, q_b) = self.valve.flows(u, p_a, p_b, &self.supply);
+        self.cylinder.pressure_rates(x_p, v, p_a, p_b, q_a, q_b)
+    }
+
+    /// Piston force `F_p = A_p p_L - B_t v - F_c(v) + F_stop` [N].
+    #[inline]
+    pub fn piston_force(&self, x_p: f64, v: f64, p_a: f64, p_b: f64) -> f64 {
+        self.cylinder.piston_area * (p_a - p_b) - self.friction.force(v)
+            + self.end_stop.force(x_p, v, self.cylinder.stroke)
+    }
+
+    /// Chamber pressures that hold a piston at rest against `force` [N], with
+    /// `p_A + p_B = p_S + p_T`. Fails when that needs a pressure outside
+    /// [p_T, p_S]; `key` names the load in the error.
+    pub fn balanced_pressures(&self, key: &str, force: f64) -> Result<(f64, f64), SimError> {
+        let (ps, pt) = (self.supply.supply_pressure, self.supply.tank_pressure);
+        let (p_a, p_b) = self.cylinder.balanced_pressures(force, ps + pt);
+        let max_force = self.cylinder.piston_area * (ps - pt);
+        if !(p_a >= pt && p_b >= pt && p_a <= ps && p_b <= ps) {
+            return Err(SimError::invalid(
+                key,
+                format!("{force} N"),
+                format!("within ±{max_force} N, the force A_p (p_S - p_T) the supply can hold"),
+            ));
+        }
+        Ok((p_a, p_b))
+    }
+}
+
+/// A single actuator moving a mass against a constant load:
+/// `M_eq x_p'' = F_p - F_L`. State `[x_p, x_p', p_A, p_B, u, u']`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorOnMass {
+    /// The valve-controlled cylinder.
+    pub actuator: Actuator,
+    /// Moving mass M_eq [kg].
+    pub mass: f64,
+    /// Constant external load F_L [N], opposing extension when positive.
+    pub load_force: f64,
+}
+
+/// State names of [`ActuatorOnMass`].
+pub const ACTUATOR_STATE_NAMES: [&str; 6] = [
+    "x1 [m]", "v1 [m/s]", "pA1 [Pa]", "pB1 [Pa]", "spool1 [-]", "spool_rate1 [1/s]",
+];
+
+impl ActuatorOnMass {
+    fn evaluate(&self, x: &StateVec<6>, u_cmd: f64) -> (StateVec<6>, CylinderSignals) {
+        let a = &self.actuator;
+        let (x_p, v, p_a, p_b) = (x[0], x[1], x[2], x[3]);
+        let (u, ds, dds) = a.spool(x[4], x[5], u_cmd);
+        let acc = (a.piston_force(x_p, v, p_a, p_b) - self.load_force) / self.mass;
+        let (dpa, dpb) = a.pressure_rates(x_p, v, p_a, p_b, u);
+        let sig = CylinderSignals {
+            position: x_p,
+            velocity: v,
+            acceleration: acc,
+            pressure_a: p_a,
+            pressure_b: p_b,
+            spool: u,
+        };
+        (StateVec::<6>::from([v, acc, dpa, dpb, ds, dds]), sig)
+    }
+}
+
+impl Plant<6, 1> for ActuatorOnMass {
+    #[inline]
+    fn derivatives(&self, _t: f64, x: &StateVec<6>, u_cmd: &[f64; 1]) -> StateVec<6> {
+        self.evaluate(x, u_cmd[0]).0
+    }
+
+    fn signals(&self, _t: f64, x: &StateVec<6>, u_cmd: &[f64; 1]) -> [CylinderSignals; 1] {
+        [self.evaluate(x, u_cmd[0]).1]
+    }
+
+    fn state_names(&self) -> &'static [&'static str; 6] {
+        &ACTUATOR_STATE_NAMES
+    }
+
+    fn state_scales(&self) -> [f64; 6] {
+        let c = &self.actuator.cylinder;
+        let p = self.actuator.supply.supply_pressure;
+        [c.stroke, c.stroke, p, p, 1.0, 1.0]
+    }
+
+    fn rest_state(&self, _t: f64, positions: &[f64; 1]) -> Result<StateVec<6>, SimError> {
+        let (p_a, p_b) = self.actuator.balanced_pressures("plant.load_force", self.load_force)?;
+        Ok(StateVec::<6>::from([positions[0], 0.0, p_a, p_b, 0.0, 0.0]))
+    }
+
+    fn strokes(&self) -> [f64; 1] {
+        [self.actuator.cylinder.stroke]
+    }
+}

@@ -1,0 +1,240 @@
+//! The two-link hydraulic robot: the arm of [`super::arm`] driven by two
+//! valve-controlled cylinders through the mounts of [`super::mount`].
+//!
+//! ```text
+//! M(q) q'' + c(q, q') + g(q) = tau,   tau_i = r_i F_p,i
+//! x_p,i = L_i(q_i) - L_min,i,   x_p,i' = r_i q_i',   x_p,i'' = r_i q_i'' + r_i' q_i'^2
+//! ```
+//!
+//! **State.** `[x1, x2, v1, v2, pA1, pB1, pA2, pB2, s1, s1', s2, s2']`: piston
+//! positions and velocities, chamber pressures, spool states. It is model.md's
+//! joint state `[q1, q2, q1', q2', ...]` in piston coordinates, a one-to-one
+//! change of variables over the stroke (`q_i = psi_i(x_p,i) - phi_i`,
+//! `q_i' = x_p,i' / r_i`). In piston coordinates the mounts and the arm need
+//! square roots only, no trigonometry, which makes one right-hand side a few
+//! tens of nanoseconds; it is also where the controllers and the end stops
+//! live. [`Robot::joint_state`] converts back.
+
+use crate::control::AxisModel;
+use crate::error::SimError;
+use crate::math::{StateVec, Vec2};
+use crate::plant::actuator::Actuator;
+use crate::plant::arm::{ArmParams, ArmTrig};
+use crate::plant::mount::{Mount, MountParams, MountPose};
+use crate::plant::{CylinderSignals, Plant};
+
+/// Number of states of [`Robot`].
+pub const ROBOT_STATES: usize = 12;
+
+/// State names of [`Robot`].
+pub const ROBOT_STATE_NAMES: [&str; ROBOT_STATES] = [
+    "x1 [m]", "x2 [m]", "v1 [m/s]", "v2 [m/s]", "pA1 [Pa]", "pB1 [Pa]", "pA2 [Pa]", "pB2 [Pa]",
+    "spool1 [-]", "spool_rate1 [1/s]", "spool2 [-]", "spool_rate2 [1/s]",
+];
+
+/// A payload at the tool centre point that may step in time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Payload {
+    /// Payload from t = 0 [kg].
+    pub initial_mass: f64,
+    /// `(t [s], added mass [kg])`: from time t on, the mass is added.
+    pub steps: Vec<(f64, f64)>,
+}
+
+impl Payload {
+    /// Payload mass m_p(t) [kg].
+    #[inline]
+    pub fn mass(&self, t: f64) -> f64 {
+        self.steps
+            .iter()
+            .fold(self.initial_mass, |m, &(t_step, dm)| if t >= t_step { m + dm } else { m })
+    }
+}
+
+/// One joint: its mount and the actuator across it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Joint {
+    /// Mounting geometry, with its constants precomputed.
+    pub mount: Mount,
+    /// The valve-controlled cylinder.
+    pub actuator: Actuator,
+}
+
+/// The two-link arm driven by two cylinders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    /// Links of the arm.
+    pub arm: ArmParams,
+    /// Tool payload.
+    pub payload: Payload,
+    /// Joint 1 (HSS 1) and joint 2 (HSS 2).
+    pub joints: [Joint; 2],
+}
+
+/// Mechanics at one pose: the mounts and the arm's trigonometry.
+struct Pose {
+    mounts: [MountPose; 2],
+    trig: ArmTrig,
+}
+
+impl Robot {
+    /// A robot from its parts; fails when a mount cannot reach its stroke.
+    pub fn new(arm: ArmParams, payload: Payload, joints: [(MountParams, Actuator); 2]) -> Result<Self, SimError> {
+        for (i, (m, a)) in joints.iter().enumerate() {
+            m.validate(&format!("hss{}.mount", i + 1), a.cylinder.stroke)?;
+        }
+        let [(m1, a1), (m2, a2)] = joints;
+        Ok(Robot {
+            arm,
+            payload,
+            joints: [Joint { mount: Mount::new(m1), actuator: a1 }, Joint { mount: Mount::new(m2), actuator: a2 }],
+        })
+    }
+
+    #[inline]
+    fn pose(&self, x1: f64, x2: f64) -> Pose {
+        let p1 = self.joints[0].mount.pose_from_piston(x1);
+        let p2 = self.joints[1].mount.pose_from_piston(x2);
+        Pose { trig: ArmTrig { c1: p1.cos_q, s1: p1.sin_q, c2: p2.cos_q, s2: p2.sin_q }, mounts: [p1, p2] }
+    }
+
+    /// Piston accelerations [m/s^2] under piston forces `force` [N] at
+    /// piston positions `x` and velocities `v`, payload `m_p`: the arm's
+    /// dynamics in piston coordinates.
+    #[inline]
+    pub fn piston_accelerations(&self, m_p: f64, x: [f64; 2], v: [f64; 2], force: [f64; 2]) -> [f64; 2] {
+        self.accelerations_at(&self.pose(x[0], x[1]), m_p, v, force)
+    }
+
+    #[inline]
+    fn accelerations_at(&self, pose: &Pose, m_p: f64, v: [f64; 2], force: [f64; 2]) -> [f64; 2] {
+        let [p1, p2] = &pose.mounts;
+        let qd = Vec2::new(v[0] / p1.moment_arm, v[1] / p2.moment_arm);
+        let tau = Vec2::new(p1.moment_arm * force[0], p2.moment_arm * force[1]);
+        let qdd = self.arm.acceleration(&pose.trig, qd, tau, m_p);
+        [
+            p1.moment_arm * qdd[0] + p1.moment_arm_rate * qd[0] * qd[0],
+            p2.moment_arm * qdd[1] + p2.moment_arm_rate * qd[1] * qd[1],
+        ]
+    }
+
+    /// Kinetic plus potential energy of the arm [J] at piston positions `x`
+    /// and velocities `v`, payload `m_p`.
+    pub fn mechanical_energy(&self, m_p: f64, x: [f64; 2], v: [f64; 2]) -> f64 {
+        let pose = self.pose(x[0], x[1]);
+        let [p1, p2] = &pose.mounts;
+        self.arm.energy(&pose.trig, Vec2::new(v[0] / p1.moment_arm, v[1] / p2.moment_arm), m_p)
+    }
+
+    /// Joint angles and rates `([q1, q2], [q1', q2'])` of a state.
+    pub fn joint_state(&self, x: &StateVec<ROBOT_STATES>) -> ([f64; 2], [f64; 2]) {
+        let mut q = [0.0; 2];
+        let mut qd = [0.0; 2];
+        for i in 0..2 {
+            let p = self.joints[i].mount.pose_from_piston(x[i]);
+            q[i] = p.sin_q.atan2(p.cos_q);
+            qd[i] = x[2 + i] / p.moment_arm;
+        }
+        (q, qd)
+    }
+
+    /// Static piston forces [N] that hold the arm at rest at piston positions
+    /// `x` with payload `m_p`: `F_i = g_i(q) / r_i`.
+    pub fn static_forces(&self, m_p: f64, x: [f64; 2]) -> [f64; 2] {
+        let pose = self.pose(x[0], x[1]);
+        let g = self.arm.gravity_torque(&pose.trig, m_p);
+        [g[0] / pose.mounts[0].moment_arm, g[1] / pose.mounts[1].moment_arm]
+    }
+
+    /// Equivalent masses `M_eq,i = M_ii / r_i^2` [kg] seen by each piston at
+    /// piston positions `x` with payload `m_p`.
+    pub fn equivalent_masses(&self, m_p: f64, x: [f64; 2]) -> [f64; 2] {
+        let pose = self.pose(x[0], x[1]);
+        let m = self.arm.mass_matrix(&pose.trig, m_p);
+        [0, 1].map(|i| m[(i, i)] / pose.mounts[i].moment_arm.powi(2))
+    }
+
+    /// The nominal per-axis models a controller designer would start from:
+    /// both pistons at mid stroke, the initial payload, `M_eq = M_ii / r_i^2`
+    /// and the static load `F_L = g_i / r_i` there.
+    pub fn axis_models(&self) -> [AxisModel; 2] {
+        let mid = self.strokes().map(|s| 0.5 * s);
+        let m_p = self.payload.initial_mass;
+        let mass = self.equivalent_masses(m_p, mid);
+        let load = self.static_forces(m_p, mid);
+        [0, 1].map(|i| AxisModel::nominal(&self.joints[i].actuator, mass[i], load[i]))
+    }
+
+    #[inline]
+    fn evaluate(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> (StateVec<ROBOT_STATES>, [CylinderSignals; 2]) {
+        let m_p = self.payload.mass(t);
+        let pose = self.pose(x[0], x[1]);
+        let mut dx = StateVec::<ROBOT_STATES>::zeros();
+        let mut force = [0.0; 2];
+        let mut spool = [0.0; 2];
+        for i in 0..2 {
+            let a = &self.joints[i].actuator;
+            let (x_p, v, p_a, p_b) = (x[i], x[2 + i], x[4 + 2 * i], x[5 + 2 * i]);
+            let (u, ds, dds) = a.spool(x[8 + 2 * i], x[9 + 2 * i], u_cmd[i]);
+            let (dpa, dpb) = a.pressure_rates(x_p, v, p_a, p_b, u);
+            force[i] = a.piston_force(x_p, v, p_a, p_b);
+            spool[i] = u;
+            dx[i] = v;
+            dx[4 + 2 * i] = dpa;
+            dx[5 + 2 * i] = dpb;
+            dx[8 + 2 * i] = ds;
+            dx[9 + 2 * i] = dds;
+        }
+        let acc = self.accelerations_at(&pose, m_p, [x[2], x[3]], force);
+        dx[2] = acc[0];
+        dx[3] = acc[1];
+        let sig = |i: usize| CylinderSignals {
+            position: x[i],
+            velocity: x[2 + i],
+            acceleration: acc[i],
+            pressure_a: x[4 + 2 * i],
+            pressure_b: x[5 + 2 * i],
+            spool: spool[i],
+        };
+        (dx, [sig(0), sig(1)])
+    }
+}
+
+impl Plant<ROBOT_STATES, 2> for Robot {
+    #[inline]
+    fn derivatives(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> StateVec<ROBOT_STATES> {
+        self.evaluate(t, x, u_cmd).0
+    }
+
+    fn signals(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> [CylinderSignals; 2] {
+        self.evaluate(t, x, u_cmd).1
+    }
+
+    fn state_names(&self) -> &'static [&'static str; ROBOT_STATES] {
+        &ROBOT_STATE_NAMES
+    }
+
+    fn state_scales(&self) -> [f64; ROBOT_STATES] {
+        let [j1, j2] = &self.joints;
+        let (s1, s2) = (j1.actuator.cylinder.stroke, j2.actuator.cylinder.stroke);
+        let (p1, p2) = (j1.actuator.supply.supply_pressure, j2.actuator.supply.supply_pressure);
+        [s1, s2, s1, s2, p1, p1, p2, p2, 1.0, 1.0, 1.0, 1.0]
+    }
+
+    fn rest_state(&self, t: f64, positions: &[f64; 2]) -> Result<StateVec<ROBOT_STATES>, SimError> {
+        let force = self.static_forces(self.payload.mass(t), *positions);
+        let mut x = StateVec::<ROBOT_STATES>::zeros();
+        for i in 0..2 {
+            let key = format!("hss{} static load at x = {} m", i + 1, positions[i]);
+            let (p_a, p_b) = self.joints[i].actuator.balanced_pressures(&key, force[i])?;
+            x[i] = positions[i];
+            x[4 + 2 * i] = p_a;
+            x[5 + 2 * i] = p_b;
+        }
+        Ok(x)
+    }
+
+    fn strokes(&self) -> [f64; 2] {
+        [self.joints[0].actuator.cylinder.stroke, self.joints[1].actuator.cylinder.stroke]
+    }
+}

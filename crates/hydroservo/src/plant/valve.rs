@@ -1,0 +1,207 @@
+//! Critically centred, matched 4/3 servo valve (paper Eq. 2, corrected).
+//!
+//! ```text
+//! u >= 0:  Q_A = K_v u s(p_S - p_A)     Q_B = K_v u s(p_B - p_T)
+//! u <  0:  Q_A = K_v u s(p_A - p_T)     Q_B = K_v u s(p_S - p_B)
+//! ```
+//!
+//! `Q_A` flows into chamber A, `Q_B` out of chamber B, `u` in [-1, 1] is the
+//! normalised spool position and `K_v = Q_N / sqrt(dp_N)`. The paper swaps the
+//! `u < 0` branches (erratum 1): for `u < 0` chamber A drains to tank and
+//! chamber B fills from supply.
+//!
+//! `s(dp)` is the signed square root made linear below the transition
+//! pressure `dp_tr` (laminar region), so that its slope stays finite at zero
+//! pressure drop: `s(dp) = dp / sqrt(dp_tr)` for `|dp| < dp_tr`, else
+//! `sign(dp) sqrt(|dp|)`. The two pieces meet at `|dp| = dp_tr` with the same
+//! value `sqrt(dp_tr)`.
+//!
+//! Optional spool dynamics, second order from the command `u_c` to the spool:
+//! `u'' = w_v^2 (u_c - u) - 2 zeta_v w_v u'`. The spool saturates at
+//! `|u| <= 1`: the flow law only ever sees the clamped position.
+
+/// Hydraulic supply: the two pressures every valve port sees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Supply {
+    /// Supply pressure p_S [Pa, absolute]. Reference robot: 120 bar.
+    pub supply_pressure: f64,
+    /// Tank (return) pressure p_T [Pa, absolute]. Reference robot: 1 bar.
+    pub tank_pressure: f64,
+}
+
+/// Parameters of the servo valve's flow law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValveParams {
+    /// Rated flow Q_N [m^3/s] at full opening and the rated drop per land.
+    pub rated_flow: f64,
+    /// Rated pressure drop per land dp_N [Pa]. 35 bar for most servo valves.
+    pub rated_drop: f64,
+    /// Laminar transition pressure dp_tr [Pa]. Reference robot: 1 bar.
+    pub transition_pressure: f64,
+    /// Spool dynamics; `None` makes the spool follow its command instantly.
+    pub spool: Option<SpoolParams>,
+}
+
+/// Second-order spool dynamics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpoolParams {
+    /// Natural frequency w_v [rad/s]. Laboratory: 2 pi 100 Hz.
+    pub natural_frequency: f64,
+    /// Damping ratio zeta_v [-]. Laboratory: 0.7.
+    pub damping: f64,
+}
+
+/// Flow per unit spool opening on the branch that `u` selects:
+/// `Q_A = u * into_a`, `Q_B = u * out_of_b`. In the normal pressure range
+/// (`p_T < p_A, p_B < p_S`) both are positive: they are the paper's `H` and `I`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlowGains {
+    /// `Q_A / u` [m^3/s].
+    pub into_a: f64,
+    /// `Q_B / u` [m^3/s].
+    pub out_of_b: f64,
+}
+
+/// Signed square root with a linear laminar region below `dp_tr`:
+/// `dp / sqrt(dp_tr)` for `|dp| < dp_tr`, `sign(dp) sqrt(|dp|)` above.
+/// `sqrt_dp_tr` is `sqrt(dp_tr)`, passed in so the caller computes it once.
+#[inline]
+pub fn signed_sqrt(dp: f64, dp_tr: f64, sqrt_dp_tr: f64) -> f64 {
+    let a = dp.abs();
+    if a < dp_tr {
+        dp / sqrt_dp_tr
+    } else {
+        a.sqrt().copysign(dp)
+    }
+}
+
+impl ValveParams {
+    /// Discharge coefficient `K_v = Q_N / sqrt(dp_N)` [m^3/(s sqrt(Pa))].
+    #[inline]
+    pub fn k_v(&self) -> f64 {
+        self.rated_flow / self.rated_drop.sqrt()
+    }
+
+    /// `Q_A / u` and `Q_B / u` on the branch of `sign(u)` (`u = 0` takes the
+    /// `u >= 0` branch; the flows are zero there either way).
+    #[inline]
+    pub fn flow_gains(&self, extending: bool, p_a: f64, p_b: f64, supply: &Supply) -> FlowGains {
+        let k_v = self.k_v();
+        let dp_tr = self.transition_pressure;
+        let sq = dp_tr.sqrt();
+        let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
+        if extending {
+            FlowGains {
+                into_a: k_v * signed_sqrt(ps - p_a, dp_tr, sq),
+                out_of_b: k_v * signed_sqrt(p_b - pt, dp_tr, sq),
+            }
+        } else {
+            FlowGains {
+                into_a: k_v * signed_sqrt(p_a - pt, dp_tr, sq),
+                out_of_b: k_v * signed_sqrt(ps - p_b, dp_tr, sq),
+            }
+        }
+    }
+
+    /// Flows `(Q_A, Q_B)` [m^3/s] at spool position `u` (clamped to [-1, 1]).
+    #[inline]
+    pub fn flows(&self, u: f64, p_a: f64, p_b: f64, supply: &Supply) -> (f64, f64) {
+        let u = u.clamp(-1.0, 1.0);
+        let g = self.flow_gains(u >= 0.0, p_a, p_b, supply);
+        (u * g.into_a, u * g.out_of_b)
+    }
+}
+
+impl SpoolParams {
+    /// Rates `(u', u'')` of the spool state `(u, u')` under command `u_c`.
+    #[inline]
+    pub fn derivatives(&self, u: f64, u_dot: f64, u_cmd: f64) -> (f64, f64) {
+        let w = self.natural_frequency;
+        (u_dot, w * w * (u_cmd - u) - 2.0 * self.damping * w * u_dot)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{BAR, LITRE_PER_MINUTE};
+
+    fn valve() -> (ValveParams, Supply) {
+        (
+            ValveParams {
+                rated_flow: 40.0 * LITRE_PER_MINUTE,
+                rated_drop: 35.0 * BAR,
+                transition_pressure: BAR,
+                spool: None,
+            },
+            Supply { supply_pressure: 120.0 * BAR, tank_pressure: BAR },
+        )
+    }
+
+    #[test]
+    fn zero_opening_gives_zero_flow() {
+        let (v, s) = valve();
+        for &(pa, pb) in &[(60.0 * BAR, 60.0 * BAR), (0.0, 130.0 * BAR), (1.0 * BAR, 119.5 * BAR)] {
+            assert_eq!(v.flows(0.0, pa, pb, &s), (0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn rated_flow_at_rated_drop() {
+        let (v, s) = valve();
+        // Full opening with 35 bar across the supply land gives Q_N.
+        let p_a = s.supply_pressure - 35.0 * BAR;
+        let (qa, _) = v.flows(1.0, p_a, 50.0 * BAR, &s);
+        assert!((qa - v.rated_flow).abs() < 1e-12 * v.rated_flow);
+    }
+
+    #[test]
+    fn signed_sqrt_is_continuous_at_the_transition() {
+        let dp_tr = BAR;
+        let sq = dp_tr.sqrt();
+        for sign in [1.0, -1.0] {
+            let below = signed_sqrt(sign * dp_tr * (1.0 - 1e-12), dp_tr, sq);
+            let above = signed_sqrt(sign * dp_tr * (1.0 + 1e-12), dp_tr, sq);
+            assert!((below - above).abs() < 1e-6 * sq, "{below} vs {above}");
+            assert!((above - sign * sq).abs() < 1e-6 * sq);
+        }
+        assert_eq!(signed_sqrt(0.0, dp_tr, sq), 0.0);
+    }
+
+    #[test]
+    fn flow_is_odd_in_u_at_symmetric_pressures() {
+        // Symmetric: p_A and p_B mirrored about the mean of supply and tank.
+        let (v, s) = valve();
+        let mean = 0.5 * (s.supply_pressure + s.tank_pressure);
+        for &dp in &[0.0, 5.0 * BAR, 30.0 * BAR] {
+            let (pa, pb) = (mean + dp, mean - dp);
+            for &u in &[0.01, 0.3, 1.0] {
+                // Mirroring the spool and the chambers maps Q_A(u) to -Q_B(-u).
+                let (qa, qb) = v.flows(u, pa, pb, &s);
+                let (qa_m, qb_m) = v.flows(-u, pb, pa, &s);
+                assert!((qa + qb_m).abs() < 1e-15 && (qb + qa_m).abs() < 1e-15);
+                // At equal chamber pressures the flows are odd in u.
+                let (qa0, qb0) = v.flows(u, mean, mean, &s);
+                let (qa1, qb1) = v.flows(-u, mean, mean, &s);
+                assert!((qa0 + qa1).abs() < 1e-15 && (qb0 + qb1).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn corrected_negative_branch_drains_a_to_tank() {
+        let (v, s) = valve();
+        let (qa, qb) = v.flows(-0.5, 50.0 * BAR, 50.0 * BAR, &s);
+        // A empties (Q_A < 0), B fills (Q_B < 0 means flow into B).
+        assert!(qa < 0.0 && qb < 0.0);
+        let k = v.k_v();
+        assert!((qa + 0.5 * k * (49.0 * BAR).sqrt()).abs() < 1e-15);
+        assert!((qb + 0.5 * k * (70.0 * BAR).sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn spool_is_clamped() {
+        let (v, s) = valve();
+        assert_eq!(v.flows(3.0, 50.0 * BAR, 50.0 * BAR, &s), v.flows(1.0, 50.0 * BAR, 50.0 * BAR, &s));
+    }
+}

@@ -1,0 +1,148 @@
+//! The closed loop in discrete time: sample, measure, control, hold, integrate.
+//!
+//! At each sample `t_k = k / f_s`:
+//! 1. the plant's true signals at `x(t_k)` go through the sensor model;
+//! 2. each axis's controller maps measurement and reference to `u_k`;
+//! 3. `u_k` is held over `[t_k, t_k+1)` (zero-order hold) while the
+//!    integrator advances the plant;
+//! 4. a non-finite state stops the run with the time and the variable.
+//!
+//! One [`Record`] is logged per sample, into a buffer reserved up front: the
+//! loop itself allocates nothing.
+
+use crate::control::{ControlInput, ControlOutput, Controller, ControllerState, Measurement};
+use crate::error::SimError;
+use crate::math::StateVec;
+use crate::plant::{CylinderSignals, Plant};
+use crate::sensing::SensorModel;
+use crate::sim::integrator::{Integrator, Stepper};
+use crate::sim::trajectory::{RefSample, Reference};
+
+/// Timing and numerics of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Control sample rate f_s [Hz].
+    pub sample_rate: f64,
+    /// Duration [s]; the run logs `round(duration f_s) + 1` samples.
+    pub duration: f64,
+    /// Integration method between samples.
+    pub integrator: Integrator,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+}
+
+/// One controlled cylinder: its law and its reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Control law.
+    pub controller: Controller,
+    /// Reference trajectory.
+    pub reference: Reference,
+}
+
+/// One axis at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisRecord {
+    /// The plant's true signals.
+    pub truth: CylinderSignals,
+    /// What the controller saw.
+    pub measured: Measurement,
+    /// The reference, when the axis has one.
+    pub reference: Option<RefSample>,
+    /// Tracking error `e = x_p - x_d` of the true position [m].
+    pub error: Option<f64>,
+    /// The controller's output at this sample (held until the next).
+    pub control: ControlOutput,
+}
+
+/// Everything logged at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Record<const A: usize> {
+    /// Sample time [s].
+    pub t: f64,
+    /// Per-axis data.
+    pub axes: [AxisRecord; A],
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct SimOutput<const N: usize, const A: usize> {
+    /// One record per sample, t = 0 to the duration.
+    pub records: Vec<Record<A>>,
+    /// Plant state at the last sample.
+    pub final_state: StateVec<N>,
+    /// Right-hand-side evaluations spent.
+    pub evaluations: usize,
+}
+
+impl SimConfig {
+    /// Number of sample intervals.
+    pub fn intervals(&self) -> usize {
+        (self.duration * self.sample_rate).round() as usize
+    }
+}
+
+/// Runs the closed loop from `x0`.
+///
+/// Fails with [`SimError::NonFinite`] when the state diverges and with
+/// [`SimError::Integrator`] when the adaptive integrator gives up.
+pub fn simulate<P, const N: usize, const A: usize>(
+    plant: &P,
+    x0: StateVec<N>,
+    axes: &[Axis; A],
+    sensors: &SensorModel,
+    config: &SimConfig,
+) -> Result<SimOutput<N, A>, SimError>
+where
+    P: Plant<N, A>,
+{
+    let dt = 1.0 / config.sample_rate;
+    let n = config.intervals();
+    let mut records = Vec::with_capacity(n + 1);
+    let mut stepper = Stepper::new(config.integrator, plant.state_scales());
+    let mut ctrl_state: [ControllerState; A] = std::array::from_fn(|i| axes[i].controller.initial_state());
+    let mut x = x0;
+    check_finite(plant, 0.0, &x)?;
+    let mut u = [0.0; A];
+    let mut sensor_state = sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed);
+
+    for k in 0..=n {
+        let t = k as f64 * dt;
+        // Acceleration depends on the state only, so the held command of the
+        // previous interval gives the right signals here.
+        let truth = plant.signals(t, &x, &u);
+        let measured = sensors.measure(&mut sensor_state, &truth, dt);
+        let mut axis_records = [AxisRecord::default(); A];
+        for i in 0..A {
+            let reference = axes[i].reference.sample(t);
+            let input = ControlInput { t, dt, reference, measured: measured[i] };
+            let (next, out) = axes[i].controller.step(&ctrl_state[i], &input);
+            ctrl_state[i] = next;
+            u[i] = out.u;
+            axis_records[i] = AxisRecord {
+                truth: truth[i],
+                measured: measured[i],
+                reference,
+                error: reference.map(|r| truth[i].position - r.position),
+                control: out,
+            };
+        }
+        records.push(Record { t, axes: axis_records });
+        if k == n {
+            break;
+        }
+        x = stepper.advance(plant, t, t + dt, &x, &u)?;
+        check_finite(plant, t + dt, &x)?;
+    }
+    Ok(SimOutput { records, final_state: x, evaluations: stepper.evaluations })
+}
+
+fn check_finite<P, const N: usize, const A: usize>(plant: &P, t: f64, x: &StateVec<N>) -> Result<(), SimError>
+where
+    P: Plant<N, A>,
+{
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(SimError::NonFinite { t_s: t, variable: plant.state_names()[i], value: x[i] }),
+    }
+}
