@@ -23,7 +23,7 @@ use crate::plant::cylinder::CylinderParams;
 use crate::plant::friction::{EndStopParams, FrictionParams};
 use crate::plant::mount::MountParams;
 use crate::plant::robot::{Payload, Robot};
-use crate::plant::valve::{SpoolParams, Supply, ValveParams};
+use crate::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
 
 /// Tool payload of the reference robot [kg].
 pub const PAYLOAD: f64 = 20.0;
@@ -63,12 +63,12 @@ pub fn actuator(i: usize) -> Actuator {
             bulk_modulus: 1.0e9,
             leakage: 1.0e-13,
         },
-        valve: ValveParams {
+        valve: Valve::new(ValveParams {
             rated_flow: flow * LITRE_PER_MINUTE,
             rated_drop: 35.0 * BAR,
             transition_pressure: BAR,
             spool: None,
-        },
+        }),
         supply: supply(),
         friction: FrictionParams { viscous, coulomb: 0.0, coulomb_velocity: COULOMB_VELOCITY },
         end_stop: end_stop(),

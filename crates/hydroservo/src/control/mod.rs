@@ -103,7 +103,7 @@ impl AxisModel {
             bulk_modulus: c.bulk_modulus,
             leakage: c.leakage,
             valve_coefficient: actuator.valve.k_v(),
-            transition_pressure: actuator.valve.transition_pressure,
+            transition_pressure: actuator.valve.params.transition_pressure,
             supply_pressure: actuator.supply.supply_pressure,
             tank_pressure: actuator.supply.tank_pressure,
             mass,

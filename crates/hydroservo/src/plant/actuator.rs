@@ -10,7 +10,7 @@ use crate::error::SimError;
 use crate::math::StateVec;
 use crate::plant::cylinder::CylinderParams;
 use crate::plant::friction::{EndStopParams, FrictionParams};
-use crate::plant::valve::{Supply, ValveParams};
+use crate::plant::valve::{Supply, Valve};
 use crate::plant::{CylinderSignals, Plant};
 
 /// A servo valve feeding a double-rod cylinder: the hydraulic half of an axis.
@@ -18,8 +18,8 @@ use crate::plant::{CylinderSignals, Plant};
 pub struct Actuator {
     /// Cylinder geometry and fluid.
     pub cylinder: CylinderParams,
-    /// Servo valve.
-    pub valve: ValveParams,
+    /// Servo valve (build it with [`Valve::new`]).
+    pub valve: Valve,
     /// Supply and tank pressures.
     pub supply: Supply,
     /// Piston friction.
@@ -34,7 +34,7 @@ impl Actuator {
     /// spool is the (clamped) command and its state does not move.
     #[inline]
     pub fn spool(&self, s: f64, s_dot: f64, u_cmd: f64) -> (f64, f64, f64) {
-        match &self.valve.spool {
+        match &self.valve.params.spool {
             None => (u_cmd.clamp(-1.0, 1.0), 0.0, 0.0),
             Some(sp) => {
                 let (ds, dds) = sp.derivatives(s, s_dot, u_cmd);

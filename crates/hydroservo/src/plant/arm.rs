@@ -107,10 +107,10 @@ impl ArmParams {
         let m = self.mass_matrix(t, m_p);
         let rhs = tau - self.coriolis(t, qd, m_p) - self.gravity_torque(t, m_p);
         // M is symmetric positive definite: det > 0 for any pose.
-        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(0, 1)];
+        let inv_det = 1.0 / (m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(0, 1)]);
         Vec2::new(
-            (m[(1, 1)] * rhs[0] - m[(0, 1)] * rhs[1]) / det,
-            (m[(0, 0)] * rhs[1] - m[(0, 1)] * rhs[0]) / det,
+            (m[(1, 1)] * rhs[0] - m[(0, 1)] * rhs[1]) * inv_det,
+            (m[(0, 0)] * rhs[1] - m[(0, 1)] * rhs[0]) * inv_det,
         )
     }
 

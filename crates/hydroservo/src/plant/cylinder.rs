@@ -62,9 +62,9 @@ pub fn cavitation_factor(p: f64) -> f64 {
 /// Pressure rate `beta_eff / V * q_net` of one chamber, with the cavitation
 /// softening applied only while the pressure falls.
 #[inline]
-fn chamber_rate(beta: f64, volume: f64, p: f64, q_net: f64) -> f64 {
-    let beta_eff = if q_net < 0.0 { beta * cavitation_factor(p) } else { beta };
-    beta_eff / volume * q_net
+fn chamber_rate(beta_over_volume: f64, p: f64, q_net: f64) -> f64 {
+    let softening = if q_net < 0.0 { cavitation_factor(p) } else { 1.0 };
+    softening * beta_over_volume * q_net
 }
 
 impl CylinderParams {
@@ -85,11 +85,13 @@ impl CylinderParams {
     #[inline]
     pub fn pressure_rates(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, q_a: f64, q_b: f64) -> (f64, f64) {
         let (v_a, v_b) = self.volumes(x_p);
+        // One division for both chambers: 1/V_A = V_B / (V_A V_B).
+        let beta_over = self.bulk_modulus / (v_a * v_b);
         let leak = self.leakage * (p_a - p_b);
         let displaced = self.piston_area * v;
         (
-            chamber_rate(self.bulk_modulus, v_a, p_a, q_a - displaced - leak),
-            chamber_rate(self.bulk_modulus, v_b, p_b, displaced - q_b + leak),
+            chamber_rate(beta_over * v_b, p_a, q_a - displaced - leak),
+            chamber_rate(beta_over * v_a, p_b, displaced - q_b + leak),
         )
     }
 

@@ -50,6 +50,7 @@ pub struct Mount {
     /// The mounting parameters.
     pub params: MountParams,
     ab: f64,
+    inv_2ab: f64,
     a2_b2: f64,
     cos_phi: f64,
     sin_phi: f64,
@@ -62,6 +63,7 @@ impl Mount {
         Mount {
             params,
             ab: params.a * params.b,
+            inv_2ab: 0.5 / (params.a * params.b),
             a2_b2: params.a * params.a + params.b * params.b,
             cos_phi,
             sin_phi,
@@ -72,7 +74,7 @@ impl Mount {
     #[inline]
     pub fn pose_from_piston(&self, x_p: f64) -> MountPose {
         let length = self.params.l_min + x_p;
-        let cos_psi = ((self.a2_b2 - length * length) / (2.0 * self.ab)).clamp(-1.0, 1.0);
+        let cos_psi = ((self.a2_b2 - length * length) * self.inv_2ab).clamp(-1.0, 1.0);
         let sin_psi = (1.0 - cos_psi * cos_psi).sqrt();
         self.pose(length, cos_psi, sin_psi)
     }
@@ -86,11 +88,12 @@ impl Mount {
 
     #[inline]
     fn pose(&self, length: f64, cos_psi: f64, sin_psi: f64) -> MountPose {
-        let moment_arm = self.ab * sin_psi / length;
+        let inv_length = 1.0 / length;
+        let moment_arm = self.ab * sin_psi * inv_length;
         MountPose {
             length,
             moment_arm,
-            moment_arm_rate: (self.ab * cos_psi - moment_arm * moment_arm) / length,
+            moment_arm_rate: (self.ab * cos_psi - moment_arm * moment_arm) * inv_length,
             // q = psi - phi
             cos_q: cos_psi * self.cos_phi + sin_psi * self.sin_phi,
             sin_q: sin_psi * self.cos_phi - cos_psi * self.sin_phi,

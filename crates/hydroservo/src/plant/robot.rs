@@ -6,14 +6,17 @@
 //! x_p,i = L_i(q_i) - L_min,i,   x_p,i' = r_i q_i',   x_p,i'' = r_i q_i'' + r_i' q_i'^2
 //! ```
 //!
-//! **State.** `[x1, x2, v1, v2, pA1, pB1, pA2, pB2, s1, s1', s2, s2']`: piston
-//! positions and velocities, chamber pressures, spool states. It is model.md's
-//! joint state `[q1, q2, q1', q2', ...]` in piston coordinates, a one-to-one
-//! change of variables over the stroke (`q_i = psi_i(x_p,i) - phi_i`,
-//! `q_i' = x_p,i' / r_i`). In piston coordinates the mounts and the arm need
-//! square roots only, no trigonometry, which makes one right-hand side a few
-//! tens of nanoseconds; it is also where the controllers and the end stops
-//! live. [`Robot::joint_state`] converts back.
+//! **State.** `[x1, x2, q1', q2', pA1, pB1, pA2, pB2, s1, s1', s2, s2']`:
+//! piston positions, joint rates, chamber pressures, spool states. It is
+//! model.md's state `[q1, q2, q1', q2', ...]` with the joint angles replaced
+//! by the piston positions, a one-to-one change of variables over the stroke
+//! (`q_i = psi_i(x_p,i) - phi_i`). From piston positions the mounts and the
+//! arm's cosines follow with square roots only, no trigonometry; keeping the
+//! joint rates (not the piston velocities) means no division by the moment
+//! arm either: `x_p' = r q'` and `q'' = M^-1 (r F_p - c - g)` directly. One
+//! right-hand side costs a few tens of nanoseconds. The piston velocity
+//! `r q'` and acceleration `r q'' + r' q'^2` are what [`Plant::signals`]
+//! reports; [`Robot::joint_angles`] gives the angles.
 
 use crate::control::AxisModel;
 use crate::error::SimError;
@@ -28,7 +31,7 @@ pub const ROBOT_STATES: usize = 12;
 
 /// State names of [`Robot`].
 pub const ROBOT_STATE_NAMES: [&str; ROBOT_STATES] = [
-    "x1 [m]", "x2 [m]", "v1 [m/s]", "v2 [m/s]", "pA1 [Pa]", "pB1 [Pa]", "pA2 [Pa]", "pB2 [Pa]",
+    "x1 [m]", "x2 [m]", "q1_rate [rad/s]", "q2_rate [rad/s]", "pA1 [Pa]", "pB1 [Pa]", "pA2 [Pa]", "pB2 [Pa]",
     "spool1 [-]", "spool_rate1 [1/s]", "spool2 [-]", "spool_rate2 [1/s]",
 ];
 
@@ -98,44 +101,15 @@ impl Robot {
         Pose { trig: ArmTrig { c1: p1.cos_q, s1: p1.sin_q, c2: p2.cos_q, s2: p2.sin_q }, mounts: [p1, p2] }
     }
 
-    /// Piston accelerations [m/s^2] under piston forces `force` [N] at
-    /// piston positions `x` and velocities `v`, payload `m_p`: the arm's
-    /// dynamics in piston coordinates.
-    #[inline]
-    pub fn piston_accelerations(&self, m_p: f64, x: [f64; 2], v: [f64; 2], force: [f64; 2]) -> [f64; 2] {
-        self.accelerations_at(&self.pose(x[0], x[1]), m_p, v, force)
-    }
-
-    #[inline]
-    fn accelerations_at(&self, pose: &Pose, m_p: f64, v: [f64; 2], force: [f64; 2]) -> [f64; 2] {
-        let [p1, p2] = &pose.mounts;
-        let qd = Vec2::new(v[0] / p1.moment_arm, v[1] / p2.moment_arm);
-        let tau = Vec2::new(p1.moment_arm * force[0], p2.moment_arm * force[1]);
-        let qdd = self.arm.acceleration(&pose.trig, qd, tau, m_p);
-        [
-            p1.moment_arm * qdd[0] + p1.moment_arm_rate * qd[0] * qd[0],
-            p2.moment_arm * qdd[1] + p2.moment_arm_rate * qd[1] * qd[1],
-        ]
-    }
-
-    /// Kinetic plus potential energy of the arm [J] at piston positions `x`
-    /// and velocities `v`, payload `m_p`.
-    pub fn mechanical_energy(&self, m_p: f64, x: [f64; 2], v: [f64; 2]) -> f64 {
+    /// Kinetic plus potential energy of the arm [J] in state `x`.
+    pub fn mechanical_energy(&self, t: f64, x: &StateVec<ROBOT_STATES>) -> f64 {
         let pose = self.pose(x[0], x[1]);
-        let [p1, p2] = &pose.mounts;
-        self.arm.energy(&pose.trig, Vec2::new(v[0] / p1.moment_arm, v[1] / p2.moment_arm), m_p)
+        self.arm.energy(&pose.trig, Vec2::new(x[2], x[3]), self.payload.mass(t))
     }
 
-    /// Joint angles and rates `([q1, q2], [q1', q2'])` of a state.
-    pub fn joint_state(&self, x: &StateVec<ROBOT_STATES>) -> ([f64; 2], [f64; 2]) {
-        let mut q = [0.0; 2];
-        let mut qd = [0.0; 2];
-        for i in 0..2 {
-            let p = self.joints[i].mount.pose_from_piston(x[i]);
-            q[i] = p.sin_q.atan2(p.cos_q);
-            qd[i] = x[2 + i] / p.moment_arm;
-        }
-        (q, qd)
+    /// Joint angles `[q1, q2]` [rad] of a state.
+    pub fn joint_angles(&self, x: &StateVec<ROBOT_STATES>) -> [f64; 2] {
+        [0, 1].map(|i| self.joints[i].mount.joint_angle(x[i]))
     }
 
     /// Static piston forces [N] that hold the arm at rest at piston positions
@@ -170,31 +144,38 @@ impl Robot {
         let m_p = self.payload.mass(t);
         let pose = self.pose(x[0], x[1]);
         let mut dx = StateVec::<ROBOT_STATES>::zeros();
-        let mut force = [0.0; 2];
+        let mut tau = Vec2::zeros();
         let mut spool = [0.0; 2];
+        let mut v = [0.0; 2];
         for i in 0..2 {
             let a = &self.joints[i].actuator;
-            let (x_p, v, p_a, p_b) = (x[i], x[2 + i], x[4 + 2 * i], x[5 + 2 * i]);
+            let r = pose.mounts[i].moment_arm;
+            v[i] = r * x[2 + i];
+            let (x_p, p_a, p_b) = (x[i], x[4 + 2 * i], x[5 + 2 * i]);
             let (u, ds, dds) = a.spool(x[8 + 2 * i], x[9 + 2 * i], u_cmd[i]);
-            let (dpa, dpb) = a.pressure_rates(x_p, v, p_a, p_b, u);
-            force[i] = a.piston_force(x_p, v, p_a, p_b);
+            let (dpa, dpb) = a.pressure_rates(x_p, v[i], p_a, p_b, u);
+            tau[i] = r * a.piston_force(x_p, v[i], p_a, p_b);
             spool[i] = u;
-            dx[i] = v;
+            dx[i] = v[i];
             dx[4 + 2 * i] = dpa;
             dx[5 + 2 * i] = dpb;
             dx[8 + 2 * i] = ds;
             dx[9 + 2 * i] = dds;
         }
-        let acc = self.accelerations_at(&pose, m_p, [x[2], x[3]], force);
-        dx[2] = acc[0];
-        dx[3] = acc[1];
-        let sig = |i: usize| CylinderSignals {
-            position: x[i],
-            velocity: x[2 + i],
-            acceleration: acc[i],
-            pressure_a: x[4 + 2 * i],
-            pressure_b: x[5 + 2 * i],
-            spool: spool[i],
+        let qd = Vec2::new(x[2], x[3]);
+        let qdd = self.arm.acceleration(&pose.trig, qd, tau, m_p);
+        dx[2] = qdd[0];
+        dx[3] = qdd[1];
+        let sig = |i: usize| {
+            let p = &pose.mounts[i];
+            CylinderSignals {
+                position: x[i],
+                velocity: v[i],
+                acceleration: p.moment_arm * qdd[i] + p.moment_arm_rate * qd[i] * qd[i],
+                pressure_a: x[4 + 2 * i],
+                pressure_b: x[5 + 2 * i],
+                spool: spool[i],
+            }
         };
         (dx, [sig(0), sig(1)])
     }
@@ -218,7 +199,8 @@ impl Plant<ROBOT_STATES, 2> for Robot {
         let [j1, j2] = &self.joints;
         let (s1, s2) = (j1.actuator.cylinder.stroke, j2.actuator.cylinder.stroke);
         let (p1, p2) = (j1.actuator.supply.supply_pressure, j2.actuator.supply.supply_pressure);
-        [s1, s2, s1, s2, p1, p1, p2, p2, 1.0, 1.0, 1.0, 1.0]
+        // Joint rates: the reference sweep peaks near 1 rad/s.
+        [s1, s2, 1.0, 1.0, p1, p1, p2, p2, 1.0, 1.0, 1.0, 1.0]
     }
 
     fn rest_state(&self, t: f64, positions: &[f64; 2]) -> Result<StateVec<ROBOT_STATES>, SimError> {

@@ -77,18 +77,38 @@ pub fn signed_sqrt(dp: f64, dp_tr: f64, sqrt_dp_tr: f64) -> f64 {
 
 impl ValveParams {
     /// Discharge coefficient `K_v = Q_N / sqrt(dp_N)` [m^3/(s sqrt(Pa))].
-    #[inline]
     pub fn k_v(&self) -> f64 {
         self.rated_flow / self.rated_drop.sqrt()
+    }
+}
+
+/// A valve with the constants of its flow law computed once (`K_v`,
+/// `sqrt(dp_tr)`), for the right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Valve {
+    /// The valve's parameters.
+    pub params: ValveParams,
+    k_v: f64,
+    sqrt_dp_tr: f64,
+}
+
+impl Valve {
+    /// Precomputes the constants of `params`.
+    pub fn new(params: ValveParams) -> Self {
+        Valve { params, k_v: params.k_v(), sqrt_dp_tr: params.transition_pressure.sqrt() }
+    }
+
+    /// Discharge coefficient `K_v` [m^3/(s sqrt(Pa))].
+    #[inline]
+    pub fn k_v(&self) -> f64 {
+        self.k_v
     }
 
     /// `Q_A / u` and `Q_B / u` on the branch of `sign(u)` (`u = 0` takes the
     /// `u >= 0` branch; the flows are zero there either way).
     #[inline]
     pub fn flow_gains(&self, extending: bool, p_a: f64, p_b: f64, supply: &Supply) -> FlowGains {
-        let k_v = self.k_v();
-        let dp_tr = self.transition_pressure;
-        let sq = dp_tr.sqrt();
+        let (k_v, dp_tr, sq) = (self.k_v, self.params.transition_pressure, self.sqrt_dp_tr);
         let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
         if extending {
             FlowGains {
@@ -126,14 +146,14 @@ mod tests {
     use super::*;
     use crate::math::{BAR, LITRE_PER_MINUTE};
 
-    fn valve() -> (ValveParams, Supply) {
+    fn valve() -> (Valve, Supply) {
         (
-            ValveParams {
+            Valve::new(ValveParams {
                 rated_flow: 40.0 * LITRE_PER_MINUTE,
                 rated_drop: 35.0 * BAR,
                 transition_pressure: BAR,
                 spool: None,
-            },
+            }),
             Supply { supply_pressure: 120.0 * BAR, tank_pressure: BAR },
         )
     }
@@ -152,7 +172,7 @@ mod tests {
         // Full opening with 35 bar across the supply land gives Q_N.
         let p_a = s.supply_pressure - 35.0 * BAR;
         let (qa, _) = v.flows(1.0, p_a, 50.0 * BAR, &s);
-        assert!((qa - v.rated_flow).abs() < 1e-12 * v.rated_flow);
+        assert!((qa - v.params.rated_flow).abs() < 1e-12 * v.params.rated_flow);
     }
 
     #[test]
