@@ -1,1 +1,5 @@
-fn main() {}
+//! `hydroservo`: parse, run, write, exit code.
+
+fn main() -> std::process::ExitCode {
+    hydroservo_cli::cli::main()
+}

@@ -136,6 +136,16 @@ impl Controller {
         !matches!(self, Controller::OpenLoop(_))
     }
 
+    /// Whether the law has a virtual input nu worth logging.
+    pub fn logs_nu(&self) -> bool {
+        false
+    }
+
+    /// Whether the law adapts its estimates a^ (logged as `a1_i, a2_i, a3_i`).
+    pub fn is_adaptive(&self) -> bool {
+        false
+    }
+
     /// Whether the law needs the piston acceleration.
     pub fn needs_acceleration(&self) -> bool {
         false
@@ -148,12 +158,25 @@ impl Controller {
 
     /// One control sample: the command and the next controller state.
     /// Allocation-free; the command is always finite and in [-1, 1].
-    pub fn step(&self, state: &ControllerState, input: &ControlInput) -> (ControllerState, ControlOutput) {
+    pub fn step(
+        &self,
+        state: &ControllerState,
+        input: &ControlInput,
+    ) -> (ControllerState, ControlOutput) {
         let out = match self {
-            Controller::OpenLoop(signal) => ControlOutput { u: signal.value(input.t), ..Default::default() },
+            Controller::OpenLoop(signal) => ControlOutput {
+                u: signal.value(input.t),
+                ..Default::default()
+            },
             Controller::Linear(gains) => {
-                let r = input.reference.unwrap_or(RefSample { position: input.measured.position, ..Default::default() });
-                ControlOutput { u: gains.command(input.measured.position, r.position, r.velocity), ..Default::default() }
+                let r = input.reference.unwrap_or(RefSample {
+                    position: input.measured.position,
+                    ..Default::default()
+                });
+                ControlOutput {
+                    u: gains.command(input.measured.position, r.position, r.velocity),
+                    ..Default::default()
+                }
             }
         };
         (*state, finite_command(out))
@@ -164,6 +187,10 @@ impl Controller {
 /// measurement can cause) becomes 0, the valve's safe null.
 #[inline]
 fn finite_command(mut out: ControlOutput) -> ControlOutput {
-    out.u = if out.u.is_finite() { out.u.clamp(-1.0, 1.0) } else { 0.0 };
+    out.u = if out.u.is_finite() {
+        out.u.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
     out
 }

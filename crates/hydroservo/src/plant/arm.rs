@@ -80,7 +80,9 @@ impl ArmParams {
         let (l1, l2, lc2) = (self.l1, self.l2, self.lc2);
         let m22 = self.i2 + self.m2 * lc2 * lc2 + m_p * l2 * l2;
         let m12 = m22 + (self.m2 * lc2 + m_p * l2) * l1 * t.c2;
-        let m11 = self.i1 + self.m1 * self.lc1 * self.lc1 + self.i2
+        let m11 = self.i1
+            + self.m1 * self.lc1 * self.lc1
+            + self.i2
             + self.m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * t.c2)
             + m_p * (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * t.c2);
         Mat2::new(m11, m12, m12, m22)
@@ -90,7 +92,10 @@ impl ArmParams {
     #[inline]
     pub fn coriolis(&self, t: &ArmTrig, qd: Vec2, m_p: f64) -> Vec2 {
         let h = (self.m2 * self.lc2 + m_p * self.l2) * self.l1 * t.s2;
-        Vec2::new(-h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0])
+        Vec2::new(
+            -h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]),
+            h * qd[0] * qd[0],
+        )
     }
 
     /// Gravity torques g(q) [N m].
@@ -98,7 +103,10 @@ impl ArmParams {
     pub fn gravity_torque(&self, t: &ArmTrig, m_p: f64) -> Vec2 {
         let g = self.gravity;
         let outer = (self.m2 * self.lc2 + m_p * self.l2) * g * t.c12();
-        Vec2::new((self.m1 * self.lc1 + (self.m2 + m_p) * self.l1) * g * t.c1 + outer, outer)
+        Vec2::new(
+            (self.m1 * self.lc1 + (self.m2 + m_p) * self.l1) * g * t.c1 + outer,
+            outer,
+        )
     }
 
     /// Joint accelerations `q'' = M^-1 (tau - c - g)` [rad/s^2].
@@ -135,8 +143,15 @@ mod tests {
 
     fn arm() -> ArmParams {
         ArmParams {
-            l1: 0.6, l2: 0.4, m1: 15.0, m2: 8.0, lc1: 0.3, lc2: 0.2,
-            i1: 15.0 * 0.36 / 12.0, i2: 8.0 * 0.16 / 12.0, gravity: 9.81,
+            l1: 0.6,
+            l2: 0.4,
+            m1: 15.0,
+            m2: 8.0,
+            lc1: 0.3,
+            lc2: 0.2,
+            i1: 15.0 * 0.36 / 12.0,
+            i2: 8.0 * 0.16 / 12.0,
+            gravity: 9.81,
         }
     }
 
@@ -146,7 +161,9 @@ mod tests {
         let h = 1e-6;
         for &(q1, q2) in &[(0.0, 0.0), (0.3, -0.4), (-0.6, 0.7)] {
             let g = a.gravity_torque(&ArmTrig::from_angles(Vec2::new(q1, q2)), 20.0);
-            let v = |q1: f64, q2: f64| a.potential_energy(&ArmTrig::from_angles(Vec2::new(q1, q2)), 20.0);
+            let v = |q1: f64, q2: f64| {
+                a.potential_energy(&ArmTrig::from_angles(Vec2::new(q1, q2)), 20.0)
+            };
             let d1 = (v(q1 + h, q2) - v(q1 - h, q2)) / (2.0 * h);
             let d2 = (v(q1, q2 + h) - v(q1, q2 - h)) / (2.0 * h);
             assert!((g[0] - d1).abs() < 1e-6 && (g[1] - d2).abs() < 1e-6);
@@ -169,8 +186,13 @@ mod tests {
                     qd[j] += sj * h;
                     ke(qd)
                 };
-                let fd = (e(1.0, 1.0) - e(1.0, -1.0) - e(-1.0, 1.0) + e(-1.0, -1.0)) / (4.0 * h * h);
-                assert!((fd - m[(i, j)]).abs() < 1e-6 * m[(0, 0)], "M{i}{j}: {fd} vs {}", m[(i, j)]);
+                let fd =
+                    (e(1.0, 1.0) - e(1.0, -1.0) - e(-1.0, 1.0) + e(-1.0, -1.0)) / (4.0 * h * h);
+                assert!(
+                    (fd - m[(i, j)]).abs() < 1e-6 * m[(0, 0)],
+                    "M{i}{j}: {fd} vs {}",
+                    m[(i, j)]
+                );
             }
         }
     }
@@ -187,7 +209,9 @@ mod tests {
             let mut qm = q;
             qp[k] += h;
             qm[k] -= h;
-            (a.mass_matrix(&ArmTrig::from_angles(qp), 20.0) - a.mass_matrix(&ArmTrig::from_angles(qm), 20.0)) / (2.0 * h)
+            (a.mass_matrix(&ArmTrig::from_angles(qp), 20.0)
+                - a.mass_matrix(&ArmTrig::from_angles(qm), 20.0))
+                / (2.0 * h)
         };
         let d = [dm(0), dm(1)];
         let c = a.coriolis(&ArmTrig::from_angles(q), qd, 20.0);

@@ -66,7 +66,11 @@ mod tests {
 
     #[test]
     fn friction_opposes_motion_and_is_odd() {
-        let f = FrictionParams { viscous: 2000.0, coulomb: 200.0, coulomb_velocity: 1e-3 };
+        let f = FrictionParams {
+            viscous: 2000.0,
+            coulomb: 200.0,
+            coulomb_velocity: 1e-3,
+        };
         for &v in &[1e-5, 1e-3, 0.1, 1.0] {
             assert!(f.force(v) > 0.0);
             assert_eq!(f.force(-v), -f.force(v));
@@ -78,7 +82,10 @@ mod tests {
 
     #[test]
     fn end_stops_push_back_and_never_pull() {
-        let s = EndStopParams { stiffness: 1e8, damping: 2e5 };
+        let s = EndStopParams {
+            stiffness: 1e8,
+            damping: 2e5,
+        };
         assert_eq!(s.force(0.1, 0.3, 0.25), 0.0);
         assert!((s.force(-1e-3, 0.0, 0.25) - 1e5).abs() < 1e-6);
         assert!((s.force(0.251, 0.0, 0.25) + 1e5).abs() < 1e-6);

@@ -95,7 +95,11 @@ pub struct Valve {
 impl Valve {
     /// Precomputes the constants of `params`.
     pub fn new(params: ValveParams) -> Self {
-        Valve { params, k_v: params.k_v(), sqrt_dp_tr: params.transition_pressure.sqrt() }
+        Valve {
+            params,
+            k_v: params.k_v(),
+            sqrt_dp_tr: params.transition_pressure.sqrt(),
+        }
     }
 
     /// Discharge coefficient `K_v` [m^3/(s sqrt(Pa))].
@@ -154,14 +158,21 @@ mod tests {
                 transition_pressure: BAR,
                 spool: None,
             }),
-            Supply { supply_pressure: 120.0 * BAR, tank_pressure: BAR },
+            Supply {
+                supply_pressure: 120.0 * BAR,
+                tank_pressure: BAR,
+            },
         )
     }
 
     #[test]
     fn zero_opening_gives_zero_flow() {
         let (v, s) = valve();
-        for &(pa, pb) in &[(60.0 * BAR, 60.0 * BAR), (0.0, 130.0 * BAR), (1.0 * BAR, 119.5 * BAR)] {
+        for &(pa, pb) in &[
+            (60.0 * BAR, 60.0 * BAR),
+            (0.0, 130.0 * BAR),
+            (1.0 * BAR, 119.5 * BAR),
+        ] {
             assert_eq!(v.flows(0.0, pa, pb, &s), (0.0, 0.0));
         }
     }
@@ -222,6 +233,9 @@ mod tests {
     #[test]
     fn spool_is_clamped() {
         let (v, s) = valve();
-        assert_eq!(v.flows(3.0, 50.0 * BAR, 50.0 * BAR, &s), v.flows(1.0, 50.0 * BAR, 50.0 * BAR, &s));
+        assert_eq!(
+            v.flows(3.0, 50.0 * BAR, 50.0 * BAR, &s),
+            v.flows(1.0, 50.0 * BAR, 50.0 * BAR, &s)
+        );
     }
 }

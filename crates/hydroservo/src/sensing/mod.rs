@@ -26,12 +26,21 @@ impl SensorModel {
     }
 
     /// Sensor state at the start of a run, settled on the initial `truth`.
-    pub fn initial_state<const A: usize>(&self, _truth: &[CylinderSignals; A], _seed: u64) -> SensorState<A> {
+    pub fn initial_state<const A: usize>(
+        &self,
+        _truth: &[CylinderSignals; A],
+        _seed: u64,
+    ) -> SensorState<A> {
         SensorState { _private: () }
     }
 
     /// Measurements at one sample. Allocation-free.
-    pub fn measure<const A: usize>(&self, _state: &mut SensorState<A>, truth: &[CylinderSignals; A], _dt: f64) -> [Measurement; A] {
+    pub fn measure<const A: usize>(
+        &self,
+        _state: &mut SensorState<A>,
+        truth: &[CylinderSignals; A],
+        _dt: f64,
+    ) -> [Measurement; A] {
         match self {
             SensorModel::Ideal => truth.map(|s| Measurement {
                 position: s.position,

@@ -24,17 +24,28 @@ pub struct ErrorStats {
 
 /// Error statistics of axis `axis` over `window`, `None` when the axis has
 /// no reference or the window holds no sample.
-pub fn error_stats<const A: usize>(records: &[Record<A>], axis: usize, window: Window) -> Option<ErrorStats> {
+pub fn error_stats<const A: usize>(
+    records: &[Record<A>],
+    axis: usize,
+    window: Window,
+) -> Option<ErrorStats> {
     let mut sum2 = 0.0;
     let mut max_abs: f64 = 0.0;
     let mut n = 0;
     // A sample exactly on a window edge belongs to it, up to rounding of t.
     let slack = 1e-9 * window.end.abs().max(1.0);
-    for r in records.iter().filter(|r| r.t >= window.start - slack && r.t <= window.end + slack) {
+    for r in records
+        .iter()
+        .filter(|r| r.t >= window.start - slack && r.t <= window.end + slack)
+    {
         let e = r.axes[axis].error?;
         sum2 += e * e;
         max_abs = max_abs.max(e.abs());
         n += 1;
     }
-    (n > 0).then(|| ErrorStats { rms: (sum2 / n as f64).sqrt(), max_abs, samples: n })
+    (n > 0).then(|| ErrorStats {
+        rms: (sum2 / n as f64).sqrt(),
+        max_abs,
+        samples: n,
+    })
 }

@@ -1,0 +1,257 @@
+//! Running a validated scenario and turning its records into columns and
+//! metrics.
+
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use hydroservo::control::Controller;
+use hydroservo::error::SimError;
+use hydroservo::plant::Plant;
+use hydroservo::sensing::SensorModel;
+use hydroservo::sim::closed_loop::{Axis, Record, simulate};
+use hydroservo::sim::metrics::error_stats;
+
+use crate::scenario::{PlantSpec, Scenario};
+
+/// Named columns of equal length: the trajectory.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    /// `(name, values)` in output order.
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+impl Table {
+    /// The column called `name`.
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |(_, v)| v.len())
+    }
+}
+
+/// Error statistics of one axis in one window, in metres and millimetres.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AxisStats {
+    pub axis: String,
+    pub rms_m: Option<f64>,
+    pub max_abs_m: Option<f64>,
+    pub rms_mm: Option<f64>,
+    pub max_abs_mm: Option<f64>,
+    pub samples: usize,
+}
+
+/// One metrics window.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct WindowStats {
+    pub name: String,
+    pub start_s: f64,
+    pub end_s: f64,
+    pub axes: Vec<AxisStats>,
+}
+
+/// A derived parameter (gain, estimate) of one axis.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Derived {
+    pub name: String,
+    pub value: f64,
+    pub unit: String,
+}
+
+/// One axis's description in the metrics.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AxisInfo {
+    pub axis: String,
+    pub controller: String,
+    pub derived: Vec<Derived>,
+}
+
+/// `metrics.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Metrics {
+    pub scenario: String,
+    pub samples: usize,
+    pub sample_rate_hz: f64,
+    pub duration_s: f64,
+    pub rhs_evaluations: usize,
+    pub axes: Vec<AxisInfo>,
+    pub windows: Vec<WindowStats>,
+}
+
+impl Metrics {
+    /// Statistics of window `window` (by name) and axis index `axis`.
+    pub fn stats(&self, window: &str, axis: usize) -> Option<&AxisStats> {
+        self.windows
+            .iter()
+            .find(|w| w.name == window)
+            .and_then(|w| w.axes.get(axis))
+    }
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    pub table: Table,
+    pub metrics: Metrics,
+    pub elapsed: Duration,
+}
+
+/// Runs `s` to the end, or to the first failure.
+pub fn run(s: &Scenario) -> Result<RunOutput, SimError> {
+    let start = Instant::now();
+    let (table, metrics) = match &s.plant {
+        PlantSpec::Robot(r) => run_plant::<_, 12, 2>(r, s)?,
+        PlantSpec::Actuator(a) => run_plant::<_, 6, 1>(a, s)?,
+    };
+    Ok(RunOutput {
+        table,
+        metrics,
+        elapsed: start.elapsed(),
+    })
+}
+
+fn run_plant<P, const N: usize, const A: usize>(
+    plant: &P,
+    s: &Scenario,
+) -> Result<(Table, Metrics), SimError>
+where
+    P: Plant<N, A>,
+{
+    let axes: [Axis; A] = std::array::from_fn(|i| s.axes[i].clone());
+    let start: [f64; A] = std::array::from_fn(|i| s.initial_positions[i]);
+    let x0 = plant.rest_state(0.0, &start)?;
+    let out = simulate(plant, x0, &axes, &s.sensors, &s.config)?;
+    let table = columns(&out.records, &axes, &s.sensors);
+    let metrics = metrics(s, &out.records, out.evaluations);
+    Ok((table, metrics))
+}
+
+fn columns<const A: usize>(
+    records: &[Record<A>],
+    axes: &[Axis; A],
+    sensors: &SensorModel,
+) -> Table {
+    let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut add = |name: String, f: &dyn Fn(&Record<A>) -> f64| {
+        cols.push((name, records.iter().map(f).collect()))
+    };
+    add("t".into(), &|r| r.t);
+    let per_axis = |add: &mut dyn FnMut(String, &dyn Fn(&Record<A>) -> f64),
+                    stem: &str,
+                    f: fn(&hydroservo::sim::closed_loop::AxisRecord) -> f64| {
+        for i in 0..A {
+            add(format!("{stem}{}", i + 1), &move |r: &Record<A>| {
+                f(&r.axes[i])
+            });
+        }
+    };
+    per_axis(&mut add, "x", |a| a.truth.position);
+    per_axis(&mut add, "v", |a| a.truth.velocity);
+    for i in 0..A {
+        add(format!("pA{}", i + 1), &move |r| r.axes[i].truth.pressure_a);
+        add(format!("pB{}", i + 1), &move |r| r.axes[i].truth.pressure_b);
+    }
+    per_axis(&mut add, "u", |a| a.control.u);
+    for i in 0..A {
+        if axes[i].reference.range().is_some() {
+            add(format!("x{}_ref", i + 1), &move |r| {
+                r.axes[i].reference.map_or(f64::NAN, |x| x.position)
+            });
+            add(format!("e{}", i + 1), &move |r| {
+                r.axes[i].error.unwrap_or(f64::NAN)
+            });
+        }
+    }
+    per_axis(&mut add, "spool", |a| a.truth.spool);
+    per_axis(&mut add, "a", |a| a.truth.acceleration);
+    if *sensors != SensorModel::Ideal {
+        for i in 0..A {
+            add(format!("x{}_meas", i + 1), &move |r| {
+                r.axes[i].measured.position
+            });
+            add(format!("v{}_meas", i + 1), &move |r| {
+                r.axes[i].measured.velocity
+            });
+            add(format!("pA{}_meas", i + 1), &move |r| {
+                r.axes[i].measured.pressure_a
+            });
+            add(format!("pB{}_meas", i + 1), &move |r| {
+                r.axes[i].measured.pressure_b
+            });
+        }
+    }
+    for i in 0..A {
+        if axes[i].controller.logs_nu() {
+            add(format!("nu{}", i + 1), &move |r| r.axes[i].control.nu);
+        }
+    }
+    for i in 0..A {
+        if axes[i].controller.is_adaptive() {
+            for j in 0..3 {
+                add(format!("a{}_{}", j + 1, i + 1), &move |r| {
+                    r.axes[i].control.a_hat[j]
+                });
+            }
+        }
+    }
+    Table { columns: cols }
+}
+
+fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usize) -> Metrics {
+    let axis_name = |i: usize| format!("hss{}", i + 1);
+    let windows = s
+        .windows
+        .iter()
+        .map(|(name, w)| WindowStats {
+            name: name.clone(),
+            start_s: w.start,
+            end_s: w.end,
+            axes: (0..A)
+                .map(|i| {
+                    let st = error_stats(records, i, *w);
+                    AxisStats {
+                        axis: axis_name(i),
+                        rms_m: st.map(|x| x.rms),
+                        max_abs_m: st.map(|x| x.max_abs),
+                        rms_mm: st.map(|x| x.rms * 1e3),
+                        max_abs_mm: st.map(|x| x.max_abs * 1e3),
+                        samples: st.map_or(0, |x| x.samples),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    Metrics {
+        scenario: s.name.clone(),
+        samples: records.len(),
+        sample_rate_hz: s.config.sample_rate,
+        duration_s: s.config.duration,
+        rhs_evaluations: evaluations,
+        axes: (0..A)
+            .map(|i| AxisInfo {
+                axis: axis_name(i),
+                controller: controller_label(&s.axes[i].controller),
+                derived: s.derived[i]
+                    .iter()
+                    .map(|(n, v, u)| Derived {
+                        name: n.clone(),
+                        value: *v,
+                        unit: u.clone(),
+                    })
+                    .collect(),
+            })
+            .collect(),
+        windows,
+    }
+}
+
+/// The controller's name as tables show it.
+pub fn controller_label(c: &Controller) -> String {
+    c.name().to_string()
+}

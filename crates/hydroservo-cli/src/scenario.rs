@@ -1,0 +1,1368 @@
+//! Scenario files: raw TOML structs, then validated library objects.
+//!
+//! Parsing ([`RawScenario`]) only checks syntax and key names; [`resolve`]
+//! is the one place where every default is filled in and every range is
+//! checked, with the key, the value and the allowed range in the message.
+//! It also returns the fully resolved raw scenario, every default written
+//! out, which `run` saves as `scenario.toml` and which `run` accepts as is.
+//!
+//! Units are SI unless the key names another (`supply_pressure_bar`,
+//! `rated_flow_lpm`, `phi_deg`, `position_noise_um`, `filter_cutoff_hz`).
+
+use std::f64::consts::TAU;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use hydroservo::control::linear::{LinearGains, LinearisedAxis};
+use hydroservo::control::signal::Signal;
+use hydroservo::control::{AxisModel, Controller};
+use hydroservo::math::{BAR, LITRE_PER_MINUTE};
+use hydroservo::plant::Plant;
+use hydroservo::plant::actuator::{Actuator, ActuatorOnMass};
+use hydroservo::plant::arm::ArmParams;
+use hydroservo::plant::cylinder::CylinderParams;
+use hydroservo::plant::friction::{EndStopParams, FrictionParams};
+use hydroservo::plant::mount::MountParams;
+use hydroservo::plant::robot::{Payload, Robot};
+use hydroservo::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
+use hydroservo::reference;
+use hydroservo::sensing::SensorModel;
+use hydroservo::sim::closed_loop::{Axis, SimConfig};
+use hydroservo::sim::integrator::Integrator;
+use hydroservo::sim::metrics::Window;
+use hydroservo::sim::trajectory::Reference;
+
+/// Bad input: a message that names the key, the value and the allowed range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError(pub String);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+impl From<hydroservo::error::SimError> for InputError {
+    fn from(e: hydroservo::error::SimError) -> Self {
+        InputError(e.to_string())
+    }
+}
+
+type Res<T> = Result<T, InputError>;
+
+fn bad(key: &str, value: impl std::fmt::Display, allowed: impl std::fmt::Display) -> InputError {
+    InputError(format!("{key} = {value}: must be {allowed}"))
+}
+
+// ---------------------------------------------------------------- raw input
+
+/// A scenario file as written: every key optional.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScenario {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// [s]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// [Hz]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<RawIntegrator>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant: Option<RawPlant>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measurement: Option<RawMeasurement>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<RawMetrics>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hss1: Option<RawAxis>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hss2: Option<RawAxis>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawIntegrator {
+    /// "rk4" or "dopri5"
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub substeps: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPlant {
+    /// "robot" or "actuator"
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supply_pressure_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tank_pressure_bar: Option<f64>,
+    /// actuator: moving mass [kg]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// actuator: constant load [N]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_force: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<RawArm>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload_steps: Option<Vec<RawPayloadStep>>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawArm {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l1: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub m1: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub m2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lc1: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lc2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub i1: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub i2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPayloadStep {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMeasurement {
+    /// "ideal" or "laboratory"
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_noise_um: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_resolution_um: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_noise_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub filter_cutoff_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_filter_cutoff_hz: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMetrics {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub windows: Option<Vec<RawWindow>>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawWindow {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAxis {
+    /// Piston position at t = 0 [m]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_position: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cylinder: Option<RawCylinder>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub valve: Option<RawValve>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mount: Option<RawMount>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<RawReference>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<RawControl>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCylinder {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub piston_area: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stroke: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_volume_a: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_volume_b: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_modulus: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leakage: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscous_friction: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coulomb_friction: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coulomb_velocity: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_stop_stiffness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_stop_damping: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawValve {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rated_flow_lpm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rated_drop_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition_pressure_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spool_dynamics: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spool_frequency_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spool_damping: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMount {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_min: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawReference {
+    /// "sweep" or "none"
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawControl {
+    /// "open-loop", "linear", "flpc", "flsc" or "aflsc"
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    // open loop
+    /// "constant", "step", "sine", "chirp" or "csv"
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signal: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<f64>,
+    #[serde(default, rename = "final", skip_serializing_if = "Option::is_none")]
+    pub final_value: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f0: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f1: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    // linear
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain_margin: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_p: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_feedforward: Option<bool>,
+    // feedback linearisation
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poles: Option<Vec<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lambda: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<RawModel>,
+}
+
+/// The controller's own model of its axis (estimates, not the truth).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawModel {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub piston_area: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stroke: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_volume_a: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_volume_b: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_modulus: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leakage: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rated_flow_lpm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rated_drop_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition_pressure_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supply_pressure_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tank_pressure_bar: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscous_friction: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_force: Option<f64>,
+}
+
+/// Parses scenario text; syntax errors and unknown keys name the line and column.
+pub fn parse(text: &str, origin: &str) -> Res<RawScenario> {
+    toml::from_str(text).map_err(|e| InputError(format!("{origin}: {e}")))
+}
+
+// ---------------------------------------------------------------- validated
+
+/// The plant of a scenario.
+#[derive(Debug, Clone)]
+pub enum PlantSpec {
+    /// The two-link arm with two cylinders.
+    Robot(Robot),
+    /// One cylinder on a mass.
+    Actuator(ActuatorOnMass),
+}
+
+/// A validated scenario, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Identifier (file stem or preset name).
+    pub name: String,
+    /// One line on what it shows.
+    pub description: String,
+    /// The plant.
+    pub plant: PlantSpec,
+    /// One axis per cylinder.
+    pub axes: Vec<Axis>,
+    /// Piston positions at t = 0 [m].
+    pub initial_positions: Vec<f64>,
+    /// Sensor model.
+    pub sensors: SensorModel,
+    /// Timing and numerics.
+    pub config: SimConfig,
+    /// Windows for the error metrics, `whole run` first.
+    pub windows: Vec<(String, Window)>,
+    /// Derived gains and estimates per axis, for reports: `(name, value, unit)`.
+    pub derived: Vec<Vec<(String, f64, String)>>,
+    /// The scenario with every default written out.
+    pub resolved: RawScenario,
+}
+
+/// Everything a control law's resolution needs to know about its axis.
+struct AxisContext<'a> {
+    key: String,
+    model: AxisModel,
+    has_reference: bool,
+    base_dir: &'a Path,
+    duration: f64,
+}
+
+fn take<T: Clone>(slot: &mut Option<T>, default: T) -> T {
+    slot.get_or_insert(default).clone()
+}
+
+fn check_positive(key: &str, v: f64, unit: &str) -> Res<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(bad(key, v, format!("finite and > 0 {unit}")))
+    }
+}
+
+fn check_non_negative(key: &str, v: f64, unit: &str) -> Res<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(bad(key, v, format!("finite and >= 0 {unit}")))
+    }
+}
+
+fn check_finite(key: &str, v: f64, unit: &str) -> Res<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(bad(key, v, format!("a finite number {unit}")))
+    }
+}
+
+fn check_in(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Res<f64> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(bad(key, v, format!("in [{lo}, {hi}] {unit}")))
+    }
+}
+
+/// Rejects the keys of `table` that `kind` does not take.
+fn only_keys<T: Serialize>(key: &str, kind: &str, raw: &T, allowed: &[&str]) -> Res<()> {
+    let table = toml::Table::try_from(raw).map_err(|e| InputError(format!("{key}: {e}")))?;
+    for k in table.keys() {
+        if !allowed.contains(&k.as_str()) {
+            return Err(InputError(format!(
+                "{key}.{k} is not a key of {kind} (its keys: {})",
+                allowed.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn choice<'a>(key: &str, v: &str, options: &[&'a str]) -> Res<&'a str> {
+    options.iter().find(|o| **o == v).copied().ok_or_else(|| {
+        bad(
+            key,
+            format!("{v:?}"),
+            format!(
+                "one of {}",
+                options
+                    .iter()
+                    .map(|o| format!("{o:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )
+    })
+}
+
+/// Validates `raw` and fills in every default. `name` is the scenario's
+/// identifier when the file does not give one; `base_dir` anchors relative
+/// paths (CSV inputs).
+pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenario> {
+    let name = take(&mut raw.name, name.to_string());
+    let description = take(&mut raw.description, String::new());
+    let duration = check_positive("duration", take(&mut raw.duration, 12.0), "s")?;
+    let sample_rate = check_positive("sample_rate", take(&mut raw.sample_rate, 1000.0), "Hz")?;
+    let intervals = duration * sample_rate;
+    if intervals < 1.0 || intervals > 1.0e8 {
+        return Err(bad(
+            "duration * sample_rate",
+            intervals,
+            "between 1 and 1e8 samples",
+        ));
+    }
+    let seed = take(&mut raw.seed, 0);
+    if seed < 0 {
+        return Err(bad("seed", seed, ">= 0"));
+    }
+    let integrator = resolve_integrator(raw.integrator.get_or_insert_with(Default::default))?;
+    let config = SimConfig {
+        sample_rate,
+        duration,
+        integrator,
+        seed: seed as u64,
+    };
+
+    let plant_raw = raw.plant.get_or_insert_with(Default::default);
+    let kind = choice(
+        "plant.kind",
+        &take(&mut plant_raw.kind, "robot".into()),
+        &["robot", "actuator"],
+    )?;
+    let n_axes = if kind == "robot" { 2 } else { 1 };
+    if n_axes == 1 && raw.hss2.is_some() {
+        return Err(InputError(
+            "hss2: the actuator plant has one cylinder, hss1; remove the [hss2] section".into(),
+        ));
+    }
+    let supply = resolve_supply(plant_raw)?;
+
+    let mut axes_raw: Vec<RawAxis> = Vec::new();
+    for i in 0..n_axes {
+        let slot = if i == 0 { &mut raw.hss1 } else { &mut raw.hss2 };
+        axes_raw.push(slot.take().unwrap_or_default());
+    }
+    let mut actuators = Vec::new();
+    for (i, a) in axes_raw.iter_mut().enumerate() {
+        actuators.push(resolve_actuator(&format!("hss{}", i + 1), i, a, supply)?);
+    }
+
+    let plant = if kind == "robot" {
+        only_keys(
+            "plant",
+            "plant kind \"robot\"",
+            plant_raw,
+            &[
+                "kind",
+                "supply_pressure_bar",
+                "tank_pressure_bar",
+                "arm",
+                "payload_steps",
+            ],
+        )?;
+        let (arm, payload) = resolve_arm(plant_raw, duration)?;
+        let mut mounts = Vec::new();
+        for (i, a) in axes_raw.iter_mut().enumerate() {
+            mounts.push(resolve_mount(
+                &format!("hss{}.mount", i + 1),
+                i,
+                a.mount.get_or_insert_with(Default::default),
+            )?);
+        }
+        PlantSpec::Robot(Robot::new(
+            arm,
+            payload,
+            [(mounts[0], actuators[0]), (mounts[1], actuators[1])],
+        )?)
+    } else {
+        only_keys(
+            "plant",
+            "plant kind \"actuator\"",
+            plant_raw,
+            &[
+                "kind",
+                "supply_pressure_bar",
+                "tank_pressure_bar",
+                "mass",
+                "load_force",
+            ],
+        )?;
+        if axes_raw[0].mount.is_some() {
+            return Err(InputError(
+                "hss1.mount: the actuator plant has no mount; remove the [hss1.mount] section"
+                    .into(),
+            ));
+        }
+        let default_mass =
+            reference::robot().equivalent_masses(reference::PAYLOAD, [0.125, 0.06])[0];
+        let mass = check_positive("plant.mass", take(&mut plant_raw.mass, default_mass), "kg")?;
+        let load_force = check_finite(
+            "plant.load_force",
+            take(&mut plant_raw.load_force, 0.0),
+            "N",
+        )?;
+        PlantSpec::Actuator(ActuatorOnMass {
+            actuator: actuators[0],
+            mass,
+            load_force,
+        })
+    };
+
+    let strokes: Vec<f64> = actuators.iter().map(|a| a.cylinder.stroke).collect();
+    let nominal: Vec<AxisModel> = match &plant {
+        PlantSpec::Robot(r) => r.axis_models().to_vec(),
+        PlantSpec::Actuator(a) => vec![AxisModel::nominal(&a.actuator, a.mass, a.load_force)],
+    };
+
+    let sensors = resolve_measurement(
+        raw.measurement.get_or_insert_with(Default::default),
+        sample_rate,
+    )?;
+
+    let mut axes = Vec::new();
+    let mut initial_positions = Vec::new();
+    let mut derived = Vec::new();
+    for (i, a) in axes_raw.iter_mut().enumerate() {
+        let key = format!("hss{}", i + 1);
+        let reference = resolve_reference(
+            &format!("{key}.reference"),
+            a.reference.get_or_insert_with(Default::default),
+            strokes[i],
+        )?;
+        let control_raw = a.control.get_or_insert_with(Default::default);
+        let ctx = AxisContext {
+            key: format!("{key}.control"),
+            model: nominal[i],
+            has_reference: reference != Reference::None,
+            base_dir,
+            duration,
+        };
+        let (controller, gains) = resolve_control(control_raw, &ctx)?;
+        if controller.needs_acceleration() && !sensors.provides_acceleration() {
+            return Err(InputError(format!(
+                "{key}.control.kind = {:?} needs the piston acceleration, which measurement.kind = {:?} does not provide (only \"ideal\" does)",
+                control_raw.kind.as_deref().unwrap_or(""),
+                raw.measurement
+                    .as_ref()
+                    .and_then(|m| m.kind.clone())
+                    .unwrap_or_default()
+            )));
+        }
+        let default_start = reference
+            .sample(0.0)
+            .map(|r| r.position)
+            .unwrap_or(0.5 * strokes[i]);
+        let start = take(&mut a.initial_position, default_start);
+        check_in(
+            &format!("{key}.initial_position"),
+            start,
+            0.0,
+            strokes[i],
+            "m (the stroke)",
+        )?;
+        initial_positions.push(start);
+        axes.push(Axis {
+            controller,
+            reference,
+        });
+        derived.push(gains);
+    }
+
+    // The initial state must exist (static balance within the supply).
+    match &plant {
+        PlantSpec::Robot(r) => {
+            r.rest_state(0.0, &[initial_positions[0], initial_positions[1]])?;
+        }
+        PlantSpec::Actuator(a) => {
+            a.rest_state(0.0, &[initial_positions[0]])?;
+        }
+    }
+
+    let windows = resolve_windows(raw.metrics.get_or_insert_with(Default::default), duration)?;
+
+    raw.hss1 = axes_raw.first().cloned();
+    raw.hss2 = axes_raw.get(1).cloned();
+    Ok(Scenario {
+        name,
+        description,
+        plant,
+        axes,
+        initial_positions,
+        sensors,
+        config,
+        windows,
+        derived,
+        resolved: raw,
+    })
+}
+
+fn resolve_integrator(r: &mut RawIntegrator) -> Res<Integrator> {
+    let method = choice(
+        "integrator.method",
+        &take(&mut r.method, "rk4".into()),
+        &["rk4", "dopri5"],
+    )?;
+    if method == "rk4" {
+        only_keys(
+            "integrator",
+            "integrator method \"rk4\"",
+            r,
+            &["method", "substeps"],
+        )?;
+        let n = take(&mut r.substeps, 10);
+        if !(1..=100_000).contains(&n) {
+            return Err(bad("integrator.substeps", n, "an integer in [1, 100000]"));
+        }
+        Ok(Integrator::Rk4 {
+            substeps: n as usize,
+        })
+    } else {
+        only_keys(
+            "integrator",
+            "integrator method \"dopri5\"",
+            r,
+            &["method", "rtol"],
+        )?;
+        let rtol = take(&mut r.rtol, 1e-8);
+        if !(rtol.is_finite() && rtol >= 1e-14 && rtol < 1.0) {
+            return Err(bad("integrator.rtol", rtol, "in [1e-14, 1)"));
+        }
+        Ok(Integrator::Dopri5 { rtol })
+    }
+}
+
+fn resolve_supply(p: &mut RawPlant) -> Res<Supply> {
+    let d = reference::supply();
+    let ps = check_positive(
+        "plant.supply_pressure_bar",
+        take(&mut p.supply_pressure_bar, d.supply_pressure / BAR),
+        "bar",
+    )?;
+    let pt = check_non_negative(
+        "plant.tank_pressure_bar",
+        take(&mut p.tank_pressure_bar, d.tank_pressure / BAR),
+        "bar",
+    )?;
+    if ps <= pt {
+        return Err(bad(
+            "plant.supply_pressure_bar",
+            ps,
+            format!("> plant.tank_pressure_bar = {pt} bar"),
+        ));
+    }
+    Ok(Supply {
+        supply_pressure: ps * BAR,
+        tank_pressure: pt * BAR,
+    })
+}
+
+fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res<Actuator> {
+    let d = reference::actuator(i);
+    let c = a.cylinder.get_or_insert_with(Default::default);
+    let k = |f: &str| format!("{key}.cylinder.{f}");
+    let cylinder = CylinderParams {
+        piston_area: check_positive(
+            &k("piston_area"),
+            take(&mut c.piston_area, d.cylinder.piston_area),
+            "m^2",
+        )?,
+        stroke: check_positive(&k("stroke"), take(&mut c.stroke, d.cylinder.stroke), "m")?,
+        dead_volume_a: check_positive(
+            &k("dead_volume_a"),
+            take(&mut c.dead_volume_a, d.cylinder.dead_volume_a),
+            "m^3",
+        )?,
+        dead_volume_b: check_positive(
+            &k("dead_volume_b"),
+            take(&mut c.dead_volume_b, d.cylinder.dead_volume_b),
+            "m^3",
+        )?,
+        bulk_modulus: check_positive(
+            &k("bulk_modulus"),
+            take(&mut c.bulk_modulus, d.cylinder.bulk_modulus),
+            "Pa",
+        )?,
+        leakage: check_non_negative(
+            &k("leakage"),
+            take(&mut c.leakage, d.cylinder.leakage),
+            "m^3/(s Pa)",
+        )?,
+    };
+    let friction = FrictionParams {
+        viscous: check_non_negative(
+            &k("viscous_friction"),
+            take(&mut c.viscous_friction, d.friction.viscous),
+            "N s/m",
+        )?,
+        coulomb: check_non_negative(
+            &k("coulomb_friction"),
+            take(&mut c.coulomb_friction, d.friction.coulomb),
+            "N",
+        )?,
+        coulomb_velocity: check_positive(
+            &k("coulomb_velocity"),
+            take(&mut c.coulomb_velocity, d.friction.coulomb_velocity),
+            "m/s",
+        )?,
+    };
+    let end_stop = EndStopParams {
+        stiffness: check_positive(
+            &k("end_stop_stiffness"),
+            take(&mut c.end_stop_stiffness, d.end_stop.stiffness),
+            "N/m",
+        )?,
+        damping: check_non_negative(
+            &k("end_stop_damping"),
+            take(&mut c.end_stop_damping, d.end_stop.damping),
+            "N s/m",
+        )?,
+    };
+    let v = a.valve.get_or_insert_with(Default::default);
+    let k = |f: &str| format!("{key}.valve.{f}");
+    let dv = d.valve.params;
+    let spool_default = reference::lab_spool();
+    let dynamics = take(&mut v.spool_dynamics, false);
+    let spool_hz = check_positive(
+        &k("spool_frequency_hz"),
+        take(
+            &mut v.spool_frequency_hz,
+            spool_default.natural_frequency / TAU,
+        ),
+        "Hz",
+    )?;
+    let spool_damping = check_positive(
+        &k("spool_damping"),
+        take(&mut v.spool_damping, spool_default.damping),
+        "",
+    )?;
+    let valve = ValveParams {
+        rated_flow: check_positive(
+            &k("rated_flow_lpm"),
+            take(&mut v.rated_flow_lpm, dv.rated_flow / LITRE_PER_MINUTE),
+            "L/min",
+        )? * LITRE_PER_MINUTE,
+        rated_drop: check_positive(
+            &k("rated_drop_bar"),
+            take(&mut v.rated_drop_bar, dv.rated_drop / BAR),
+            "bar",
+        )? * BAR,
+        transition_pressure: check_positive(
+            &k("transition_pressure_bar"),
+            take(&mut v.transition_pressure_bar, dv.transition_pressure / BAR),
+            "bar",
+        )? * BAR,
+        spool: dynamics.then_some(SpoolParams {
+            natural_frequency: TAU * spool_hz,
+            damping: spool_damping,
+        }),
+    };
+    Ok(Actuator {
+        cylinder,
+        valve: Valve::new(valve),
+        supply,
+        friction,
+        end_stop,
+    })
+}
+
+fn resolve_mount(key: &str, i: usize, m: &mut RawMount) -> Res<MountParams> {
+    let d = reference::mount(i);
+    Ok(MountParams {
+        a: check_positive(&format!("{key}.a"), take(&mut m.a, d.a), "m")?,
+        b: check_positive(&format!("{key}.b"), take(&mut m.b, d.b), "m")?,
+        phi: check_in(
+            &format!("{key}.phi_deg"),
+            take(&mut m.phi_deg, d.phi.to_degrees()),
+            -180.0,
+            180.0,
+            "deg",
+        )?
+        .to_radians(),
+        l_min: check_positive(&format!("{key}.l_min"), take(&mut m.l_min, d.l_min), "m")?,
+    })
+}
+
+fn resolve_arm(p: &mut RawPlant, duration: f64) -> Res<(ArmParams, Payload)> {
+    let d = reference::arm();
+    let a = p.arm.get_or_insert_with(Default::default);
+    let k = |f: &str| format!("plant.arm.{f}");
+    let l1 = check_positive(&k("l1"), take(&mut a.l1, d.l1), "m")?;
+    let l2 = check_positive(&k("l2"), take(&mut a.l2, d.l2), "m")?;
+    let m1 = check_positive(&k("m1"), take(&mut a.m1, d.m1), "kg")?;
+    let m2 = check_positive(&k("m2"), take(&mut a.m2, d.m2), "kg")?;
+    let arm = ArmParams {
+        l1,
+        l2,
+        m1,
+        m2,
+        lc1: check_in(
+            &k("lc1"),
+            take(&mut a.lc1, d.lc1),
+            0.0,
+            l1,
+            "m (along link 1)",
+        )?,
+        lc2: check_in(
+            &k("lc2"),
+            take(&mut a.lc2, d.lc2),
+            0.0,
+            l2,
+            "m (along link 2)",
+        )?,
+        i1: check_non_negative(&k("i1"), take(&mut a.i1, m1 * l1 * l1 / 12.0), "kg m^2")?,
+        i2: check_non_negative(&k("i2"), take(&mut a.i2, m2 * l2 * l2 / 12.0), "kg m^2")?,
+        gravity: check_non_negative(&k("gravity"), take(&mut a.gravity, d.gravity), "m/s^2")?,
+    };
+    let initial_mass = check_non_negative(
+        &k("payload"),
+        take(&mut a.payload, reference::PAYLOAD),
+        "kg",
+    )?;
+    let mut steps = Vec::new();
+    let mut total = initial_mass;
+    for (j, s) in p
+        .payload_steps
+        .get_or_insert_with(Vec::new)
+        .iter_mut()
+        .enumerate()
+    {
+        let key = format!("plant.payload_steps[{j}]");
+        let time = s.time.ok_or_else(|| {
+            InputError(format!("{key}.time is missing (the time of the step, s)"))
+        })?;
+        let mass = s
+            .mass
+            .ok_or_else(|| InputError(format!("{key}.mass is missing (the mass added, kg)")))?;
+        check_in(&format!("{key}.time"), time, 0.0, duration, "s (the run)")?;
+        total += check_finite(&format!("{key}.mass"), mass, "kg")?;
+        if total < 0.0 {
+            return Err(bad(
+                &format!("{key}.mass"),
+                mass,
+                format!(">= {} kg, so that the payload stays >= 0", mass - total),
+            ));
+        }
+        steps.push((time, mass));
+    }
+    Ok((
+        arm,
+        Payload {
+            initial_mass,
+            steps,
+        },
+    ))
+}
+
+fn resolve_measurement(m: &mut RawMeasurement, _sample_rate: f64) -> Res<SensorModel> {
+    let kind = choice(
+        "measurement.kind",
+        &take(&mut m.kind, "ideal".into()),
+        &["ideal"],
+    )?;
+    match kind {
+        _ => {
+            only_keys("measurement", "measurement kind \"ideal\"", m, &["kind"])?;
+            Ok(SensorModel::Ideal)
+        }
+    }
+}
+
+fn resolve_reference(key: &str, r: &mut RawReference, stroke: f64) -> Res<Reference> {
+    let kind = choice(
+        &format!("{key}.kind"),
+        &take(&mut r.kind, "sweep".into()),
+        &["sweep", "none"],
+    )?;
+    if kind == "none" {
+        only_keys(key, "reference kind \"none\"", r, &["kind"])?;
+        return Ok(Reference::None);
+    }
+    let Reference::Cosine {
+        centre,
+        amplitude,
+        period,
+    } = Reference::sweep(stroke, reference::SWEEP_PERIOD)
+    else {
+        unreachable!("a sweep is a cosine")
+    };
+    let centre = check_in(
+        &format!("{key}.centre"),
+        take(&mut r.centre, centre),
+        0.0,
+        stroke,
+        "m",
+    )?;
+    let amplitude = check_non_negative(
+        &format!("{key}.amplitude"),
+        take(&mut r.amplitude, amplitude),
+        "m",
+    )?;
+    let period = check_positive(&format!("{key}.period"), take(&mut r.period, period), "s")?;
+    if centre - amplitude < 0.0 || centre + amplitude > stroke {
+        return Err(bad(
+            &format!("{key}.amplitude"),
+            amplitude,
+            format!(
+                "<= {} m, so that the reference stays in the stroke [0, {stroke}] m",
+                centre.min(stroke - centre)
+            ),
+        ));
+    }
+    Ok(Reference::Cosine {
+        centre,
+        amplitude,
+        period,
+    })
+}
+
+fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window)>> {
+    let mut out = vec![(
+        "whole run".to_string(),
+        Window {
+            start: 0.0,
+            end: duration,
+        },
+    )];
+    for (j, w) in m
+        .windows
+        .get_or_insert_with(Vec::new)
+        .iter_mut()
+        .enumerate()
+    {
+        let key = format!("metrics.windows[{j}]");
+        let start = check_in(
+            &format!("{key}.start"),
+            take(&mut w.start, 0.0),
+            0.0,
+            duration,
+            "s",
+        )?;
+        let end = check_in(
+            &format!("{key}.end"),
+            take(&mut w.end, duration),
+            0.0,
+            duration,
+            "s",
+        )?;
+        if end <= start {
+            return Err(bad(
+                &format!("{key}.end"),
+                end,
+                format!("> {key}.start = {start} s"),
+            ));
+        }
+        let name = take(&mut w.name, format!("[{start}, {end}] s"));
+        out.push((name, Window { start, end }));
+    }
+    Ok(out)
+}
+
+fn resolve_control(
+    c: &mut RawControl,
+    ctx: &AxisContext,
+) -> Res<(Controller, Vec<(String, f64, String)>)> {
+    let default_kind = if ctx.has_reference {
+        "linear"
+    } else {
+        "open-loop"
+    };
+    let kind = choice(
+        &format!("{}.kind", ctx.key),
+        &take(&mut c.kind, default_kind.into()),
+        &["open-loop", "linear"],
+    )?;
+    if kind != "open-loop" && !ctx.has_reference {
+        return Err(InputError(format!(
+            "{}.kind = {kind:?} tracks a reference, but the axis's reference.kind is \"none\"",
+            ctx.key
+        )));
+    }
+    match kind {
+        "open-loop" => resolve_signal(c, ctx).map(|s| (Controller::OpenLoop(s), Vec::new())),
+        _ => resolve_linear(c, ctx),
+    }
+}
+
+fn resolve_signal(c: &mut RawControl, ctx: &AxisContext) -> Res<Signal> {
+    let key = &ctx.key;
+    let k = |f: &str| format!("{key}.{f}");
+    let signal = choice(
+        &k("signal"),
+        &take(&mut c.signal, "constant".into()),
+        &["constant", "step", "sine", "chirp", "csv"],
+    )?;
+    let kind = format!("signal {signal:?}");
+    let command =
+        |name: &str, v: f64| check_in(&k(name), v, -1.0, 1.0, "(normalised spool command)");
+    Ok(match signal {
+        "constant" => {
+            only_keys(key, &kind, c, &["kind", "signal", "value"])?;
+            Signal::Constant {
+                value: command("value", take(&mut c.value, 0.0))?,
+            }
+        }
+        "step" => {
+            only_keys(
+                key,
+                &kind,
+                c,
+                &["kind", "signal", "time", "initial", "final"],
+            )?;
+            Signal::Step {
+                time: check_finite(&k("time"), take(&mut c.time, 0.0), "s")?,
+                initial: command("initial", take(&mut c.initial, 0.0))?,
+                final_value: command("final", take(&mut c.final_value, 0.1))?,
+            }
+        }
+        "sine" => {
+            only_keys(
+                key,
+                &kind,
+                c,
+                &[
+                    "kind",
+                    "signal",
+                    "amplitude",
+                    "frequency",
+                    "phase_deg",
+                    "offset",
+                ],
+            )?;
+            Signal::Sine {
+                amplitude: command("amplitude", take(&mut c.amplitude, 0.1))?,
+                frequency: check_non_negative(&k("frequency"), take(&mut c.frequency, 1.0), "Hz")?,
+                phase: check_finite(&k("phase_deg"), take(&mut c.phase_deg, 0.0), "deg")?
+                    .to_radians(),
+                offset: command("offset", take(&mut c.offset, 0.0))?,
+            }
+        }
+        "chirp" => {
+            only_keys(
+                key,
+                &kind,
+                c,
+                &[
+                    "kind",
+                    "signal",
+                    "amplitude",
+                    "f0",
+                    "f1",
+                    "sweep_time",
+                    "offset",
+                ],
+            )?;
+            Signal::Chirp {
+                amplitude: command("amplitude", take(&mut c.amplitude, 0.1))?,
+                f0: check_non_negative(&k("f0"), take(&mut c.f0, 0.1), "Hz")?,
+                f1: check_non_negative(&k("f1"), take(&mut c.f1, 10.0), "Hz")?,
+                duration: check_positive(
+                    &k("sweep_time"),
+                    take(&mut c.sweep_time, ctx.duration),
+                    "s",
+                )?,
+                offset: command("offset", take(&mut c.offset, 0.0))?,
+            }
+        }
+        _ => {
+            only_keys(key, &kind, c, &["kind", "signal", "file"])?;
+            let file = c.file.clone().ok_or_else(|| {
+                InputError(format!(
+                    "{} is missing: the CSV file of (t, u) rows",
+                    k("file")
+                ))
+            })?;
+            let path = ctx.base_dir.join(&file);
+            let (t, u) = read_signal_csv(&path, &k("file"))?;
+            Signal::Table { t, u }
+        }
+    })
+}
+
+/// Reads a CSV of `(t [s], u [-])` rows; a header row is allowed.
+fn read_signal_csv(path: &PathBuf, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError(format!("{key}: cannot read {}: {e}", path.display())))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let (mut t, mut u) = (Vec::new(), Vec::new());
+    for (line, rec) in reader.records().enumerate() {
+        let rec = rec.map_err(|e| InputError(format!("{}: {e}", path.display())))?;
+        let at = |i: usize| rec.get(i).map(str::parse::<f64>);
+        match (at(0), at(1)) {
+            (Some(Ok(ti)), Some(Ok(ui))) => {
+                let loc = format!("{}, row {}", path.display(), line + 1);
+                check_finite(&format!("{loc}: t"), ti, "s")?;
+                check_in(&format!("{loc}: u"), ui, -1.0, 1.0, "")?;
+                if let Some(&last) = t.last() {
+                    if ti <= last {
+                        return Err(bad(
+                            &format!("{loc}: t"),
+                            ti,
+                            format!("> {last} s (times strictly increasing)"),
+                        ));
+                    }
+                }
+                t.push(ti);
+                u.push(ui);
+            }
+            _ if line == 0 => {} // header
+            _ => {
+                return Err(InputError(format!(
+                    "{}, row {}: expected two numbers `t, u`",
+                    path.display(),
+                    line + 1
+                )));
+            }
+        }
+    }
+    if t.is_empty() {
+        return Err(InputError(format!(
+            "{key}: {} holds no (t, u) rows",
+            path.display()
+        )));
+    }
+    Ok((t, u))
+}
+
+fn resolve_linear(
+    c: &mut RawControl,
+    ctx: &AxisContext,
+) -> Res<(Controller, Vec<(String, f64, String)>)> {
+    let key = &ctx.key;
+    only_keys(
+        key,
+        "control kind \"linear\"",
+        c,
+        &[
+            "kind",
+            "gain_margin",
+            "k_p",
+            "velocity_feedforward",
+            "model",
+        ],
+    )?;
+    let model = resolve_model(
+        &format!("{key}.model"),
+        c.model.get_or_insert_with(Default::default),
+        &ctx.model,
+    )?;
+    let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
+    let k_p = match (c.k_p, c.gain_margin) {
+        (Some(_), Some(_)) => {
+            return Err(InputError(format!(
+                "{key}: give either k_p or gain_margin, not both"
+            )));
+        }
+        (Some(k_p), None) => check_positive(&format!("{key}.k_p"), k_p, "1/m")?,
+        (None, gm) => {
+            let gm = take(&mut c.gain_margin, gm.unwrap_or(2.0));
+            if !(gm.is_finite() && gm > 1.0) {
+                return Err(bad(
+                    &format!("{key}.gain_margin"),
+                    gm,
+                    "> 1 (a factor; 2 is 6 dB)",
+                ));
+            }
+            lin.gain_for_margin(gm)
+        }
+    };
+    let ff = take(&mut c.velocity_feedforward, true);
+    let gains = LinearGains {
+        k_p,
+        k_ff: if ff { lin.feedforward_gain() } else { 0.0 },
+    };
+    let derived = vec![
+        ("K_p".into(), gains.k_p, "1/m".into()),
+        ("K_ff".into(), gains.k_ff, "s/m".into()),
+        ("gain margin".into(), lin.gain_margin(gains.k_p), "".into()),
+        ("w_h".into(), lin.natural_frequency(), "rad/s".into()),
+        ("zeta_h".into(), lin.damping_ratio(), "".into()),
+    ];
+    Ok((Controller::Linear(gains), derived))
+}
+
+/// The controller's model: the nominal plant values unless overridden.
+fn resolve_model(key: &str, m: &mut RawModel, nominal: &AxisModel) -> Res<AxisModel> {
+    let k = |f: &str| format!("{key}.{f}");
+    // The nominal valve coefficient is reported as the rated flow at 35 bar.
+    let rated_drop = check_positive(
+        &k("rated_drop_bar"),
+        take(&mut m.rated_drop_bar, 35.0),
+        "bar",
+    )? * BAR;
+    let rated_flow = nominal.valve_coefficient * rated_drop.sqrt() / LITRE_PER_MINUTE;
+    let rated_flow = check_positive(
+        &k("rated_flow_lpm"),
+        take(&mut m.rated_flow_lpm, rated_flow),
+        "L/min",
+    )? * LITRE_PER_MINUTE;
+    let supply = check_positive(
+        &k("supply_pressure_bar"),
+        take(&mut m.supply_pressure_bar, nominal.supply_pressure / BAR),
+        "bar",
+    )? * BAR;
+    let tank = check_non_negative(
+        &k("tank_pressure_bar"),
+        take(&mut m.tank_pressure_bar, nominal.tank_pressure / BAR),
+        "bar",
+    )? * BAR;
+    if supply <= tank {
+        return Err(bad(
+            &k("supply_pressure_bar"),
+            supply / BAR,
+            format!("> {} = {} bar", k("tank_pressure_bar"), tank / BAR),
+        ));
+    }
+    Ok(AxisModel {
+        piston_area: check_positive(
+            &k("piston_area"),
+            take(&mut m.piston_area, nominal.piston_area),
+            "m^2",
+        )?,
+        stroke: check_positive(&k("stroke"), take(&mut m.stroke, nominal.stroke), "m")?,
+        dead_volume_a: check_positive(
+            &k("dead_volume_a"),
+            take(&mut m.dead_volume_a, nominal.dead_volume_a),
+            "m^3",
+        )?,
+        dead_volume_b: check_positive(
+            &k("dead_volume_b"),
+            take(&mut m.dead_volume_b, nominal.dead_volume_b),
+            "m^3",
+        )?,
+        bulk_modulus: check_positive(
+            &k("bulk_modulus"),
+            take(&mut m.bulk_modulus, nominal.bulk_modulus),
+            "Pa",
+        )?,
+        leakage: check_non_negative(
+            &k("leakage"),
+            take(&mut m.leakage, nominal.leakage),
+            "m^3/(s Pa)",
+        )?,
+        valve_coefficient: rated_flow / rated_drop.sqrt(),
+        transition_pressure: check_positive(
+            &k("transition_pressure_bar"),
+            take(
+                &mut m.transition_pressure_bar,
+                nominal.transition_pressure / BAR,
+            ),
+            "bar",
+        )? * BAR,
+        supply_pressure: supply,
+        tank_pressure: tank,
+        mass: check_positive(&k("mass"), take(&mut m.mass, nominal.mass), "kg")?,
+        viscous: check_non_negative(
+            &k("viscous_friction"),
+            take(&mut m.viscous_friction, nominal.viscous),
+            "N s/m",
+        )?,
+        load_force: check_finite(
+            &k("load_force"),
+            take(&mut m.load_force, nominal.load_force),
+            "N",
+        )?,
+    })
+}
+
+/// Writes the resolved scenario as TOML.
+pub fn to_toml(raw: &RawScenario) -> String {
+    let body =
+        toml::to_string(raw).expect("a scenario of plain numbers, strings and tables serialises");
+    format!("# Resolved hydroservo scenario: every default written out.\n{body}")
+}
