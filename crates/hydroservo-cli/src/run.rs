@@ -9,10 +9,10 @@ use hydroservo::control::Controller;
 use hydroservo::error::SimError;
 use hydroservo::plant::Plant;
 use hydroservo::sensing::SensorModel;
-use hydroservo::sim::closed_loop::{Axis, Record, simulate};
+use hydroservo::sim::closed_loop::{Axis, AxisRecord, Record, simulate};
 use hydroservo::sim::metrics::error_stats;
 
-use crate::scenario::{PlantSpec, Scenario};
+use crate::scenario::{Derived, PlantSpec, Scenario};
 
 /// Named columns of equal length: the trajectory.
 #[derive(Debug, Clone, Default)]
@@ -54,14 +54,6 @@ pub struct WindowStats {
     pub start_s: f64,
     pub end_s: f64,
     pub axes: Vec<AxisStats>,
-}
-
-/// A derived parameter (gain, estimate) of one axis.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct Derived {
-    pub name: String,
-    pub value: f64,
-    pub unit: String,
 }
 
 /// One axis's description in the metrics.
@@ -106,7 +98,7 @@ pub struct RunOutput {
 pub fn run(s: &Scenario) -> Result<RunOutput, SimError> {
     let start = Instant::now();
     let (table, metrics) = match &s.plant {
-        PlantSpec::Robot(r) => run_plant::<_, 12, 2>(r, s)?,
+        PlantSpec::Robot(r) => run_plant::<_, 12, 2>(r.as_ref(), s)?,
         PlantSpec::Actuator(a) => run_plant::<_, 6, 1>(a, s)?,
     };
     Ok(RunOutput {
@@ -132,75 +124,78 @@ where
     Ok((table, metrics))
 }
 
+/// Builds the columns of a table from the records.
+struct Columns<'a, const A: usize> {
+    records: &'a [Record<A>],
+    out: Vec<(String, Vec<f64>)>,
+}
+
+impl<const A: usize> Columns<'_, A> {
+    fn add(&mut self, name: String, f: impl Fn(&Record<A>) -> f64) {
+        self.out.push((name, self.records.iter().map(f).collect()));
+    }
+
+    /// One column per axis for which `keep(i)`, named `{stem}{i+1}{suffix}`.
+    fn per_axis(
+        &mut self,
+        stem: &str,
+        suffix: &str,
+        keep: impl Fn(usize) -> bool,
+        f: impl Fn(&AxisRecord) -> f64 + Copy,
+    ) {
+        for i in (0..A).filter(|&i| keep(i)) {
+            self.add(format!("{stem}{}{suffix}", i + 1), move |r| f(&r.axes[i]));
+        }
+    }
+}
+
 fn columns<const A: usize>(
     records: &[Record<A>],
     axes: &[Axis; A],
     sensors: &SensorModel,
 ) -> Table {
-    let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
-    let mut add = |name: String, f: &dyn Fn(&Record<A>) -> f64| {
-        cols.push((name, records.iter().map(f).collect()))
+    let mut c = Columns {
+        records,
+        out: Vec::new(),
     };
-    add("t".into(), &|r| r.t);
-    let per_axis = |add: &mut dyn FnMut(String, &dyn Fn(&Record<A>) -> f64),
-                    stem: &str,
-                    f: fn(&hydroservo::sim::closed_loop::AxisRecord) -> f64| {
-        for i in 0..A {
-            add(format!("{stem}{}", i + 1), &move |r: &Record<A>| {
-                f(&r.axes[i])
-            });
-        }
-    };
-    per_axis(&mut add, "x", |a| a.truth.position);
-    per_axis(&mut add, "v", |a| a.truth.velocity);
+    let all = |_| true;
+    c.add("t".into(), |r| r.t);
+    c.per_axis("x", "", all, |a| a.truth.position);
+    c.per_axis("v", "", all, |a| a.truth.velocity);
     for i in 0..A {
-        add(format!("pA{}", i + 1), &move |r| r.axes[i].truth.pressure_a);
-        add(format!("pB{}", i + 1), &move |r| r.axes[i].truth.pressure_b);
+        c.add(format!("pA{}", i + 1), move |r| r.axes[i].truth.pressure_a);
+        c.add(format!("pB{}", i + 1), move |r| r.axes[i].truth.pressure_b);
     }
-    per_axis(&mut add, "u", |a| a.control.u);
-    for i in 0..A {
-        if axes[i].reference.range().is_some() {
-            add(format!("x{}_ref", i + 1), &move |r| {
+    c.per_axis("u", "", all, |a| a.control.u);
+    for (i, axis) in axes.iter().enumerate() {
+        if axis.reference.range().is_some() {
+            c.add(format!("x{}_ref", i + 1), move |r| {
                 r.axes[i].reference.map_or(f64::NAN, |x| x.position)
             });
-            add(format!("e{}", i + 1), &move |r| {
+            c.add(format!("e{}", i + 1), move |r| {
                 r.axes[i].error.unwrap_or(f64::NAN)
             });
         }
     }
-    per_axis(&mut add, "spool", |a| a.truth.spool);
-    per_axis(&mut add, "a", |a| a.truth.acceleration);
+    c.per_axis("spool", "", all, |a| a.truth.spool);
+    c.per_axis("a", "", all, |a| a.truth.acceleration);
     if *sensors != SensorModel::Ideal {
-        for i in 0..A {
-            add(format!("x{}_meas", i + 1), &move |r| {
-                r.axes[i].measured.position
-            });
-            add(format!("v{}_meas", i + 1), &move |r| {
-                r.axes[i].measured.velocity
-            });
-            add(format!("pA{}_meas", i + 1), &move |r| {
-                r.axes[i].measured.pressure_a
-            });
-            add(format!("pB{}_meas", i + 1), &move |r| {
-                r.axes[i].measured.pressure_b
-            });
-        }
+        c.per_axis("x", "_meas", all, |a| a.measured.position);
+        c.per_axis("v", "_meas", all, |a| a.measured.velocity);
+        c.per_axis("pA", "_meas", all, |a| a.measured.pressure_a);
+        c.per_axis("pB", "_meas", all, |a| a.measured.pressure_b);
     }
-    for i in 0..A {
-        if axes[i].controller.logs_nu() {
-            add(format!("nu{}", i + 1), &move |r| r.axes[i].control.nu);
-        }
-    }
-    for i in 0..A {
-        if axes[i].controller.is_adaptive() {
+    c.per_axis("nu", "", |i| axes[i].controller.logs_nu(), |a| a.control.nu);
+    for (i, axis) in axes.iter().enumerate() {
+        if axis.controller.is_adaptive() {
             for j in 0..3 {
-                add(format!("a{}_{}", j + 1, i + 1), &move |r| {
+                c.add(format!("a{}_{}", j + 1, i + 1), move |r| {
                     r.axes[i].control.a_hat[j]
                 });
             }
         }
     }
-    Table { columns: cols }
+    Table { columns: c.out }
 }
 
 fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usize) -> Metrics {
@@ -237,14 +232,7 @@ fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usi
             .map(|i| AxisInfo {
                 axis: axis_name(i),
                 controller: controller_label(&s.axes[i].controller),
-                derived: s.derived[i]
-                    .iter()
-                    .map(|(n, v, u)| Derived {
-                        name: n.clone(),
-                        value: *v,
-                        unit: u.clone(),
-                    })
-                    .collect(),
+                derived: s.derived[i].clone(),
             })
             .collect(),
         windows,

@@ -381,7 +381,7 @@ pub fn parse(text: &str, origin: &str) -> Res<RawScenario> {
 #[derive(Debug, Clone)]
 pub enum PlantSpec {
     /// The two-link arm with two cylinders.
-    Robot(Robot),
+    Robot(Box<Robot>),
     /// One cylinder on a mass.
     Actuator(ActuatorOnMass),
 }
@@ -405,10 +405,26 @@ pub struct Scenario {
     pub config: SimConfig,
     /// Windows for the error metrics, `whole run` first.
     pub windows: Vec<(String, Window)>,
-    /// Derived gains and estimates per axis, for reports: `(name, value, unit)`.
-    pub derived: Vec<Vec<(String, f64, String)>>,
+    /// Derived gains and estimates per axis, for reports.
+    pub derived: Vec<Vec<Derived>>,
     /// The scenario with every default written out.
     pub resolved: RawScenario,
+}
+
+/// A parameter derived from the scenario (a gain, an estimate), for reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Derived {
+    pub name: String,
+    pub value: f64,
+    pub unit: String,
+}
+
+fn derived(name: &str, value: f64, unit: &str) -> Derived {
+    Derived {
+        name: name.into(),
+        value,
+        unit: unit.into(),
+    }
 }
 
 /// Everything a control law's resolution needs to know about its axis.
@@ -496,7 +512,7 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
     let duration = check_positive("duration", take(&mut raw.duration, 12.0), "s")?;
     let sample_rate = check_positive("sample_rate", take(&mut raw.sample_rate, 1000.0), "Hz")?;
     let intervals = duration * sample_rate;
-    if intervals < 1.0 || intervals > 1.0e8 {
+    if !(1.0..=1.0e8).contains(&intervals) {
         return Err(bad(
             "duration * sample_rate",
             intervals,
@@ -561,11 +577,11 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
                 a.mount.get_or_insert_with(Default::default),
             )?);
         }
-        PlantSpec::Robot(Robot::new(
+        PlantSpec::Robot(Box::new(Robot::new(
             arm,
             payload,
             [(mounts[0], actuators[0]), (mounts[1], actuators[1])],
-        )?)
+        )?))
     } else {
         only_keys(
             "plant",
@@ -716,7 +732,7 @@ fn resolve_integrator(r: &mut RawIntegrator) -> Res<Integrator> {
             &["method", "rtol"],
         )?;
         let rtol = take(&mut r.rtol, 1e-8);
-        if !(rtol.is_finite() && rtol >= 1e-14 && rtol < 1.0) {
+        if !(1e-14..1.0).contains(&rtol) {
             return Err(bad("integrator.rtol", rtol, "in [1e-14, 1)"));
         }
         Ok(Integrator::Dopri5 { rtol })
@@ -946,17 +962,13 @@ fn resolve_arm(p: &mut RawPlant, duration: f64) -> Res<(ArmParams, Payload)> {
 }
 
 fn resolve_measurement(m: &mut RawMeasurement, _sample_rate: f64) -> Res<SensorModel> {
-    let kind = choice(
+    choice(
         "measurement.kind",
         &take(&mut m.kind, "ideal".into()),
         &["ideal"],
     )?;
-    match kind {
-        _ => {
-            only_keys("measurement", "measurement kind \"ideal\"", m, &["kind"])?;
-            Ok(SensorModel::Ideal)
-        }
-    }
+    only_keys("measurement", "measurement kind \"ideal\"", m, &["kind"])?;
+    Ok(SensorModel::Ideal)
 }
 
 fn resolve_reference(key: &str, r: &mut RawReference, stroke: f64) -> Res<Reference> {
@@ -1049,10 +1061,7 @@ fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window
     Ok(out)
 }
 
-fn resolve_control(
-    c: &mut RawControl,
-    ctx: &AxisContext,
-) -> Res<(Controller, Vec<(String, f64, String)>)> {
+fn resolve_control(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<Derived>)> {
     let default_kind = if ctx.has_reference {
         "linear"
     } else {
@@ -1188,14 +1197,14 @@ fn read_signal_csv(path: &PathBuf, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
                 let loc = format!("{}, row {}", path.display(), line + 1);
                 check_finite(&format!("{loc}: t"), ti, "s")?;
                 check_in(&format!("{loc}: u"), ui, -1.0, 1.0, "")?;
-                if let Some(&last) = t.last() {
-                    if ti <= last {
-                        return Err(bad(
-                            &format!("{loc}: t"),
-                            ti,
-                            format!("> {last} s (times strictly increasing)"),
-                        ));
-                    }
+                if let Some(&last) = t.last()
+                    && ti <= last
+                {
+                    return Err(bad(
+                        &format!("{loc}: t"),
+                        ti,
+                        format!("> {last} s (times strictly increasing)"),
+                    ));
                 }
                 t.push(ti);
                 u.push(ui);
@@ -1219,10 +1228,7 @@ fn read_signal_csv(path: &PathBuf, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
     Ok((t, u))
 }
 
-fn resolve_linear(
-    c: &mut RawControl,
-    ctx: &AxisContext,
-) -> Res<(Controller, Vec<(String, f64, String)>)> {
+fn resolve_linear(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<Derived>)> {
     let key = &ctx.key;
     only_keys(
         key,
@@ -1267,11 +1273,11 @@ fn resolve_linear(
         k_ff: if ff { lin.feedforward_gain() } else { 0.0 },
     };
     let derived = vec![
-        ("K_p".into(), gains.k_p, "1/m".into()),
-        ("K_ff".into(), gains.k_ff, "s/m".into()),
-        ("gain margin".into(), lin.gain_margin(gains.k_p), "".into()),
-        ("w_h".into(), lin.natural_frequency(), "rad/s".into()),
-        ("zeta_h".into(), lin.damping_ratio(), "".into()),
+        derived("K_p", gains.k_p, "1/m"),
+        derived("K_ff", gains.k_ff, "s/m"),
+        derived("gain margin", lin.gain_margin(gains.k_p), ""),
+        derived("w_h", lin.natural_frequency(), "rad/s"),
+        derived("zeta_h", lin.damping_ratio(), ""),
     ];
     Ok((Controller::Linear(gains), derived))
 }
