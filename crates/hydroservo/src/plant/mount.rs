@@ -131,7 +131,7 @@ impl MountParams {
                     self.l_min, self.l_min, l_max
                 ),
                 format!(
-                    "such that the pin distance stays inside ({lo} m, {hi} m), the lengths the mount a = {} m, b = {} m can reach",
+                    "such that the pin distance stays inside ({lo:.4} m, {hi:.4} m), the lengths the mount a = {} m, b = {} m can reach",
                     self.a, self.b
                 ),
             ));
