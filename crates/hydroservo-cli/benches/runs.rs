@@ -1,0 +1,22 @@
+//! Whole runs, from the built-in presets: the simulator end to end (plant,
+//! sensors, controllers, logging), without file output.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hydroservo::sim::integrator::Integrator;
+use hydroservo_cli::cli::load_preset;
+use hydroservo_cli::run::run;
+
+fn open_loop_sine_12s(c: &mut Criterion) {
+    let mut s = load_preset("open-loop-sine").expect("the preset is valid");
+    s.config.duration = 12.0;
+    let mut g = c.benchmark_group("open-loop-sine 12 s at 1 kHz");
+    g.sample_size(20);
+    g.bench_function("RK4, 10 substeps", |b| b.iter(|| run(&s).expect("runs")));
+    // At rtol 1e-4 every step spans one sample; positions stay within 0.1 um of RK4.
+    s.config.integrator = Integrator::Dopri5 { rtol: 1e-4 };
+    g.bench_function("Dopri5, rtol 1e-4", |b| b.iter(|| run(&s).expect("runs")));
+    g.finish();
+}
+
+criterion_group!(benches, open_loop_sine_12s);
+criterion_main!(benches);
