@@ -7,6 +7,26 @@ pub const PRESETS: &[(&str, &str)] = &[
         "open-loop-sine",
         include_str!("../presets/open-loop-sine.toml"),
     ),
+    (
+        "fig2-flpc-sim",
+        include_str!("../presets/fig2-flpc-sim.toml"),
+    ),
+    (
+        "fig3-flsc-sim",
+        include_str!("../presets/fig3-flsc-sim.toml"),
+    ),
+    (
+        "fig4-flsc-lab",
+        include_str!("../presets/fig4-flsc-lab.toml"),
+    ),
+    (
+        "fig6-aflsc-sim",
+        include_str!("../presets/fig6-aflsc-sim.toml"),
+    ),
+    (
+        "fig7-aflsc-lab",
+        include_str!("../presets/fig7-aflsc-lab.toml"),
+    ),
     ("linear-sim", include_str!("../presets/linear-sim.toml")),
 ];
 

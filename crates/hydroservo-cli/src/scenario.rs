@@ -14,10 +14,14 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use hydroservo::control::aflsc::Aflsc;
+use hydroservo::control::flpc::Flpc;
+use hydroservo::control::flsc::{Flsc, FlscLaw};
 use hydroservo::control::linear::{LinearGains, LinearisedAxis};
+use hydroservo::control::poles::{characteristic_coefficients, parse_pole};
 use hydroservo::control::signal::Signal;
 use hydroservo::control::{AxisModel, Controller};
-use hydroservo::math::{BAR, LITRE_PER_MINUTE};
+use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
 use hydroservo::plant::Plant;
 use hydroservo::plant::actuator::{Actuator, ActuatorOnMass};
 use hydroservo::plant::arm::ArmParams;
@@ -27,7 +31,7 @@ use hydroservo::plant::mount::MountParams;
 use hydroservo::plant::robot::{Payload, Robot};
 use hydroservo::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
 use hydroservo::reference;
-use hydroservo::sensing::SensorModel;
+use hydroservo::sensing::{LabSensors, SensorModel};
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::integrator::Integrator;
 use hydroservo::sim::metrics::Window;
@@ -961,14 +965,56 @@ fn resolve_arm(p: &mut RawPlant, duration: f64) -> Res<(ArmParams, Payload)> {
     ))
 }
 
-fn resolve_measurement(m: &mut RawMeasurement, _sample_rate: f64) -> Res<SensorModel> {
-    choice(
+fn resolve_measurement(m: &mut RawMeasurement, sample_rate: f64) -> Res<SensorModel> {
+    let kind = choice(
         "measurement.kind",
         &take(&mut m.kind, "ideal".into()),
-        &["ideal"],
+        &["ideal", "laboratory"],
     )?;
-    only_keys("measurement", "measurement kind \"ideal\"", m, &["kind"])?;
-    Ok(SensorModel::Ideal)
+    if kind == "ideal" {
+        only_keys("measurement", "measurement kind \"ideal\"", m, &["kind"])?;
+        return Ok(SensorModel::Ideal);
+    }
+    let d = LabSensors::paper();
+    let nyquist = 0.5 * sample_rate;
+    let cutoff = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 && v < nyquist {
+            Ok(v)
+        } else {
+            Err(bad(
+                key,
+                v,
+                format!(
+                    "in (0, {nyquist}) Hz, below the Nyquist frequency of sample_rate = {sample_rate} Hz"
+                ),
+            ))
+        }
+    };
+    Ok(SensorModel::Laboratory(LabSensors {
+        position_noise: check_non_negative(
+            "measurement.position_noise_um",
+            take(&mut m.position_noise_um, d.position_noise / UM),
+            "um",
+        )? * UM,
+        position_resolution: check_non_negative(
+            "measurement.position_resolution_um",
+            take(&mut m.position_resolution_um, d.position_resolution / UM),
+            "um",
+        )? * UM,
+        pressure_noise: check_non_negative(
+            "measurement.pressure_noise_bar",
+            take(&mut m.pressure_noise_bar, d.pressure_noise / BAR),
+            "bar",
+        )? * BAR,
+        filter_cutoff: cutoff(
+            "measurement.filter_cutoff_hz",
+            take(&mut m.filter_cutoff_hz, d.filter_cutoff),
+        )?,
+        velocity_filter_cutoff: cutoff(
+            "measurement.velocity_filter_cutoff_hz",
+            take(&mut m.velocity_filter_cutoff_hz, d.velocity_filter_cutoff),
+        )?,
+    }))
 }
 
 fn resolve_reference(key: &str, r: &mut RawReference, stroke: f64) -> Res<Reference> {
@@ -1070,7 +1116,7 @@ fn resolve_control(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Ve
     let kind = choice(
         &format!("{}.kind", ctx.key),
         &take(&mut c.kind, default_kind.into()),
-        &["open-loop", "linear"],
+        &["open-loop", "linear", "flpc", "flsc", "aflsc"],
     )?;
     if kind != "open-loop" && !ctx.has_reference {
         return Err(InputError(format!(
@@ -1080,8 +1126,144 @@ fn resolve_control(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Ve
     }
     match kind {
         "open-loop" => resolve_signal(c, ctx).map(|s| (Controller::OpenLoop(s), Vec::new())),
-        _ => resolve_linear(c, ctx),
+        "linear" => resolve_linear(c, ctx),
+        "flpc" => resolve_flpc(c, ctx),
+        _ => resolve_flsc(c, ctx, kind == "aflsc"),
     }
+}
+
+/// Default poles: model.md section 6's simulation scenarios.
+const FLPC_POLES: [&str; 3] = ["-150", "-100+40i", "-100-40i"];
+const FLSC_POLES: [&str; 2] = ["-100+40i", "-100-40i"];
+/// Default pressure feedback lambda [m/(s Pa)] (model.md section 4).
+const LAMBDA: f64 = 1e-8;
+/// Default adaptation gains (model.md section 6's starting point).
+const GAMMA: [f64; 3] = [10.0, 1000.0, 1000.0];
+
+/// Parses `poles` and turns them into the `N` gains of `prod (s - p_i)`.
+fn gains_from_poles<const N: usize>(key: &str, poles: &[String]) -> Res<[f64; N]> {
+    if poles.len() != N {
+        return Err(bad(
+            key,
+            format!("{poles:?}"),
+            format!("a list of {N} poles (the error equation is of order {N})"),
+        ));
+    }
+    let mut parsed = Vec::with_capacity(N);
+    for p in poles {
+        parsed.push(parse_pole(p).ok_or_else(|| {
+            bad(
+                key,
+                format!("{p:?}"),
+                "a pole written like \"-150\", \"-100+40i\" or \"-100-40i\"",
+            )
+        })?);
+    }
+    let k = characteristic_coefficients(key, &parsed)?;
+    Ok(std::array::from_fn(|i| k[i]))
+}
+
+fn resolve_flpc(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<Derived>)> {
+    let key = &ctx.key;
+    only_keys(key, "control kind \"flpc\"", c, &["kind", "poles", "model"])?;
+    let poles = take(
+        &mut c.poles,
+        FLPC_POLES.iter().map(|p| p.to_string()).collect(),
+    );
+    let gains: [f64; 3] = gains_from_poles(&format!("{key}.poles"), &poles)?;
+    let model = resolve_model(
+        &format!("{key}.model"),
+        c.model.get_or_insert_with(Default::default),
+        &ctx.model,
+    )?;
+    let derived = vec![
+        derived("k_a", gains[0], "1/s"),
+        derived("k_v", gains[1], "1/s^2"),
+        derived("k_p", gains[2], "1/s^3"),
+        derived("M^_eq", model.mass, "kg"),
+        derived("B^_t", model.viscous, "N s/m"),
+        derived("beta^", model.bulk_modulus, "Pa"),
+    ];
+    Ok((Controller::Flpc(Flpc::new(model, gains)), derived))
+}
+
+fn resolve_flsc(
+    c: &mut RawControl,
+    ctx: &AxisContext,
+    adaptive: bool,
+) -> Res<(Controller, Vec<Derived>)> {
+    let key = &ctx.key;
+    if adaptive {
+        only_keys(
+            key,
+            "control kind \"aflsc\"",
+            c,
+            &["kind", "poles", "lambda", "gamma", "alpha", "model"],
+        )?;
+    } else {
+        only_keys(
+            key,
+            "control kind \"flsc\"",
+            c,
+            &["kind", "poles", "lambda", "model"],
+        )?;
+    }
+    let poles = take(
+        &mut c.poles,
+        FLSC_POLES.iter().map(|p| p.to_string()).collect(),
+    );
+    let gains: [f64; 2] = gains_from_poles(&format!("{key}.poles"), &poles)?;
+    let lambda = check_non_negative(
+        &format!("{key}.lambda"),
+        take(&mut c.lambda, LAMBDA),
+        "m/(s Pa)",
+    )?;
+    let model = resolve_model(
+        &format!("{key}.model"),
+        c.model.get_or_insert_with(Default::default),
+        &ctx.model,
+    )?;
+    let law = FlscLaw {
+        model,
+        gains,
+        lambda,
+    };
+    let a0 = law.nominal_estimates();
+    let mut derived = vec![
+        derived("k_v", gains[0], "1/s"),
+        derived("k_p", gains[1], "1/s^2"),
+        derived("lambda", lambda, "m/(s Pa)"),
+        derived("a^1(0)", a0[0], "s"),
+        derived("a^2(0)", a0[1], ""),
+        derived("a^3(0)", a0[2], "m/s"),
+    ];
+    if !adaptive {
+        return Ok((Controller::Flsc(Flsc::new(law)), derived));
+    }
+    let triple = |name: &str, slot: &mut Option<Vec<f64>>, default: [f64; 3]| -> Res<[f64; 3]> {
+        let k = format!("{key}.{name}");
+        let v = take(slot, default.to_vec());
+        if v.len() != 3 {
+            return Err(bad(
+                &k,
+                format!("{v:?}"),
+                "a list of 3 gains, for a^1, a^2, a^3",
+            ));
+        }
+        for x in &v {
+            check_non_negative(&k, *x, "")?;
+        }
+        Ok([v[0], v[1], v[2]])
+    };
+    let gamma = triple("gamma", &mut c.gamma, GAMMA)?;
+    let alpha = triple("alpha", &mut c.alpha, [0.0; 3])?;
+    for j in 0..3 {
+        derived.push(self::derived(&format!("gamma_{}", j + 1), gamma[j], ""));
+    }
+    for j in 0..3 {
+        derived.push(self::derived(&format!("alpha_{}", j + 1), alpha[j], ""));
+    }
+    Ok((Controller::Aflsc(Aflsc::new(law, gamma, alpha)), derived))
 }
 
 fn resolve_signal(c: &mut RawControl, ctx: &AxisContext) -> Res<Signal> {

@@ -5,12 +5,18 @@
 //! Its memory (the adaptive estimates of AFLSC) is an explicit
 //! [`ControllerState`] that the simulator advances and logs.
 
+pub mod aflsc;
+pub mod flpc;
+pub mod flsc;
 pub mod linear;
 pub mod poles;
 pub mod signal;
 
 use crate::plant::actuator::Actuator;
 use crate::sim::trajectory::RefSample;
+use aflsc::Aflsc;
+use flpc::{Flpc, FlpcInput};
+use flsc::{Flsc, FlscInput};
 use linear::LinearGains;
 use signal::Signal;
 
@@ -120,6 +126,12 @@ pub enum Controller {
     OpenLoop(Signal),
     /// The linear baseline `u = K_p (x_d - x_p) + K_ff x_d'`.
     Linear(LinearGains),
+    /// Feedback linearisation of the pressure dynamics (paper Eq. 22).
+    Flpc(Flpc),
+    /// Simplified feedback linearisation (paper Eq. 31).
+    Flsc(Flsc),
+    /// Adaptive simplified feedback linearisation (paper Eqs. 32-33).
+    Aflsc(Aflsc),
 }
 
 impl Controller {
@@ -128,6 +140,9 @@ impl Controller {
         match self {
             Controller::OpenLoop(_) => "open loop",
             Controller::Linear(_) => "linear P",
+            Controller::Flpc(_) => "FLPC",
+            Controller::Flsc(_) => "FLSC",
+            Controller::Aflsc(_) => "AFLSC",
         }
     }
 
@@ -138,17 +153,20 @@ impl Controller {
 
     /// Whether the law has a virtual input nu worth logging.
     pub fn logs_nu(&self) -> bool {
-        false
+        matches!(
+            self,
+            Controller::Flpc(_) | Controller::Flsc(_) | Controller::Aflsc(_)
+        )
     }
 
     /// Whether the law adapts its estimates a^ (logged as `a1_i, a2_i, a3_i`).
     pub fn is_adaptive(&self) -> bool {
-        false
+        matches!(self, Controller::Aflsc(_))
     }
 
     /// Whether the law needs the piston acceleration.
     pub fn needs_acceleration(&self) -> bool {
-        false
+        matches!(self, Controller::Flpc(_))
     }
 
     /// The state a run starts from.
@@ -158,28 +176,76 @@ impl Controller {
 
     /// One control sample: the command and the next controller state.
     /// Allocation-free; the command is always finite and in [-1, 1].
+    ///
+    /// A law that tracks a reference holds the measured position when the
+    /// input carries none, and FLPC takes a missing acceleration as 0;
+    /// [`simulate`](crate::sim::closed_loop::simulate) rejects both pairings
+    /// before a run starts.
     pub fn step(
         &self,
         state: &ControllerState,
         input: &ControlInput,
     ) -> (ControllerState, ControlOutput) {
+        let m = &input.measured;
+        let r = input.reference.unwrap_or(RefSample {
+            position: m.position,
+            ..Default::default()
+        });
+        let mut next = *state;
         let out = match self {
             Controller::OpenLoop(signal) => ControlOutput {
                 u: signal.value(input.t),
                 ..Default::default()
             },
-            Controller::Linear(gains) => {
-                let r = input.reference.unwrap_or(RefSample {
-                    position: input.measured.position,
-                    ..Default::default()
-                });
+            Controller::Linear(gains) => ControlOutput {
+                u: gains.command(m.position, r.position, r.velocity),
+                ..Default::default()
+            },
+            Controller::Flpc(f) => {
+                let meas = FlpcInput {
+                    position: m.position,
+                    velocity: m.velocity,
+                    acceleration: m.acceleration.unwrap_or(0.0),
+                    pressure_a: m.pressure_a,
+                    pressure_b: m.pressure_b,
+                };
+                let (u, nu) = f.command(&meas, &r);
                 ControlOutput {
-                    u: gains.command(input.measured.position, r.position, r.velocity),
-                    ..Default::default()
+                    u,
+                    nu,
+                    a_hat: [0.0; 3],
                 }
             }
+            Controller::Flsc(f) => {
+                let meas = FlscInput {
+                    position: m.position,
+                    velocity: m.velocity,
+                    load_pressure: m.pressure_a - m.pressure_b,
+                };
+                let (w, _) = f.law.regressor(&meas, &r);
+                let (u, nu) = f.law.command(&f.a_hat, &w, meas.load_pressure);
+                ControlOutput {
+                    u,
+                    nu,
+                    a_hat: f.a_hat,
+                }
+            }
+            Controller::Aflsc(f) => {
+                let meas = FlscInput {
+                    position: m.position,
+                    velocity: m.velocity,
+                    load_pressure: m.pressure_a - m.pressure_b,
+                };
+                let (w, e) = f.law.regressor(&meas, &r);
+                for j in 0..3 {
+                    next.integral[j] += e * w[j] * input.dt;
+                }
+                let a_hat = f.estimates(&next.integral, e, &w);
+                let (u, nu) = f.law.command(&a_hat, &w, meas.load_pressure);
+                ControlOutput { u, nu, a_hat }
+            }
         };
-        (*state, finite_command(out))
+        (next, finite_command(out))
     }
 }
 

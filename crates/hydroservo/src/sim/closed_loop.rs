@@ -105,7 +105,24 @@ where
     let mut x = x0;
     check_finite(plant, 0.0, &x)?;
     let mut u = [0.0; A];
-    let mut sensor_state = sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed);
+    let mut sensor_state =
+        sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed, config.sample_rate)?;
+    for (i, axis) in axes.iter().enumerate() {
+        if axis.controller.needs_acceleration() && !sensors.provides_acceleration() {
+            return Err(SimError::invalid(
+                format!("axis {} controller", i + 1),
+                axis.controller.name(),
+                "paired with sensors that measure the acceleration it needs",
+            ));
+        }
+        if axis.controller.needs_reference() && axis.reference == Reference::None {
+            return Err(SimError::invalid(
+                format!("axis {} controller", i + 1),
+                axis.controller.name(),
+                "given a reference to track",
+            ));
+        }
+    }
 
     for k in 0..=n {
         let t = k as f64 * dt;

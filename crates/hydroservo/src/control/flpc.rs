@@ -1,0 +1,163 @@
+//! FLPC: input-output linearisation of the pressure dynamics with the piston
+//! force as output (paper Eq. 22, corrected by model.md errata 2-4).
+//!
+//! ```text
+//! y     = A_p p_L
+//! L_f h = -beta A_p (1/V_A + 1/V_B)(A_p x_p' + C_L p_L)
+//! L_g h =  beta A_p (H / V_A + I / V_B),  H = Q_A/u, I = Q_B/u on the branch of sign(u)
+//! nu    = M^_eq (x_d''' - k_a e'' - k_v e' - k_p e) + B^_t x_p'' + K^
+//! u     = (nu - L_f h) / L_g h
+//! ```
+//!
+//! `y' = L_f h + L_g h u` is the force rate `A_p (p_A' - p_B')` of Eqs. 3-4,
+//! so the law makes `y' = nu`. With `M x''' + B x'' + K = y'` (the time
+//! derivative of Eq. 1) and exact estimates, the error obeys
+//! `e''' + k_a e'' + k_v e' + k_p e = 0`. The loop is third order: it needs
+//! `x_d'''` and the piston acceleration `x_p''` (errata 3).
+//!
+//! `L_g h > 0` on both branches while `p_T < p_A, p_B < p_S`, so `u` has the
+//! sign of `nu - L_f h`, which selects the branch.
+//!
+//! **Guards.** The chamber volumes use the measured position clamped to the
+//! stroke. `L_g h` is floored at [`LGH_FLOOR_FRACTION`] of its value at the
+//! valve's null with both chambers at `(p_S + p_T)/2` and mid stroke: a
+//! measured pressure beyond supply or tank would otherwise flip or zero it,
+//! and the division would blow up; at the floor the command saturates.
+
+use crate::control::AxisModel;
+use crate::plant::valve::signed_sqrt;
+use crate::sim::trajectory::RefSample;
+
+/// Fraction of the nominal `L_g h` below which it is not trusted.
+pub const LGH_FLOOR_FRACTION: f64 = 1e-3;
+
+/// FLPC with its gains and its own model of the axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flpc {
+    /// The controller's estimates (`M^_eq = model.mass`, `B^_t = model.viscous`).
+    pub model: AxisModel,
+    /// `[k_a, k_v, k_p]` [1/s, 1/s^2, 1/s^3] of `s^3 + k_a s^2 + k_v s + k_p`.
+    pub gains: [f64; 3],
+    /// Disturbance force-rate estimate K^ [N/s]. model.md: 0.
+    pub k_hat: f64,
+    lgh_floor: f64,
+}
+
+/// The measured signals FLPC uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlpcInput {
+    /// x_p [m]
+    pub position: f64,
+    /// x_p' [m/s]
+    pub velocity: f64,
+    /// x_p'' [m/s^2]
+    pub acceleration: f64,
+    /// p_A [Pa]
+    pub pressure_a: f64,
+    /// p_B [Pa]
+    pub pressure_b: f64,
+}
+
+/// The two Lie derivatives at one state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LieDerivatives {
+    /// Drift `L_f h` [N/s].
+    pub lf_h: f64,
+    /// Input gain `L_g h` [N/s per unit u], on the branch asked for.
+    pub lg_h: f64,
+}
+
+impl Flpc {
+    /// FLPC for `model` with gains `[k_a, k_v, k_p]` and `K^ = 0`.
+    pub fn new(model: AxisModel, gains: [f64; 3]) -> Self {
+        let mut f = Flpc {
+            model,
+            gains,
+            k_hat: 0.0,
+            lgh_floor: 0.0,
+        };
+        let mid_p = 0.5 * (model.supply_pressure + model.tank_pressure);
+        let nominal = f
+            .lie_derivatives(0.5 * model.stroke, 0.0, mid_p, mid_p, true)
+            .lg_h;
+        f.lgh_floor = LGH_FLOOR_FRACTION * nominal;
+        f
+    }
+
+    /// `L_f h` and `L_g h` (unguarded) at a state, `L_g h` on the branch
+    /// `extending` (`u >= 0`) or not.
+    pub fn lie_derivatives(
+        &self,
+        x_p: f64,
+        v: f64,
+        p_a: f64,
+        p_b: f64,
+        extending: bool,
+    ) -> LieDerivatives {
+        let m = &self.model;
+        let x = x_p.clamp(0.0, m.stroke);
+        let v_a = m.dead_volume_a + m.piston_area * x;
+        let v_b = m.dead_volume_b + m.piston_area * (m.stroke - x);
+        let ba = m.bulk_modulus * m.piston_area;
+        let p_l = p_a - p_b;
+        let lf_h = -ba * (1.0 / v_a + 1.0 / v_b) * (m.piston_area * v + m.leakage * p_l);
+        let (dp_tr, sq) = (m.transition_pressure, m.transition_pressure.sqrt());
+        let (ps, pt) = (m.supply_pressure, m.tank_pressure);
+        let (h, i) = if extending {
+            (
+                signed_sqrt(ps - p_a, dp_tr, sq),
+                signed_sqrt(p_b - pt, dp_tr, sq),
+            )
+        } else {
+            (
+                signed_sqrt(p_a - pt, dp_tr, sq),
+                signed_sqrt(ps - p_b, dp_tr, sq),
+            )
+        };
+        let k_v = m.valve_coefficient;
+        LieDerivatives {
+            lf_h,
+            lg_h: ba * k_v * (h / v_a + i / v_b),
+        }
+    }
+
+    /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` [N/s].
+    #[inline]
+    pub fn virtual_input(&self, meas: &FlpcInput, r: &RefSample) -> f64 {
+        let [k_a, k_v, k_p] = self.gains;
+        let e = meas.position - r.position;
+        let de = meas.velocity - r.velocity;
+        let dde = meas.acceleration - r.acceleration;
+        self.model.mass * (r.jerk - k_a * dde - k_v * de - k_p * e)
+            + self.model.viscous * meas.acceleration
+            + self.k_hat
+    }
+
+    /// `(u, nu)`: the command saturated to [-1, 1] and the virtual input.
+    #[inline]
+    pub fn command(&self, meas: &FlpcInput, r: &RefSample) -> (f64, f64) {
+        let nu = self.virtual_input(meas, r);
+        let drift = self
+            .lie_derivatives(
+                meas.position,
+                meas.velocity,
+                meas.pressure_a,
+                meas.pressure_b,
+                true,
+            )
+            .lf_h;
+        let demand = nu - drift;
+        let extending = demand >= 0.0;
+        let lg_h = self
+            .lie_derivatives(
+                meas.position,
+                meas.velocity,
+                meas.pressure_a,
+                meas.pressure_b,
+                extending,
+            )
+            .lg_h
+            .max(self.lgh_floor);
+        ((demand / lg_h).clamp(-1.0, 1.0), nu)
+    }
+}
