@@ -18,5 +18,15 @@ fn open_loop_sine_12s(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, open_loop_sine_12s);
+fn paper_runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("paper scenarios, 12 s");
+    g.sample_size(10);
+    for name in ["fig7-aflsc-lab", "fig3-flsc-sim"] {
+        let s = load_preset(name).expect("the preset is valid");
+        g.bench_function(name, |b| b.iter(|| run(&s).expect("runs")));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, open_loop_sine_12s, paper_runs);
 criterion_main!(benches);

@@ -1,0 +1,135 @@
+//! The inner loop allocates nothing: controller steps, sensor samples and
+//! the closed loop's per-sample work, counted by a global allocator.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hydroservo::control::aflsc::Aflsc;
+use hydroservo::control::flpc::Flpc;
+use hydroservo::control::flsc::{Flsc, FlscLaw};
+use hydroservo::control::linear::LinearGains;
+use hydroservo::control::{ControlInput, Controller, ControllerState, Measurement};
+use hydroservo::plant::Plant;
+use hydroservo::reference;
+use hydroservo::sensing::{LabSensors, SensorModel};
+use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
+use hydroservo::sim::integrator::Integrator;
+use hydroservo::sim::trajectory::{RefSample, Reference};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.load(Ordering::SeqCst)
+}
+
+fn axes(kind: usize) -> [Axis; 2] {
+    let models = reference::robot().axis_models();
+    std::array::from_fn(|i| {
+        let law = FlscLaw {
+            model: models[i],
+            gains: [40.0, 800.0],
+            lambda: 1e-8,
+        };
+        let controller = match kind {
+            0 => Controller::Linear(LinearGains {
+                k_p: 4.0,
+                k_ff: 2.3,
+            }),
+            1 => Controller::Flpc(Flpc::new(models[i], [350.0, 41600.0, 1.74e6])),
+            2 => Controller::Flsc(Flsc::new(law)),
+            _ => Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
+        };
+        Axis {
+            controller,
+            reference: Reference::sweep(models[i].stroke, 3.0),
+        }
+    })
+}
+
+/// The tests share the counter, so they run as one.
+#[test]
+fn inner_loop_allocates_nothing() {
+    // One controller step, for every law.
+    let input = ControlInput {
+        t: 0.3,
+        dt: 1e-3,
+        reference: Some(RefSample {
+            position: 0.1,
+            velocity: 0.2,
+            acceleration: 0.3,
+            jerk: 1.0,
+        }),
+        measured: Measurement {
+            position: 0.101,
+            velocity: 0.19,
+            acceleration: Some(0.2),
+            pressure_a: 65e5,
+            pressure_b: 55e5,
+        },
+    };
+    for kind in 0..4 {
+        let [axis, _] = axes(kind);
+        let before = allocations();
+        let mut state = ControllerState::default();
+        for _ in 0..1000 {
+            state = axis.controller.step(&state, &input).0;
+        }
+        assert_eq!(
+            allocations() - before,
+            0,
+            "{} allocates",
+            axis.controller.name()
+        );
+    }
+
+    // A whole run allocates a fixed amount up front, whatever its length.
+    let robot = reference::robot();
+    let lab = SensorModel::Laboratory(LabSensors::paper());
+    for (kind, sensors) in [(1, SensorModel::Ideal), (3, lab.clone()), (2, lab)] {
+        for integrator in [
+            Integrator::Rk4 { substeps: 4 },
+            Integrator::Dopri5 { rtol: 1e-6 },
+        ] {
+            let a = axes(kind);
+            let start = a
+                .each_ref()
+                .map(|x| x.reference.sample(0.0).unwrap().position);
+            let x0 = robot.rest_state(0.0, &start).unwrap();
+            let count = |duration: f64| {
+                let config = SimConfig {
+                    sample_rate: 1000.0,
+                    duration,
+                    integrator,
+                    seed: 1,
+                };
+                let before = allocations();
+                let out = simulate(&robot, x0, &a, &sensors, &config).unwrap();
+                let n = allocations() - before;
+                drop(out);
+                n
+            };
+            let (short, long) = (count(0.1), count(0.5));
+            assert_eq!(
+                short,
+                long,
+                "{:?} with {integrator:?}: allocations grow with the run ({short} vs {long})",
+                a[0].controller.name()
+            );
+        }
+    }
+}
