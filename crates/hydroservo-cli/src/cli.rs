@@ -37,6 +37,22 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Rerun every figure of the paper and check its claims: per-scenario
+    /// outputs and figures, comparison figures, claims.json and report.html.
+    Reproduce {
+        /// Output directory, created if missing.
+        #[arg(long, default_value = "reproduce-out")]
+        out: PathBuf,
+        /// Exit with code 1 when any claim fails.
+        #[arg(long)]
+        check: bool,
+        /// Worker threads (default: one per core).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        jobs: Option<u64>,
+        /// No progress bar, no table.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the built-in scenarios.
     List,
     /// Print a built-in scenario's TOML (a starting point for your own).
@@ -87,25 +103,21 @@ fn dispatch(args: Args) -> Result<(), Failure> {
             Ok(())
         }
         Command::Show { name } => {
-            let text = presets::get(&name).ok_or_else(|| {
-                InputError(format!(
-                    "no preset named {name:?} (presets: {})",
-                    presets::names()
-                ))
-            })?;
+            let text = presets::get(&name)
+                .ok_or_else(|| InputError(format!("no preset named {name:?} (presets: {})", presets::names())))?;
             print!("{text}");
             Ok(())
         }
-        Command::Run {
-            file,
-            preset,
+        Command::Reproduce { out, check, jobs, quiet } => crate::reproduce::reproduce(&crate::reproduce::Options {
             out,
+            check,
+            jobs: jobs.map(|j| j as usize),
             quiet,
-        } => {
+        }),
+        Command::Run { file, preset, out, quiet } => {
             let scenario = load(file.as_deref(), preset.as_deref())?;
             prepare_out_dir(&out)?;
-            let result = run::run(&scenario)
-                .map_err(|e| Failure::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
+            let result = run::run(&scenario).map_err(|e| Failure::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
             write_run(&out, &scenario, &result).map_err(Failure::Run)?;
             if !quiet {
                 print_summary(&scenario, &result, &out);
@@ -119,45 +131,30 @@ fn dispatch(args: Args) -> Result<(), Failure> {
 pub fn load(file: Option<&Path>, preset: Option<&str>) -> Result<Scenario, InputError> {
     match (file, preset) {
         (Some(path), None) => {
-            let text = fs::read_to_string(path).map_err(|e| {
-                InputError(format!("cannot read scenario file {}: {e}", path.display()))
-            })?;
+            let text = fs::read_to_string(path)
+                .map_err(|e| InputError(format!("cannot read scenario file {}: {e}", path.display())))?;
             let raw = scenario::parse(&text, &path.display().to_string())?;
-            let stem = path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("scenario");
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scenario");
             let base = path.parent().unwrap_or(Path::new("."));
-            scenario::resolve(raw, stem, base)
-                .map_err(|e| InputError(format!("{}: {e}", path.display())))
+            scenario::resolve(raw, stem, base).map_err(|e| InputError(format!("{}: {e}", path.display())))
         }
         (None, Some(name)) => load_preset(name),
-        _ => Err(InputError(
-            "give a scenario file or --preset NAME (see `hydroservo list`)".into(),
-        )),
+        _ => Err(InputError("give a scenario file or --preset NAME (see `hydroservo list`)".into())),
     }
 }
 
 /// Reads and validates a built-in scenario.
 pub fn load_preset(name: &str) -> Result<Scenario, InputError> {
-    let text = presets::get(name).ok_or_else(|| {
-        InputError(format!(
-            "no preset named {name:?} (presets: {})",
-            presets::names()
-        ))
-    })?;
+    let text = presets::get(name)
+        .ok_or_else(|| InputError(format!("no preset named {name:?} (presets: {})", presets::names())))?;
     let raw = scenario::parse(text, &format!("preset {name}"))?;
-    scenario::resolve(raw, name, Path::new("."))
-        .map_err(|e| InputError(format!("preset {name}: {e}")))
+    scenario::resolve(raw, name, Path::new(".")).map_err(|e| InputError(format!("preset {name}: {e}")))
 }
 
 /// Creates `dir` if needed; a path that exists and is not a directory is bad input.
 pub fn prepare_out_dir(dir: &Path) -> Result<(), Failure> {
     if dir.exists() && !dir.is_dir() {
-        return Err(Failure::Input(anyhow!(
-            "--out {}: exists and is not a directory",
-            dir.display()
-        )));
+        return Err(Failure::Input(anyhow!("--out {}: exists and is not a directory", dir.display())));
     }
     fs::create_dir_all(dir)
         .with_context(|| format!("--out {}: cannot create the directory", dir.display()))
@@ -172,19 +169,11 @@ pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunOutput) -> anyhow:
 }
 
 /// Stages the three files of a run (renamed into place on commit).
-pub fn stage_run(
-    staged: &mut Staged,
-    dir: &Path,
-    scenario: &Scenario,
-    result: &RunOutput,
-) -> anyhow::Result<()> {
+pub fn stage_run(staged: &mut Staged, dir: &Path, scenario: &Scenario, result: &RunOutput) -> anyhow::Result<()> {
     staged.write(&dir.join("trajectory.csv"), &csv_bytes(&result.table))?;
     let json = serde_json::to_string_pretty(&result.metrics).context("serialising metrics")?;
     staged.write(&dir.join("metrics.json"), format!("{json}\n").as_bytes())?;
-    staged.write(
-        &dir.join("scenario.toml"),
-        scenario::to_toml(&scenario.resolved).as_bytes(),
-    )?;
+    staged.write(&dir.join("scenario.toml"), scenario::to_toml(&scenario.resolved).as_bytes())?;
     Ok(())
 }
 
@@ -203,10 +192,7 @@ fn print_summary(s: &Scenario, r: &RunOutput, out: &Path) {
         s.config.duration / secs.max(1e-12),
         r.metrics.rhs_evaluations
     );
-    println!(
-        "{:<6} {:<12} {:<14} {:>12} {:>14}",
-        "axis", "controller", "window", "RMS e [mm]", "max |e| [mm]"
-    );
+    println!("{:<6} {:<12} {:<14} {:>12} {:>14}", "axis", "controller", "window", "RMS e [mm]", "max |e| [mm]");
     for w in &r.metrics.windows {
         for (i, a) in w.axes.iter().enumerate() {
             println!(
@@ -219,8 +205,5 @@ fn print_summary(s: &Scenario, r: &RunOutput, out: &Path) {
             );
         }
     }
-    println!(
-        "wrote {}/trajectory.csv, metrics.json, scenario.toml",
-        out.display()
-    );
+    println!("wrote {}/trajectory.csv, metrics.json, scenario.toml", out.display());
 }

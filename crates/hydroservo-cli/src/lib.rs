@@ -2,8 +2,13 @@
 //! paper's reproduction. The physics lives in the `hydroservo` library; this
 //! crate reads files and arguments and writes results.
 
+pub mod claims;
 pub mod cli;
+pub mod figures;
 pub mod output;
+pub mod plot;
 pub mod presets;
+pub mod report;
+pub mod reproduce;
 pub mod run;
 pub mod scenario;

@@ -47,15 +47,10 @@ impl Staged {
     /// Writes `bytes` to a temporary file beside `path`.
     pub fn write(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
         let dir = path.parent().unwrap_or(Path::new("."));
-        let name = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("output");
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("output");
         let tmp = dir.join(format!(".{name}.partial-{}", std::process::id()));
-        let mut f =
-            fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(bytes)
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        let mut f = fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+        f.write_all(bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
         f.sync_all().ok();
         self.files.push((tmp, path.to_path_buf()));
         Ok(())
@@ -64,8 +59,7 @@ impl Staged {
     /// Renames every staged file to its final name.
     pub fn commit(mut self) -> Result<()> {
         for (tmp, path) in std::mem::take(&mut self.files) {
-            fs::rename(&tmp, &path)
-                .with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))?;
+            fs::rename(&tmp, &path).with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))?;
         }
         Ok(())
     }

@@ -3,30 +3,12 @@
 
 /// `(name, TOML text)` of every preset, in the order `list` prints them.
 pub const PRESETS: &[(&str, &str)] = &[
-    (
-        "open-loop-sine",
-        include_str!("../presets/open-loop-sine.toml"),
-    ),
-    (
-        "fig2-flpc-sim",
-        include_str!("../presets/fig2-flpc-sim.toml"),
-    ),
-    (
-        "fig3-flsc-sim",
-        include_str!("../presets/fig3-flsc-sim.toml"),
-    ),
-    (
-        "fig4-flsc-lab",
-        include_str!("../presets/fig4-flsc-lab.toml"),
-    ),
-    (
-        "fig6-aflsc-sim",
-        include_str!("../presets/fig6-aflsc-sim.toml"),
-    ),
-    (
-        "fig7-aflsc-lab",
-        include_str!("../presets/fig7-aflsc-lab.toml"),
-    ),
+    ("open-loop-sine", include_str!("../presets/open-loop-sine.toml")),
+    ("fig2-flpc-sim", include_str!("../presets/fig2-flpc-sim.toml")),
+    ("fig3-flsc-sim", include_str!("../presets/fig3-flsc-sim.toml")),
+    ("fig4-flsc-lab", include_str!("../presets/fig4-flsc-lab.toml")),
+    ("fig6-aflsc-sim", include_str!("../presets/fig6-aflsc-sim.toml")),
+    ("fig7-aflsc-lab", include_str!("../presets/fig7-aflsc-lab.toml")),
     ("linear-sim", include_str!("../presets/linear-sim.toml")),
 ];
 
@@ -37,9 +19,5 @@ pub fn get(name: &str) -> Option<&'static str> {
 
 /// The names, for error messages.
 pub fn names() -> String {
-    PRESETS
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
+    PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
 }

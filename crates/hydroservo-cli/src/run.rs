@@ -24,10 +24,7 @@ pub struct Table {
 impl Table {
     /// The column called `name`.
     pub fn get(&self, name: &str) -> Option<&[f64]> {
-        self.columns
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.as_slice())
+        self.columns.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_slice())
     }
 
     /// Number of rows.
@@ -79,10 +76,7 @@ pub struct Metrics {
 impl Metrics {
     /// Statistics of window `window` (by name) and axis index `axis`.
     pub fn stats(&self, window: &str, axis: usize) -> Option<&AxisStats> {
-        self.windows
-            .iter()
-            .find(|w| w.name == window)
-            .and_then(|w| w.axes.get(axis))
+        self.windows.iter().find(|w| w.name == window).and_then(|w| w.axes.get(axis))
     }
 }
 
@@ -101,17 +95,10 @@ pub fn run(s: &Scenario) -> Result<RunOutput, SimError> {
         PlantSpec::Robot(r) => run_plant::<_, 12, 2>(r.as_ref(), s)?,
         PlantSpec::Actuator(a) => run_plant::<_, 6, 1>(a, s)?,
     };
-    Ok(RunOutput {
-        table,
-        metrics,
-        elapsed: start.elapsed(),
-    })
+    Ok(RunOutput { table, metrics, elapsed: start.elapsed() })
 }
 
-fn run_plant<P, const N: usize, const A: usize>(
-    plant: &P,
-    s: &Scenario,
-) -> Result<(Table, Metrics), SimError>
+fn run_plant<P, const N: usize, const A: usize>(plant: &P, s: &Scenario) -> Result<(Table, Metrics), SimError>
 where
     P: Plant<N, A>,
 {
@@ -149,15 +136,8 @@ impl<const A: usize> Columns<'_, A> {
     }
 }
 
-fn columns<const A: usize>(
-    records: &[Record<A>],
-    axes: &[Axis; A],
-    sensors: &SensorModel,
-) -> Table {
-    let mut c = Columns {
-        records,
-        out: Vec::new(),
-    };
+fn columns<const A: usize>(records: &[Record<A>], axes: &[Axis; A], sensors: &SensorModel) -> Table {
+    let mut c = Columns { records, out: Vec::new() };
     let all = |_| true;
     c.add("t".into(), |r| r.t);
     c.per_axis("x", "", all, |a| a.truth.position);
@@ -169,12 +149,8 @@ fn columns<const A: usize>(
     c.per_axis("u", "", all, |a| a.control.u);
     for (i, axis) in axes.iter().enumerate() {
         if axis.reference.range().is_some() {
-            c.add(format!("x{}_ref", i + 1), move |r| {
-                r.axes[i].reference.map_or(f64::NAN, |x| x.position)
-            });
-            c.add(format!("e{}", i + 1), move |r| {
-                r.axes[i].error.unwrap_or(f64::NAN)
-            });
+            c.add(format!("x{}_ref", i + 1), move |r| r.axes[i].reference.map_or(f64::NAN, |x| x.position));
+            c.add(format!("e{}", i + 1), move |r| r.axes[i].error.unwrap_or(f64::NAN));
         }
     }
     c.per_axis("spool", "", all, |a| a.truth.spool);
@@ -189,9 +165,7 @@ fn columns<const A: usize>(
     for (i, axis) in axes.iter().enumerate() {
         if axis.controller.is_adaptive() {
             for j in 0..3 {
-                c.add(format!("a{}_{}", j + 1, i + 1), move |r| {
-                    r.axes[i].control.a_hat[j]
-                });
+                c.add(format!("a{}_{}", j + 1, i + 1), move |r| r.axes[i].control.a_hat[j]);
             }
         }
     }

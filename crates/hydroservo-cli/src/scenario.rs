@@ -424,11 +424,7 @@ pub struct Derived {
 }
 
 fn derived(name: &str, value: f64, unit: &str) -> Derived {
-    Derived {
-        name: name.into(),
-        value,
-        unit: unit.into(),
-    }
+    Derived { name: name.into(), value, unit: unit.into() }
 }
 
 /// Everything a control law's resolution needs to know about its axis.
@@ -445,35 +441,19 @@ fn take<T: Clone>(slot: &mut Option<T>, default: T) -> T {
 }
 
 fn check_positive(key: &str, v: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(bad(key, v, format!("finite and > 0 {unit}")))
-    }
+    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(bad(key, v, format!("finite and > 0 {unit}"))) }
 }
 
 fn check_non_negative(key: &str, v: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(bad(key, v, format!("finite and >= 0 {unit}")))
-    }
+    if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(bad(key, v, format!("finite and >= 0 {unit}"))) }
 }
 
 fn check_finite(key: &str, v: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(bad(key, v, format!("a finite number {unit}")))
-    }
+    if v.is_finite() { Ok(v) } else { Err(bad(key, v, format!("a finite number {unit}"))) }
 }
 
 fn check_in(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(bad(key, v, format!("in [{lo}, {hi}] {unit}")))
-    }
+    if v.is_finite() && v >= lo && v <= hi { Ok(v) } else { Err(bad(key, v, format!("in [{lo}, {hi}] {unit}"))) }
 }
 
 /// Rejects the keys of `table` that `kind` does not take.
@@ -481,10 +461,7 @@ fn only_keys<T: Serialize>(key: &str, kind: &str, raw: &T, allowed: &[&str]) -> 
     let table = toml::Table::try_from(raw).map_err(|e| InputError(format!("{key}: {e}")))?;
     for k in table.keys() {
         if !allowed.contains(&k.as_str()) {
-            return Err(InputError(format!(
-                "{key}.{k} is not a key of {kind} (its keys: {})",
-                allowed.join(", ")
-            )));
+            return Err(InputError(format!("{key}.{k} is not a key of {kind} (its keys: {})", allowed.join(", "))));
         }
     }
     Ok(())
@@ -495,14 +472,7 @@ fn choice<'a>(key: &str, v: &str, options: &[&'a str]) -> Res<&'a str> {
         bad(
             key,
             format!("{v:?}"),
-            format!(
-                "one of {}",
-                options
-                    .iter()
-                    .map(|o| format!("{o:?}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
+            format!("one of {}", options.iter().map(|o| format!("{o:?}")).collect::<Vec<_>>().join(", ")),
         )
     })
 }
@@ -517,35 +487,20 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
     let sample_rate = check_positive("sample_rate", take(&mut raw.sample_rate, 1000.0), "Hz")?;
     let intervals = duration * sample_rate;
     if !(1.0..=1.0e8).contains(&intervals) {
-        return Err(bad(
-            "duration * sample_rate",
-            intervals,
-            "between 1 and 1e8 samples",
-        ));
+        return Err(bad("duration * sample_rate", intervals, "between 1 and 1e8 samples"));
     }
     let seed = take(&mut raw.seed, 0);
     if seed < 0 {
         return Err(bad("seed", seed, ">= 0"));
     }
     let integrator = resolve_integrator(raw.integrator.get_or_insert_with(Default::default))?;
-    let config = SimConfig {
-        sample_rate,
-        duration,
-        integrator,
-        seed: seed as u64,
-    };
+    let config = SimConfig { sample_rate, duration, integrator, seed: seed as u64 };
 
     let plant_raw = raw.plant.get_or_insert_with(Default::default);
-    let kind = choice(
-        "plant.kind",
-        &take(&mut plant_raw.kind, "robot".into()),
-        &["robot", "actuator"],
-    )?;
+    let kind = choice("plant.kind", &take(&mut plant_raw.kind, "robot".into()), &["robot", "actuator"])?;
     let n_axes = if kind == "robot" { 2 } else { 1 };
     if n_axes == 1 && raw.hss2.is_some() {
-        return Err(InputError(
-            "hss2: the actuator plant has one cylinder, hss1; remove the [hss2] section".into(),
-        ));
+        return Err(InputError("hss2: the actuator plant has one cylinder, hss1; remove the [hss2] section".into()));
     }
     let supply = resolve_supply(plant_raw)?;
 
@@ -564,13 +519,7 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
             "plant",
             "plant kind \"robot\"",
             plant_raw,
-            &[
-                "kind",
-                "supply_pressure_bar",
-                "tank_pressure_bar",
-                "arm",
-                "payload_steps",
-            ],
+            &["kind", "supply_pressure_bar", "tank_pressure_bar", "arm", "payload_steps"],
         )?;
         let (arm, payload) = resolve_arm(plant_raw, duration)?;
         let mut mounts = Vec::new();
@@ -581,43 +530,23 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
                 a.mount.get_or_insert_with(Default::default),
             )?);
         }
-        PlantSpec::Robot(Box::new(Robot::new(
-            arm,
-            payload,
-            [(mounts[0], actuators[0]), (mounts[1], actuators[1])],
-        )?))
+        PlantSpec::Robot(Box::new(Robot::new(arm, payload, [(mounts[0], actuators[0]), (mounts[1], actuators[1])])?))
     } else {
         only_keys(
             "plant",
             "plant kind \"actuator\"",
             plant_raw,
-            &[
-                "kind",
-                "supply_pressure_bar",
-                "tank_pressure_bar",
-                "mass",
-                "load_force",
-            ],
+            &["kind", "supply_pressure_bar", "tank_pressure_bar", "mass", "load_force"],
         )?;
         if axes_raw[0].mount.is_some() {
             return Err(InputError(
-                "hss1.mount: the actuator plant has no mount; remove the [hss1.mount] section"
-                    .into(),
+                "hss1.mount: the actuator plant has no mount; remove the [hss1.mount] section".into(),
             ));
         }
-        let default_mass =
-            reference::robot().equivalent_masses(reference::PAYLOAD, [0.125, 0.06])[0];
+        let default_mass = reference::robot().equivalent_masses(reference::PAYLOAD, [0.125, 0.06])[0];
         let mass = check_positive("plant.mass", take(&mut plant_raw.mass, default_mass), "kg")?;
-        let load_force = check_finite(
-            "plant.load_force",
-            take(&mut plant_raw.load_force, 0.0),
-            "N",
-        )?;
-        PlantSpec::Actuator(ActuatorOnMass {
-            actuator: actuators[0],
-            mass,
-            load_force,
-        })
+        let load_force = check_finite("plant.load_force", take(&mut plant_raw.load_force, 0.0), "N")?;
+        PlantSpec::Actuator(ActuatorOnMass { actuator: actuators[0], mass, load_force })
     };
 
     let strokes: Vec<f64> = actuators.iter().map(|a| a.cylinder.stroke).collect();
@@ -626,10 +555,7 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
         PlantSpec::Actuator(a) => vec![AxisModel::nominal(&a.actuator, a.mass, a.load_force)],
     };
 
-    let sensors = resolve_measurement(
-        raw.measurement.get_or_insert_with(Default::default),
-        sample_rate,
-    )?;
+    let sensors = resolve_measurement(raw.measurement.get_or_insert_with(Default::default), sample_rate)?;
 
     let mut axes = Vec::new();
     let mut initial_positions = Vec::new();
@@ -654,29 +580,14 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
             return Err(InputError(format!(
                 "{key}.control.kind = {:?} needs the piston acceleration, which measurement.kind = {:?} does not provide (only \"ideal\" does)",
                 control_raw.kind.as_deref().unwrap_or(""),
-                raw.measurement
-                    .as_ref()
-                    .and_then(|m| m.kind.clone())
-                    .unwrap_or_default()
+                raw.measurement.as_ref().and_then(|m| m.kind.clone()).unwrap_or_default()
             )));
         }
-        let default_start = reference
-            .sample(0.0)
-            .map(|r| r.position)
-            .unwrap_or(0.5 * strokes[i]);
+        let default_start = reference.sample(0.0).map(|r| r.position).unwrap_or(0.5 * strokes[i]);
         let start = take(&mut a.initial_position, default_start);
-        check_in(
-            &format!("{key}.initial_position"),
-            start,
-            0.0,
-            strokes[i],
-            "m (the stroke)",
-        )?;
+        check_in(&format!("{key}.initial_position"), start, 0.0, strokes[i], "m (the stroke)")?;
         initial_positions.push(start);
-        axes.push(Axis {
-            controller,
-            reference,
-        });
+        axes.push(Axis { controller, reference });
         derived.push(gains);
     }
 
@@ -694,47 +605,20 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
 
     raw.hss1 = axes_raw.first().cloned();
     raw.hss2 = axes_raw.get(1).cloned();
-    Ok(Scenario {
-        name,
-        description,
-        plant,
-        axes,
-        initial_positions,
-        sensors,
-        config,
-        windows,
-        derived,
-        resolved: raw,
-    })
+    Ok(Scenario { name, description, plant, axes, initial_positions, sensors, config, windows, derived, resolved: raw })
 }
 
 fn resolve_integrator(r: &mut RawIntegrator) -> Res<Integrator> {
-    let method = choice(
-        "integrator.method",
-        &take(&mut r.method, "rk4".into()),
-        &["rk4", "dopri5"],
-    )?;
+    let method = choice("integrator.method", &take(&mut r.method, "rk4".into()), &["rk4", "dopri5"])?;
     if method == "rk4" {
-        only_keys(
-            "integrator",
-            "integrator method \"rk4\"",
-            r,
-            &["method", "substeps"],
-        )?;
+        only_keys("integrator", "integrator method \"rk4\"", r, &["method", "substeps"])?;
         let n = take(&mut r.substeps, 10);
         if !(1..=100_000).contains(&n) {
             return Err(bad("integrator.substeps", n, "an integer in [1, 100000]"));
         }
-        Ok(Integrator::Rk4 {
-            substeps: n as usize,
-        })
+        Ok(Integrator::Rk4 { substeps: n as usize })
     } else {
-        only_keys(
-            "integrator",
-            "integrator method \"dopri5\"",
-            r,
-            &["method", "rtol"],
-        )?;
+        only_keys("integrator", "integrator method \"dopri5\"", r, &["method", "rtol"])?;
         let rtol = take(&mut r.rtol, 1e-8);
         if !(1e-14..1.0).contains(&rtol) {
             return Err(bad("integrator.rtol", rtol, "in [1e-14, 1)"));
@@ -745,27 +629,14 @@ fn resolve_integrator(r: &mut RawIntegrator) -> Res<Integrator> {
 
 fn resolve_supply(p: &mut RawPlant) -> Res<Supply> {
     let d = reference::supply();
-    let ps = check_positive(
-        "plant.supply_pressure_bar",
-        take(&mut p.supply_pressure_bar, d.supply_pressure / BAR),
-        "bar",
-    )?;
-    let pt = check_non_negative(
-        "plant.tank_pressure_bar",
-        take(&mut p.tank_pressure_bar, d.tank_pressure / BAR),
-        "bar",
-    )?;
+    let ps =
+        check_positive("plant.supply_pressure_bar", take(&mut p.supply_pressure_bar, d.supply_pressure / BAR), "bar")?;
+    let pt =
+        check_non_negative("plant.tank_pressure_bar", take(&mut p.tank_pressure_bar, d.tank_pressure / BAR), "bar")?;
     if ps <= pt {
-        return Err(bad(
-            "plant.supply_pressure_bar",
-            ps,
-            format!("> plant.tank_pressure_bar = {pt} bar"),
-        ));
+        return Err(bad("plant.supply_pressure_bar", ps, format!("> plant.tank_pressure_bar = {pt} bar")));
     }
-    Ok(Supply {
-        supply_pressure: ps * BAR,
-        tank_pressure: pt * BAR,
-    })
+    Ok(Supply { supply_pressure: ps * BAR, tank_pressure: pt * BAR })
 }
 
 fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res<Actuator> {
@@ -773,11 +644,7 @@ fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res
     let c = a.cylinder.get_or_insert_with(Default::default);
     let k = |f: &str| format!("{key}.cylinder.{f}");
     let cylinder = CylinderParams {
-        piston_area: check_positive(
-            &k("piston_area"),
-            take(&mut c.piston_area, d.cylinder.piston_area),
-            "m^2",
-        )?,
+        piston_area: check_positive(&k("piston_area"), take(&mut c.piston_area, d.cylinder.piston_area), "m^2")?,
         stroke: check_positive(&k("stroke"), take(&mut c.stroke, d.cylinder.stroke), "m")?,
         dead_volume_a: check_positive(
             &k("dead_volume_a"),
@@ -789,16 +656,8 @@ fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res
             take(&mut c.dead_volume_b, d.cylinder.dead_volume_b),
             "m^3",
         )?,
-        bulk_modulus: check_positive(
-            &k("bulk_modulus"),
-            take(&mut c.bulk_modulus, d.cylinder.bulk_modulus),
-            "Pa",
-        )?,
-        leakage: check_non_negative(
-            &k("leakage"),
-            take(&mut c.leakage, d.cylinder.leakage),
-            "m^3/(s Pa)",
-        )?,
+        bulk_modulus: check_positive(&k("bulk_modulus"), take(&mut c.bulk_modulus, d.cylinder.bulk_modulus), "Pa")?,
+        leakage: check_non_negative(&k("leakage"), take(&mut c.leakage, d.cylinder.leakage), "m^3/(s Pa)")?,
     };
     let friction = FrictionParams {
         viscous: check_non_negative(
@@ -806,11 +665,7 @@ fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res
             take(&mut c.viscous_friction, d.friction.viscous),
             "N s/m",
         )?,
-        coulomb: check_non_negative(
-            &k("coulomb_friction"),
-            take(&mut c.coulomb_friction, d.friction.coulomb),
-            "N",
-        )?,
+        coulomb: check_non_negative(&k("coulomb_friction"), take(&mut c.coulomb_friction, d.friction.coulomb), "N")?,
         coulomb_velocity: check_positive(
             &k("coulomb_velocity"),
             take(&mut c.coulomb_velocity, d.friction.coulomb_velocity),
@@ -836,45 +691,26 @@ fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res
     let dynamics = take(&mut v.spool_dynamics, false);
     let spool_hz = check_positive(
         &k("spool_frequency_hz"),
-        take(
-            &mut v.spool_frequency_hz,
-            spool_default.natural_frequency / TAU,
-        ),
+        take(&mut v.spool_frequency_hz, spool_default.natural_frequency / TAU),
         "Hz",
     )?;
-    let spool_damping = check_positive(
-        &k("spool_damping"),
-        take(&mut v.spool_damping, spool_default.damping),
-        "",
-    )?;
+    let spool_damping = check_positive(&k("spool_damping"), take(&mut v.spool_damping, spool_default.damping), "")?;
     let valve = ValveParams {
         rated_flow: check_positive(
             &k("rated_flow_lpm"),
             take(&mut v.rated_flow_lpm, dv.rated_flow / LITRE_PER_MINUTE),
             "L/min",
         )? * LITRE_PER_MINUTE,
-        rated_drop: check_positive(
-            &k("rated_drop_bar"),
-            take(&mut v.rated_drop_bar, dv.rated_drop / BAR),
-            "bar",
-        )? * BAR,
+        rated_drop: check_positive(&k("rated_drop_bar"), take(&mut v.rated_drop_bar, dv.rated_drop / BAR), "bar")?
+            * BAR,
         transition_pressure: check_positive(
             &k("transition_pressure_bar"),
             take(&mut v.transition_pressure_bar, dv.transition_pressure / BAR),
             "bar",
         )? * BAR,
-        spool: dynamics.then_some(SpoolParams {
-            natural_frequency: TAU * spool_hz,
-            damping: spool_damping,
-        }),
+        spool: dynamics.then_some(SpoolParams { natural_frequency: TAU * spool_hz, damping: spool_damping }),
     };
-    Ok(Actuator {
-        cylinder,
-        valve: Valve::new(valve),
-        supply,
-        friction,
-        end_stop,
-    })
+    Ok(Actuator { cylinder, valve: Valve::new(valve), supply, friction, end_stop })
 }
 
 fn resolve_mount(key: &str, i: usize, m: &mut RawMount) -> Res<MountParams> {
@@ -882,14 +718,8 @@ fn resolve_mount(key: &str, i: usize, m: &mut RawMount) -> Res<MountParams> {
     Ok(MountParams {
         a: check_positive(&format!("{key}.a"), take(&mut m.a, d.a), "m")?,
         b: check_positive(&format!("{key}.b"), take(&mut m.b, d.b), "m")?,
-        phi: check_in(
-            &format!("{key}.phi_deg"),
-            take(&mut m.phi_deg, d.phi.to_degrees()),
-            -180.0,
-            180.0,
-            "deg",
-        )?
-        .to_radians(),
+        phi: check_in(&format!("{key}.phi_deg"), take(&mut m.phi_deg, d.phi.to_degrees()), -180.0, 180.0, "deg")?
+            .to_radians(),
         l_min: check_positive(&format!("{key}.l_min"), take(&mut m.l_min, d.l_min), "m")?,
     })
 }
@@ -907,44 +737,19 @@ fn resolve_arm(p: &mut RawPlant, duration: f64) -> Res<(ArmParams, Payload)> {
         l2,
         m1,
         m2,
-        lc1: check_in(
-            &k("lc1"),
-            take(&mut a.lc1, d.lc1),
-            0.0,
-            l1,
-            "m (along link 1)",
-        )?,
-        lc2: check_in(
-            &k("lc2"),
-            take(&mut a.lc2, d.lc2),
-            0.0,
-            l2,
-            "m (along link 2)",
-        )?,
+        lc1: check_in(&k("lc1"), take(&mut a.lc1, d.lc1), 0.0, l1, "m (along link 1)")?,
+        lc2: check_in(&k("lc2"), take(&mut a.lc2, d.lc2), 0.0, l2, "m (along link 2)")?,
         i1: check_non_negative(&k("i1"), take(&mut a.i1, m1 * l1 * l1 / 12.0), "kg m^2")?,
         i2: check_non_negative(&k("i2"), take(&mut a.i2, m2 * l2 * l2 / 12.0), "kg m^2")?,
         gravity: check_non_negative(&k("gravity"), take(&mut a.gravity, d.gravity), "m/s^2")?,
     };
-    let initial_mass = check_non_negative(
-        &k("payload"),
-        take(&mut a.payload, reference::PAYLOAD),
-        "kg",
-    )?;
+    let initial_mass = check_non_negative(&k("payload"), take(&mut a.payload, reference::PAYLOAD), "kg")?;
     let mut steps = Vec::new();
     let mut total = initial_mass;
-    for (j, s) in p
-        .payload_steps
-        .get_or_insert_with(Vec::new)
-        .iter_mut()
-        .enumerate()
-    {
+    for (j, s) in p.payload_steps.get_or_insert_with(Vec::new).iter_mut().enumerate() {
         let key = format!("plant.payload_steps[{j}]");
-        let time = s.time.ok_or_else(|| {
-            InputError(format!("{key}.time is missing (the time of the step, s)"))
-        })?;
-        let mass = s
-            .mass
-            .ok_or_else(|| InputError(format!("{key}.mass is missing (the mass added, kg)")))?;
+        let time = s.time.ok_or_else(|| InputError(format!("{key}.time is missing (the time of the step, s)")))?;
+        let mass = s.mass.ok_or_else(|| InputError(format!("{key}.mass is missing (the mass added, kg)")))?;
         check_in(&format!("{key}.time"), time, 0.0, duration, "s (the run)")?;
         total += check_finite(&format!("{key}.mass"), mass, "kg")?;
         if total < 0.0 {
@@ -956,21 +761,11 @@ fn resolve_arm(p: &mut RawPlant, duration: f64) -> Res<(ArmParams, Payload)> {
         }
         steps.push((time, mass));
     }
-    Ok((
-        arm,
-        Payload {
-            initial_mass,
-            steps,
-        },
-    ))
+    Ok((arm, Payload { initial_mass, steps }))
 }
 
 fn resolve_measurement(m: &mut RawMeasurement, sample_rate: f64) -> Res<SensorModel> {
-    let kind = choice(
-        "measurement.kind",
-        &take(&mut m.kind, "ideal".into()),
-        &["ideal", "laboratory"],
-    )?;
+    let kind = choice("measurement.kind", &take(&mut m.kind, "ideal".into()), &["ideal", "laboratory"])?;
     if kind == "ideal" {
         only_keys("measurement", "measurement kind \"ideal\"", m, &["kind"])?;
         return Ok(SensorModel::Ideal);
@@ -984,9 +779,7 @@ fn resolve_measurement(m: &mut RawMeasurement, sample_rate: f64) -> Res<SensorMo
             Err(bad(
                 key,
                 v,
-                format!(
-                    "in (0, {nyquist}) Hz, below the Nyquist frequency of sample_rate = {sample_rate} Hz"
-                ),
+                format!("in (0, {nyquist}) Hz, below the Nyquist frequency of sample_rate = {sample_rate} Hz"),
             ))
         }
     };
@@ -1006,10 +799,7 @@ fn resolve_measurement(m: &mut RawMeasurement, sample_rate: f64) -> Res<SensorMo
             take(&mut m.pressure_noise_bar, d.pressure_noise / BAR),
             "bar",
         )? * BAR,
-        filter_cutoff: cutoff(
-            "measurement.filter_cutoff_hz",
-            take(&mut m.filter_cutoff_hz, d.filter_cutoff),
-        )?,
+        filter_cutoff: cutoff("measurement.filter_cutoff_hz", take(&mut m.filter_cutoff_hz, d.filter_cutoff))?,
         velocity_filter_cutoff: cutoff(
             "measurement.velocity_filter_cutoff_hz",
             take(&mut m.velocity_filter_cutoff_hz, d.velocity_filter_cutoff),
@@ -1018,88 +808,35 @@ fn resolve_measurement(m: &mut RawMeasurement, sample_rate: f64) -> Res<SensorMo
 }
 
 fn resolve_reference(key: &str, r: &mut RawReference, stroke: f64) -> Res<Reference> {
-    let kind = choice(
-        &format!("{key}.kind"),
-        &take(&mut r.kind, "sweep".into()),
-        &["sweep", "none"],
-    )?;
+    let kind = choice(&format!("{key}.kind"), &take(&mut r.kind, "sweep".into()), &["sweep", "none"])?;
     if kind == "none" {
         only_keys(key, "reference kind \"none\"", r, &["kind"])?;
         return Ok(Reference::None);
     }
-    let Reference::Cosine {
-        centre,
-        amplitude,
-        period,
-    } = Reference::sweep(stroke, reference::SWEEP_PERIOD)
-    else {
+    let Reference::Cosine { centre, amplitude, period } = Reference::sweep(stroke, reference::SWEEP_PERIOD) else {
         unreachable!("a sweep is a cosine")
     };
-    let centre = check_in(
-        &format!("{key}.centre"),
-        take(&mut r.centre, centre),
-        0.0,
-        stroke,
-        "m",
-    )?;
-    let amplitude = check_non_negative(
-        &format!("{key}.amplitude"),
-        take(&mut r.amplitude, amplitude),
-        "m",
-    )?;
+    let centre = check_in(&format!("{key}.centre"), take(&mut r.centre, centre), 0.0, stroke, "m")?;
+    let amplitude = check_non_negative(&format!("{key}.amplitude"), take(&mut r.amplitude, amplitude), "m")?;
     let period = check_positive(&format!("{key}.period"), take(&mut r.period, period), "s")?;
     if centre - amplitude < 0.0 || centre + amplitude > stroke {
         return Err(bad(
             &format!("{key}.amplitude"),
             amplitude,
-            format!(
-                "<= {} m, so that the reference stays in the stroke [0, {stroke}] m",
-                centre.min(stroke - centre)
-            ),
+            format!("<= {} m, so that the reference stays in the stroke [0, {stroke}] m", centre.min(stroke - centre)),
         ));
     }
-    Ok(Reference::Cosine {
-        centre,
-        amplitude,
-        period,
-    })
+    Ok(Reference::Cosine { centre, amplitude, period })
 }
 
 fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window)>> {
-    let mut out = vec![(
-        "whole run".to_string(),
-        Window {
-            start: 0.0,
-            end: duration,
-        },
-    )];
-    for (j, w) in m
-        .windows
-        .get_or_insert_with(Vec::new)
-        .iter_mut()
-        .enumerate()
-    {
+    let mut out = vec![("whole run".to_string(), Window { start: 0.0, end: duration })];
+    for (j, w) in m.windows.get_or_insert_with(Vec::new).iter_mut().enumerate() {
         let key = format!("metrics.windows[{j}]");
-        let start = check_in(
-            &format!("{key}.start"),
-            take(&mut w.start, 0.0),
-            0.0,
-            duration,
-            "s",
-        )?;
-        let end = check_in(
-            &format!("{key}.end"),
-            take(&mut w.end, duration),
-            0.0,
-            duration,
-            "s",
-        )?;
+        let start = check_in(&format!("{key}.start"), take(&mut w.start, 0.0), 0.0, duration, "s")?;
+        let end = check_in(&format!("{key}.end"), take(&mut w.end, duration), 0.0, duration, "s")?;
         if end <= start {
-            return Err(bad(
-                &format!("{key}.end"),
-                end,
-                format!("> {key}.start = {start} s"),
-            ));
+            return Err(bad(&format!("{key}.end"), end, format!("> {key}.start = {start} s")));
         }
         let name = take(&mut w.name, format!("[{start}, {end}] s"));
         out.push((name, Window { start, end }));
@@ -1108,11 +845,7 @@ fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window
 }
 
 fn resolve_control(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<Derived>)> {
-    let default_kind = if ctx.has_reference {
-        "linear"
-    } else {
-        "open-loop"
-    };
+    let default_kind = if ctx.has_reference { "linear" } else { "open-loop" };
     let kind = choice(
         &format!("{}.kind", ctx.key),
         &take(&mut c.kind, default_kind.into()),
@@ -1151,13 +884,11 @@ fn gains_from_poles<const N: usize>(key: &str, poles: &[String]) -> Res<[f64; N]
     }
     let mut parsed = Vec::with_capacity(N);
     for p in poles {
-        parsed.push(parse_pole(p).ok_or_else(|| {
-            bad(
-                key,
-                format!("{p:?}"),
-                "a pole written like \"-150\", \"-100+40i\" or \"-100-40i\"",
-            )
-        })?);
+        parsed.push(
+            parse_pole(p).ok_or_else(|| {
+                bad(key, format!("{p:?}"), "a pole written like \"-150\", \"-100+40i\" or \"-100-40i\"")
+            })?,
+        );
     }
     let k = characteristic_coefficients(key, &parsed)?;
     Ok(std::array::from_fn(|i| k[i]))
@@ -1166,16 +897,9 @@ fn gains_from_poles<const N: usize>(key: &str, poles: &[String]) -> Res<[f64; N]
 fn resolve_flpc(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<Derived>)> {
     let key = &ctx.key;
     only_keys(key, "control kind \"flpc\"", c, &["kind", "poles", "model"])?;
-    let poles = take(
-        &mut c.poles,
-        FLPC_POLES.iter().map(|p| p.to_string()).collect(),
-    );
+    let poles = take(&mut c.poles, FLPC_POLES.iter().map(|p| p.to_string()).collect());
     let gains: [f64; 3] = gains_from_poles(&format!("{key}.poles"), &poles)?;
-    let model = resolve_model(
-        &format!("{key}.model"),
-        c.model.get_or_insert_with(Default::default),
-        &ctx.model,
-    )?;
+    let model = resolve_model(&format!("{key}.model"), c.model.get_or_insert_with(Default::default), &ctx.model)?;
     let derived = vec![
         derived("k_a", gains[0], "1/s"),
         derived("k_v", gains[1], "1/s^2"),
@@ -1187,47 +911,18 @@ fn resolve_flpc(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<D
     Ok((Controller::Flpc(Flpc::new(model, gains)), derived))
 }
 
-fn resolve_flsc(
-    c: &mut RawControl,
-    ctx: &AxisContext,
-    adaptive: bool,
-) -> Res<(Controller, Vec<Derived>)> {
+fn resolve_flsc(c: &mut RawControl, ctx: &AxisContext, adaptive: bool) -> Res<(Controller, Vec<Derived>)> {
     let key = &ctx.key;
     if adaptive {
-        only_keys(
-            key,
-            "control kind \"aflsc\"",
-            c,
-            &["kind", "poles", "lambda", "gamma", "alpha", "model"],
-        )?;
+        only_keys(key, "control kind \"aflsc\"", c, &["kind", "poles", "lambda", "gamma", "alpha", "model"])?;
     } else {
-        only_keys(
-            key,
-            "control kind \"flsc\"",
-            c,
-            &["kind", "poles", "lambda", "model"],
-        )?;
+        only_keys(key, "control kind \"flsc\"", c, &["kind", "poles", "lambda", "model"])?;
     }
-    let poles = take(
-        &mut c.poles,
-        FLSC_POLES.iter().map(|p| p.to_string()).collect(),
-    );
+    let poles = take(&mut c.poles, FLSC_POLES.iter().map(|p| p.to_string()).collect());
     let gains: [f64; 2] = gains_from_poles(&format!("{key}.poles"), &poles)?;
-    let lambda = check_non_negative(
-        &format!("{key}.lambda"),
-        take(&mut c.lambda, LAMBDA),
-        "m/(s Pa)",
-    )?;
-    let model = resolve_model(
-        &format!("{key}.model"),
-        c.model.get_or_insert_with(Default::default),
-        &ctx.model,
-    )?;
-    let law = FlscLaw {
-        model,
-        gains,
-        lambda,
-    };
+    let lambda = check_non_negative(&format!("{key}.lambda"), take(&mut c.lambda, LAMBDA), "m/(s Pa)")?;
+    let model = resolve_model(&format!("{key}.model"), c.model.get_or_insert_with(Default::default), &ctx.model)?;
+    let law = FlscLaw { model, gains, lambda };
     let a0 = law.nominal_estimates();
     let mut derived = vec![
         derived("k_v", gains[0], "1/s"),
@@ -1244,11 +939,7 @@ fn resolve_flsc(
         let k = format!("{key}.{name}");
         let v = take(slot, default.to_vec());
         if v.len() != 3 {
-            return Err(bad(
-                &k,
-                format!("{v:?}"),
-                "a list of 3 gains, for a^1, a^2, a^3",
-            ));
+            return Err(bad(&k, format!("{v:?}"), "a list of 3 gains, for a^1, a^2, a^3"));
         }
         for x in &v {
             check_non_negative(&k, *x, "")?;
@@ -1269,28 +960,17 @@ fn resolve_flsc(
 fn resolve_signal(c: &mut RawControl, ctx: &AxisContext) -> Res<Signal> {
     let key = &ctx.key;
     let k = |f: &str| format!("{key}.{f}");
-    let signal = choice(
-        &k("signal"),
-        &take(&mut c.signal, "constant".into()),
-        &["constant", "step", "sine", "chirp", "csv"],
-    )?;
+    let signal =
+        choice(&k("signal"), &take(&mut c.signal, "constant".into()), &["constant", "step", "sine", "chirp", "csv"])?;
     let kind = format!("signal {signal:?}");
-    let command =
-        |name: &str, v: f64| check_in(&k(name), v, -1.0, 1.0, "(normalised spool command)");
+    let command = |name: &str, v: f64| check_in(&k(name), v, -1.0, 1.0, "(normalised spool command)");
     Ok(match signal {
         "constant" => {
             only_keys(key, &kind, c, &["kind", "signal", "value"])?;
-            Signal::Constant {
-                value: command("value", take(&mut c.value, 0.0))?,
-            }
+            Signal::Constant { value: command("value", take(&mut c.value, 0.0))? }
         }
         "step" => {
-            only_keys(
-                key,
-                &kind,
-                c,
-                &["kind", "signal", "time", "initial", "final"],
-            )?;
+            only_keys(key, &kind, c, &["kind", "signal", "time", "initial", "final"])?;
             Signal::Step {
                 time: check_finite(&k("time"), take(&mut c.time, 0.0), "s")?,
                 initial: command("initial", take(&mut c.initial, 0.0))?,
@@ -1298,62 +978,30 @@ fn resolve_signal(c: &mut RawControl, ctx: &AxisContext) -> Res<Signal> {
             }
         }
         "sine" => {
-            only_keys(
-                key,
-                &kind,
-                c,
-                &[
-                    "kind",
-                    "signal",
-                    "amplitude",
-                    "frequency",
-                    "phase_deg",
-                    "offset",
-                ],
-            )?;
+            only_keys(key, &kind, c, &["kind", "signal", "amplitude", "frequency", "phase_deg", "offset"])?;
             Signal::Sine {
                 amplitude: command("amplitude", take(&mut c.amplitude, 0.1))?,
                 frequency: check_non_negative(&k("frequency"), take(&mut c.frequency, 1.0), "Hz")?,
-                phase: check_finite(&k("phase_deg"), take(&mut c.phase_deg, 0.0), "deg")?
-                    .to_radians(),
+                phase: check_finite(&k("phase_deg"), take(&mut c.phase_deg, 0.0), "deg")?.to_radians(),
                 offset: command("offset", take(&mut c.offset, 0.0))?,
             }
         }
         "chirp" => {
-            only_keys(
-                key,
-                &kind,
-                c,
-                &[
-                    "kind",
-                    "signal",
-                    "amplitude",
-                    "f0",
-                    "f1",
-                    "sweep_time",
-                    "offset",
-                ],
-            )?;
+            only_keys(key, &kind, c, &["kind", "signal", "amplitude", "f0", "f1", "sweep_time", "offset"])?;
             Signal::Chirp {
                 amplitude: command("amplitude", take(&mut c.amplitude, 0.1))?,
                 f0: check_non_negative(&k("f0"), take(&mut c.f0, 0.1), "Hz")?,
                 f1: check_non_negative(&k("f1"), take(&mut c.f1, 10.0), "Hz")?,
-                duration: check_positive(
-                    &k("sweep_time"),
-                    take(&mut c.sweep_time, ctx.duration),
-                    "s",
-                )?,
+                duration: check_positive(&k("sweep_time"), take(&mut c.sweep_time, ctx.duration), "s")?,
                 offset: command("offset", take(&mut c.offset, 0.0))?,
             }
         }
         _ => {
             only_keys(key, &kind, c, &["kind", "signal", "file"])?;
-            let file = c.file.clone().ok_or_else(|| {
-                InputError(format!(
-                    "{} is missing: the CSV file of (t, u) rows",
-                    k("file")
-                ))
-            })?;
+            let file = c
+                .file
+                .clone()
+                .ok_or_else(|| InputError(format!("{} is missing: the CSV file of (t, u) rows", k("file"))))?;
             let path = ctx.base_dir.join(&file);
             let (t, u) = read_signal_csv(&path, &k("file"))?;
             Signal::Table { t, u }
@@ -1363,8 +1011,8 @@ fn resolve_signal(c: &mut RawControl, ctx: &AxisContext) -> Res<Signal> {
 
 /// Reads a CSV of `(t [s], u [-])` rows; a header row is allowed.
 fn read_signal_csv(path: &PathBuf, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError(format!("{key}: cannot read {}: {e}", path.display())))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| InputError(format!("{key}: cannot read {}: {e}", path.display())))?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .trim(csv::Trim::All)
@@ -1382,78 +1030,43 @@ fn read_signal_csv(path: &PathBuf, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
                 if let Some(&last) = t.last()
                     && ti <= last
                 {
-                    return Err(bad(
-                        &format!("{loc}: t"),
-                        ti,
-                        format!("> {last} s (times strictly increasing)"),
-                    ));
+                    return Err(bad(&format!("{loc}: t"), ti, format!("> {last} s (times strictly increasing)")));
                 }
                 t.push(ti);
                 u.push(ui);
             }
             _ if line == 0 => {} // header
             _ => {
-                return Err(InputError(format!(
-                    "{}, row {}: expected two numbers `t, u`",
-                    path.display(),
-                    line + 1
-                )));
+                return Err(InputError(format!("{}, row {}: expected two numbers `t, u`", path.display(), line + 1)));
             }
         }
     }
     if t.is_empty() {
-        return Err(InputError(format!(
-            "{key}: {} holds no (t, u) rows",
-            path.display()
-        )));
+        return Err(InputError(format!("{key}: {} holds no (t, u) rows", path.display())));
     }
     Ok((t, u))
 }
 
 fn resolve_linear(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<Derived>)> {
     let key = &ctx.key;
-    only_keys(
-        key,
-        "control kind \"linear\"",
-        c,
-        &[
-            "kind",
-            "gain_margin",
-            "k_p",
-            "velocity_feedforward",
-            "model",
-        ],
-    )?;
-    let model = resolve_model(
-        &format!("{key}.model"),
-        c.model.get_or_insert_with(Default::default),
-        &ctx.model,
-    )?;
+    only_keys(key, "control kind \"linear\"", c, &["kind", "gain_margin", "k_p", "velocity_feedforward", "model"])?;
+    let model = resolve_model(&format!("{key}.model"), c.model.get_or_insert_with(Default::default), &ctx.model)?;
     let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
     let k_p = match (c.k_p, c.gain_margin) {
         (Some(_), Some(_)) => {
-            return Err(InputError(format!(
-                "{key}: give either k_p or gain_margin, not both"
-            )));
+            return Err(InputError(format!("{key}: give either k_p or gain_margin, not both")));
         }
         (Some(k_p), None) => check_positive(&format!("{key}.k_p"), k_p, "1/m")?,
         (None, gm) => {
             let gm = take(&mut c.gain_margin, gm.unwrap_or(2.0));
             if !(gm.is_finite() && gm > 1.0) {
-                return Err(bad(
-                    &format!("{key}.gain_margin"),
-                    gm,
-                    "> 1 (a factor; 2 is 6 dB)",
-                ));
+                return Err(bad(&format!("{key}.gain_margin"), gm, "> 1 (a factor; 2 is 6 dB)"));
             }
             lin.gain_for_margin(gm)
         }
     };
     let ff = take(&mut c.velocity_feedforward, true);
-    let gains = LinearGains {
-        k_p,
-        k_ff: if ff { lin.feedforward_gain() } else { 0.0 },
-    };
+    let gains = LinearGains { k_p, k_ff: if ff { lin.feedforward_gain() } else { 0.0 } };
     let derived = vec![
         derived("K_p", gains.k_p, "1/m"),
         derived("K_ff", gains.k_ff, "s/m"),
@@ -1468,17 +1081,10 @@ fn resolve_linear(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec
 fn resolve_model(key: &str, m: &mut RawModel, nominal: &AxisModel) -> Res<AxisModel> {
     let k = |f: &str| format!("{key}.{f}");
     // The nominal valve coefficient is reported as the rated flow at 35 bar.
-    let rated_drop = check_positive(
-        &k("rated_drop_bar"),
-        take(&mut m.rated_drop_bar, 35.0),
-        "bar",
-    )? * BAR;
+    let rated_drop = check_positive(&k("rated_drop_bar"), take(&mut m.rated_drop_bar, 35.0), "bar")? * BAR;
     let rated_flow = nominal.valve_coefficient * rated_drop.sqrt() / LITRE_PER_MINUTE;
-    let rated_flow = check_positive(
-        &k("rated_flow_lpm"),
-        take(&mut m.rated_flow_lpm, rated_flow),
-        "L/min",
-    )? * LITRE_PER_MINUTE;
+    let rated_flow =
+        check_positive(&k("rated_flow_lpm"), take(&mut m.rated_flow_lpm, rated_flow), "L/min")? * LITRE_PER_MINUTE;
     let supply = check_positive(
         &k("supply_pressure_bar"),
         take(&mut m.supply_pressure_bar, nominal.supply_pressure / BAR),
@@ -1497,60 +1103,28 @@ fn resolve_model(key: &str, m: &mut RawModel, nominal: &AxisModel) -> Res<AxisMo
         ));
     }
     Ok(AxisModel {
-        piston_area: check_positive(
-            &k("piston_area"),
-            take(&mut m.piston_area, nominal.piston_area),
-            "m^2",
-        )?,
+        piston_area: check_positive(&k("piston_area"), take(&mut m.piston_area, nominal.piston_area), "m^2")?,
         stroke: check_positive(&k("stroke"), take(&mut m.stroke, nominal.stroke), "m")?,
-        dead_volume_a: check_positive(
-            &k("dead_volume_a"),
-            take(&mut m.dead_volume_a, nominal.dead_volume_a),
-            "m^3",
-        )?,
-        dead_volume_b: check_positive(
-            &k("dead_volume_b"),
-            take(&mut m.dead_volume_b, nominal.dead_volume_b),
-            "m^3",
-        )?,
-        bulk_modulus: check_positive(
-            &k("bulk_modulus"),
-            take(&mut m.bulk_modulus, nominal.bulk_modulus),
-            "Pa",
-        )?,
-        leakage: check_non_negative(
-            &k("leakage"),
-            take(&mut m.leakage, nominal.leakage),
-            "m^3/(s Pa)",
-        )?,
+        dead_volume_a: check_positive(&k("dead_volume_a"), take(&mut m.dead_volume_a, nominal.dead_volume_a), "m^3")?,
+        dead_volume_b: check_positive(&k("dead_volume_b"), take(&mut m.dead_volume_b, nominal.dead_volume_b), "m^3")?,
+        bulk_modulus: check_positive(&k("bulk_modulus"), take(&mut m.bulk_modulus, nominal.bulk_modulus), "Pa")?,
+        leakage: check_non_negative(&k("leakage"), take(&mut m.leakage, nominal.leakage), "m^3/(s Pa)")?,
         valve_coefficient: rated_flow / rated_drop.sqrt(),
         transition_pressure: check_positive(
             &k("transition_pressure_bar"),
-            take(
-                &mut m.transition_pressure_bar,
-                nominal.transition_pressure / BAR,
-            ),
+            take(&mut m.transition_pressure_bar, nominal.transition_pressure / BAR),
             "bar",
         )? * BAR,
         supply_pressure: supply,
         tank_pressure: tank,
         mass: check_positive(&k("mass"), take(&mut m.mass, nominal.mass), "kg")?,
-        viscous: check_non_negative(
-            &k("viscous_friction"),
-            take(&mut m.viscous_friction, nominal.viscous),
-            "N s/m",
-        )?,
-        load_force: check_finite(
-            &k("load_force"),
-            take(&mut m.load_force, nominal.load_force),
-            "N",
-        )?,
+        viscous: check_non_negative(&k("viscous_friction"), take(&mut m.viscous_friction, nominal.viscous), "N s/m")?,
+        load_force: check_finite(&k("load_force"), take(&mut m.load_force, nominal.load_force), "N")?,
     })
 }
 
 /// Writes the resolved scenario as TOML.
 pub fn to_toml(raw: &RawScenario) -> String {
-    let body =
-        toml::to_string(raw).expect("a scenario of plain numbers, strings and tables serialises");
+    let body = toml::to_string(raw).expect("a scenario of plain numbers, strings and tables serialises");
     format!("# Resolved hydroservo scenario: every default written out.\n{body}")
 }

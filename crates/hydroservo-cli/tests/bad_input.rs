@@ -11,12 +11,7 @@ fn run_text(scenario: &str) -> (i32, String) {
     let file = dir.path().join("s.toml");
     std::fs::write(&file, scenario).unwrap();
     let out = dir.path().join("out");
-    let o = hydroservo(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = hydroservo(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let written = out.exists() && std::fs::read_dir(&out).unwrap().next().is_some();
     let code = o.status.code().unwrap();
     if code != 0 {
@@ -27,10 +22,7 @@ fn run_text(scenario: &str) -> (i32, String) {
 
 fn assert_bad(scenario: &str, needles: &[&str]) {
     let (code, err) = run_text(scenario);
-    assert_eq!(
-        code, 2,
-        "expected exit 2 for {scenario:?}, got {code}: {err}"
-    );
+    assert_eq!(code, 2, "expected exit 2 for {scenario:?}, got {code}: {err}");
     for n in needles {
         assert!(err.contains(n), "message lacks {n:?}: {err}");
     }
@@ -40,30 +32,15 @@ fn assert_bad(scenario: &str, needles: &[&str]) {
 fn missing_and_unreadable_files() {
     let o = hydroservo(&["run", "/nonexistent/s.toml", "--out", "/tmp/never"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("cannot read scenario file /nonexistent/s.toml"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("cannot read scenario file /nonexistent/s.toml"), "{}", stderr(&o));
     let dir = tempfile::tempdir().unwrap();
     // A directory is not a readable scenario.
-    let o = hydroservo(&[
-        "run",
-        dir.path().to_str().unwrap(),
-        "--out",
-        dir.path().join("o").to_str().unwrap(),
-    ]);
+    let o = hydroservo(&["run", dir.path().to_str().unwrap(), "--out", dir.path().join("o").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("cannot read scenario file"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("cannot read scenario file"), "{}", stderr(&o));
     let o = hydroservo(&["run", "--preset", "nope", "--out", "/tmp/never"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("no preset named \"nope\"") && stderr(&o).contains("open-loop-sine")
-    );
+    assert!(stderr(&o).contains("no preset named \"nope\"") && stderr(&o).contains("open-loop-sine"));
     let o = hydroservo(&["run", "--out", "/tmp/never"]);
     assert_eq!(o.status.code(), Some(2));
 }
@@ -73,115 +50,44 @@ fn syntax_errors_and_unknown_keys_name_line_and_column() {
     assert_bad("duration = 4.0\nsample_rate = = 3\n", &["line 2", "column"]);
     assert_bad(
         "duration = 4.0\n[plant]\nkind = \"robot\"\nsuply_pressure_bar = 100\n",
-        &[
-            "suply_pressure_bar",
-            "line 4",
-            "column 1",
-            "supply_pressure_bar",
-        ],
+        &["suply_pressure_bar", "line 4", "column 1", "supply_pressure_bar"],
     );
-    assert_bad(
-        "[hss1.cylinder]\npiston_aera = 0.002\n",
-        &["piston_aera", "line 2"],
-    );
+    assert_bad("[hss1.cylinder]\npiston_aera = 0.002\n", &["piston_aera", "line 2"]);
     // A key that exists, but not for this kind.
-    assert_bad(
-        "[hss1.control]\nkind = \"linear\"\nlambda = 1e-8\n",
-        &["hss1.control.lambda", "linear"],
-    );
-    assert_bad(
-        "[integrator]\nmethod = \"dopri5\"\nsubsteps = 3\n",
-        &["integrator.substeps", "dopri5"],
-    );
-    assert_bad(
-        "[plant]\nkind = \"robot\"\nmass = 3.0\n",
-        &["plant.mass", "robot"],
-    );
-    assert_bad(
-        "[plant]\nkind = \"truck\"\n",
-        &["plant.kind", "\"truck\"", "\"robot\", \"actuator\""],
-    );
+    assert_bad("[hss1.control]\nkind = \"linear\"\nlambda = 1e-8\n", &["hss1.control.lambda", "linear"]);
+    assert_bad("[integrator]\nmethod = \"dopri5\"\nsubsteps = 3\n", &["integrator.substeps", "dopri5"]);
+    assert_bad("[plant]\nkind = \"robot\"\nmass = 3.0\n", &["plant.mass", "robot"]);
+    assert_bad("[plant]\nkind = \"truck\"\n", &["plant.kind", "\"truck\"", "\"robot\", \"actuator\""]);
 }
 
 #[test]
 fn physically_impossible_values_name_key_value_and_range() {
-    assert_bad(
-        "[hss1.cylinder]\npiston_area = -0.002\n",
-        &["hss1.cylinder.piston_area = -0.002", "> 0"],
-    );
-    assert_bad(
-        "[hss2.cylinder]\npiston_area = 0.0\n",
-        &["hss2.cylinder.piston_area = 0", "> 0"],
-    );
-    assert_bad(
-        "[hss1.cylinder]\ndead_volume_a = 0.0\n",
-        &["hss1.cylinder.dead_volume_a = 0", "> 0"],
-    );
-    assert_bad(
-        "[hss1.cylinder]\nstroke = -0.1\n",
-        &["hss1.cylinder.stroke = -0.1", "> 0"],
-    );
-    assert_bad(
-        "[hss2.cylinder]\nbulk_modulus = 0.0\n",
-        &["hss2.cylinder.bulk_modulus = 0", "> 0"],
-    );
+    assert_bad("[hss1.cylinder]\npiston_area = -0.002\n", &["hss1.cylinder.piston_area = -0.002", "> 0"]);
+    assert_bad("[hss2.cylinder]\npiston_area = 0.0\n", &["hss2.cylinder.piston_area = 0", "> 0"]);
+    assert_bad("[hss1.cylinder]\ndead_volume_a = 0.0\n", &["hss1.cylinder.dead_volume_a = 0", "> 0"]);
+    assert_bad("[hss1.cylinder]\nstroke = -0.1\n", &["hss1.cylinder.stroke = -0.1", "> 0"]);
+    assert_bad("[hss2.cylinder]\nbulk_modulus = 0.0\n", &["hss2.cylinder.bulk_modulus = 0", "> 0"]);
     assert_bad("[plant.arm]\nm1 = -15.0\n", &["plant.arm.m1 = -15", "> 0"]);
-    assert_bad(
-        "[plant]\nkind = \"actuator\"\nmass = 0.0\n",
-        &["plant.mass = 0", "> 0"],
-    );
+    assert_bad("[plant]\nkind = \"actuator\"\nmass = 0.0\n", &["plant.mass = 0", "> 0"]);
     assert_bad(
         "[plant]\nsupply_pressure_bar = 1.0\ntank_pressure_bar = 2.0\n",
-        &[
-            "plant.supply_pressure_bar = 1",
-            "> plant.tank_pressure_bar = 2 bar",
-        ],
+        &["plant.supply_pressure_bar = 1", "> plant.tank_pressure_bar = 2 bar"],
     );
-    assert_bad(
-        "[hss1]\ninitial_position = 0.3\n",
-        &["hss1.initial_position = 0.3", "[0, 0.25]"],
-    );
-    assert_bad(
-        "[hss2]\ninitial_position = -0.01\n",
-        &["hss2.initial_position = -0.01", "[0, 0.12]"],
-    );
-    assert_bad(
-        "[hss1.mount]\nl_min = 0.5\n",
-        &["hss1.mount.l_min", "0.5", "pin distance"],
-    );
-    assert_bad(
-        "[hss2.mount]\na = 0.01\nb = 0.01\n",
-        &["hss2.mount.l_min", "pin distance"],
-    );
+    assert_bad("[hss1]\ninitial_position = 0.3\n", &["hss1.initial_position = 0.3", "[0, 0.25]"]);
+    assert_bad("[hss2]\ninitial_position = -0.01\n", &["hss2.initial_position = -0.01", "[0, 0.12]"]);
+    assert_bad("[hss1.mount]\nl_min = 0.5\n", &["hss1.mount.l_min", "0.5", "pin distance"]);
+    assert_bad("[hss2.mount]\na = 0.01\nb = 0.01\n", &["hss2.mount.l_min", "pin distance"]);
     assert_bad("sample_rate = 0.0\n", &["sample_rate = 0", "> 0"]);
     assert_bad("sample_rate = -5.0\n", &["sample_rate = -5", "> 0"]);
-    assert_bad(
-        "[integrator]\nsubsteps = 0\n",
-        &["integrator.substeps = 0", "[1, 100000]"],
-    );
-    assert_bad(
-        "[integrator]\nsubsteps = -3\n",
-        &["integrator.substeps = -3"],
-    );
+    assert_bad("[integrator]\nsubsteps = 0\n", &["integrator.substeps = 0", "[1, 100000]"]);
+    assert_bad("[integrator]\nsubsteps = -3\n", &["integrator.substeps = -3"]);
     assert_bad("duration = 0.0\n", &["duration = 0", "> 0"]);
     assert_bad("duration = -1.0\n", &["duration = -1", "> 0"]);
-    assert_bad(
-        "[integrator]\nmethod = \"dopri5\"\nrtol = 0.0\n",
-        &["integrator.rtol = 0"],
-    );
-    assert_bad(
-        "[hss1.reference]\namplitude = 0.2\n",
-        &["hss1.reference.amplitude = 0.2", "stroke"],
-    );
-    assert_bad(
-        "[hss1.control]\nkind = \"linear\"\ngain_margin = 0.5\n",
-        &["hss1.control.gain_margin = 0.5", "> 1"],
-    );
+    assert_bad("[integrator]\nmethod = \"dopri5\"\nrtol = 0.0\n", &["integrator.rtol = 0"]);
+    assert_bad("[hss1.reference]\namplitude = 0.2\n", &["hss1.reference.amplitude = 0.2", "stroke"]);
+    assert_bad("[hss1.control]\nkind = \"linear\"\ngain_margin = 0.5\n", &["hss1.control.gain_margin = 0.5", "> 1"]);
     // A load the supply cannot hold.
-    assert_bad(
-        "[plant.arm]\npayload = 5000.0\n",
-        &["static load", "the supply can hold"],
-    );
+    assert_bad("[plant.arm]\npayload = 5000.0\n", &["static load", "the supply can hold"]);
 }
 
 #[test]
@@ -189,19 +95,9 @@ fn out_that_is_a_file_is_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("taken");
     std::fs::write(&file, "x").unwrap();
-    let o = hydroservo(&[
-        "run",
-        "--preset",
-        "open-loop-sine",
-        "--out",
-        file.to_str().unwrap(),
-    ]);
+    let o = hydroservo(&["run", "--preset", "open-loop-sine", "--out", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("exists and is not a directory"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("exists and is not a directory"), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
 }
 
@@ -211,10 +107,5 @@ fn a_diverging_run_exits_1_naming_time_and_variable() {
     let (code, err) = run_text("duration = 2.0\nsample_rate = 10.0\n[integrator]\nsubsteps = 1\n");
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("non-finite at t = "), "{err}");
-    assert!(
-        ["[m]", "[Pa]", "[rad/s]"]
-            .iter()
-            .any(|unit| err.contains(unit)),
-        "names the variable: {err}"
-    );
+    assert!(["[m]", "[Pa]", "[rad/s]"].iter().any(|unit| err.contains(unit)), "names the variable: {err}");
 }

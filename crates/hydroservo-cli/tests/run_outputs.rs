@@ -8,33 +8,16 @@ use common::*;
 fn open_loop_sine_writes_complete_outputs() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = hydroservo(&[
-        "run",
-        "--preset",
-        "open-loop-sine",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = hydroservo(&["run", "--preset", "open-loop-sine", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = stdout(&o);
-    assert!(
-        s.contains("open-loop-sine") && s.contains("4001 samples"),
-        "{s}"
-    );
+    assert!(s.contains("open-loop-sine") && s.contains("4001 samples"), "{s}");
 
     let (header, rows) = read_csv(&out.join("trajectory.csv"));
-    for col in [
-        "t", "x1", "x2", "v1", "v2", "pA1", "pB1", "pA2", "pB2", "u1", "u2",
-    ] {
-        assert!(
-            header.iter().any(|h| h == col),
-            "missing column {col} in {header:?}"
-        );
+    for col in ["t", "x1", "x2", "v1", "v2", "pA1", "pB1", "pA2", "pB2", "u1", "u2"] {
+        assert!(header.iter().any(|h| h == col), "missing column {col} in {header:?}");
     }
-    assert!(
-        !header.iter().any(|h| h == "e1"),
-        "no reference, no error column"
-    );
+    assert!(!header.iter().any(|h| h == "e1"), "no reference, no error column");
     assert_eq!(rows.len(), 4001);
     assert!(rows.iter().all(|r| r.len() == header.len()));
     // One row per sample at 1 kHz, t from 0 to 4 s; u1 = 0.2 sin(pi t).
@@ -55,84 +38,40 @@ fn open_loop_sine_writes_complete_outputs() {
     assert!(metrics["windows"][0]["axes"][0]["rms_m"].is_null());
 
     // No temporary files are left behind.
-    let names: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
+    let names: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     let mut sorted = names.clone();
     sorted.sort();
-    assert_eq!(
-        sorted,
-        ["metrics.json", "scenario.toml", "trajectory.csv"],
-        "{names:?}"
-    );
+    assert_eq!(sorted, ["metrics.json", "scenario.toml", "trajectory.csv"], "{names:?}");
 }
 
 #[test]
 fn resolved_scenario_reruns_to_the_same_trajectory() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    let o = hydroservo(&[
-        "run",
-        "--preset",
-        "linear-sim",
-        "--out",
-        a.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = hydroservo(&["run", "--preset", "linear-sim", "--out", a.to_str().unwrap(), "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).is_empty());
     let resolved = std::fs::read_to_string(a.join("scenario.toml")).unwrap();
     // Every default is written out.
-    for key in [
-        "piston_area",
-        "bulk_modulus",
-        "rated_flow_lpm",
-        "phi_deg",
-        "gain_margin",
-        "substeps",
-        "payload",
-        "seed",
-    ] {
-        assert!(
-            resolved.contains(key),
-            "{key} missing from the resolved scenario"
-        );
+    for key in
+        ["piston_area", "bulk_modulus", "rated_flow_lpm", "phi_deg", "gain_margin", "substeps", "payload", "seed"]
+    {
+        assert!(resolved.contains(key), "{key} missing from the resolved scenario");
     }
-    let o = hydroservo(&[
-        "run",
-        a.join("scenario.toml").to_str().unwrap(),
-        "--out",
-        b.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = hydroservo(&["run", a.join("scenario.toml").to_str().unwrap(), "--out", b.to_str().unwrap(), "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read(a.join("trajectory.csv")).unwrap(),
-        std::fs::read(b.join("trajectory.csv")).unwrap()
-    );
-    assert_eq!(
-        resolved,
-        std::fs::read_to_string(b.join("scenario.toml")).unwrap()
-    );
+    assert_eq!(std::fs::read(a.join("trajectory.csv")).unwrap(), std::fs::read(b.join("trajectory.csv")).unwrap());
+    assert_eq!(resolved, std::fs::read_to_string(b.join("scenario.toml")).unwrap());
 }
 
 #[test]
 fn closed_loop_run_reports_errors_per_window() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hydroservo(&[
-        "run",
-        "--preset",
-        "linear-sim",
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+    let o = hydroservo(&["run", "--preset", "linear-sim", "--out", dir.path().to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = stdout(&o);
-    assert!(
-        s.contains("settled") && s.contains("whole run") && s.contains("linear P"),
-        "{s}"
-    );
+    assert!(s.contains("settled") && s.contains("whole run") && s.contains("linear P"), "{s}");
     let (header, rows) = read_csv(&dir.path().join("trajectory.csv"));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     // e = x - x_ref, row by row.
@@ -140,8 +79,7 @@ fn closed_loop_run_reports_errors_per_window() {
         assert!((r[col("e1")] - (r[col("x1")] - r[col("x1_ref")])).abs() < 1e-15);
     }
     let m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("metrics.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("metrics.json")).unwrap()).unwrap();
     let settled = &m["windows"][1];
     assert_eq!(settled["name"], "settled");
     let rms = settled["axes"][0]["rms_m"].as_f64().unwrap();
@@ -179,10 +117,7 @@ file = "u.csv"
 fn list_and_show_print_presets_that_run_unchanged() {
     let o = hydroservo(&["list"]);
     assert!(o.status.success());
-    let names: Vec<String> = stdout(&o)
-        .lines()
-        .map(|l| l.split_whitespace().next().unwrap().to_string())
-        .collect();
+    let names: Vec<String> = stdout(&o).lines().map(|l| l.split_whitespace().next().unwrap().to_string()).collect();
     assert!(names.contains(&"open-loop-sine".to_string()), "{names:?}");
     let dir = tempfile::tempdir().unwrap();
     for name in &names {
@@ -191,24 +126,11 @@ fn list_and_show_print_presets_that_run_unchanged() {
         let file = dir.path().join(format!("{name}.toml"));
         std::fs::write(&file, shown.stdout).unwrap();
         let out = dir.path().join(name);
-        let o = hydroservo(&[
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ]);
+        let o = hydroservo(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         // The file runs exactly like the preset.
         let out_p = dir.path().join(format!("{name}-preset"));
-        let o = hydroservo(&[
-            "run",
-            "--preset",
-            name,
-            "--out",
-            out_p.to_str().unwrap(),
-            "--quiet",
-        ]);
+        let o = hydroservo(&["run", "--preset", name, "--out", out_p.to_str().unwrap(), "--quiet"]);
         assert!(o.status.success());
         assert_eq!(
             std::fs::read(out.join("trajectory.csv")).unwrap(),

@@ -17,9 +17,7 @@ use hydroservo::sim::trajectory::RefSample;
 
 fn plant(c: &mut Criterion) {
     let robot = reference::robot();
-    let mut x = robot
-        .rest_state(0.0, &[0.125, 0.06])
-        .expect("mid stroke is reachable");
+    let mut x = robot.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");
     x[2] = 0.5;
     x[3] = -0.3;
     let u = [0.2, -0.1];
@@ -34,16 +32,9 @@ fn plant(c: &mut Criterion) {
 fn controllers(c: &mut Criterion) {
     let model = reference::robot().axis_models()[0];
     let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
-    let law = FlscLaw {
-        model,
-        gains: [40.0, 800.0],
-        lambda: 1e-8,
-    };
+    let law = FlscLaw { model, gains: [40.0, 800.0], lambda: 1e-8 };
     let laws = [
-        Controller::Linear(LinearGains {
-            k_p: lin.gain_for_margin(2.0),
-            k_ff: lin.feedforward_gain(),
-        }),
+        Controller::Linear(LinearGains { k_p: lin.gain_for_margin(2.0), k_ff: lin.feedforward_gain() }),
         Controller::Flpc(Flpc::new(model, [350.0, 41600.0, 1.74e6])),
         Controller::Flsc(Flsc::new(law)),
         Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
@@ -51,12 +42,7 @@ fn controllers(c: &mut Criterion) {
     let input = ControlInput {
         t: 0.3,
         dt: 1e-3,
-        reference: Some(RefSample {
-            position: 0.1,
-            velocity: 0.2,
-            acceleration: 0.3,
-            jerk: 1.0,
-        }),
+        reference: Some(RefSample { position: 0.1, velocity: 0.2, acceleration: 0.3, jerk: 1.0 }),
         measured: Measurement {
             position: 0.101,
             velocity: 0.19,
@@ -68,26 +54,18 @@ fn controllers(c: &mut Criterion) {
     let mut g = c.benchmark_group("controller step");
     for law in &laws {
         let state = ControllerState::default();
-        g.bench_function(law.name(), |b| {
-            b.iter(|| law.step(black_box(&state), black_box(&input)))
-        });
+        g.bench_function(law.name(), |b| b.iter(|| law.step(black_box(&state), black_box(&input))));
     }
     g.finish();
 }
 
 fn sensors(c: &mut Criterion) {
     let robot = reference::robot();
-    let x = robot
-        .rest_state(0.0, &[0.125, 0.06])
-        .expect("mid stroke is reachable");
+    let x = robot.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");
     let truth = robot.signals(0.0, &x, &[0.0, 0.0]);
     let lab = SensorModel::Laboratory(LabSensors::paper());
-    let mut state = lab
-        .initial_state(&truth, 1, 1000.0)
-        .expect("100 Hz is below Nyquist");
-    c.bench_function("laboratory sensors, both axes", |b| {
-        b.iter(|| lab.measure(&mut state, black_box(&truth), 1e-3))
-    });
+    let mut state = lab.initial_state(&truth, 1, 1000.0).expect("100 Hz is below Nyquist");
+    c.bench_function("laboratory sensors, both axes", |b| b.iter(|| lab.measure(&mut state, black_box(&truth), 1e-3)));
 }
 
 criterion_group!(benches, plant, controllers, sensors);

@@ -37,42 +37,22 @@ pub enum SimError {
 
 impl SimError {
     /// Shorthand for [`SimError::InvalidParameter`].
-    pub fn invalid(
-        key: impl Into<String>,
-        value: impl ToString,
-        allowed: impl Into<String>,
-    ) -> Self {
-        SimError::InvalidParameter {
-            key: key.into(),
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+    pub fn invalid(key: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
+        SimError::InvalidParameter { key: key.into(), value: value.to_string(), allowed: allowed.into() }
     }
 }
 
 /// Checks `value > 0` and finite.
 pub fn require_positive(key: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::invalid(key, value, "finite and > 0"))
-    }
+    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(SimError::invalid(key, value, "finite and > 0")) }
 }
 
 /// Checks `value >= 0` and finite.
 pub fn require_non_negative(key: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::invalid(key, value, "finite and >= 0"))
-    }
+    if value.is_finite() && value >= 0.0 { Ok(()) } else { Err(SimError::invalid(key, value, "finite and >= 0")) }
 }
 
 /// Checks `value` is finite.
 pub fn require_finite(key: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(SimError::invalid(key, value, "finite"))
-    }
+    if value.is_finite() { Ok(()) } else { Err(SimError::invalid(key, value, "finite")) }
 }

@@ -34,35 +34,23 @@ pub const COULOMB_VELOCITY: f64 = 1.0e-3;
 
 /// Supply 120 bar, tank 1 bar.
 pub fn supply() -> Supply {
-    Supply {
-        supply_pressure: 120.0 * BAR,
-        tank_pressure: BAR,
-    }
+    Supply { supply_pressure: 120.0 * BAR, tank_pressure: BAR }
 }
 
 /// The end stops of both cylinders.
 pub fn end_stop() -> EndStopParams {
-    EndStopParams {
-        stiffness: 1.0e8,
-        damping: 2.0e5,
-    }
+    EndStopParams { stiffness: 1.0e8, damping: 2.0e5 }
 }
 
 /// The laboratory's spool dynamics: 100 Hz, damping 0.7.
 pub fn lab_spool() -> SpoolParams {
-    SpoolParams {
-        natural_frequency: std::f64::consts::TAU * 100.0,
-        damping: 0.7,
-    }
+    SpoolParams { natural_frequency: std::f64::consts::TAU * 100.0, damping: 0.7 }
 }
 
 /// Cylinder, valve and friction of HSS `i` (0 or 1).
 pub fn actuator(i: usize) -> Actuator {
-    let (area, stroke, dead, viscous, flow) = if i == 0 {
-        (2.0e-3, 0.25, 5.0e-5, 2000.0, 40.0)
-    } else {
-        (1.0e-3, 0.12, 3.0e-5, 800.0, 10.0)
-    };
+    let (area, stroke, dead, viscous, flow) =
+        if i == 0 { (2.0e-3, 0.25, 5.0e-5, 2000.0, 40.0) } else { (1.0e-3, 0.12, 3.0e-5, 800.0, 10.0) };
     Actuator {
         cylinder: CylinderParams {
             piston_area: area,
@@ -79,11 +67,7 @@ pub fn actuator(i: usize) -> Actuator {
             spool: None,
         }),
         supply: supply(),
-        friction: FrictionParams {
-            viscous,
-            coulomb: 0.0,
-            coulomb_velocity: COULOMB_VELOCITY,
-        },
+        friction: FrictionParams { viscous, coulomb: 0.0, coulomb_velocity: COULOMB_VELOCITY },
         end_stop: end_stop(),
     }
 }
@@ -91,19 +75,9 @@ pub fn actuator(i: usize) -> Actuator {
 /// Mount of HSS `i` (0 or 1).
 pub fn mount(i: usize) -> MountParams {
     if i == 0 {
-        MountParams {
-            a: 0.25,
-            b: 0.30,
-            phi: FRAC_PI_2,
-            l_min: 0.25,
-        }
+        MountParams { a: 0.25, b: 0.30, phi: FRAC_PI_2, l_min: 0.25 }
     } else {
-        MountParams {
-            a: 0.12,
-            b: 0.15,
-            phi: FRAC_PI_2,
-            l_min: 0.125,
-        }
+        MountParams { a: 0.12, b: 0.15, phi: FRAC_PI_2, l_min: 0.125 }
     }
 }
 
@@ -127,10 +101,7 @@ pub fn arm() -> ArmParams {
 pub fn robot() -> Robot {
     Robot::new(
         arm(),
-        Payload {
-            initial_mass: PAYLOAD,
-            steps: Vec::new(),
-        },
+        Payload { initial_mass: PAYLOAD, steps: Vec::new() },
         [(mount(0), actuator(0)), (mount(1), actuator(1))],
     )
     .expect("the reference geometry reaches its whole stroke")

@@ -25,11 +25,7 @@ const LOAD: f64 = 1500.0;
 const OFFSET: f64 = 1e-3;
 
 fn plant() -> ActuatorOnMass {
-    ActuatorOnMass {
-        actuator: reference::actuator(0),
-        mass: MASS,
-        load_force: LOAD,
-    }
+    ActuatorOnMass { actuator: reference::actuator(0), mass: MASS, load_force: LOAD }
 }
 
 fn exact_model(p: &ActuatorOnMass) -> AxisModel {
@@ -38,11 +34,7 @@ fn exact_model(p: &ActuatorOnMass) -> AxisModel {
 
 /// A constant reference at mid stroke (a cosine of zero amplitude).
 fn hold(centre: f64) -> Reference {
-    Reference::Cosine {
-        centre,
-        amplitude: 0.0,
-        period: 1.0,
-    }
+    Reference::Cosine { centre, amplitude: 0.0, period: 1.0 }
 }
 
 proptest! {
@@ -90,33 +82,19 @@ fn flpc_error_follows_the_linearised_dynamics() {
     let p = plant();
     let gains = [350.0, 41600.0, 1_740_000.0];
     let centre = 0.125;
-    let axes = [Axis {
-        controller: Controller::Flpc(Flpc::new(exact_model(&p), gains)),
-        reference: hold(centre),
-    }];
+    let axes = [Axis { controller: Controller::Flpc(Flpc::new(exact_model(&p), gains)), reference: hold(centre) }];
     let x0 = p.rest_state(0.0, &[centre + OFFSET]).unwrap();
-    let config = SimConfig {
-        sample_rate: 20_000.0,
-        duration: 0.1,
-        integrator: Integrator::Rk4 { substeps: 2 },
-        seed: 0,
-    };
+    let config =
+        SimConfig { sample_rate: 20_000.0, duration: 0.1, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
     let out = simulate(&p, x0, &axes, &SensorModel::Ideal, &config).unwrap();
     let mut worst: f64 = 0.0;
     for r in &out.records {
         let analytic = third_order_error(gains, Vector3::new(OFFSET, 0.0, 0.0), r.t);
         worst = worst.max((r.axes[0].error.unwrap() - analytic).abs());
     }
-    assert!(
-        worst < 0.01 * OFFSET,
-        "largest deviation {worst:e} m from the analytic error"
-    );
+    assert!(worst < 0.01 * OFFSET, "largest deviation {worst:e} m from the analytic error");
     // And the law really worked the valve, unsaturated.
-    let u_max = out
-        .records
-        .iter()
-        .map(|r| r.axes[0].control.u.abs())
-        .fold(0.0, f64::max);
+    let u_max = out.records.iter().map(|r| r.axes[0].control.u.abs()).fold(0.0, f64::max);
     assert!(u_max > 0.01 && u_max < 1.0, "u_max = {u_max}");
 }
 
@@ -130,42 +108,20 @@ fn flsc_error_approaches_the_reduced_model_as_beta_grows() {
         let mut p = plant();
         p.actuator.cylinder.bulk_modulus = beta;
         p.actuator.cylinder.leakage = 0.0;
-        let law = FlscLaw {
-            model: exact_model(&p),
-            gains,
-            lambda: 1e-8,
-        };
-        let axes = [Axis {
-            controller: Controller::Flsc(Flsc::new(law)),
-            reference: hold(centre),
-        }];
+        let law = FlscLaw { model: exact_model(&p), gains, lambda: 1e-8 };
+        let axes = [Axis { controller: Controller::Flsc(Flsc::new(law)), reference: hold(centre) }];
         let x0 = p.rest_state(0.0, &[centre + OFFSET]).unwrap();
-        let config = SimConfig {
-            sample_rate: 20_000.0,
-            duration: 0.15,
-            integrator: Integrator::Rk4 { substeps: 4 },
-            seed: 0,
-        };
+        let config =
+            SimConfig { sample_rate: 20_000.0, duration: 0.15, integrator: Integrator::Rk4 { substeps: 4 }, seed: 0 };
         let out = simulate(&p, x0, &axes, &SensorModel::Ideal, &config).unwrap();
         out.records
             .iter()
-            .map(|r| {
-                (r.axes[0].error.unwrap()
-                    - second_order_error(gains, Vector2::new(OFFSET, 0.0), r.t))
-                .abs()
-            })
+            .map(|r| (r.axes[0].error.unwrap() - second_order_error(gains, Vector2::new(OFFSET, 0.0), r.t)).abs())
             .fold(0.0, f64::max)
     };
     let devs: Vec<f64> = [1e9, 1e10, 1e11].iter().map(|&b| deviation(b)).collect();
-    assert!(
-        devs[0] > devs[1] && devs[1] > devs[2],
-        "deviations {devs:?} should shrink with beta"
-    );
-    assert!(
-        devs[2] < 0.03 * OFFSET,
-        "at beta = 1e11 Pa: {:e} m",
-        devs[2]
-    );
+    assert!(devs[0] > devs[1] && devs[1] > devs[2], "deviations {devs:?} should shrink with beta");
+    assert!(devs[2] < 0.03 * OFFSET, "at beta = 1e11 Pa: {:e} m", devs[2]);
 }
 
 /// With gamma = alpha = 0, AFLSC is FLSC, bit for bit, on the robot.
@@ -175,31 +131,18 @@ fn aflsc_without_adaptation_is_flsc() {
     let models = robot.axis_models();
     let run = |adaptive: bool| {
         let axes: [Axis; 2] = std::array::from_fn(|i| {
-            let law = FlscLaw {
-                model: models[i],
-                gains: [200.0, 11600.0],
-                lambda: 1e-8,
-            };
+            let law = FlscLaw { model: models[i], gains: [200.0, 11600.0], lambda: 1e-8 };
             let controller = if adaptive {
                 Controller::Aflsc(Aflsc::new(law, [0.0; 3], [0.0; 3]))
             } else {
                 Controller::Flsc(Flsc::new(law))
             };
-            Axis {
-                controller,
-                reference: Reference::sweep(models[i].stroke, 3.0),
-            }
+            Axis { controller, reference: Reference::sweep(models[i].stroke, 3.0) }
         });
-        let start = axes
-            .each_ref()
-            .map(|a| a.reference.sample(0.0).unwrap().position);
+        let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);
         let x0 = robot.rest_state(0.0, &start).unwrap();
-        let config = SimConfig {
-            sample_rate: 5000.0,
-            duration: 1.0,
-            integrator: Integrator::Rk4 { substeps: 2 },
-            seed: 0,
-        };
+        let config =
+            SimConfig { sample_rate: 5000.0, duration: 1.0, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
         simulate(&robot, x0, &axes, &SensorModel::Ideal, &config).unwrap()
     };
     let (a, f) = (run(true), run(false));
@@ -219,29 +162,20 @@ fn aflsc_adapts_a3_to_an_unmodelled_load() {
     let p = plant();
     let mut model = exact_model(&p);
     model.load_force = 0.0; // the controller does not know the 1500 N load
-    let law = FlscLaw {
-        model,
-        gains: [200.0, 11600.0],
-        lambda: 1e-8,
-    };
+    let law = FlscLaw { model, gains: [200.0, 11600.0], lambda: 1e-8 };
     let run = |gamma3: f64| {
         let axes = [Axis {
             controller: Controller::Aflsc(Aflsc::new(law, [0.0, 0.0, gamma3], [0.0; 3])),
             reference: hold(0.125),
         }];
         let x0 = p.rest_state(0.0, &[0.125]).unwrap();
-        let config = SimConfig {
-            sample_rate: 5000.0,
-            duration: 2.0,
-            integrator: Integrator::Rk4 { substeps: 2 },
-            seed: 0,
-        };
+        let config =
+            SimConfig { sample_rate: 5000.0, duration: 2.0, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
         simulate(&p, x0, &axes, &SensorModel::Ideal, &config).unwrap()
     };
     let fixed = run(0.0);
     let adapted = run(1000.0);
-    let last =
-        |o: &hydroservo::sim::closed_loop::SimOutput<6, 1>| o.records.last().unwrap().axes[0];
+    let last = |o: &hydroservo::sim::closed_loop::SimOutput<6, 1>| o.records.last().unwrap().axes[0];
     assert!(
         last(&adapted).control.a_hat[2] > 0.5 * LOAD * 1e-8 / model.piston_area,
         "a3 = {}",
@@ -253,16 +187,9 @@ fn aflsc_adapts_a3_to_an_unmodelled_load() {
 fn controllers() -> Vec<Controller> {
     let robot = reference::robot();
     let m = robot.axis_models()[0];
-    let law = FlscLaw {
-        model: m,
-        gains: [40.0, 800.0],
-        lambda: 1e-8,
-    };
+    let law = FlscLaw { model: m, gains: [40.0, 800.0], lambda: 1e-8 };
     vec![
-        Controller::Linear(LinearGains {
-            k_p: 4.0,
-            k_ff: 2.3,
-        }),
+        Controller::Linear(LinearGains { k_p: 4.0, k_ff: 2.3 }),
         Controller::Flpc(Flpc::new(m, [350.0, 41600.0, 1.74e6])),
         Controller::Flsc(Flsc::new(law)),
         Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [1.0, 1.0, 1.0])),

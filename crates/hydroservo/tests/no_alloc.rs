@@ -40,24 +40,14 @@ fn allocations() -> usize {
 fn axes(kind: usize) -> [Axis; 2] {
     let models = reference::robot().axis_models();
     std::array::from_fn(|i| {
-        let law = FlscLaw {
-            model: models[i],
-            gains: [40.0, 800.0],
-            lambda: 1e-8,
-        };
+        let law = FlscLaw { model: models[i], gains: [40.0, 800.0], lambda: 1e-8 };
         let controller = match kind {
-            0 => Controller::Linear(LinearGains {
-                k_p: 4.0,
-                k_ff: 2.3,
-            }),
+            0 => Controller::Linear(LinearGains { k_p: 4.0, k_ff: 2.3 }),
             1 => Controller::Flpc(Flpc::new(models[i], [350.0, 41600.0, 1.74e6])),
             2 => Controller::Flsc(Flsc::new(law)),
             _ => Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
         };
-        Axis {
-            controller,
-            reference: Reference::sweep(models[i].stroke, 3.0),
-        }
+        Axis { controller, reference: Reference::sweep(models[i].stroke, 3.0) }
     })
 }
 
@@ -68,12 +58,7 @@ fn inner_loop_allocates_nothing() {
     let input = ControlInput {
         t: 0.3,
         dt: 1e-3,
-        reference: Some(RefSample {
-            position: 0.1,
-            velocity: 0.2,
-            acceleration: 0.3,
-            jerk: 1.0,
-        }),
+        reference: Some(RefSample { position: 0.1, velocity: 0.2, acceleration: 0.3, jerk: 1.0 }),
         measured: Measurement {
             position: 0.101,
             velocity: 0.19,
@@ -89,34 +74,19 @@ fn inner_loop_allocates_nothing() {
         for _ in 0..1000 {
             state = axis.controller.step(&state, &input).0;
         }
-        assert_eq!(
-            allocations() - before,
-            0,
-            "{} allocates",
-            axis.controller.name()
-        );
+        assert_eq!(allocations() - before, 0, "{} allocates", axis.controller.name());
     }
 
     // A whole run allocates a fixed amount up front, whatever its length.
     let robot = reference::robot();
     let lab = SensorModel::Laboratory(LabSensors::paper());
     for (kind, sensors) in [(1, SensorModel::Ideal), (3, lab.clone()), (2, lab)] {
-        for integrator in [
-            Integrator::Rk4 { substeps: 4 },
-            Integrator::Dopri5 { rtol: 1e-6 },
-        ] {
+        for integrator in [Integrator::Rk4 { substeps: 4 }, Integrator::Dopri5 { rtol: 1e-6 }] {
             let a = axes(kind);
-            let start = a
-                .each_ref()
-                .map(|x| x.reference.sample(0.0).unwrap().position);
+            let start = a.each_ref().map(|x| x.reference.sample(0.0).unwrap().position);
             let x0 = robot.rest_state(0.0, &start).unwrap();
             let count = |duration: f64| {
-                let config = SimConfig {
-                    sample_rate: 1000.0,
-                    duration,
-                    integrator,
-                    seed: 1,
-                };
+                let config = SimConfig { sample_rate: 1000.0, duration, integrator, seed: 1 };
                 let before = allocations();
                 let out = simulate(&robot, x0, &a, &sensors, &config).unwrap();
                 let n = allocations() - before;

@@ -29,20 +29,13 @@ fn free_arm_conserves_energy() {
     let hanging = Vec2::new(-std::f64::consts::FRAC_PI_2, 0.0);
     let e_low = energy(hanging, Vec2::zeros());
     let e0 = energy(q, qd);
-    let accel =
-        |q: Vec2, qd: Vec2| arm.acceleration(&ArmTrig::from_angles(q), qd, Vec2::zeros(), m_p);
+    let accel = |q: Vec2, qd: Vec2| arm.acceleration(&ArmTrig::from_angles(q), qd, Vec2::zeros(), m_p);
     let h = 1e-4;
     let mut worst: f64 = 0.0;
     for _ in 0..100_000 {
         let (a1, v1) = (accel(q, qd), qd);
-        let (a2, v2) = (
-            accel(q + v1 * (h / 2.0), qd + a1 * (h / 2.0)),
-            qd + a1 * (h / 2.0),
-        );
-        let (a3, v3) = (
-            accel(q + v2 * (h / 2.0), qd + a2 * (h / 2.0)),
-            qd + a2 * (h / 2.0),
-        );
+        let (a2, v2) = (accel(q + v1 * (h / 2.0), qd + a1 * (h / 2.0)), qd + a1 * (h / 2.0));
+        let (a3, v3) = (accel(q + v2 * (h / 2.0), qd + a2 * (h / 2.0)), qd + a2 * (h / 2.0));
         let (a4, v4) = (accel(q + v3 * h, qd + a3 * h), qd + a3 * h);
         q += (v1 + (v2 + v3) * 2.0 + v4) * (h / 6.0);
         qd += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
@@ -67,12 +60,8 @@ fn robot_energy_changes_by_the_work_of_the_piston_forces() {
         let s = robot.signals(0.0, x, &u);
         (0..2)
             .map(|i| {
-                robot.joints[i].actuator.piston_force(
-                    s[i].position,
-                    s[i].velocity,
-                    s[i].pressure_a,
-                    s[i].pressure_b,
-                ) * s[i].velocity
+                robot.joints[i].actuator.piston_force(s[i].position, s[i].velocity, s[i].pressure_a, s[i].pressure_b)
+                    * s[i].velocity
             })
             .sum::<f64>()
     };
@@ -88,10 +77,7 @@ fn robot_energy_changes_by_the_work_of_the_piston_forces() {
     }
     let de = robot.mechanical_energy(0.0, &x) - e0;
     assert!(e_scale > 1.0, "the run did work: {e_scale} J");
-    assert!(
-        (de - work).abs() < 1e-6 * e_scale,
-        "dE = {de} J, work = {work} J"
-    );
+    assert!((de - work).abs() < 1e-6 * e_scale, "dE = {de} J, work = {work} J");
 }
 
 /// At rest in static balance every rate vanishes: the pistons hold the arm.
@@ -122,10 +108,7 @@ fn static_balance_gives_zero_rates() {
             let (v_a, v_b) = c.volumes(pos[i]);
             let leak = c.leakage * (x[4 + 2 * i] - x[5 + 2 * i]);
             let (ea, eb) = (-c.bulk_modulus * leak / v_a, c.bulk_modulus * leak / v_b);
-            assert!(
-                (dx[4 + 2 * i] - ea).abs() < 1e-9 * ea.abs()
-                    && (dx[5 + 2 * i] - eb).abs() < 1e-9 * eb.abs()
-            );
+            assert!((dx[4 + 2 * i] - ea).abs() < 1e-9 * ea.abs() && (dx[5 + 2 * i] - eb).abs() < 1e-9 * eb.abs());
         }
     }
 }
@@ -134,25 +117,14 @@ fn static_balance_gives_zero_rates() {
 /// closed rings at `sqrt(beta A^2 (1/V_A + 1/V_B) / M)`.
 #[test]
 fn hydraulic_natural_frequency_of_the_single_actuator() {
-    let mut plant = ActuatorOnMass {
-        actuator: reference::actuator(0),
-        mass: 680.0,
-        load_force: 0.0,
-    };
+    let mut plant = ActuatorOnMass { actuator: reference::actuator(0), mass: 680.0, load_force: 0.0 };
     let x_p = 0.125;
     let mut x0 = plant.rest_state(0.0, &[x_p]).unwrap();
     x0[1] = 0.0;
     plant.load_force = 1000.0; // the step, at t = 0
-    let axes = [Axis {
-        controller: Controller::OpenLoop(Signal::Constant { value: 0.0 }),
-        reference: Reference::None,
-    }];
-    let config = SimConfig {
-        sample_rate: 20_000.0,
-        duration: 0.3,
-        integrator: Integrator::Rk4 { substeps: 2 },
-        seed: 0,
-    };
+    let axes = [Axis { controller: Controller::OpenLoop(Signal::Constant { value: 0.0 }), reference: Reference::None }];
+    let config =
+        SimConfig { sample_rate: 20_000.0, duration: 0.3, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
     let out = simulate(&plant, x0, &axes, &SensorModel::Ideal, &config).unwrap();
     // Zero crossings of the velocity, interpolated between samples.
     let mut crossings = Vec::new();
@@ -170,10 +142,7 @@ fn hydraulic_natural_frequency_of_the_single_actuator() {
     let expected = c.hydraulic_stiffness(x_p) / plant.mass;
     let expected = expected.sqrt();
     let rel = (measured - expected).abs() / expected;
-    assert!(
-        rel < 0.02,
-        "measured {measured} rad/s, expected {expected} rad/s"
-    );
+    assert!(rel < 0.02, "measured {measured} rad/s, expected {expected} rad/s");
 }
 
 /// Pressures never go below zero, even when a valve slams fully open and a
@@ -185,28 +154,16 @@ fn pressures_stay_non_negative_under_cavitation() {
         let x0 = robot.rest_state(0.0, &[0.125, 0.06]).unwrap();
         let axes = [
             Axis {
-                controller: Controller::OpenLoop(Signal::Step {
-                    time: 0.0,
-                    initial: 0.0,
-                    final_value: u1,
-                }),
+                controller: Controller::OpenLoop(Signal::Step { time: 0.0, initial: 0.0, final_value: u1 }),
                 reference: Reference::None,
             },
             Axis {
-                controller: Controller::OpenLoop(Signal::Step {
-                    time: 0.5,
-                    initial: 0.0,
-                    final_value: u2,
-                }),
+                controller: Controller::OpenLoop(Signal::Step { time: 0.5, initial: 0.0, final_value: u2 }),
                 reference: Reference::None,
             },
         ];
-        let config = SimConfig {
-            sample_rate: 1000.0,
-            duration: 2.0,
-            integrator: Integrator::Rk4 { substeps: 10 },
-            seed: 0,
-        };
+        let config =
+            SimConfig { sample_rate: 1000.0, duration: 2.0, integrator: Integrator::Rk4 { substeps: 10 }, seed: 0 };
         let out = simulate(&robot, x0, &axes, &SensorModel::Ideal, &config).unwrap();
         let mut p_min = f64::INFINITY;
         let mut hit_stop = false;
@@ -218,9 +175,6 @@ fn pressures_stay_non_negative_under_cavitation() {
         }
         assert!(hit_stop, "the run should reach an end stop");
         assert!(p_min >= 0.0, "pressure fell to {p_min} Pa");
-        assert!(
-            p_min < 1.0e5,
-            "the run should reach the cavitation region, p_min = {p_min} Pa"
-        );
+        assert!(p_min < 1.0e5, "the run should reach the cavitation region, p_min = {p_min} Pa");
     }
 }

@@ -31,20 +31,13 @@ pub struct Aflsc {
 impl Aflsc {
     /// AFLSC starting from FLSC's nominal estimates.
     pub fn new(law: FlscLaw, gamma: [f64; 3], alpha: [f64; 3]) -> Self {
-        Aflsc {
-            a_hat0: law.nominal_estimates(),
-            law,
-            gamma,
-            alpha,
-        }
+        Aflsc { a_hat0: law.nominal_estimates(), law, gamma, alpha }
     }
 
     /// The estimates for integral `integral` (including this sample) and the
     /// current `e w`.
     #[inline]
     pub fn estimates(&self, integral: &[f64; 3], e: f64, w: &[f64; 3]) -> [f64; 3] {
-        std::array::from_fn(|j| {
-            self.a_hat0[j] - self.gamma[j] * integral[j] - self.alpha[j] * e * w[j]
-        })
+        std::array::from_fn(|j| self.a_hat0[j] - self.gamma[j] * integral[j] - self.alpha[j] * e * w[j])
     }
 }

@@ -70,30 +70,16 @@ pub struct LieDerivatives {
 impl Flpc {
     /// FLPC for `model` with gains `[k_a, k_v, k_p]` and `K^ = 0`.
     pub fn new(model: AxisModel, gains: [f64; 3]) -> Self {
-        let mut f = Flpc {
-            model,
-            gains,
-            k_hat: 0.0,
-            lgh_floor: 0.0,
-        };
+        let mut f = Flpc { model, gains, k_hat: 0.0, lgh_floor: 0.0 };
         let mid_p = 0.5 * (model.supply_pressure + model.tank_pressure);
-        let nominal = f
-            .lie_derivatives(0.5 * model.stroke, 0.0, mid_p, mid_p, true)
-            .lg_h;
+        let nominal = f.lie_derivatives(0.5 * model.stroke, 0.0, mid_p, mid_p, true).lg_h;
         f.lgh_floor = LGH_FLOOR_FRACTION * nominal;
         f
     }
 
     /// `L_f h` and `L_g h` (unguarded) at a state, `L_g h` on the branch
     /// `extending` (`u >= 0`) or not.
-    pub fn lie_derivatives(
-        &self,
-        x_p: f64,
-        v: f64,
-        p_a: f64,
-        p_b: f64,
-        extending: bool,
-    ) -> LieDerivatives {
+    pub fn lie_derivatives(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, extending: bool) -> LieDerivatives {
         let m = &self.model;
         let x = x_p.clamp(0.0, m.stroke);
         let v_a = m.dead_volume_a + m.piston_area * x;
@@ -104,21 +90,12 @@ impl Flpc {
         let (dp_tr, sq) = (m.transition_pressure, m.transition_pressure.sqrt());
         let (ps, pt) = (m.supply_pressure, m.tank_pressure);
         let (h, i) = if extending {
-            (
-                signed_sqrt(ps - p_a, dp_tr, sq),
-                signed_sqrt(p_b - pt, dp_tr, sq),
-            )
+            (signed_sqrt(ps - p_a, dp_tr, sq), signed_sqrt(p_b - pt, dp_tr, sq))
         } else {
-            (
-                signed_sqrt(p_a - pt, dp_tr, sq),
-                signed_sqrt(ps - p_b, dp_tr, sq),
-            )
+            (signed_sqrt(p_a - pt, dp_tr, sq), signed_sqrt(ps - p_b, dp_tr, sq))
         };
         let k_v = m.valve_coefficient;
-        LieDerivatives {
-            lf_h,
-            lg_h: ba * k_v * (h / v_a + i / v_b),
-        }
+        LieDerivatives { lf_h, lg_h: ba * k_v * (h / v_a + i / v_b) }
     }
 
     /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` [N/s].
@@ -137,25 +114,11 @@ impl Flpc {
     #[inline]
     pub fn command(&self, meas: &FlpcInput, r: &RefSample) -> (f64, f64) {
         let nu = self.virtual_input(meas, r);
-        let drift = self
-            .lie_derivatives(
-                meas.position,
-                meas.velocity,
-                meas.pressure_a,
-                meas.pressure_b,
-                true,
-            )
-            .lf_h;
+        let drift = self.lie_derivatives(meas.position, meas.velocity, meas.pressure_a, meas.pressure_b, true).lf_h;
         let demand = nu - drift;
         let extending = demand >= 0.0;
         let lg_h = self
-            .lie_derivatives(
-                meas.position,
-                meas.velocity,
-                meas.pressure_a,
-                meas.pressure_b,
-                extending,
-            )
+            .lie_derivatives(meas.position, meas.velocity, meas.pressure_a, meas.pressure_b, extending)
             .lg_h
             .max(self.lgh_floor);
         ((demand / lg_h).clamp(-1.0, 1.0), nu)

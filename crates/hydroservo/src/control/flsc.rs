@@ -63,11 +63,7 @@ impl FlscLaw {
 
     /// The regressor `w = [x_d'' - k_v e' - k_p e, x_p', 1]` and the error `e`.
     #[inline]
-    pub fn regressor(
-        &self,
-        meas: &FlscInput,
-        r: &crate::sim::trajectory::RefSample,
-    ) -> ([f64; 3], f64) {
+    pub fn regressor(&self, meas: &FlscInput, r: &crate::sim::trajectory::RefSample) -> ([f64; 3], f64) {
         let [k_v, k_p] = self.gains;
         let e = meas.position - r.position;
         let de = meas.velocity - r.velocity;
@@ -82,10 +78,8 @@ impl FlscLaw {
         let nu = a_hat[0] * w[0] + a_hat[1] * w[1] + a_hat[2] * w[2];
         let demand = nu - self.lambda * load_pressure;
         let span = m.supply_pressure - m.tank_pressure;
-        let radicand =
-            (span - sign_nonneg(demand) * load_pressure).max(RADICAND_FLOOR_FRACTION * span);
-        let u = std::f64::consts::SQRT_2 * m.piston_area * demand
-            / (m.valve_coefficient * radicand.sqrt());
+        let radicand = (span - sign_nonneg(demand) * load_pressure).max(RADICAND_FLOOR_FRACTION * span);
+        let u = std::f64::consts::SQRT_2 * m.piston_area * demand / (m.valve_coefficient * radicand.sqrt());
         (u.clamp(-1.0, 1.0), nu)
     }
 }
@@ -102,9 +96,6 @@ pub struct Flsc {
 impl Flsc {
     /// FLSC with the nominal estimates of Eq. 27.
     pub fn new(law: FlscLaw) -> Self {
-        Flsc {
-            a_hat: law.nominal_estimates(),
-            law,
-        }
+        Flsc { a_hat: law.nominal_estimates(), law }
     }
 }

@@ -66,8 +66,7 @@ impl LinearisedAxis {
             area: model.piston_area,
             mass: model.mass,
             viscous: model.viscous,
-            flow_gain: model.valve_coefficient
-                * (0.5 * (model.supply_pressure - model.tank_pressure)).sqrt(),
+            flow_gain: model.valve_coefficient * (0.5 * (model.supply_pressure - model.tank_pressure)).sqrt(),
             flow_pressure: model.leakage,
             compliance: model.bulk_modulus * (1.0 / v_a + 1.0 / v_b),
         }
@@ -75,8 +74,7 @@ impl LinearisedAxis {
 
     /// Hydraulic natural frequency w_h [rad/s].
     pub fn natural_frequency(&self) -> f64 {
-        (self.compliance * (self.area * self.area + self.viscous * self.flow_pressure) / self.mass)
-            .sqrt()
+        (self.compliance * (self.area * self.area + self.viscous * self.flow_pressure) / self.mass).sqrt()
     }
 
     /// Damping ratio of the hydraulic resonance [-].
@@ -118,7 +116,6 @@ impl LinearGains {
     /// `u = K_p (x_d - x_p) + K_ff x_d'`, saturated to [-1, 1].
     #[inline]
     pub fn command(&self, position: f64, reference_position: f64, reference_velocity: f64) -> f64 {
-        (self.k_p * (reference_position - position) + self.k_ff * reference_velocity)
-            .clamp(-1.0, 1.0)
+        (self.k_p * (reference_position - position) + self.k_ff * reference_velocity).clamp(-1.0, 1.0)
     }
 }

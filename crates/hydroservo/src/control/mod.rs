@@ -153,10 +153,7 @@ impl Controller {
 
     /// Whether the law has a virtual input nu worth logging.
     pub fn logs_nu(&self) -> bool {
-        matches!(
-            self,
-            Controller::Flpc(_) | Controller::Flsc(_) | Controller::Aflsc(_)
-        )
+        matches!(self, Controller::Flpc(_) | Controller::Flsc(_) | Controller::Aflsc(_))
     }
 
     /// Whether the law adapts its estimates a^ (logged as `a1_i, a2_i, a3_i`).
@@ -181,26 +178,15 @@ impl Controller {
     /// input carries none, and FLPC takes a missing acceleration as 0;
     /// [`simulate`](crate::sim::closed_loop::simulate) rejects both pairings
     /// before a run starts.
-    pub fn step(
-        &self,
-        state: &ControllerState,
-        input: &ControlInput,
-    ) -> (ControllerState, ControlOutput) {
+    pub fn step(&self, state: &ControllerState, input: &ControlInput) -> (ControllerState, ControlOutput) {
         let m = &input.measured;
-        let r = input.reference.unwrap_or(RefSample {
-            position: m.position,
-            ..Default::default()
-        });
+        let r = input.reference.unwrap_or(RefSample { position: m.position, ..Default::default() });
         let mut next = *state;
         let out = match self {
-            Controller::OpenLoop(signal) => ControlOutput {
-                u: signal.value(input.t),
-                ..Default::default()
-            },
-            Controller::Linear(gains) => ControlOutput {
-                u: gains.command(m.position, r.position, r.velocity),
-                ..Default::default()
-            },
+            Controller::OpenLoop(signal) => ControlOutput { u: signal.value(input.t), ..Default::default() },
+            Controller::Linear(gains) => {
+                ControlOutput { u: gains.command(m.position, r.position, r.velocity), ..Default::default() }
+            }
             Controller::Flpc(f) => {
                 let meas = FlpcInput {
                     position: m.position,
@@ -210,11 +196,7 @@ impl Controller {
                     pressure_b: m.pressure_b,
                 };
                 let (u, nu) = f.command(&meas, &r);
-                ControlOutput {
-                    u,
-                    nu,
-                    a_hat: [0.0; 3],
-                }
+                ControlOutput { u, nu, a_hat: [0.0; 3] }
             }
             Controller::Flsc(f) => {
                 let meas = FlscInput {
@@ -224,11 +206,7 @@ impl Controller {
                 };
                 let (w, _) = f.law.regressor(&meas, &r);
                 let (u, nu) = f.law.command(&f.a_hat, &w, meas.load_pressure);
-                ControlOutput {
-                    u,
-                    nu,
-                    a_hat: f.a_hat,
-                }
+                ControlOutput { u, nu, a_hat: f.a_hat }
             }
             Controller::Aflsc(f) => {
                 let meas = FlscInput {
@@ -253,10 +231,6 @@ impl Controller {
 /// measurement can cause) becomes 0, the valve's safe null.
 #[inline]
 fn finite_command(mut out: ControlOutput) -> ControlOutput {
-    out.u = if out.u.is_finite() {
-        out.u.clamp(-1.0, 1.0)
-    } else {
-        0.0
-    };
+    out.u = if out.u.is_finite() { out.u.clamp(-1.0, 1.0) } else { 0.0 };
     out
 }

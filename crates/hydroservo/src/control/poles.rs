@@ -18,17 +18,8 @@ const REAL_POLE_TOLERANCE: f64 = 1e-12;
 /// `poles` (highest power first, leading 1 omitted). Poles must be finite,
 /// strictly in the left half-plane, and complex ones must come with their
 /// conjugates. `key` names the poles in errors.
-pub fn characteristic_coefficients(
-    key: &str,
-    poles: &[Complex<f64>],
-) -> Result<Vec<f64>, SimError> {
-    let list = || {
-        poles
-            .iter()
-            .map(|p| format_pole(*p))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+pub fn characteristic_coefficients(key: &str, poles: &[Complex<f64>]) -> Result<Vec<f64>, SimError> {
+    let list = || poles.iter().map(|p| format_pole(*p)).collect::<Vec<_>>().join(", ");
     if poles.is_empty() {
         return Err(SimError::invalid(key, "[]", "a non-empty list of poles"));
     }
@@ -54,11 +45,7 @@ pub fn characteristic_coefficients(
         return Err(SimError::invalid(
             key,
             format!("[{}]", list()),
-            format!(
-                "complete conjugate pairs ({} has no partner {})",
-                format_pole(*p),
-                format_pole(p.conj())
-            ),
+            format!("complete conjugate pairs ({} has no partner {})", format_pole(*p), format_pole(p.conj())),
         ));
     }
     // Multiply out prod (s - p_i); coefficients highest power first.
@@ -87,12 +74,7 @@ pub fn format_pole(p: Complex<f64>) -> String {
     if p.im == 0.0 {
         format!("{}", p.re)
     } else {
-        format!(
-            "{}{}{}i",
-            p.re,
-            if p.im < 0.0 { "-" } else { "+" },
-            p.im.abs()
-        )
+        format!("{}{}{}i", p.re, if p.im < 0.0 { "-" } else { "+" }, p.im.abs())
     }
 }
 
@@ -103,11 +85,7 @@ pub fn parse_pole(text: &str) -> Option<Complex<f64>> {
         return None;
     }
     let Some(body) = s.strip_suffix('i').or_else(|| s.strip_suffix('j')) else {
-        return s
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .map(|re| Complex::new(re, 0.0));
+        return s.parse::<f64>().ok().filter(|v| v.is_finite()).map(|re| Complex::new(re, 0.0));
     };
     // Split at the last sign that is not the leading one nor an exponent's.
     let bytes = body.as_bytes();
@@ -148,26 +126,15 @@ mod tests {
     #[test]
     fn hand_computed_third_order() {
         // (s + 150)(s^2 + 200 s + 11600) = s^3 + 350 s^2 + 41600 s + 1740000
-        let k = characteristic_coefficients(
-            "poles",
-            &[c(-150.0, 0.0), c(-100.0, 40.0), c(-100.0, -40.0)],
-        )
-        .unwrap();
+        let k = characteristic_coefficients("poles", &[c(-150.0, 0.0), c(-100.0, 40.0), c(-100.0, -40.0)]).unwrap();
         assert_eq!(k, vec![350.0, 41600.0, 1_740_000.0]);
     }
 
     #[test]
     fn rejects_unstable_and_unpaired_poles() {
-        let e = characteristic_coefficients("hss1.control.poles", &[c(10.0, 0.0)])
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("hss1.control.poles") && e.contains("negative real part"),
-            "{e}"
-        );
-        let e = characteristic_coefficients("p", &[c(-1.0, 2.0), c(-1.0, 2.0)])
-            .unwrap_err()
-            .to_string();
+        let e = characteristic_coefficients("hss1.control.poles", &[c(10.0, 0.0)]).unwrap_err().to_string();
+        assert!(e.contains("hss1.control.poles") && e.contains("negative real part"), "{e}");
+        let e = characteristic_coefficients("p", &[c(-1.0, 2.0), c(-1.0, 2.0)]).unwrap_err().to_string();
         assert!(e.contains("conjugate"), "{e}");
         assert!(characteristic_coefficients("p", &[c(0.0, 1.0), c(0.0, -1.0)]).is_err());
         assert!(characteristic_coefficients("p", &[]).is_err());

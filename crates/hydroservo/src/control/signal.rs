@@ -60,33 +60,19 @@ impl Signal {
     pub fn value(&self, t: f64) -> f64 {
         match self {
             Signal::Constant { value } => *value,
-            Signal::Step {
-                time,
-                initial,
-                final_value,
-            } => {
+            Signal::Step { time, initial, final_value } => {
                 if t >= *time {
                     *final_value
                 } else {
                     *initial
                 }
             }
-            Signal::Sine {
-                amplitude,
-                frequency,
-                phase,
-                offset,
-            } => offset + amplitude * (TAU * frequency * t + phase).sin(),
-            Signal::Chirp {
-                amplitude,
-                f0,
-                f1,
-                duration,
-                offset,
-            } => {
+            Signal::Sine { amplitude, frequency, phase, offset } => {
+                offset + amplitude * (TAU * frequency * t + phase).sin()
+            }
+            Signal::Chirp { amplitude, f0, f1, duration, offset } => {
                 let tc = t.min(*duration);
-                let phase =
-                    TAU * (f0 * tc + (f1 - f0) * tc * tc / (2.0 * duration)) + TAU * f1 * (t - tc);
+                let phase = TAU * (f0 * tc + (f1 - f0) * tc * tc / (2.0 * duration)) + TAU * f1 * (t - tc);
                 offset + amplitude * phase.sin()
             }
             Signal::Table { t: ts, u } => {
@@ -110,10 +96,7 @@ mod tests {
 
     #[test]
     fn table_interpolates_and_holds() {
-        let s = Signal::Table {
-            t: vec![0.0, 1.0, 2.0],
-            u: vec![0.0, 0.5, -0.5],
-        };
+        let s = Signal::Table { t: vec![0.0, 1.0, 2.0], u: vec![0.0, 0.5, -0.5] };
         assert_eq!(s.value(-1.0), 0.0);
         assert_eq!(s.value(0.5), 0.25);
         assert_eq!(s.value(1.0), 0.5);
@@ -123,13 +106,7 @@ mod tests {
 
     #[test]
     fn chirp_frequency_sweeps() {
-        let s = Signal::Chirp {
-            amplitude: 1.0,
-            f0: 1.0,
-            f1: 11.0,
-            duration: 10.0,
-            offset: 0.0,
-        };
+        let s = Signal::Chirp { amplitude: 1.0, f0: 1.0, f1: 11.0, duration: 10.0, offset: 0.0 };
         // Instantaneous frequency f0 + (f1 - f0) t / T, from the phase's slope.
         let phase = |t: f64| TAU * (1.0 * t + 10.0 * t * t / 20.0);
         let f = |t: f64| (phase(t + 1e-6) - phase(t - 1e-6)) / (2e-6 * TAU);
@@ -142,18 +119,9 @@ mod tests {
 
     #[test]
     fn sine_and_step() {
-        let s = Signal::Sine {
-            amplitude: 0.2,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 0.0,
-        };
+        let s = Signal::Sine { amplitude: 0.2, frequency: 0.5, phase: 0.0, offset: 0.0 };
         assert!((s.value(0.5) - 0.2).abs() < 1e-15);
-        let st = Signal::Step {
-            time: 1.0,
-            initial: 0.0,
-            final_value: 0.3,
-        };
+        let st = Signal::Step { time: 1.0, initial: 0.0, final_value: 0.3 };
         assert_eq!((st.value(0.999), st.value(1.0)), (0.0, 0.3));
     }
 }

@@ -88,14 +88,8 @@ pub struct ActuatorOnMass {
 }
 
 /// State names of [`ActuatorOnMass`].
-pub const ACTUATOR_STATE_NAMES: [&str; 6] = [
-    "x1 [m]",
-    "v1 [m/s]",
-    "pA1 [Pa]",
-    "pB1 [Pa]",
-    "spool1 [-]",
-    "spool_rate1 [1/s]",
-];
+pub const ACTUATOR_STATE_NAMES: [&str; 6] =
+    ["x1 [m]", "v1 [m/s]", "pA1 [Pa]", "pB1 [Pa]", "spool1 [-]", "spool_rate1 [1/s]"];
 
 impl ActuatorOnMass {
     fn evaluate(&self, x: &StateVec<6>, u_cmd: f64) -> (StateVec<6>, CylinderSignals) {
@@ -137,9 +131,7 @@ impl Plant<6, 1> for ActuatorOnMass {
     }
 
     fn rest_state(&self, _t: f64, positions: &[f64; 1]) -> Result<StateVec<6>, SimError> {
-        let (p_a, p_b) = self
-            .actuator
-            .balanced_pressures("plant.load_force", self.load_force)?;
+        let (p_a, p_b) = self.actuator.balanced_pressures("plant.load_force", self.load_force)?;
         Ok(StateVec::<6>::from([positions[0], 0.0, p_a, p_b, 0.0, 0.0]))
     }
 

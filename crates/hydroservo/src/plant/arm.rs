@@ -92,10 +92,7 @@ impl ArmParams {
     #[inline]
     pub fn coriolis(&self, t: &ArmTrig, qd: Vec2, m_p: f64) -> Vec2 {
         let h = (self.m2 * self.lc2 + m_p * self.l2) * self.l1 * t.s2;
-        Vec2::new(
-            -h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]),
-            h * qd[0] * qd[0],
-        )
+        Vec2::new(-h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0])
     }
 
     /// Gravity torques g(q) [N m].
@@ -103,10 +100,7 @@ impl ArmParams {
     pub fn gravity_torque(&self, t: &ArmTrig, m_p: f64) -> Vec2 {
         let g = self.gravity;
         let outer = (self.m2 * self.lc2 + m_p * self.l2) * g * t.c12();
-        Vec2::new(
-            (self.m1 * self.lc1 + (self.m2 + m_p) * self.l1) * g * t.c1 + outer,
-            outer,
-        )
+        Vec2::new((self.m1 * self.lc1 + (self.m2 + m_p) * self.l1) * g * t.c1 + outer, outer)
     }
 
     /// Joint accelerations `q'' = M^-1 (tau - c - g)` [rad/s^2].
@@ -126,9 +120,7 @@ impl ArmParams {
     pub fn potential_energy(&self, t: &ArmTrig, m_p: f64) -> f64 {
         let g = self.gravity;
         let y1 = self.l1 * t.s1;
-        g * (self.m1 * self.lc1 * t.s1
-            + self.m2 * (y1 + self.lc2 * t.s12())
-            + m_p * (y1 + self.l2 * t.s12()))
+        g * (self.m1 * self.lc1 * t.s1 + self.m2 * (y1 + self.lc2 * t.s12()) + m_p * (y1 + self.l2 * t.s12()))
     }
 
     /// Kinetic plus potential energy [J].
@@ -161,9 +153,7 @@ mod tests {
         let h = 1e-6;
         for &(q1, q2) in &[(0.0, 0.0), (0.3, -0.4), (-0.6, 0.7)] {
             let g = a.gravity_torque(&ArmTrig::from_angles(Vec2::new(q1, q2)), 20.0);
-            let v = |q1: f64, q2: f64| {
-                a.potential_energy(&ArmTrig::from_angles(Vec2::new(q1, q2)), 20.0)
-            };
+            let v = |q1: f64, q2: f64| a.potential_energy(&ArmTrig::from_angles(Vec2::new(q1, q2)), 20.0);
             let d1 = (v(q1 + h, q2) - v(q1 - h, q2)) / (2.0 * h);
             let d2 = (v(q1, q2 + h) - v(q1, q2 - h)) / (2.0 * h);
             assert!((g[0] - d1).abs() < 1e-6 && (g[1] - d2).abs() < 1e-6);
@@ -186,13 +176,8 @@ mod tests {
                     qd[j] += sj * h;
                     ke(qd)
                 };
-                let fd =
-                    (e(1.0, 1.0) - e(1.0, -1.0) - e(-1.0, 1.0) + e(-1.0, -1.0)) / (4.0 * h * h);
-                assert!(
-                    (fd - m[(i, j)]).abs() < 1e-6 * m[(0, 0)],
-                    "M{i}{j}: {fd} vs {}",
-                    m[(i, j)]
-                );
+                let fd = (e(1.0, 1.0) - e(1.0, -1.0) - e(-1.0, 1.0) + e(-1.0, -1.0)) / (4.0 * h * h);
+                assert!((fd - m[(i, j)]).abs() < 1e-6 * m[(0, 0)], "M{i}{j}: {fd} vs {}", m[(i, j)]);
             }
         }
     }
@@ -209,8 +194,7 @@ mod tests {
             let mut qm = q;
             qp[k] += h;
             qm[k] -= h;
-            (a.mass_matrix(&ArmTrig::from_angles(qp), 20.0)
-                - a.mass_matrix(&ArmTrig::from_angles(qm), 20.0))
+            (a.mass_matrix(&ArmTrig::from_angles(qp), 20.0) - a.mass_matrix(&ArmTrig::from_angles(qm), 20.0))
                 / (2.0 * h)
         };
         let d = [dm(0), dm(1)];

@@ -63,11 +63,7 @@ pub fn cavitation_factor(p: f64) -> f64 {
 /// softening applied only while the pressure falls.
 #[inline]
 fn chamber_rate(beta_over_volume: f64, p: f64, q_net: f64) -> f64 {
-    let softening = if q_net < 0.0 {
-        cavitation_factor(p)
-    } else {
-        1.0
-    };
+    let softening = if q_net < 0.0 { cavitation_factor(p) } else { 1.0 };
     softening * beta_over_volume * q_net
 }
 
@@ -76,10 +72,9 @@ impl CylinderParams {
     /// below [`MIN_VOLUME_FRACTION`] of the dead volumes.
     #[inline]
     pub fn volumes(&self, x_p: f64) -> (f64, f64) {
-        let v_a = (self.dead_volume_a + self.piston_area * x_p)
-            .max(MIN_VOLUME_FRACTION * self.dead_volume_a);
-        let v_b = (self.dead_volume_b + self.piston_area * (self.stroke - x_p))
-            .max(MIN_VOLUME_FRACTION * self.dead_volume_b);
+        let v_a = (self.dead_volume_a + self.piston_area * x_p).max(MIN_VOLUME_FRACTION * self.dead_volume_a);
+        let v_b =
+            (self.dead_volume_b + self.piston_area * (self.stroke - x_p)).max(MIN_VOLUME_FRACTION * self.dead_volume_b);
         (v_a, v_b)
     }
 
@@ -87,15 +82,7 @@ impl CylinderParams {
     /// `q_a` (into A) and `q_b` (out of B) at piston position `x_p` and
     /// velocity `v`.
     #[inline]
-    pub fn pressure_rates(
-        &self,
-        x_p: f64,
-        v: f64,
-        p_a: f64,
-        p_b: f64,
-        q_a: f64,
-        q_b: f64,
-    ) -> (f64, f64) {
+    pub fn pressure_rates(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, q_a: f64, q_b: f64) -> (f64, f64) {
         let (v_a, v_b) = self.volumes(x_p);
         // One division for both chambers: 1/V_A = V_B / (V_A V_B).
         let beta_over = self.bulk_modulus / (v_a * v_b);

@@ -36,11 +36,7 @@ impl FrictionParams {
     /// Friction force `B_t v + F_c0 tanh(v / v_s)` [N], opposing `v`.
     #[inline]
     pub fn force(&self, v: f64) -> f64 {
-        let coulomb = if self.coulomb == 0.0 {
-            0.0
-        } else {
-            self.coulomb * (v / self.coulomb_velocity).tanh()
-        };
+        let coulomb = if self.coulomb == 0.0 { 0.0 } else { self.coulomb * (v / self.coulomb_velocity).tanh() };
         self.viscous * v + coulomb
     }
 }
@@ -66,11 +62,7 @@ mod tests {
 
     #[test]
     fn friction_opposes_motion_and_is_odd() {
-        let f = FrictionParams {
-            viscous: 2000.0,
-            coulomb: 200.0,
-            coulomb_velocity: 1e-3,
-        };
+        let f = FrictionParams { viscous: 2000.0, coulomb: 200.0, coulomb_velocity: 1e-3 };
         for &v in &[1e-5, 1e-3, 0.1, 1.0] {
             assert!(f.force(v) > 0.0);
             assert_eq!(f.force(-v), -f.force(v));
@@ -82,10 +74,7 @@ mod tests {
 
     #[test]
     fn end_stops_push_back_and_never_pull() {
-        let s = EndStopParams {
-            stiffness: 1e8,
-            damping: 2e5,
-        };
+        let s = EndStopParams { stiffness: 1e8, damping: 2e5 };
         assert_eq!(s.force(0.1, 0.3, 0.25), 0.0);
         assert!((s.force(-1e-3, 0.0, 0.25) - 1e5).abs() < 1e-6);
         assert!((s.force(0.251, 0.0, 0.25) + 1e5).abs() < 1e-6);

@@ -126,10 +126,7 @@ impl MountParams {
         if self.l_min <= lo || l_max >= hi {
             return Err(SimError::invalid(
                 format!("{key}.l_min"),
-                format!(
-                    "{} m (pin distance {} m to {} m over the stroke)",
-                    self.l_min, self.l_min, l_max
-                ),
+                format!("{} m (pin distance {} m to {} m over the stroke)", self.l_min, self.l_min, l_max),
                 format!(
                     "such that the pin distance stays inside ({lo:.4} m, {hi:.4} m), the lengths the mount a = {} m, b = {} m can reach",
                     self.a, self.b
@@ -145,12 +142,7 @@ mod tests {
     use super::*;
 
     fn params() -> MountParams {
-        MountParams {
-            a: 0.25,
-            b: 0.30,
-            phi: std::f64::consts::FRAC_PI_2,
-            l_min: 0.25,
-        }
+        MountParams { a: 0.25, b: 0.30, phi: std::f64::consts::FRAC_PI_2, l_min: 0.25 }
     }
 
     fn mount() -> Mount {
@@ -164,13 +156,8 @@ mod tests {
             let h = 1e-6;
             let fd = (m.piston_position(q + h) - m.piston_position(q - h)) / (2.0 * h);
             let p = m.pose_from_joint(q);
-            assert!(
-                (p.moment_arm - fd).abs() < 1e-8,
-                "q={q}: {} vs {fd}",
-                p.moment_arm
-            );
-            let fd2 = (m.pose_from_joint(q + h).moment_arm - m.pose_from_joint(q - h).moment_arm)
-                / (2.0 * h);
+            assert!((p.moment_arm - fd).abs() < 1e-8, "q={q}: {} vs {fd}", p.moment_arm);
+            let fd2 = (m.pose_from_joint(q + h).moment_arm - m.pose_from_joint(q - h).moment_arm) / (2.0 * h);
             assert!((p.moment_arm_rate - fd2).abs() < 1e-7);
         }
     }

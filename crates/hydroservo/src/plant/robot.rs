@@ -58,10 +58,7 @@ impl Payload {
     /// Payload mass m_p(t) [kg].
     #[inline]
     pub fn mass(&self, t: f64) -> f64 {
-        self.steps.iter().fold(
-            self.initial_mass,
-            |m, &(t_step, dm)| if t >= t_step { m + dm } else { m },
-        )
+        self.steps.iter().fold(self.initial_mass, |m, &(t_step, dm)| if t >= t_step { m + dm } else { m })
     }
 }
 
@@ -93,11 +90,7 @@ struct Pose {
 
 impl Robot {
     /// A robot from its parts; fails when a mount cannot reach its stroke.
-    pub fn new(
-        arm: ArmParams,
-        payload: Payload,
-        joints: [(MountParams, Actuator); 2],
-    ) -> Result<Self, SimError> {
+    pub fn new(arm: ArmParams, payload: Payload, joints: [(MountParams, Actuator); 2]) -> Result<Self, SimError> {
         for (i, (m, a)) in joints.iter().enumerate() {
             m.validate(&format!("hss{}.mount", i + 1), a.cylinder.stroke)?;
         }
@@ -105,16 +98,7 @@ impl Robot {
         Ok(Robot {
             arm,
             payload,
-            joints: [
-                Joint {
-                    mount: Mount::new(m1),
-                    actuator: a1,
-                },
-                Joint {
-                    mount: Mount::new(m2),
-                    actuator: a2,
-                },
-            ],
+            joints: [Joint { mount: Mount::new(m1), actuator: a1 }, Joint { mount: Mount::new(m2), actuator: a2 }],
         })
     }
 
@@ -122,22 +106,13 @@ impl Robot {
     fn pose(&self, x1: f64, x2: f64) -> Pose {
         let p1 = self.joints[0].mount.pose_from_piston(x1);
         let p2 = self.joints[1].mount.pose_from_piston(x2);
-        Pose {
-            trig: ArmTrig {
-                c1: p1.cos_q,
-                s1: p1.sin_q,
-                c2: p2.cos_q,
-                s2: p2.sin_q,
-            },
-            mounts: [p1, p2],
-        }
+        Pose { trig: ArmTrig { c1: p1.cos_q, s1: p1.sin_q, c2: p2.cos_q, s2: p2.sin_q }, mounts: [p1, p2] }
     }
 
     /// Kinetic plus potential energy of the arm [J] in state `x`.
     pub fn mechanical_energy(&self, t: f64, x: &StateVec<ROBOT_STATES>) -> f64 {
         let pose = self.pose(x[0], x[1]);
-        self.arm
-            .energy(&pose.trig, Vec2::new(x[2], x[3]), self.payload.mass(t))
+        self.arm.energy(&pose.trig, Vec2::new(x[2], x[3]), self.payload.mass(t))
     }
 
     /// Joint angles `[q1, q2]` [rad] of a state.
@@ -150,10 +125,7 @@ impl Robot {
     pub fn static_forces(&self, m_p: f64, x: [f64; 2]) -> [f64; 2] {
         let pose = self.pose(x[0], x[1]);
         let g = self.arm.gravity_torque(&pose.trig, m_p);
-        [
-            g[0] / pose.mounts[0].moment_arm,
-            g[1] / pose.mounts[1].moment_arm,
-        ]
+        [g[0] / pose.mounts[0].moment_arm, g[1] / pose.mounts[1].moment_arm]
     }
 
     /// Equivalent masses `M_eq,i = M_ii / r_i^2` [kg] seen by each piston at
@@ -224,21 +196,11 @@ impl Robot {
 
 impl Plant<ROBOT_STATES, 2> for Robot {
     #[inline]
-    fn derivatives(
-        &self,
-        t: f64,
-        x: &StateVec<ROBOT_STATES>,
-        u_cmd: &[f64; 2],
-    ) -> StateVec<ROBOT_STATES> {
+    fn derivatives(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> StateVec<ROBOT_STATES> {
         self.evaluate(t, x, u_cmd).0
     }
 
-    fn signals(
-        &self,
-        t: f64,
-        x: &StateVec<ROBOT_STATES>,
-        u_cmd: &[f64; 2],
-    ) -> [CylinderSignals; 2] {
+    fn signals(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> [CylinderSignals; 2] {
         self.evaluate(t, x, u_cmd).1
     }
 
@@ -249,10 +211,7 @@ impl Plant<ROBOT_STATES, 2> for Robot {
     fn state_scales(&self) -> [f64; ROBOT_STATES] {
         let [j1, j2] = &self.joints;
         let (s1, s2) = (j1.actuator.cylinder.stroke, j2.actuator.cylinder.stroke);
-        let (p1, p2) = (
-            j1.actuator.supply.supply_pressure,
-            j2.actuator.supply.supply_pressure,
-        );
+        let (p1, p2) = (j1.actuator.supply.supply_pressure, j2.actuator.supply.supply_pressure);
         // Joint rates: the reference sweep peaks near 1 rad/s.
         [s1, s2, 1.0, 1.0, p1, p1, p2, p2, 1.0, 1.0, 1.0, 1.0]
     }
@@ -271,9 +230,6 @@ impl Plant<ROBOT_STATES, 2> for Robot {
     }
 
     fn strokes(&self) -> [f64; 2] {
-        [
-            self.joints[0].actuator.cylinder.stroke,
-            self.joints[1].actuator.cylinder.stroke,
-        ]
+        [self.joints[0].actuator.cylinder.stroke, self.joints[1].actuator.cylinder.stroke]
     }
 }

@@ -68,11 +68,7 @@ pub struct FlowGains {
 #[inline]
 pub fn signed_sqrt(dp: f64, dp_tr: f64, sqrt_dp_tr: f64) -> f64 {
     let a = dp.abs();
-    if a < dp_tr {
-        dp / sqrt_dp_tr
-    } else {
-        a.sqrt().copysign(dp)
-    }
+    if a < dp_tr { dp / sqrt_dp_tr } else { a.sqrt().copysign(dp) }
 }
 
 impl ValveParams {
@@ -95,11 +91,7 @@ pub struct Valve {
 impl Valve {
     /// Precomputes the constants of `params`.
     pub fn new(params: ValveParams) -> Self {
-        Valve {
-            params,
-            k_v: params.k_v(),
-            sqrt_dp_tr: params.transition_pressure.sqrt(),
-        }
+        Valve { params, k_v: params.k_v(), sqrt_dp_tr: params.transition_pressure.sqrt() }
     }
 
     /// Discharge coefficient `K_v` [m^3/(s sqrt(Pa))].
@@ -158,21 +150,14 @@ mod tests {
                 transition_pressure: BAR,
                 spool: None,
             }),
-            Supply {
-                supply_pressure: 120.0 * BAR,
-                tank_pressure: BAR,
-            },
+            Supply { supply_pressure: 120.0 * BAR, tank_pressure: BAR },
         )
     }
 
     #[test]
     fn zero_opening_gives_zero_flow() {
         let (v, s) = valve();
-        for &(pa, pb) in &[
-            (60.0 * BAR, 60.0 * BAR),
-            (0.0, 130.0 * BAR),
-            (1.0 * BAR, 119.5 * BAR),
-        ] {
+        for &(pa, pb) in &[(60.0 * BAR, 60.0 * BAR), (0.0, 130.0 * BAR), (1.0 * BAR, 119.5 * BAR)] {
             assert_eq!(v.flows(0.0, pa, pb, &s), (0.0, 0.0));
         }
     }
@@ -233,9 +218,6 @@ mod tests {
     #[test]
     fn spool_is_clamped() {
         let (v, s) = valve();
-        assert_eq!(
-            v.flows(3.0, 50.0 * BAR, 50.0 * BAR, &s),
-            v.flows(1.0, 50.0 * BAR, 50.0 * BAR, &s)
-        );
+        assert_eq!(v.flows(3.0, 50.0 * BAR, 50.0 * BAR, &s), v.flows(1.0, 50.0 * BAR, 50.0 * BAR, &s));
     }
 }

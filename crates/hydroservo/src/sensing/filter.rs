@@ -47,18 +47,12 @@ impl Biquad {
         let k = (PI * cutoff / sample_rate).tan();
         let n = 1.0 / (1.0 + SQRT_2 * k + k * k);
         let b0 = k * k * n;
-        Ok(Biquad {
-            b: [b0, 2.0 * b0, b0],
-            a: [2.0 * (k * k - 1.0) * n, (1.0 - SQRT_2 * k + k * k) * n],
-        })
+        Ok(Biquad { b: [b0, 2.0 * b0, b0], a: [2.0 * (k * k - 1.0) * n, (1.0 - SQRT_2 * k + k * k) * n] })
     }
 
     /// The state in which a constant input `x` gives the output `x` (unit DC gain).
     pub fn settled(&self, x: f64) -> BiquadState {
-        BiquadState {
-            z1: x * (1.0 - self.b[0]),
-            z2: x * (self.b[2] - self.a[1]),
-        }
+        BiquadState { z1: x * (1.0 - self.b[0]), z2: x * (self.b[2] - self.a[1]) }
     }
 
     /// Filters one sample.

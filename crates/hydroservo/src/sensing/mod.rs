@@ -109,12 +109,7 @@ impl SensorModel {
             velocity: velocity_filter.settled(s.velocity),
             last_position: s.position,
         });
-        Ok(SensorState {
-            rng: ChaCha8Rng::seed_from_u64(seed),
-            signal_filter,
-            velocity_filter,
-            axes,
-        })
+        Ok(SensorState { rng: ChaCha8Rng::seed_from_u64(seed), signal_filter, velocity_filter, axes })
     }
 
     /// Measurements at one sample, `dt` after the previous one. Allocation-free.
@@ -150,14 +145,12 @@ impl SensorModel {
                         position: xf,
                         velocity: state.velocity_filter.step(&mut f.velocity, v_raw),
                         acceleration: None,
-                        pressure_a: state.signal_filter.step(
-                            &mut f.pressure_a,
-                            s.pressure_a + lab.pressure_noise * noise_a,
-                        ),
-                        pressure_b: state.signal_filter.step(
-                            &mut f.pressure_b,
-                            s.pressure_b + lab.pressure_noise * noise_b,
-                        ),
+                        pressure_a: state
+                            .signal_filter
+                            .step(&mut f.pressure_a, s.pressure_a + lab.pressure_noise * noise_a),
+                        pressure_b: state
+                            .signal_filter
+                            .step(&mut f.pressure_b, s.pressure_b + lab.pressure_noise * noise_b),
                     };
                 }
                 out

@@ -100,13 +100,11 @@ where
     let n = config.intervals();
     let mut records = Vec::with_capacity(n + 1);
     let mut stepper = Stepper::new(config.integrator, plant.state_scales());
-    let mut ctrl_state: [ControllerState; A] =
-        std::array::from_fn(|i| axes[i].controller.initial_state());
+    let mut ctrl_state: [ControllerState; A] = std::array::from_fn(|i| axes[i].controller.initial_state());
     let mut x = x0;
     check_finite(plant, 0.0, &x)?;
     let mut u = [0.0; A];
-    let mut sensor_state =
-        sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed, config.sample_rate)?;
+    let mut sensor_state = sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed, config.sample_rate)?;
     for (i, axis) in axes.iter().enumerate() {
         if axis.controller.needs_acceleration() && !sensors.provides_acceleration() {
             return Err(SimError::invalid(
@@ -133,12 +131,7 @@ where
         let mut axis_records = [AxisRecord::default(); A];
         for i in 0..A {
             let reference = axes[i].reference.sample(t);
-            let input = ControlInput {
-                t,
-                dt,
-                reference,
-                measured: measured[i],
-            };
+            let input = ControlInput { t, dt, reference, measured: measured[i] };
             let (next, out) = axes[i].controller.step(&ctrl_state[i], &input);
             ctrl_state[i] = next;
             u[i] = out.u;
@@ -150,37 +143,22 @@ where
                 control: out,
             };
         }
-        records.push(Record {
-            t,
-            axes: axis_records,
-        });
+        records.push(Record { t, axes: axis_records });
         if k == n {
             break;
         }
         x = stepper.advance(plant, t, t + dt, &x, &u)?;
         check_finite(plant, t + dt, &x)?;
     }
-    Ok(SimOutput {
-        records,
-        final_state: x,
-        evaluations: stepper.evaluations,
-    })
+    Ok(SimOutput { records, final_state: x, evaluations: stepper.evaluations })
 }
 
-fn check_finite<P, const N: usize, const A: usize>(
-    plant: &P,
-    t: f64,
-    x: &StateVec<N>,
-) -> Result<(), SimError>
+fn check_finite<P, const N: usize, const A: usize>(plant: &P, t: f64, x: &StateVec<N>) -> Result<(), SimError>
 where
     P: Plant<N, A>,
 {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(i) => Err(SimError::NonFinite {
-            t_s: t,
-            variable: plant.state_names()[i],
-            value: x[i],
-        }),
+        Some(i) => Err(SimError::NonFinite { t_s: t, variable: plant.state_names()[i], value: x[i] }),
     }
 }

@@ -76,8 +76,7 @@ where
     }
 }
 
-type Dopri5Solver<const N: usize> =
-    ExplicitRungeKutta<Ordinary, DormandPrince, f64, StateVec<N>, 5, 7, 7>;
+type Dopri5Solver<const N: usize> = ExplicitRungeKutta<Ordinary, DormandPrince, f64, StateVec<N>, 5, 7, 7>;
 
 /// Advances a plant's state from sample to sample.
 pub struct Stepper<const N: usize> {
@@ -87,13 +86,8 @@ pub struct Stepper<const N: usize> {
 }
 
 enum Method<const N: usize> {
-    Rk4 {
-        substeps: usize,
-    },
-    Dopri5 {
-        solver: Box<Dopri5Solver<N>>,
-        h: f64,
-    },
+    Rk4 { substeps: usize },
+    Dopri5 { solver: Box<Dopri5Solver<N>>, h: f64 },
 }
 
 impl<const N: usize> Stepper<N> {
@@ -101,24 +95,16 @@ impl<const N: usize> Stepper<N> {
     /// states (for the adaptive method's absolute tolerances).
     pub fn new(integrator: Integrator, scales: [f64; N]) -> Self {
         let method = match integrator {
-            Integrator::Rk4 { substeps } => Method::Rk4 {
-                substeps: substeps.max(1),
-            },
+            Integrator::Rk4 { substeps } => Method::Rk4 { substeps: substeps.max(1) },
             Integrator::Dopri5 { rtol } => {
                 let atol: Vec<f64> = scales.iter().map(|s| rtol * s).collect();
                 let mut solver = Dopri5Solver::<N>::dopri5().rtol(rtol).atol(atol);
                 // The step counter is not reset by `init`; our own limit applies per sample.
                 solver.max_steps = usize::MAX;
-                Method::Dopri5 {
-                    solver: Box::new(solver),
-                    h: 0.0,
-                }
+                Method::Dopri5 { solver: Box::new(solver), h: 0.0 }
             }
         };
-        Stepper {
-            method,
-            evaluations: 0,
-        }
+        Stepper { method, evaluations: 0 }
     }
 
     /// The state at `t1` from `x` at `t0` with commands `u` held.
@@ -148,10 +134,7 @@ impl<const N: usize> Stepper<N> {
                 let span = t1 - t0;
                 // 0 lets the solver choose the first step itself.
                 solver.h0 = if *h > 0.0 { h.min(span) } else { 0.0 };
-                let fail = |t: f64, e: &dyn std::fmt::Debug| SimError::Integrator {
-                    t_s: t,
-                    reason: format!("{e:?}"),
-                };
+                let fail = |t: f64, e: &dyn std::fmt::Debug| SimError::Integrator { t_s: t, reason: format!("{e:?}") };
                 let evals = solver.init(&ode, t0, t1, x).map_err(|e| fail(t0, &e))?;
                 self.evaluations += evals.function;
                 // Landing within this fraction of the interval counts as on the sample.
@@ -178,9 +161,7 @@ impl<const N: usize> Stepper<N> {
                 }
                 Err(SimError::Integrator {
                     t_s: solver.t(),
-                    reason: format!(
-                        "more than {MAX_ADAPTIVE_STEPS_PER_SAMPLE} steps in one sample interval"
-                    ),
+                    reason: format!("more than {MAX_ADAPTIVE_STEPS_PER_SAMPLE} steps in one sample interval"),
                 })
             }
         }

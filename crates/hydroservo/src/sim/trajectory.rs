@@ -45,11 +45,7 @@ pub const END_CLEARANCE: f64 = 0.05;
 impl Reference {
     /// model.md's sweep: end to end and back in `period`, 5 % clear of the stops.
     pub fn sweep(stroke: f64, period: f64) -> Self {
-        Reference::Cosine {
-            centre: 0.5 * stroke,
-            amplitude: (0.5 - END_CLEARANCE) * stroke,
-            period,
-        }
+        Reference::Cosine { centre: 0.5 * stroke, amplitude: (0.5 - END_CLEARANCE) * stroke, period }
     }
 
     /// The reference at time `t`, `None` for [`Reference::None`].
@@ -57,11 +53,7 @@ impl Reference {
     pub fn sample(&self, t: f64) -> Option<RefSample> {
         match *self {
             Reference::None => None,
-            Reference::Cosine {
-                centre,
-                amplitude,
-                period,
-            } => {
+            Reference::Cosine { centre, amplitude, period } => {
                 let w = TAU / period;
                 let (s, c) = (w * t).sin_cos();
                 Some(RefSample {
@@ -78,9 +70,7 @@ impl Reference {
     pub fn range(&self) -> Option<(f64, f64)> {
         match *self {
             Reference::None => None,
-            Reference::Cosine {
-                centre, amplitude, ..
-            } => Some((centre - amplitude.abs(), centre + amplitude.abs())),
+            Reference::Cosine { centre, amplitude, .. } => Some((centre - amplitude.abs(), centre + amplitude.abs())),
         }
     }
 }
@@ -94,11 +84,7 @@ mod tests {
         let r = Reference::sweep(0.25, 3.0);
         let h = 1e-5;
         for &t in &[0.0, 0.4, 1.1, 2.9] {
-            let (a, b, m) = (
-                r.sample(t - h).unwrap(),
-                r.sample(t + h).unwrap(),
-                r.sample(t).unwrap(),
-            );
+            let (a, b, m) = (r.sample(t - h).unwrap(), r.sample(t + h).unwrap(), r.sample(t).unwrap());
             assert!(((b.position - a.position) / (2.0 * h) - m.velocity).abs() < 1e-7);
             assert!(((b.velocity - a.velocity) / (2.0 * h) - m.acceleration).abs() < 1e-6);
             assert!(((b.acceleration - a.acceleration) / (2.0 * h) - m.jerk).abs() < 1e-5);

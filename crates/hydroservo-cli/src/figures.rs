@@ -1,0 +1,195 @@
+//! The figures of the reproduction, built from the runs' columns.
+
+use std::collections::BTreeMap;
+
+use crate::claims::{SCENARIOS, SETTLED, stats_mm};
+use crate::plot::{COLORS, Figure, Line, Panel};
+use crate::run::{RunOutput, Table};
+use crate::scenario::{PlantSpec, Scenario};
+
+/// Width of the windows of the error envelope [s].
+pub const ENVELOPE_WINDOW: f64 = 0.02;
+/// Floor of the log-scale error axes [mm].
+pub const LOG_FLOOR_MM: f64 = 1e-5;
+
+fn column(table: &Table, name: &str) -> Vec<f64> {
+    table.get(name).map(<[f64]>::to_vec).unwrap_or_default()
+}
+
+fn scaled(table: &Table, name: &str, factor: f64) -> Vec<f64> {
+    table.get(name).map(|v| v.iter().map(|x| x * factor).collect()).unwrap_or_default()
+}
+
+/// Max |y| over consecutive windows of `width` [s]: `(window centre, max)`.
+pub fn envelope(t: &[f64], y: &[f64], width: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let mut i = 0;
+    while i < t.len() {
+        let start = t[i];
+        let mut m: f64 = 0.0;
+        let mut j = i;
+        while j < t.len() && t[j] < start + width {
+            if y[j].is_finite() {
+                m = m.max(y[j].abs());
+            }
+            j += 1;
+        }
+        xs.push(0.5 * (start + t[j - 1]));
+        ys.push(m);
+        i = j;
+    }
+    (xs, ys)
+}
+
+/// Payload steps of a scenario as figure marks.
+fn payload_marks(s: &Scenario) -> Vec<(f64, String)> {
+    match &s.plant {
+        PlantSpec::Robot(r) => r.payload.steps.iter().map(|(t, m)| (*t, format!("{m:+} kg payload"))).collect(),
+        PlantSpec::Actuator(_) => Vec::new(),
+    }
+}
+
+/// Tracking error of HSS 1 and HSS 2 in mm against time, like the paper's
+/// figures 2, 3, 4, 6 and 7.
+pub fn error_figure(s: &Scenario, run: &RunOutput) -> Figure {
+    let t = column(&run.table, "t");
+    let marks = payload_marks(s);
+    let panels = (0..s.axes.len())
+        .map(|i| {
+            let rms = stats_mm(run, i, SETTLED)
+                .map_or(String::new(), |(rms, max)| format!(" (RMS {rms:.4} mm, max {max:.4} mm over [1, 12] s)"));
+            Panel {
+                y_label: format!("e, HSS {} [mm]", i + 1),
+                lines: vec![Line {
+                    label: format!("HSS {}{rms}", i + 1),
+                    x: t.clone(),
+                    y: scaled(&run.table, &format!("e{}", i + 1), 1e3),
+                    color: COLORS[i],
+                }],
+                marks: marks.clone(),
+                ..Default::default()
+            }
+        })
+        .collect();
+    Figure { title: format!("{}: tracking error e = x_p - x_d", s.description), x_label: "t [s]".into(), panels }
+}
+
+/// Label of a run in comparison legends.
+fn run_label(id: &str) -> String {
+    match id {
+        "fig2-flpc-sim" => "FLPC, simulation (Fig. 2)",
+        "fig3-flsc-sim" => "FLSC, simulation (Fig. 3)",
+        "fig4-flsc-lab" => "FLSC, laboratory (Fig. 4)",
+        "fig6-aflsc-sim" => "AFLSC, simulation (Fig. 6)",
+        "fig7-aflsc-lab" => "AFLSC, laboratory (Fig. 7)",
+        "linear-sim" => "linear P, simulation",
+        other => other,
+    }
+    .to_string()
+}
+
+/// All controllers' error envelopes per cylinder, log scale.
+pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
+    let panels = (0..2)
+        .map(|i| Panel {
+            y_label: format!("|e|, HSS {} [mm]", i + 1),
+            lines: SCENARIOS
+                .iter()
+                .enumerate()
+                .filter_map(|(k, id)| {
+                    let run = runs.get(*id)?;
+                    let (x, y) = envelope(
+                        &column(&run.table, "t"),
+                        &scaled(&run.table, &format!("e{}", i + 1), 1e3),
+                        ENVELOPE_WINDOW,
+                    );
+                    Some(Line { label: run_label(id), x, y, color: COLORS[k] })
+                })
+                .collect(),
+            log_y: true,
+            log_floor: LOG_FLOOR_MM,
+            marks: Vec::new(),
+        })
+        .collect();
+    Figure {
+        title: format!("Tracking error of every controller: max |e| over {} ms windows", ENVELOPE_WINDOW * 1e3),
+        x_label: "t [s]".into(),
+        panels,
+    }
+}
+
+/// AFLSC's adaptive estimates against time, simulation and laboratory.
+pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
+    let names = [("a^1", "s"), ("a^2", "-"), ("a^3", "m/s")];
+    let panels = names
+        .iter()
+        .enumerate()
+        .map(|(j, (name, unit))| Panel {
+            y_label: format!("{name} [{unit}]"),
+            lines: ["fig6-aflsc-sim", "fig7-aflsc-lab"]
+                .iter()
+                .enumerate()
+                .flat_map(|(k, id)| {
+                    (0..2).filter_map(move |i| {
+                        let run = runs.get(*id)?;
+                        Some(Line {
+                            label: format!("{}, HSS {}", run_label(id), i + 1),
+                            x: column(&run.table, "t"),
+                            y: column(&run.table, &format!("a{}_{}", j + 1, i + 1)),
+                            color: COLORS[2 * k + i],
+                        })
+                    })
+                })
+                .collect(),
+            ..Default::default()
+        })
+        .collect();
+    Figure {
+        title: "AFLSC: adaptive estimates a^ (initial values from paper Eq. 27)".into(),
+        x_label: "t [s]".into(),
+        panels,
+    }
+}
+
+/// The valve command u in the laboratory runs.
+pub fn valve_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
+    let panels = (0..2)
+        .map(|i| Panel {
+            y_label: format!("u, HSS {} [-]", i + 1),
+            lines: ["fig4-flsc-lab", "fig7-aflsc-lab"]
+                .iter()
+                .enumerate()
+                .filter_map(|(k, id)| {
+                    let run = runs.get(*id)?;
+                    Some(Line {
+                        label: run_label(id),
+                        x: column(&run.table, "t"),
+                        y: column(&run.table, &format!("u{}", i + 1)),
+                        color: COLORS[2 + k],
+                    })
+                })
+                .collect(),
+            ..Default::default()
+        })
+        .collect();
+    Figure {
+        title: "Laboratory runs: valve command u (normalised spool command)".into(),
+        x_label: "t [s]".into(),
+        panels,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn envelope_takes_the_max_of_each_window() {
+        let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.001).collect();
+        let y: Vec<f64> = (0..100).map(|k| if k == 37 { -5.0 } else { 1.0 }).collect();
+        let (x, m) = envelope(&t, &y, 0.02);
+        assert_eq!(m.len(), 5);
+        assert_eq!(m, vec![1.0, 5.0, 1.0, 1.0, 1.0]);
+        assert!((x[0] - 0.0095).abs() < 1e-12);
+    }
+}
