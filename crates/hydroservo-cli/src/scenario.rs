@@ -62,315 +62,210 @@ fn bad(key: &str, value: impl std::fmt::Display, allowed: impl std::fmt::Display
 }
 
 // ---------------------------------------------------------------- raw input
+//
+// Every key is an `Option`: absent in the file, filled by `resolve`. The
+// TOML writer leaves out a `None`, so keys that do not apply to a kind are
+// not written either.
 
 /// A scenario file as written: every key optional.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawScenario {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     /// [s]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
     /// [Hz]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sample_rate: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<i64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integrator: Option<RawIntegrator>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plant: Option<RawPlant>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measurement: Option<RawMeasurement>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub metrics: Option<RawMetrics>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hss1: Option<RawAxis>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hss2: Option<RawAxis>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawIntegrator {
     /// "rk4" or "dopri5"
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub substeps: Option<i64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rtol: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawPlant {
     /// "robot" or "actuator"
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub supply_pressure_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tank_pressure_bar: Option<f64>,
     /// actuator: moving mass [kg]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
     /// actuator: constant load [N]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_force: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<RawArm>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub payload_steps: Option<Vec<RawPayloadStep>>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawArm {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l1: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l2: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub m1: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub m2: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lc1: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lc2: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub i1: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub i2: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravity: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub payload: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawPayloadStep {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawMeasurement {
     /// "ideal" or "laboratory"
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position_noise_um: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position_resolution_um: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_noise_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub filter_cutoff_hz: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_filter_cutoff_hz: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawMetrics {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub windows: Option<Vec<RawWindow>>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawWindow {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawAxis {
     /// Piston position at t = 0 [m]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_position: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cylinder: Option<RawCylinder>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub valve: Option<RawValve>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mount: Option<RawMount>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<RawReference>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub control: Option<RawControl>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawCylinder {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub piston_area: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stroke: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dead_volume_a: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dead_volume_b: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bulk_modulus: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub leakage: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub viscous_friction: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coulomb_friction: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coulomb_velocity: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_stop_stiffness: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_stop_damping: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawValve {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rated_flow_lpm: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rated_drop_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transition_pressure_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spool_dynamics: Option<bool>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spool_frequency_hz: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spool_damping: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawMount {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub a: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub b: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phi_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l_min: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawReference {
     /// "sweep" or "none"
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub centre: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawControl {
     /// "open-loop", "linear", "flpc", "flsc" or "aflsc"
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
     // open loop
     /// "constant", "step", "sine", "chirp" or "csv"
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub signal: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub value: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<f64>,
-    #[serde(default, rename = "final", skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "final")]
     pub final_value: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frequency: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phase_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub offset: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub f0: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub f1: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep_time: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
     // linear
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gain_margin: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub k_p: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_feedforward: Option<bool>,
     // feedback linearisation
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poles: Option<Vec<String>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lambda: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gamma: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alpha: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<RawModel>,
 }
 
 /// The controller's own model of its axis (estimates, not the truth).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RawModel {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub piston_area: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stroke: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dead_volume_a: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dead_volume_b: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bulk_modulus: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub leakage: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rated_flow_lpm: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rated_drop_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transition_pressure_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub supply_pressure_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tank_pressure_bar: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub viscous_friction: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_force: Option<f64>,
 }
 
@@ -456,6 +351,68 @@ fn check_in(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Res<f64> {
     if v.is_finite() && v >= lo && v <= hi { Ok(v) } else { Err(bad(key, v, format!("in [{lo}, {hi}] {unit}"))) }
 }
 
+/// A unit at the edge of the scenario file: its name and its size in SI.
+#[derive(Debug, Clone, Copy)]
+struct Unit(&'static str, f64);
+
+/// An SI unit, by name.
+const fn si(name: &'static str) -> Unit {
+    Unit(name, 1.0)
+}
+
+const IN_BAR: Unit = Unit("bar", BAR);
+const IN_LPM: Unit = Unit("L/min", LITRE_PER_MINUTE);
+const IN_UM: Unit = Unit("um", UM);
+
+/// The keys of one table, `prefix.name`: each takes its value from the file
+/// or its default (given in SI), checks it in the file's unit, returns SI.
+struct Keys<'a>(&'a str);
+
+impl Keys<'_> {
+    fn key(&self, name: &str) -> String {
+        format!("{}.{name}", self.0)
+    }
+
+    fn positive(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
+        check_positive(&self.key(name), take(slot, default / unit.1), unit.0).map(|v| v * unit.1)
+    }
+
+    fn non_negative(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
+        check_non_negative(&self.key(name), take(slot, default / unit.1), unit.0).map(|v| v * unit.1)
+    }
+
+    fn finite(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
+        check_finite(&self.key(name), take(slot, default / unit.1), unit.0).map(|v| v * unit.1)
+    }
+
+    /// Supply and tank pressures (`supply_pressure_bar`, `tank_pressure_bar`).
+    fn supply(&self, supply: &mut Option<f64>, tank: &mut Option<f64>, d: &Supply) -> Res<Supply> {
+        let ps = self.positive("supply_pressure_bar", supply, d.supply_pressure, IN_BAR)?;
+        let pt = self.non_negative("tank_pressure_bar", tank, d.tank_pressure, IN_BAR)?;
+        if ps <= pt {
+            return Err(bad(
+                &self.key("supply_pressure_bar"),
+                ps / BAR,
+                format!("> {} = {} bar", self.key("tank_pressure_bar"), pt / BAR),
+            ));
+        }
+        Ok(Supply { supply_pressure: ps, tank_pressure: pt })
+    }
+
+    /// The cylinder keys shared by `[hssN.cylinder]` and `[hssN.control.model]`.
+    fn cylinder(&self, slots: [&mut Option<f64>; 6], d: &CylinderParams) -> Res<CylinderParams> {
+        let [area, stroke, va, vb, beta, leak] = slots;
+        Ok(CylinderParams {
+            piston_area: self.positive("piston_area", area, d.piston_area, si("m^2"))?,
+            stroke: self.positive("stroke", stroke, d.stroke, si("m"))?,
+            dead_volume_a: self.positive("dead_volume_a", va, d.dead_volume_a, si("m^3"))?,
+            dead_volume_b: self.positive("dead_volume_b", vb, d.dead_volume_b, si("m^3"))?,
+            bulk_modulus: self.positive("bulk_modulus", beta, d.bulk_modulus, si("Pa"))?,
+            leakage: self.non_negative("leakage", leak, d.leakage, si("m^3/(s Pa)"))?,
+        })
+    }
+}
+
 /// Rejects the keys of `table` that `kind` does not take.
 fn only_keys<T: Serialize>(key: &str, kind: &str, raw: &T, allowed: &[&str]) -> Res<()> {
     let table = toml::Table::try_from(raw).map_err(|e| InputError(format!("{key}: {e}")))?;
@@ -502,7 +459,11 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
     if n_axes == 1 && raw.hss2.is_some() {
         return Err(InputError("hss2: the actuator plant has one cylinder, hss1; remove the [hss2] section".into()));
     }
-    let supply = resolve_supply(plant_raw)?;
+    let supply = Keys("plant").supply(
+        &mut plant_raw.supply_pressure_bar,
+        &mut plant_raw.tank_pressure_bar,
+        &reference::supply(),
+    )?;
 
     let mut axes_raw: Vec<RawAxis> = Vec::new();
     for i in 0..n_axes {
@@ -627,88 +588,53 @@ fn resolve_integrator(r: &mut RawIntegrator) -> Res<Integrator> {
     }
 }
 
-fn resolve_supply(p: &mut RawPlant) -> Res<Supply> {
-    let d = reference::supply();
-    let ps =
-        check_positive("plant.supply_pressure_bar", take(&mut p.supply_pressure_bar, d.supply_pressure / BAR), "bar")?;
-    let pt =
-        check_non_negative("plant.tank_pressure_bar", take(&mut p.tank_pressure_bar, d.tank_pressure / BAR), "bar")?;
-    if ps <= pt {
-        return Err(bad("plant.supply_pressure_bar", ps, format!("> plant.tank_pressure_bar = {pt} bar")));
-    }
-    Ok(Supply { supply_pressure: ps * BAR, tank_pressure: pt * BAR })
-}
-
 fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res<Actuator> {
     let d = reference::actuator(i);
     let c = a.cylinder.get_or_insert_with(Default::default);
-    let k = |f: &str| format!("{key}.cylinder.{f}");
-    let cylinder = CylinderParams {
-        piston_area: check_positive(&k("piston_area"), take(&mut c.piston_area, d.cylinder.piston_area), "m^2")?,
-        stroke: check_positive(&k("stroke"), take(&mut c.stroke, d.cylinder.stroke), "m")?,
-        dead_volume_a: check_positive(
-            &k("dead_volume_a"),
-            take(&mut c.dead_volume_a, d.cylinder.dead_volume_a),
-            "m^3",
-        )?,
-        dead_volume_b: check_positive(
-            &k("dead_volume_b"),
-            take(&mut c.dead_volume_b, d.cylinder.dead_volume_b),
-            "m^3",
-        )?,
-        bulk_modulus: check_positive(&k("bulk_modulus"), take(&mut c.bulk_modulus, d.cylinder.bulk_modulus), "Pa")?,
-        leakage: check_non_negative(&k("leakage"), take(&mut c.leakage, d.cylinder.leakage), "m^3/(s Pa)")?,
-    };
+    let key_cylinder = format!("{key}.cylinder");
+    let k = Keys(&key_cylinder);
+    let slots = [
+        &mut c.piston_area,
+        &mut c.stroke,
+        &mut c.dead_volume_a,
+        &mut c.dead_volume_b,
+        &mut c.bulk_modulus,
+        &mut c.leakage,
+    ];
+    let cylinder = k.cylinder(slots, &d.cylinder)?;
     let friction = FrictionParams {
-        viscous: check_non_negative(
-            &k("viscous_friction"),
-            take(&mut c.viscous_friction, d.friction.viscous),
-            "N s/m",
-        )?,
-        coulomb: check_non_negative(&k("coulomb_friction"), take(&mut c.coulomb_friction, d.friction.coulomb), "N")?,
-        coulomb_velocity: check_positive(
-            &k("coulomb_velocity"),
-            take(&mut c.coulomb_velocity, d.friction.coulomb_velocity),
-            "m/s",
+        viscous: k.non_negative("viscous_friction", &mut c.viscous_friction, d.friction.viscous, si("N s/m"))?,
+        coulomb: k.non_negative("coulomb_friction", &mut c.coulomb_friction, d.friction.coulomb, si("N"))?,
+        coulomb_velocity: k.positive(
+            "coulomb_velocity",
+            &mut c.coulomb_velocity,
+            d.friction.coulomb_velocity,
+            si("m/s"),
         )?,
     };
     let end_stop = EndStopParams {
-        stiffness: check_positive(
-            &k("end_stop_stiffness"),
-            take(&mut c.end_stop_stiffness, d.end_stop.stiffness),
-            "N/m",
-        )?,
-        damping: check_non_negative(
-            &k("end_stop_damping"),
-            take(&mut c.end_stop_damping, d.end_stop.damping),
-            "N s/m",
-        )?,
+        stiffness: k.positive("end_stop_stiffness", &mut c.end_stop_stiffness, d.end_stop.stiffness, si("N/m"))?,
+        damping: k.non_negative("end_stop_damping", &mut c.end_stop_damping, d.end_stop.damping, si("N s/m"))?,
     };
     let v = a.valve.get_or_insert_with(Default::default);
-    let k = |f: &str| format!("{key}.valve.{f}");
+    let key_valve = format!("{key}.valve");
+    let k = Keys(&key_valve);
     let dv = d.valve.params;
-    let spool_default = reference::lab_spool();
+    let spool = reference::lab_spool();
     let dynamics = take(&mut v.spool_dynamics, false);
-    let spool_hz = check_positive(
-        &k("spool_frequency_hz"),
-        take(&mut v.spool_frequency_hz, spool_default.natural_frequency / TAU),
-        "Hz",
-    )?;
-    let spool_damping = check_positive(&k("spool_damping"), take(&mut v.spool_damping, spool_default.damping), "")?;
+    let spool_frequency =
+        k.positive("spool_frequency_hz", &mut v.spool_frequency_hz, spool.natural_frequency, Unit("Hz", TAU))?;
+    let spool_damping = k.positive("spool_damping", &mut v.spool_damping, spool.damping, si(""))?;
     let valve = ValveParams {
-        rated_flow: check_positive(
-            &k("rated_flow_lpm"),
-            take(&mut v.rated_flow_lpm, dv.rated_flow / LITRE_PER_MINUTE),
-            "L/min",
-        )? * LITRE_PER_MINUTE,
-        rated_drop: check_positive(&k("rated_drop_bar"), take(&mut v.rated_drop_bar, dv.rated_drop / BAR), "bar")?
-            * BAR,
-        transition_pressure: check_positive(
-            &k("transition_pressure_bar"),
-            take(&mut v.transition_pressure_bar, dv.transition_pressure / BAR),
-            "bar",
-        )? * BAR,
-        spool: dynamics.then_some(SpoolParams { natural_frequency: TAU * spool_hz, damping: spool_damping }),
+        rated_flow: k.positive("rated_flow_lpm", &mut v.rated_flow_lpm, dv.rated_flow, IN_LPM)?,
+        rated_drop: k.positive("rated_drop_bar", &mut v.rated_drop_bar, dv.rated_drop, IN_BAR)?,
+        transition_pressure: k.positive(
+            "transition_pressure_bar",
+            &mut v.transition_pressure_bar,
+            dv.transition_pressure,
+            IN_BAR,
+        )?,
+        spool: dynamics.then_some(SpoolParams { natural_frequency: spool_frequency, damping: spool_damping }),
     };
     Ok(Actuator { cylinder, valve: Valve::new(valve), supply, friction, end_stop })
 }
@@ -783,22 +709,16 @@ fn resolve_measurement(m: &mut RawMeasurement, sample_rate: f64) -> Res<SensorMo
             ))
         }
     };
+    let k = Keys("measurement");
     Ok(SensorModel::Laboratory(LabSensors {
-        position_noise: check_non_negative(
-            "measurement.position_noise_um",
-            take(&mut m.position_noise_um, d.position_noise / UM),
-            "um",
-        )? * UM,
-        position_resolution: check_non_negative(
-            "measurement.position_resolution_um",
-            take(&mut m.position_resolution_um, d.position_resolution / UM),
-            "um",
-        )? * UM,
-        pressure_noise: check_non_negative(
-            "measurement.pressure_noise_bar",
-            take(&mut m.pressure_noise_bar, d.pressure_noise / BAR),
-            "bar",
-        )? * BAR,
+        position_noise: k.non_negative("position_noise_um", &mut m.position_noise_um, d.position_noise, IN_UM)?,
+        position_resolution: k.non_negative(
+            "position_resolution_um",
+            &mut m.position_resolution_um,
+            d.position_resolution,
+            IN_UM,
+        )?,
+        pressure_noise: k.non_negative("pressure_noise_bar", &mut m.pressure_noise_bar, d.pressure_noise, IN_BAR)?,
         filter_cutoff: cutoff("measurement.filter_cutoff_hz", take(&mut m.filter_cutoff_hz, d.filter_cutoff))?,
         velocity_filter_cutoff: cutoff(
             "measurement.velocity_filter_cutoff_hz",
@@ -906,7 +826,7 @@ fn resolve_flpc(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec<D
         derived("k_p", gains[2], "1/s^3"),
         derived("M^_eq", model.mass, "kg"),
         derived("B^_t", model.viscous, "N s/m"),
-        derived("beta^", model.bulk_modulus, "Pa"),
+        derived("beta^", model.cylinder.bulk_modulus, "Pa"),
     ];
     Ok((Controller::Flpc(Flpc::new(model, gains)), derived))
 }
@@ -1051,7 +971,7 @@ fn resolve_linear(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec
     let key = &ctx.key;
     only_keys(key, "control kind \"linear\"", c, &["kind", "gain_margin", "k_p", "velocity_feedforward", "model"])?;
     let model = resolve_model(&format!("{key}.model"), c.model.get_or_insert_with(Default::default), &ctx.model)?;
-    let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
+    let lin = LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke);
     let k_p = match (c.k_p, c.gain_margin) {
         (Some(_), Some(_)) => {
             return Err(InputError(format!("{key}: give either k_p or gain_margin, not both")));
@@ -1079,47 +999,32 @@ fn resolve_linear(c: &mut RawControl, ctx: &AxisContext) -> Res<(Controller, Vec
 
 /// The controller's model: the nominal plant values unless overridden.
 fn resolve_model(key: &str, m: &mut RawModel, nominal: &AxisModel) -> Res<AxisModel> {
-    let k = |f: &str| format!("{key}.{f}");
+    let k = Keys(key);
     // The nominal valve coefficient is reported as the rated flow at 35 bar.
-    let rated_drop = check_positive(&k("rated_drop_bar"), take(&mut m.rated_drop_bar, 35.0), "bar")? * BAR;
-    let rated_flow = nominal.valve_coefficient * rated_drop.sqrt() / LITRE_PER_MINUTE;
+    let rated_drop = k.positive("rated_drop_bar", &mut m.rated_drop_bar, 35.0 * BAR, IN_BAR)?;
     let rated_flow =
-        check_positive(&k("rated_flow_lpm"), take(&mut m.rated_flow_lpm, rated_flow), "L/min")? * LITRE_PER_MINUTE;
-    let supply = check_positive(
-        &k("supply_pressure_bar"),
-        take(&mut m.supply_pressure_bar, nominal.supply_pressure / BAR),
-        "bar",
-    )? * BAR;
-    let tank = check_non_negative(
-        &k("tank_pressure_bar"),
-        take(&mut m.tank_pressure_bar, nominal.tank_pressure / BAR),
-        "bar",
-    )? * BAR;
-    if supply <= tank {
-        return Err(bad(
-            &k("supply_pressure_bar"),
-            supply / BAR,
-            format!("> {} = {} bar", k("tank_pressure_bar"), tank / BAR),
-        ));
-    }
+        k.positive("rated_flow_lpm", &mut m.rated_flow_lpm, nominal.valve_coefficient * rated_drop.sqrt(), IN_LPM)?;
+    let slots = [
+        &mut m.piston_area,
+        &mut m.stroke,
+        &mut m.dead_volume_a,
+        &mut m.dead_volume_b,
+        &mut m.bulk_modulus,
+        &mut m.leakage,
+    ];
     Ok(AxisModel {
-        piston_area: check_positive(&k("piston_area"), take(&mut m.piston_area, nominal.piston_area), "m^2")?,
-        stroke: check_positive(&k("stroke"), take(&mut m.stroke, nominal.stroke), "m")?,
-        dead_volume_a: check_positive(&k("dead_volume_a"), take(&mut m.dead_volume_a, nominal.dead_volume_a), "m^3")?,
-        dead_volume_b: check_positive(&k("dead_volume_b"), take(&mut m.dead_volume_b, nominal.dead_volume_b), "m^3")?,
-        bulk_modulus: check_positive(&k("bulk_modulus"), take(&mut m.bulk_modulus, nominal.bulk_modulus), "Pa")?,
-        leakage: check_non_negative(&k("leakage"), take(&mut m.leakage, nominal.leakage), "m^3/(s Pa)")?,
+        cylinder: k.cylinder(slots, &nominal.cylinder)?,
         valve_coefficient: rated_flow / rated_drop.sqrt(),
-        transition_pressure: check_positive(
-            &k("transition_pressure_bar"),
-            take(&mut m.transition_pressure_bar, nominal.transition_pressure / BAR),
-            "bar",
-        )? * BAR,
-        supply_pressure: supply,
-        tank_pressure: tank,
-        mass: check_positive(&k("mass"), take(&mut m.mass, nominal.mass), "kg")?,
-        viscous: check_non_negative(&k("viscous_friction"), take(&mut m.viscous_friction, nominal.viscous), "N s/m")?,
-        load_force: check_finite(&k("load_force"), take(&mut m.load_force, nominal.load_force), "N")?,
+        transition_pressure: k.positive(
+            "transition_pressure_bar",
+            &mut m.transition_pressure_bar,
+            nominal.transition_pressure,
+            IN_BAR,
+        )?,
+        supply: k.supply(&mut m.supply_pressure_bar, &mut m.tank_pressure_bar, &nominal.supply)?,
+        mass: k.positive("mass", &mut m.mass, nominal.mass, si("kg"))?,
+        viscous: k.non_negative("viscous_friction", &mut m.viscous_friction, nominal.viscous, si("N s/m"))?,
+        load_force: k.finite("load_force", &mut m.load_force, nominal.load_force, si("N"))?,
     })
 }
 

@@ -31,7 +31,7 @@ fn plant(c: &mut Criterion) {
 
 fn controllers(c: &mut Criterion) {
     let model = reference::robot().axis_models()[0];
-    let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
+    let lin = LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke);
     let law = FlscLaw { model, gains: [40.0, 800.0], lambda: 1e-8 };
     let laws = [
         Controller::Linear(LinearGains { k_p: lin.gain_for_margin(2.0), k_ff: lin.feedforward_gain() }),

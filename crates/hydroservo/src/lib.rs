@@ -13,10 +13,10 @@
 //! // linear baseline (gain margin 2 at mid stroke, velocity feed-forward).
 //! let robot = reference::robot();
 //! let axes = robot.axis_models().map(|model| {
-//!     let lin = LinearisedAxis::at(&model, 0.5 * model.stroke);
+//!     let lin = LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke);
 //!     Axis {
 //!         controller: Controller::Linear(LinearGains { k_p: lin.gain_for_margin(2.0), k_ff: lin.feedforward_gain() }),
-//!         reference: Reference::sweep(model.stroke, reference::SWEEP_PERIOD),
+//!         reference: Reference::sweep(model.cylinder.stroke, reference::SWEEP_PERIOD),
 //!     }
 //! });
 //! let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);

@@ -137,7 +137,7 @@ fn aflsc_without_adaptation_is_flsc() {
             } else {
                 Controller::Flsc(Flsc::new(law))
             };
-            Axis { controller, reference: Reference::sweep(models[i].stroke, 3.0) }
+            Axis { controller, reference: Reference::sweep(models[i].cylinder.stroke, 3.0) }
         });
         let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);
         let x0 = robot.rest_state(0.0, &start).unwrap();
@@ -177,7 +177,7 @@ fn aflsc_adapts_a3_to_an_unmodelled_load() {
     let adapted = run(1000.0);
     let last = |o: &hydroservo::sim::closed_loop::SimOutput<6, 1>| o.records.last().unwrap().axes[0];
     assert!(
-        last(&adapted).control.a_hat[2] > 0.5 * LOAD * 1e-8 / model.piston_area,
+        last(&adapted).control.a_hat[2] > 0.5 * LOAD * 1e-8 / model.cylinder.piston_area,
         "a3 = {}",
         last(&adapted).control.a_hat[2]
     );

@@ -1,8 +1,11 @@
 //! The inner loop allocates nothing: controller steps, sensor samples and
 //! the closed loop's per-sample work, counted by a global allocator.
+//!
+//! Allocations are counted per thread, so that the test harness's own
+//! threads do not count.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
@@ -18,11 +21,14 @@ use hydroservo::sim::trajectory::{RefSample, Reference};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // A const-initialised thread-local without destructor: no allocation here.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -34,7 +40,7 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations() -> usize {
-    ALLOCATIONS.load(Ordering::SeqCst)
+    ALLOCATIONS.with(Cell::get)
 }
 
 fn axes(kind: usize) -> [Axis; 2] {
@@ -47,13 +53,18 @@ fn axes(kind: usize) -> [Axis; 2] {
             2 => Controller::Flsc(Flsc::new(law)),
             _ => Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
         };
-        Axis { controller, reference: Reference::sweep(models[i].stroke, 3.0) }
+        Axis { controller, reference: Reference::sweep(models[i].cylinder.stroke, 3.0) }
     })
 }
 
-/// The tests share the counter, so they run as one.
 #[test]
 fn inner_loop_allocates_nothing() {
+    // The counter sees this thread's allocations.
+    let before = allocations();
+    let boxed = std::hint::black_box(Box::new([0u8; 64]));
+    assert_eq!(allocations(), before + 1);
+    drop(boxed);
+
     // One controller step, for every law.
     let input = ControlInput {
         t: 0.3,

@@ -71,8 +71,8 @@ impl Flpc {
     /// FLPC for `model` with gains `[k_a, k_v, k_p]` and `K^ = 0`.
     pub fn new(model: AxisModel, gains: [f64; 3]) -> Self {
         let mut f = Flpc { model, gains, k_hat: 0.0, lgh_floor: 0.0 };
-        let mid_p = 0.5 * (model.supply_pressure + model.tank_pressure);
-        let nominal = f.lie_derivatives(0.5 * model.stroke, 0.0, mid_p, mid_p, true).lg_h;
+        let mid_p = 0.5 * (model.supply.supply_pressure + model.supply.tank_pressure);
+        let nominal = f.lie_derivatives(0.5 * model.cylinder.stroke, 0.0, mid_p, mid_p, true).lg_h;
         f.lgh_floor = LGH_FLOOR_FRACTION * nominal;
         f
     }
@@ -81,14 +81,13 @@ impl Flpc {
     /// `extending` (`u >= 0`) or not.
     pub fn lie_derivatives(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, extending: bool) -> LieDerivatives {
         let m = &self.model;
-        let x = x_p.clamp(0.0, m.stroke);
-        let v_a = m.dead_volume_a + m.piston_area * x;
-        let v_b = m.dead_volume_b + m.piston_area * (m.stroke - x);
-        let ba = m.bulk_modulus * m.piston_area;
+        let c = &m.cylinder;
+        let (v_a, v_b) = c.volumes(x_p.clamp(0.0, c.stroke));
+        let ba = c.bulk_modulus * c.piston_area;
         let p_l = p_a - p_b;
-        let lf_h = -ba * (1.0 / v_a + 1.0 / v_b) * (m.piston_area * v + m.leakage * p_l);
+        let lf_h = -ba * (1.0 / v_a + 1.0 / v_b) * (c.piston_area * v + c.leakage * p_l);
         let (dp_tr, sq) = (m.transition_pressure, m.transition_pressure.sqrt());
-        let (ps, pt) = (m.supply_pressure, m.tank_pressure);
+        let (ps, pt) = (m.supply.supply_pressure, m.supply.tank_pressure);
         let (h, i) = if extending {
             (signed_sqrt(ps - p_a, dp_tr, sq), signed_sqrt(p_b - pt, dp_tr, sq))
         } else {

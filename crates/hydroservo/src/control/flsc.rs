@@ -47,17 +47,23 @@ pub struct FlscInput {
     pub load_pressure: f64,
 }
 
+impl From<&crate::control::Measurement> for FlscInput {
+    fn from(m: &crate::control::Measurement) -> Self {
+        FlscInput { position: m.position, velocity: m.velocity, load_pressure: m.pressure_a - m.pressure_b }
+    }
+}
+
 impl FlscLaw {
     /// The nominal estimates `[a1, a2, a3]` of Eq. 27, with `p_L` in `a3` the
     /// static load pressure `F_L / A_p`.
     pub fn nominal_estimates(&self) -> [f64; 3] {
         let m = &self.model;
-        let a = m.piston_area;
+        let a = m.cylinder.piston_area;
         let p_l = m.load_force / a;
         [
             m.mass * self.lambda / a,
             (m.viscous * self.lambda + a) / a,
-            (m.load_force * self.lambda + m.leakage * p_l) / a,
+            (m.load_force * self.lambda + m.cylinder.leakage * p_l) / a,
         ]
     }
 
@@ -77,9 +83,9 @@ impl FlscLaw {
         let m = &self.model;
         let nu = a_hat[0] * w[0] + a_hat[1] * w[1] + a_hat[2] * w[2];
         let demand = nu - self.lambda * load_pressure;
-        let span = m.supply_pressure - m.tank_pressure;
+        let span = m.supply.supply_pressure - m.supply.tank_pressure;
         let radicand = (span - sign_nonneg(demand) * load_pressure).max(RADICAND_FLOOR_FRACTION * span);
-        let u = std::f64::consts::SQRT_2 * m.piston_area * demand / (m.valve_coefficient * radicand.sqrt());
+        let u = std::f64::consts::SQRT_2 * m.cylinder.piston_area * demand / (m.valve_coefficient * radicand.sqrt());
         (u.clamp(-1.0, 1.0), nu)
     }
 }

@@ -60,15 +60,16 @@ pub struct LinearisedAxis {
 impl LinearisedAxis {
     /// The model's axis linearised at the valve null and piston position `x_p`.
     pub fn at(model: &AxisModel, x_p: f64) -> Self {
-        let v_a = model.dead_volume_a + model.piston_area * x_p;
-        let v_b = model.dead_volume_b + model.piston_area * (model.stroke - x_p);
+        let c = &model.cylinder;
+        let (v_a, v_b) = c.volumes(x_p);
+        let span = model.supply.supply_pressure - model.supply.tank_pressure;
         LinearisedAxis {
-            area: model.piston_area,
+            area: c.piston_area,
             mass: model.mass,
             viscous: model.viscous,
-            flow_gain: model.valve_coefficient * (0.5 * (model.supply_pressure - model.tank_pressure)).sqrt(),
-            flow_pressure: model.leakage,
-            compliance: model.bulk_modulus * (1.0 / v_a + 1.0 / v_b),
+            flow_gain: model.valve_coefficient * (0.5 * span).sqrt(),
+            flow_pressure: c.leakage,
+            compliance: c.bulk_modulus * (1.0 / v_a + 1.0 / v_b),
         }
     }
 

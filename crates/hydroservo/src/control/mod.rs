@@ -13,6 +13,8 @@ pub mod poles;
 pub mod signal;
 
 use crate::plant::actuator::Actuator;
+use crate::plant::cylinder::CylinderParams;
+use crate::plant::valve::Supply;
 use crate::sim::trajectory::RefSample;
 use aflsc::Aflsc;
 use flpc::{Flpc, FlpcInput};
@@ -67,28 +69,17 @@ pub struct ControlOutput {
 }
 
 /// The controller's own model of one axis: its estimates, not the truth.
+/// A copy made when the controller is designed; nothing links it to the plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisModel {
-    /// Piston area A_p [m^2].
-    pub piston_area: f64,
-    /// Stroke S [m].
-    pub stroke: f64,
-    /// Dead volume V_A0 [m^3].
-    pub dead_volume_a: f64,
-    /// Dead volume V_B0 [m^3].
-    pub dead_volume_b: f64,
-    /// Bulk modulus beta [Pa].
-    pub bulk_modulus: f64,
-    /// Leakage C_L [m^3/(s Pa)].
-    pub leakage: f64,
+    /// Cylinder geometry, bulk modulus and leakage, as the controller believes them.
+    pub cylinder: CylinderParams,
     /// Valve coefficient K_v [m^3/(s sqrt(Pa))].
     pub valve_coefficient: f64,
     /// Laminar transition pressure of the valve dp_tr [Pa].
     pub transition_pressure: f64,
-    /// Supply pressure p_S [Pa].
-    pub supply_pressure: f64,
-    /// Tank pressure p_T [Pa].
-    pub tank_pressure: f64,
+    /// Supply and tank pressures.
+    pub supply: Supply,
     /// Equivalent moving mass M^_eq [kg].
     pub mass: f64,
     /// Viscous friction B^_t [N s/m].
@@ -100,18 +91,11 @@ pub struct AxisModel {
 impl AxisModel {
     /// The nominal model of `actuator` with mass and load estimates.
     pub fn nominal(actuator: &Actuator, mass: f64, load_force: f64) -> Self {
-        let c = &actuator.cylinder;
         AxisModel {
-            piston_area: c.piston_area,
-            stroke: c.stroke,
-            dead_volume_a: c.dead_volume_a,
-            dead_volume_b: c.dead_volume_b,
-            bulk_modulus: c.bulk_modulus,
-            leakage: c.leakage,
+            cylinder: actuator.cylinder,
             valve_coefficient: actuator.valve.k_v(),
             transition_pressure: actuator.valve.params.transition_pressure,
-            supply_pressure: actuator.supply.supply_pressure,
-            tank_pressure: actuator.supply.tank_pressure,
+            supply: actuator.supply,
             mass,
             viscous: actuator.friction.viscous,
             load_force,
@@ -199,21 +183,13 @@ impl Controller {
                 ControlOutput { u, nu, a_hat: [0.0; 3] }
             }
             Controller::Flsc(f) => {
-                let meas = FlscInput {
-                    position: m.position,
-                    velocity: m.velocity,
-                    load_pressure: m.pressure_a - m.pressure_b,
-                };
+                let meas = FlscInput::from(m);
                 let (w, _) = f.law.regressor(&meas, &r);
                 let (u, nu) = f.law.command(&f.a_hat, &w, meas.load_pressure);
                 ControlOutput { u, nu, a_hat: f.a_hat }
             }
             Controller::Aflsc(f) => {
-                let meas = FlscInput {
-                    position: m.position,
-                    velocity: m.velocity,
-                    load_pressure: m.pressure_a - m.pressure_b,
-                };
+                let meas = FlscInput::from(m);
                 let (w, e) = f.law.regressor(&meas, &r);
                 for j in 0..3 {
                     next.integral[j] += e * w[j] * input.dt;
