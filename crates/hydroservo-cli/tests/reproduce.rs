@@ -124,3 +124,20 @@ fn bad_reproduce_arguments_exit_2() {
     assert!(stderr(&o).contains("exists and is not a directory"), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
 }
+
+#[test]
+fn reproduce_is_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for (name, jobs) in [("a", "1"), ("b", "2")] {
+        let out = dir.path().join(name);
+        let o = hydroservo(&["reproduce", "--quiet", "--jobs", jobs, "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stdout(&o).is_empty(), "--quiet prints nothing");
+        outputs.push(out);
+    }
+    for f in ["claims.json", "report.html", "fig7-aflsc-lab/trajectory.csv", "fig4-flsc-lab/metrics.json"] {
+        let (a, b) = (std::fs::read(outputs[0].join(f)).unwrap(), std::fs::read(outputs[1].join(f)).unwrap());
+        assert!(a == b, "{f} differs between two runs");
+    }
+}

@@ -120,3 +120,54 @@ impl LinearGains {
         (self.k_p * (reference_position - position) + self.k_ff * reference_velocity).clamp(-1.0, 1.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference;
+
+    fn hss1() -> LinearisedAxis {
+        let model = reference::robot().axis_models()[0];
+        LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke)
+    }
+
+    #[test]
+    fn hand_computed_gain_for_hss1() {
+        // Mid stroke: V_A = V_B = 5e-5 + 2e-3 * 0.125 = 3e-4 m^3, k = 1e9 * 2 / 3e-4.
+        let k = 1.0e9 * 2.0 / 3.0e-4;
+        let k_q = (40.0 / 60_000.0) / (35.0e5f64).sqrt() * (0.5 * 119.0e5f64).sqrt();
+        let (b, m, a, k_ce) = (2000.0, hss1().mass, 2.0e-3, 1.0e-13);
+        let w2 = k * (a * a + b * k_ce) / m;
+        let k_p = (b + m * k * k_ce) * w2 / (2.0 * a * k * k_q);
+        let lin = hss1();
+        assert!((lin.compliance - k).abs() < 1e-9 * k);
+        assert!((lin.flow_gain - k_q).abs() < 1e-12 * k_q);
+        assert!((lin.gain_for_margin(2.0) - k_p).abs() < 1e-9 * k_p, "{} vs {k_p}", lin.gain_for_margin(2.0));
+        // About 4.2 /m: the conservative gain of the paper's premise.
+        assert!((4.0..4.3).contains(&k_p), "{k_p}");
+        assert!((lin.feedforward_gain() - a / k_q).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_frequency_response_has_the_stated_gain_margin() {
+        // Find the phase crossover (-180 deg) of K_p G(jw) by bisection and
+        // read the gain there: it must be 1 / GM.
+        let lin = hss1();
+        let k_p = lin.gain_for_margin(2.0);
+        let phase = |w: f64| {
+            let (re, im) = lin.response(w);
+            im.atan2(re) // in (-pi, pi]; the integrator starts at -pi/2
+        };
+        let (mut lo, mut hi) = (0.5 * lin.natural_frequency(), 2.0 * lin.natural_frequency());
+        // Below the crossover the phase is in (-pi, -pi/2), above it has wrapped to (0, pi).
+        assert!(phase(lo) < 0.0 && phase(hi) > 0.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if phase(mid) < 0.0 { lo = mid } else { hi = mid }
+        }
+        let (re, im) = lin.response(lo);
+        let gain = k_p * (re * re + im * im).sqrt();
+        assert!((gain - 0.5).abs() < 1e-6, "loop gain at the phase crossover {gain}");
+        assert!((lo - lin.natural_frequency()).abs() < 1e-6 * lo);
+    }
+}
