@@ -242,8 +242,10 @@ where
         let color = l.color;
         let points =
             l.x.iter().zip(&l.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, y.max(floor)));
+        // Width 1: plotters joins wider polylines with miters, which spike at
+        // the sharp reversals of a chattering signal.
         chart
-            .draw_series(LineSeries::new(points, color.stroke_width(2)))?
+            .draw_series(LineSeries::new(points, color.stroke_width(1)))?
             .label(l.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3)));
     }
