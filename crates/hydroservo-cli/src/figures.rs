@@ -65,6 +65,7 @@ pub fn error_figure(s: &Scenario, run: &RunOutput) -> Figure {
                     x: t.clone(),
                     y: scaled(&run.table, &format!("e{}", i + 1), 1e3),
                     color: COLORS[i],
+                    width: 1,
                 }],
                 marks: marks.clone(),
                 ..Default::default()
@@ -103,7 +104,7 @@ pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                         &scaled(&run.table, &format!("e{}", i + 1), 1e3),
                         ENVELOPE_WINDOW,
                     );
-                    Some(Line { label: run_label(id), x, y, color: COLORS[k] })
+                    Some(Line { label: run_label(id), x, y, color: COLORS[k], width: 2 })
                 })
                 .collect(),
             log_y: true,
@@ -137,6 +138,7 @@ pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                             x: column(&run.table, "t"),
                             y: column(&run.table, &format!("a{}_{}", j + 1, i + 1)),
                             color: COLORS[2 * k + i],
+                            width: 2,
                         })
                     })
                 })
@@ -166,6 +168,7 @@ pub fn valve_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                         x: column(&run.table, "t"),
                         y: column(&run.table, &format!("u{}", i + 1)),
                         color: COLORS[2 + k],
+                        width: 1,
                     })
                 })
                 .collect(),

@@ -41,6 +41,9 @@ pub struct Line {
     pub y: Vec<f64>,
     /// Colour.
     pub color: RGBColor,
+    /// Stroke width [px]. Keep 1 for raw, chattering signals: plotters joins
+    /// wider polylines with miters, which spike at sharp reversals.
+    pub width: u32,
 }
 
 /// One panel of a figure.
@@ -242,10 +245,8 @@ where
         let color = l.color;
         let points =
             l.x.iter().zip(&l.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, y.max(floor)));
-        // Width 1: plotters joins wider polylines with miters, which spike at
-        // the sharp reversals of a chattering signal.
         chart
-            .draw_series(LineSeries::new(points, color.stroke_width(1)))?
+            .draw_series(LineSeries::new(points, color.stroke_width(l.width)))?
             .label(l.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3)));
     }
@@ -342,6 +343,7 @@ mod tests {
                         y: x.iter().map(|v| v.sin()).collect(),
                         x: x.clone(),
                         color: COLORS[0],
+                        width: 1,
                     }],
                     marks: vec![(6.0, "+50 kg".into())],
                     ..Default::default()
@@ -353,6 +355,7 @@ mod tests {
                         y: x.iter().map(|v| v.sin().abs()).collect(),
                         x,
                         color: COLORS[1],
+                        width: 2,
                     }],
                     log_y: true,
                     log_floor: 1e-4,
