@@ -106,7 +106,7 @@ pub fn evaluate(runs: &BTreeMap<String, RunOutput>) -> anyhow::Result<Vec<Claim>
         push(
             "1a",
             1,
-            "FLPC: a linear control system, but with varying inertia, which showed good performance (Fig. 2)",
+            "This linearisation results in a linear control system, but with varying inertia, which showed good performance both in the case of varying parameters and robustness to load changes",
             format!("RMS e over {s}, fig2-flpc-sim"),
             get("fig2-flpc-sim", axis, SETTLED)?.0,
             true,
@@ -156,7 +156,7 @@ pub fn evaluate(runs: &BTreeMap<String, RunOutput>) -> anyhow::Result<Vec<Claim>
         push(
             "4b",
             4,
-            "by adding an adaptive control scheme ... the performance was improved significantly",
+            "the AFLSC was developed by adding an adaptive control scheme, whereby the performance was improved significantly",
             format!("RMS e over {s}, fig7-aflsc-lab"),
             get("fig7-aflsc-lab", axis, SETTLED)?.0,
             true,

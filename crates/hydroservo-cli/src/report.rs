@@ -51,7 +51,7 @@ pub fn render(
     let _ = write!(
         h,
         "<h1>Feedback linearisation applied on a hydraulic servo system: reproduction</h1>\n\
-         <p>Every figure of the paper rerun on the reference robot of <code>model.md</code> by <code>hydroservo reproduce</code>. \
+         <p>Every figure of the paper rerun on the reference robot of <code>docs/model.md</code> by <code>hydroservo reproduce</code>. \
          <b>{passed} of {} claims hold.</b> Each scenario's directory holds its <code>trajectory.csv</code>, \
          <code>metrics.json</code> and the fully resolved <code>scenario.toml</code>, which <code>hydroservo run</code> accepts as is.</p>\n",
         claims.len()

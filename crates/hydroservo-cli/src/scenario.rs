@@ -504,7 +504,8 @@ pub fn resolve(mut raw: RawScenario, name: &str, base_dir: &Path) -> Res<Scenari
                 "hss1.mount: the actuator plant has no mount; remove the [hss1.mount] section".into(),
             ));
         }
-        let default_mass = reference::robot().equivalent_masses(reference::PAYLOAD, [0.125, 0.06])[0];
+        // HSS 1's equivalent mass on the reference robot at mid stroke.
+        let default_mass = reference::robot().axis_models()[0].mass;
         let mass = check_positive("plant.mass", take(&mut plant_raw.mass, default_mass), "kg")?;
         let load_force = check_finite("plant.load_force", take(&mut plant_raw.load_force, 0.0), "N")?;
         PlantSpec::Actuator(ActuatorOnMass { actuator: actuators[0], mass, load_force })
