@@ -7,8 +7,9 @@
 //!   noise and quantisation, pressures with Gaussian noise, each through a
 //!   second-order Butterworth low-pass; velocity from differentiating the
 //!   filtered position (backward difference), filtered again; no
-//!   acceleration. The noise comes from ChaCha8 seeded by the scenario, so
-//!   a seed gives bit-identical runs on every platform.
+//!   acceleration. The noise comes from ChaCha8 seeded by the scenario, a
+//!   portable generator: the same seed gives the same noise everywhere and
+//!   bit-identical runs on a given platform.
 //!
 //! The plant-side parts of the lab (spool dynamics, the true bulk modulus,
 //! Coulomb friction) belong to the plant's parameters, not to the sensors.
