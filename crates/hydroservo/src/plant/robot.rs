@@ -147,7 +147,7 @@ impl Robot {
         [0, 1].map(|i| AxisModel::nominal(&self.joints[i].actuator, mass[i], load[i]))
     }
 
-    #[inline]
+    #[inline(always)]
     fn evaluate(
         &self,
         t: f64,
@@ -195,7 +195,8 @@ impl Robot {
 }
 
 impl Plant<ROBOT_STATES, 2> for Robot {
-    #[inline]
+    // Inlined into the integrators' stages: 10 % of a whole run.
+    #[inline(always)]
     fn derivatives(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> StateVec<ROBOT_STATES> {
         self.evaluate(t, x, u_cmd).0
     }
