@@ -5,7 +5,6 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use hydroservo::control::Controller;
 use hydroservo::error::SimError;
 use hydroservo::plant::Plant;
 use hydroservo::sensing::SensorModel;
@@ -71,13 +70,6 @@ pub struct Metrics {
     pub rhs_evaluations: usize,
     pub axes: Vec<AxisInfo>,
     pub windows: Vec<WindowStats>,
-}
-
-impl Metrics {
-    /// Statistics of window `window` (by name) and axis index `axis`.
-    pub fn stats(&self, window: &str, axis: usize) -> Option<&AxisStats> {
-        self.windows.iter().find(|w| w.name == window).and_then(|w| w.axes.get(axis))
-    }
 }
 
 /// A finished run.
@@ -205,15 +197,10 @@ fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usi
         axes: (0..A)
             .map(|i| AxisInfo {
                 axis: axis_name(i),
-                controller: controller_label(&s.axes[i].controller),
+                controller: s.axes[i].controller.name().to_string(),
                 derived: s.derived[i].clone(),
             })
             .collect(),
         windows,
     }
-}
-
-/// The controller's name as tables show it.
-pub fn controller_label(c: &Controller) -> String {
-    c.name().to_string()
 }

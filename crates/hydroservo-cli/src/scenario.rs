@@ -21,6 +21,7 @@ use hydroservo::control::linear::{LinearGains, LinearisedAxis};
 use hydroservo::control::poles::{characteristic_coefficients, parse_pole};
 use hydroservo::control::signal::Signal;
 use hydroservo::control::{AxisModel, Controller};
+use hydroservo::error::{SimError, require_finite, require_in, require_non_negative, require_positive};
 use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
 use hydroservo::plant::Plant;
 use hydroservo::plant::actuator::{Actuator, ActuatorOnMass};
@@ -49,8 +50,8 @@ impl std::fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
-impl From<hydroservo::error::SimError> for InputError {
-    fn from(e: hydroservo::error::SimError) -> Self {
+impl From<SimError> for InputError {
+    fn from(e: SimError) -> Self {
         InputError(e.to_string())
     }
 }
@@ -58,7 +59,7 @@ impl From<hydroservo::error::SimError> for InputError {
 type Res<T> = Result<T, InputError>;
 
 fn bad(key: &str, value: impl std::fmt::Display, allowed: impl std::fmt::Display) -> InputError {
-    InputError(format!("{key} = {value}: must be {allowed}"))
+    SimError::invalid(key, value, allowed.to_string()).into()
 }
 
 // ---------------------------------------------------------------- raw input
@@ -336,19 +337,19 @@ fn take<T: Clone>(slot: &mut Option<T>, default: T) -> T {
 }
 
 fn check_positive(key: &str, v: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(bad(key, v, format!("finite and > 0 {unit}"))) }
+    Ok(require_positive(key, v, unit)?)
 }
 
 fn check_non_negative(key: &str, v: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(bad(key, v, format!("finite and >= 0 {unit}"))) }
+    Ok(require_non_negative(key, v, unit)?)
 }
 
 fn check_finite(key: &str, v: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() { Ok(v) } else { Err(bad(key, v, format!("a finite number {unit}"))) }
+    Ok(require_finite(key, v, unit)?)
 }
 
 fn check_in(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Res<f64> {
-    if v.is_finite() && v >= lo && v <= hi { Ok(v) } else { Err(bad(key, v, format!("in [{lo}, {hi}] {unit}"))) }
+    Ok(require_in(key, v, lo, hi, unit)?)
 }
 
 /// A unit at the edge of the scenario file: its name and its size in SI.

@@ -42,17 +42,34 @@ impl SimError {
     }
 }
 
-/// Checks `value > 0` and finite.
-pub fn require_positive(key: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(SimError::invalid(key, value, "finite and > 0")) }
+/// `value` if it is finite and > 0; `unit` completes the allowed range in the error.
+pub fn require_positive(key: &str, value: f64, unit: &str) -> Result<f64, SimError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(key, value, format!("finite and > 0 {unit}")))
+    }
 }
 
-/// Checks `value >= 0` and finite.
-pub fn require_non_negative(key: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() && value >= 0.0 { Ok(()) } else { Err(SimError::invalid(key, value, "finite and >= 0")) }
+/// `value` if it is finite and >= 0.
+pub fn require_non_negative(key: &str, value: f64, unit: &str) -> Result<f64, SimError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(key, value, format!("finite and >= 0 {unit}")))
+    }
 }
 
-/// Checks `value` is finite.
-pub fn require_finite(key: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() { Ok(()) } else { Err(SimError::invalid(key, value, "finite")) }
+/// `value` if it is finite.
+pub fn require_finite(key: &str, value: f64, unit: &str) -> Result<f64, SimError> {
+    if value.is_finite() { Ok(value) } else { Err(SimError::invalid(key, value, format!("a finite number {unit}"))) }
+}
+
+/// `value` if it lies in `[lo, hi]`.
+pub fn require_in(key: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, SimError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(key, value, format!("in [{lo}, {hi}] {unit}")))
+    }
 }

@@ -118,9 +118,9 @@ impl MountParams {
     /// `key` prefixes the parameter names in the error.
     pub fn validate(&self, key: &str, stroke: f64) -> Result<(), SimError> {
         for (name, v) in [("a", self.a), ("b", self.b), ("l_min", self.l_min)] {
-            crate::error::require_positive(&format!("{key}.{name}"), v)?;
+            crate::error::require_positive(&format!("{key}.{name}"), v, "m")?;
         }
-        crate::error::require_finite(&format!("{key}.phi"), self.phi)?;
+        crate::error::require_finite(&format!("{key}.phi"), self.phi, "rad")?;
         let (lo, hi) = ((self.a - self.b).abs(), self.a + self.b);
         let l_max = self.l_min + stroke;
         if self.l_min <= lo || l_max >= hi {
