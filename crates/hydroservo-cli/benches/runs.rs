@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo_cli::cli::load_preset;
+use hydroservo_cli::scenario::load_preset;
 use hydroservo_cli::run::run;
 
 fn open_loop_sine_12s(c: &mut Criterion) {

@@ -11,18 +11,9 @@ use serde::Serialize;
 
 use hydroservo::sim::metrics::{Window, window_stats};
 
+use crate::paper::{AFTER_STEP, LAST_PERIOD, SETTLED, window_text};
 use crate::run::RunOutput;
-
-/// The scenarios of model.md section 6, in figure order.
-pub const SCENARIOS: [&str; 6] =
-    ["fig2-flpc-sim", "fig3-flsc-sim", "fig4-flsc-lab", "fig6-aflsc-sim", "fig7-aflsc-lab", "linear-sim"];
-
-/// Window of the RMS claims [s]: after the start-up transient.
-pub const SETTLED: Window = Window { start: 1.0, end: 12.0 };
-/// Window after the 50 kg payload step of Fig. 2 [s].
-pub const AFTER_STEP: Window = Window { start: 6.0, end: 12.0 };
-/// The last reference period [s].
-pub const LAST_PERIOD: Window = Window { start: 9.0, end: 12.0 };
+use crate::table::Quantity;
 
 /// One claim on one cylinder.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -59,14 +50,10 @@ pub struct ClaimsFile {
 
 /// Statistics of one run, axis and window, in mm: `(rms, max |e|)`.
 pub fn stats_mm(run: &RunOutput, axis: usize, window: Window) -> Option<(f64, f64)> {
-    let t = run.table.get("t")?;
-    let e = run.table.get(&format!("e{}", axis + 1))?;
+    let t = run.table.time();
+    let e = run.table.axis(Quantity::Error, axis)?;
     let s = window_stats(t.iter().copied().zip(e.iter().copied()), window)?;
     Some((s.rms * 1e3, s.max_abs * 1e3))
-}
-
-fn window_text(w: Window) -> String {
-    format!("[{}, {}] s", w.start, w.end)
 }
 
 /// Evaluates every claim. Fails when a scenario or its error column is missing.

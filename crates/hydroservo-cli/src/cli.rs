@@ -1,15 +1,15 @@
-//! Arguments and commands. Exit codes: 0 success, 1 a run that failed
-//! (diverged, or its outputs could not be written), 2 bad input.
+//! Arguments and commands: parse, dispatch, exit code.
 
-use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, anyhow};
+use anyhow::anyhow;
 use clap::{Parser, Subcommand};
 
-use crate::output::{Staged, csv_bytes};
+use crate::failure::Failure;
+use crate::output::{prepare_out_dir, write_run};
 use crate::presets;
+use crate::reproduce;
 use crate::run::{self, RunOutput};
 use crate::scenario::{self, InputError, Scenario};
 
@@ -62,34 +62,11 @@ pub enum Command {
     },
 }
 
-/// Why a command failed, which decides the exit code.
-#[derive(Debug)]
-pub enum Failure {
-    /// Bad input: exit code 2.
-    Input(anyhow::Error),
-    /// A run that failed: exit code 1.
-    Run(anyhow::Error),
-}
-
-impl From<InputError> for Failure {
-    fn from(e: InputError) -> Self {
-        Failure::Input(e.into())
-    }
-}
-
 /// Parses the arguments, runs the command, maps failures to exit codes.
 pub fn main() -> ExitCode {
-    let args = Args::parse();
-    match dispatch(args) {
+    match dispatch(Args::parse()) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Input(e)) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
-        }
-        Err(Failure::Run(e)) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(1)
-        }
+        Err(failure) => failure.report(),
     }
 }
 
@@ -97,25 +74,22 @@ fn dispatch(args: Args) -> Result<(), Failure> {
     match args.command {
         Command::List => {
             for (name, text) in presets::PRESETS {
-                let raw = scenario::parse(text, name)?;
-                println!("{name:<16} {}", raw.description.unwrap_or_default());
+                println!("{name:<16} {}", scenario::description(text, name)?);
             }
             Ok(())
         }
         Command::Show { name } => {
-            let text = presets::get(&name)
-                .ok_or_else(|| InputError(format!("no preset named {name:?} (presets: {})", presets::names())))?;
+            let text = presets::get(&name).ok_or_else(|| {
+                InputError::Message(format!("no preset named {name:?} (presets: {})", presets::names()))
+            })?;
             print!("{text}");
             Ok(())
         }
-        Command::Reproduce { out, check, jobs, quiet } => crate::reproduce::reproduce(&crate::reproduce::Options {
-            out,
-            check,
-            jobs: jobs.map(|j| j as usize),
-            quiet,
-        }),
+        Command::Reproduce { out, check, jobs, quiet } => {
+            reproduce::reproduce(&reproduce::Options { out, check, jobs: jobs.map(|j| j as usize), quiet })
+        }
         Command::Run { file, preset, out, quiet } => {
-            let scenario = load(file.as_deref(), preset.as_deref())?;
+            let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             prepare_out_dir(&out)?;
             let result = run::run(&scenario).map_err(|e| Failure::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
             write_run(&out, &scenario, &result).map_err(Failure::Run)?;
@@ -125,56 +99,6 @@ fn dispatch(args: Args) -> Result<(), Failure> {
             Ok(())
         }
     }
-}
-
-/// Reads and validates a scenario from a file or a preset.
-pub fn load(file: Option<&Path>, preset: Option<&str>) -> Result<Scenario, InputError> {
-    match (file, preset) {
-        (Some(path), None) => {
-            let text = fs::read_to_string(path)
-                .map_err(|e| InputError(format!("cannot read scenario file {}: {e}", path.display())))?;
-            let raw = scenario::parse(&text, &path.display().to_string())?;
-            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scenario");
-            let base = path.parent().unwrap_or(Path::new("."));
-            scenario::resolve(raw, stem, base).map_err(|e| InputError(format!("{}: {e}", path.display())))
-        }
-        (None, Some(name)) => load_preset(name),
-        _ => Err(InputError("give a scenario file or --preset NAME (see `hydroservo list`)".into())),
-    }
-}
-
-/// Reads and validates a built-in scenario.
-pub fn load_preset(name: &str) -> Result<Scenario, InputError> {
-    let text = presets::get(name)
-        .ok_or_else(|| InputError(format!("no preset named {name:?} (presets: {})", presets::names())))?;
-    let raw = scenario::parse(text, &format!("preset {name}"))?;
-    scenario::resolve(raw, name, Path::new(".")).map_err(|e| InputError(format!("preset {name}: {e}")))
-}
-
-/// Creates `dir` if needed; a path that exists and is not a directory is bad input.
-pub fn prepare_out_dir(dir: &Path) -> Result<(), Failure> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(Failure::Input(anyhow!("--out {}: exists and is not a directory", dir.display())));
-    }
-    fs::create_dir_all(dir)
-        .with_context(|| format!("--out {}: cannot create the directory", dir.display()))
-        .map_err(Failure::Input)
-}
-
-/// Writes `trajectory.csv`, `metrics.json` and `scenario.toml` into `dir`.
-pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunOutput) -> anyhow::Result<()> {
-    let mut staged = Staged::default();
-    stage_run(&mut staged, dir, scenario, result)?;
-    staged.commit()
-}
-
-/// Stages the three files of a run (renamed into place on commit).
-pub fn stage_run(staged: &mut Staged, dir: &Path, scenario: &Scenario, result: &RunOutput) -> anyhow::Result<()> {
-    staged.write(&dir.join("trajectory.csv"), &csv_bytes(&result.table))?;
-    let json = serde_json::to_string_pretty(&result.metrics).context("serialising metrics")?;
-    staged.write(&dir.join("metrics.json"), format!("{json}\n").as_bytes())?;
-    staged.write(&dir.join("scenario.toml"), scenario::to_toml(&scenario.resolved).as_bytes())?;
-    Ok(())
 }
 
 fn fmt_mm(v: Option<f64>) -> String {

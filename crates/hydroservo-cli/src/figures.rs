@@ -2,22 +2,24 @@
 
 use std::collections::BTreeMap;
 
-use crate::claims::{SCENARIOS, SETTLED, stats_mm};
+use crate::claims::stats_mm;
+use crate::paper::{self, SCENARIOS, SETTLED, window_text};
 use crate::plot::{COLORS, Figure, Line, Panel};
-use crate::run::{RunOutput, Table};
-use crate::scenario::{PlantSpec, Scenario};
+use crate::run::RunOutput;
+use crate::scenario::Scenario;
+use crate::table::{Quantity, Table};
 
 /// Width of the windows of the error envelope [s].
 pub const ENVELOPE_WINDOW: f64 = 0.02;
 /// Floor of the log-scale error axes [mm].
 pub const LOG_FLOOR_MM: f64 = 1e-5;
 
-fn column(table: &Table, name: &str) -> Vec<f64> {
-    table.get(name).map(<[f64]>::to_vec).unwrap_or_default()
+fn column(table: &Table, quantity: Quantity, axis: usize) -> Vec<f64> {
+    table.axis(quantity, axis).map(<[f64]>::to_vec).unwrap_or_default()
 }
 
-fn scaled(table: &Table, name: &str, factor: f64) -> Vec<f64> {
-    table.get(name).map(|v| v.iter().map(|x| x * factor).collect()).unwrap_or_default()
+fn scaled(table: &Table, quantity: Quantity, axis: usize, factor: f64) -> Vec<f64> {
+    table.axis(quantity, axis).map(|v| v.iter().map(|x| x * factor).collect()).unwrap_or_default()
 }
 
 /// Max |y| over consecutive windows of `width` [s]: `(window centre, max)`.
@@ -43,27 +45,25 @@ pub fn envelope(t: &[f64], y: &[f64], width: f64) -> (Vec<f64>, Vec<f64>) {
 
 /// Payload steps of a scenario as figure marks.
 fn payload_marks(s: &Scenario) -> Vec<(f64, String)> {
-    match &s.plant {
-        PlantSpec::Robot(r) => r.payload.steps.iter().map(|(t, m)| (*t, format!("{m:+} kg payload"))).collect(),
-        PlantSpec::Actuator(_) => Vec::new(),
-    }
+    s.plant.payload_steps().iter().map(|(t, m)| (*t, format!("{m:+} kg payload"))).collect()
 }
 
 /// Tracking error of HSS 1 and HSS 2 in mm against time, like the paper's
 /// figures 2, 3, 4, 6 and 7.
 pub fn error_figure(s: &Scenario, run: &RunOutput) -> Figure {
-    let t = column(&run.table, "t");
+    let t = run.table.time().to_vec();
     let marks = payload_marks(s);
     let panels = (0..s.axes.len())
         .map(|i| {
-            let rms = stats_mm(run, i, SETTLED)
-                .map_or(String::new(), |(rms, max)| format!(" (RMS {rms:.4} mm, max {max:.4} mm over [1, 12] s)"));
+            let rms = stats_mm(run, i, SETTLED).map_or(String::new(), |(rms, max)| {
+                format!(" (RMS {rms:.4} mm, max {max:.4} mm over {})", window_text(SETTLED))
+            });
             Panel {
                 y_label: format!("e, HSS {} [mm]", i + 1),
                 lines: vec![Line {
                     label: format!("HSS {}{rms}", i + 1),
                     x: t.clone(),
-                    y: scaled(&run.table, &format!("e{}", i + 1), 1e3),
+                    y: scaled(&run.table, Quantity::Error, i, 1e3),
                     color: COLORS[i],
                     width: 1,
                 }],
@@ -75,20 +75,6 @@ pub fn error_figure(s: &Scenario, run: &RunOutput) -> Figure {
     Figure { title: format!("{}: tracking error e = x_p - x_d", s.description), x_label: "t [s]".into(), panels }
 }
 
-/// Label of a run in comparison legends.
-fn run_label(id: &str) -> String {
-    match id {
-        "fig2-flpc-sim" => "FLPC, simulation (Fig. 2)",
-        "fig3-flsc-sim" => "FLSC, simulation (Fig. 3)",
-        "fig4-flsc-lab" => "FLSC, laboratory (Fig. 4)",
-        "fig6-aflsc-sim" => "AFLSC, simulation (Fig. 6)",
-        "fig7-aflsc-lab" => "AFLSC, laboratory (Fig. 7)",
-        "linear-sim" => "linear P, simulation",
-        other => other,
-    }
-    .to_string()
-}
-
 /// All controllers' error envelopes per cylinder, log scale.
 pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
     let panels = (0..2)
@@ -97,14 +83,11 @@ pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
             lines: SCENARIOS
                 .iter()
                 .enumerate()
-                .filter_map(|(k, id)| {
-                    let run = runs.get(*id)?;
-                    let (x, y) = envelope(
-                        &column(&run.table, "t"),
-                        &scaled(&run.table, &format!("e{}", i + 1), 1e3),
-                        ENVELOPE_WINDOW,
-                    );
-                    Some(Line { label: run_label(id), x, y, color: COLORS[k], width: 2 })
+                .filter_map(|(k, p)| {
+                    let run = runs.get(p.id)?;
+                    let (x, y) =
+                        envelope(run.table.time(), &scaled(&run.table, Quantity::Error, i, 1e3), ENVELOPE_WINDOW);
+                    Some(Line { label: p.label.to_string(), x, y, color: COLORS[k], width: 2 })
                 })
                 .collect(),
             log_y: true,
@@ -121,11 +104,10 @@ pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
 
 /// AFLSC's adaptive estimates against time, simulation and laboratory.
 pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
-    let names = [("a^1", "s"), ("a^2", "-"), ("a^3", "m/s")];
+    let names = [("a1", "a^1", "s"), ("a2", "a^2", "-"), ("a3", "a^3", "m/s")];
     let panels = names
         .iter()
-        .enumerate()
-        .map(|(j, (name, unit))| Panel {
+        .map(|(channel, name, unit)| Panel {
             y_label: format!("{name} [{unit}]"),
             lines: ["fig6-aflsc-sim", "fig7-aflsc-lab"]
                 .iter()
@@ -134,9 +116,9 @@ pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                     (0..2).filter_map(move |i| {
                         let run = runs.get(*id)?;
                         Some(Line {
-                            label: format!("{}, HSS {}", run_label(id), i + 1),
-                            x: column(&run.table, "t"),
-                            y: column(&run.table, &format!("a{}_{}", j + 1, i + 1)),
+                            label: format!("{}, HSS {}", paper::label(id), i + 1),
+                            x: run.table.time().to_vec(),
+                            y: column(&run.table, Quantity::Channel(channel), i),
                             color: COLORS[2 * k + i],
                             width: 2,
                         })
@@ -164,9 +146,9 @@ pub fn valve_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                 .filter_map(|(k, id)| {
                     let run = runs.get(*id)?;
                     Some(Line {
-                        label: run_label(id),
-                        x: column(&run.table, "t"),
-                        y: column(&run.table, &format!("u{}", i + 1)),
+                        label: paper::label(id),
+                        x: run.table.time().to_vec(),
+                        y: column(&run.table, Quantity::Command, i),
                         color: COLORS[2 + k],
                         width: 1,
                     })

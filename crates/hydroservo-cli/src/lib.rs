@@ -4,11 +4,14 @@
 
 pub mod claims;
 pub mod cli;
+pub mod failure;
 pub mod figures;
 pub mod output;
+pub mod paper;
 pub mod plot;
 pub mod presets;
 pub mod report;
 pub mod reproduce;
 pub mod run;
 pub mod scenario;
+pub mod table;

@@ -6,35 +6,38 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, anyhow};
 
-use crate::run::Table;
+use crate::failure::Failure;
+use crate::run::RunOutput;
+use crate::scenario::{Scenario, to_toml};
+use crate::table::Table;
 
-/// The trajectory as CSV: a header row, then one row per sample.
-pub fn csv_bytes(table: &Table) -> Vec<u8> {
+/// The trajectory as CSV: a header row, then one row per sample. Numbers
+/// in shortest round-trip form; `NaN`, `inf`, `-inf` for the others.
+pub fn csv_bytes(table: &Table) -> Result<Vec<u8>> {
     let rows = table.rows();
-    let mut out = Vec::with_capacity(rows * table.columns.len() * 20 + 256);
-    let header: Vec<&str> = table.columns.iter().map(|(n, _)| n.as_str()).collect();
-    out.extend_from_slice(header.join(",").as_bytes());
-    out.push(b'\n');
+    let out = Vec::with_capacity(rows * table.columns.len() * 20 + 256);
+    let mut w = csv::WriterBuilder::new().from_writer(out);
+    w.write_record(table.columns.iter().map(|c| c.name.as_str()))?;
     let mut buf = ryu::Buffer::new();
     for r in 0..rows {
-        for (j, (_, col)) in table.columns.iter().enumerate() {
-            if j > 0 {
-                out.push(b',');
-            }
-            let v = col[r];
-            if v.is_finite() {
-                out.extend_from_slice(buf.format_finite(v).as_bytes());
+        for c in &table.columns {
+            let v = c.values[r];
+            let text: &[u8] = if v.is_finite() {
+                buf.format_finite(v).as_bytes()
             } else if v.is_nan() {
-                out.extend_from_slice(b"NaN");
+                b"NaN"
+            } else if v > 0.0 {
+                b"inf"
             } else {
-                out.extend_from_slice(if v > 0.0 { b"inf" } else { b"-inf" });
-            }
+                b"-inf"
+            };
+            w.write_field(text)?;
         }
-        out.push(b'\n');
+        w.write_record(None::<&[u8]>)?;
     }
-    out
+    w.into_inner().map_err(|e| anyhow!("writing the CSV: {}", e.error()))
 }
 
 /// Files staged under temporary names, renamed into place by [`Staged::commit`].
@@ -71,4 +74,30 @@ impl Drop for Staged {
             let _ = fs::remove_file(tmp);
         }
     }
+}
+
+/// Creates `dir` if needed; a path that exists and is not a directory is bad input.
+pub fn prepare_out_dir(dir: &Path) -> Result<(), Failure> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Failure::Input(anyhow!("--out {}: exists and is not a directory", dir.display())));
+    }
+    fs::create_dir_all(dir)
+        .with_context(|| format!("--out {}: cannot create the directory", dir.display()))
+        .map_err(Failure::Input)
+}
+
+/// Stages the three files of a run (renamed into place on commit).
+pub fn stage_run(staged: &mut Staged, dir: &Path, scenario: &Scenario, result: &RunOutput) -> Result<()> {
+    staged.write(&dir.join("trajectory.csv"), &csv_bytes(&result.table)?)?;
+    let json = serde_json::to_string_pretty(&result.metrics).context("serialising metrics")?;
+    staged.write(&dir.join("metrics.json"), format!("{json}\n").as_bytes())?;
+    staged.write(&dir.join("scenario.toml"), to_toml(&scenario.resolved).as_bytes())?;
+    Ok(())
+}
+
+/// Writes `trajectory.csv`, `metrics.json` and `scenario.toml` into `dir`.
+pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunOutput) -> Result<()> {
+    let mut staged = Staged::default();
+    stage_run(&mut staged, dir, scenario, result)?;
+    staged.commit()
 }

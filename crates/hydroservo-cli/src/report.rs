@@ -9,9 +9,10 @@ use std::fmt::Write;
 use hydroservo::math::{BAR, LITRE_PER_MINUTE};
 use hydroservo::sensing::SensorModel;
 
-use crate::claims::{Claim, SCENARIOS};
+use crate::claims::Claim;
+use crate::paper::SCENARIOS;
 use crate::run::RunOutput;
-use crate::scenario::{PlantSpec, Scenario};
+use crate::scenario::Scenario;
 
 /// A figure of the report: file stem (PNG and SVG beside the report) and caption.
 #[derive(Debug, Clone)]
@@ -81,7 +82,7 @@ pub fn render(
     );
 
     h.push_str("<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>controller</th><th>cylinder</th><th>window</th><th>RMS e [mm]</th><th>max |e| [mm]</th></tr>\n");
-    for id in SCENARIOS {
+    for id in SCENARIOS.map(|p| p.id) {
         let Some(run) = runs.get(id) else { continue };
         for w in &run.metrics.windows {
             for (i, a) in w.axes.iter().enumerate() {
@@ -119,7 +120,7 @@ pub fn render(
         laboratory(&mut h, s);
     }
     h.push_str("<h3>Gains and estimates</h3>\n<table><tr><th>scenario</th><th>cylinder</th><th>controller</th><th>parameters</th></tr>\n");
-    for id in SCENARIOS {
+    for id in SCENARIOS.map(|p| p.id) {
         let (Some(s), Some(run)) = (scenarios.get(id), runs.get(id)) else { continue };
         for (i, a) in run.metrics.axes.iter().enumerate() {
             let params: Vec<String> =
@@ -150,11 +151,11 @@ fn row(h: &mut String, name: &str, values: &[String]) {
 }
 
 fn parameters(h: &mut String, s: &Scenario) {
-    let PlantSpec::Robot(r) = &s.plant else { return };
+    let Some(r) = s.plant.robot() else { return };
     h.push_str("<h3>Reference robot</h3>\n<table><tr><th></th><th>HSS 1</th><th>HSS 2</th></tr>\n");
     let per = |f: &dyn Fn(usize) -> String| [f(0), f(1)];
     let j = &r.joints;
-    row(h, "piston area A_p [m^2]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.piston_area)));
+    row(h, "piston area A_p [m^2]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.area_a)));
     row(h, "stroke S [m]", &per(&|i| format!("{}", j[i].actuator.cylinder.stroke)));
     row(h, "dead volumes V_A0 = V_B0 [m^3]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.dead_volume_a)));
     row(
@@ -210,8 +211,7 @@ fn parameters(h: &mut String, s: &Scenario) {
 }
 
 fn laboratory(h: &mut String, s: &Scenario) {
-    let PlantSpec::Robot(r) = &s.plant else { return };
-    let act = &r.joints[0].actuator;
+    let act = s.plant.actuator(0);
     let spool = act
         .valve
         .params

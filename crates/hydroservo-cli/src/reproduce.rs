@@ -15,14 +15,15 @@ use anyhow::{Context, anyhow};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::claims::{self, ClaimsFile, SCENARIOS};
-use crate::cli::{Failure, load_preset, prepare_out_dir, stage_run};
+use crate::claims::{self, ClaimsFile};
+use crate::failure::Failure;
 use crate::figures;
-use crate::output::Staged;
+use crate::output::{Staged, prepare_out_dir, stage_run};
+use crate::paper::SCENARIOS;
 use crate::plot::Figure;
 use crate::report::{self, FigureRef};
 use crate::run::{self, RunOutput};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, load_preset};
 
 /// Options of `reproduce`.
 #[derive(Debug, Clone)]
@@ -60,8 +61,8 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
     let start = Instant::now();
     prepare_out_dir(&opts.out)?;
     let mut scenarios = BTreeMap::new();
-    for id in SCENARIOS {
-        scenarios.insert(id.to_string(), load_preset(id)?);
+    for p in SCENARIOS {
+        scenarios.insert(p.id.to_string(), load_preset(p.id)?);
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.unwrap_or(0))
@@ -115,9 +116,9 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
     let claims = claims::evaluate(&runs).map_err(Failure::Run)?;
     let mut figure_refs: Vec<FigureRef> = SCENARIOS
         .iter()
-        .map(|id| FigureRef {
-            stem: format!("{id}/error"),
-            caption: format!("{}: tracking error", scenarios[*id].description),
+        .map(|p| FigureRef {
+            stem: format!("{}/error", p.id),
+            caption: format!("{}: tracking error", scenarios[p.id].description),
         })
         .collect();
     let mut staged = Staged::default();

@@ -5,32 +5,15 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
+use hydroservo::control::{ControlLaw, Controller};
 use hydroservo::error::SimError;
-use hydroservo::plant::Plant;
+use hydroservo::plant::{Plant, PlantVisitor};
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, AxisRecord, Record, simulate};
 use hydroservo::sim::metrics::error_stats;
 
-use crate::scenario::{Derived, PlantSpec, Scenario};
-
-/// Named columns of equal length: the trajectory.
-#[derive(Debug, Clone, Default)]
-pub struct Table {
-    /// `(name, values)` in output order.
-    pub columns: Vec<(String, Vec<f64>)>,
-}
-
-impl Table {
-    /// The column called `name`.
-    pub fn get(&self, name: &str) -> Option<&[f64]> {
-        self.columns.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_slice())
-    }
-
-    /// Number of rows.
-    pub fn rows(&self) -> usize {
-        self.columns.first().map_or(0, |(_, v)| v.len())
-    }
-}
+use crate::scenario::Scenario;
+use crate::table::{Quantity, Table};
 
 /// Error statistics of one axis in one window, in metres and millimetres.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -52,12 +35,30 @@ pub struct WindowStats {
     pub axes: Vec<AxisStats>,
 }
 
+/// A designed parameter of a controller, for reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Derived {
+    pub name: String,
+    pub value: f64,
+    pub unit: String,
+}
+
+/// A controller channel and the column that holds it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelInfo {
+    pub name: String,
+    pub column: String,
+    pub unit: String,
+    pub description: String,
+}
+
 /// One axis's description in the metrics.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct AxisInfo {
     pub axis: String,
     pub controller: String,
     pub derived: Vec<Derived>,
+    pub channels: Vec<ChannelInfo>,
 }
 
 /// `metrics.json`.
@@ -83,89 +84,119 @@ pub struct RunOutput {
 /// Runs `s` to the end, or to the first failure.
 pub fn run(s: &Scenario) -> Result<RunOutput, SimError> {
     let start = Instant::now();
-    let (table, metrics) = match &s.plant {
-        PlantSpec::Robot(r) => run_plant::<_, 12, 2>(r.as_ref(), s)?,
-        PlantSpec::Actuator(a) => run_plant::<_, 6, 1>(a, s)?,
-    };
+    let (table, metrics) = s.plant.visit(Runner(s))?;
     Ok(RunOutput { table, metrics, elapsed: start.elapsed() })
 }
 
-fn run_plant<P, const N: usize, const A: usize>(plant: &P, s: &Scenario) -> Result<(Table, Metrics), SimError>
-where
-    P: Plant<N, A>,
-{
-    let axes: [Axis; A] = std::array::from_fn(|i| s.axes[i].clone());
-    let start: [f64; A] = std::array::from_fn(|i| s.initial_positions[i]);
-    let x0 = plant.rest_state(0.0, &start)?;
-    let out = simulate(plant, x0, &axes, &s.sensors, &s.config)?;
-    let table = columns(&out.records, &axes, &s.sensors);
-    let metrics = metrics(s, &out.records, out.evaluations);
-    Ok((table, metrics))
+/// Runs a scenario on its concrete plant.
+struct Runner<'a>(&'a Scenario);
+
+impl PlantVisitor for Runner<'_> {
+    type Output = Result<(Table, Metrics), SimError>;
+
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
+        let s = self.0;
+        let axes: [Axis; A] = std::array::from_fn(|i| s.axes[i].axis.clone());
+        let start: [f64; A] = std::array::from_fn(|i| s.axes[i].initial_position);
+        let x0 = plant.rest_state(0.0, &start)?;
+        let out = simulate(plant, x0, &axes, &s.sensors, &s.config)?;
+        Ok((columns(&out.records, &axes, &s.sensors), metrics(s, &out.records, out.evaluations)))
+    }
 }
 
 /// Builds the columns of a table from the records.
 struct Columns<'a, const A: usize> {
     records: &'a [Record<A>],
-    out: Vec<(String, Vec<f64>)>,
+    table: Table,
 }
 
 impl<const A: usize> Columns<'_, A> {
-    fn add(&mut self, name: String, f: impl Fn(&Record<A>) -> f64) {
-        self.out.push((name, self.records.iter().map(f).collect()));
+    fn add(&mut self, quantity: Quantity, axis: Option<usize>, f: impl Fn(&Record<A>) -> f64) {
+        self.table.push(quantity, axis, self.records.iter().map(f).collect());
     }
 
-    /// One column per axis for which `keep(i)`, named `{stem}{i+1}{suffix}`.
-    fn per_axis(
-        &mut self,
-        stem: &str,
-        suffix: &str,
-        keep: impl Fn(usize) -> bool,
-        f: impl Fn(&AxisRecord) -> f64 + Copy,
-    ) {
+    /// One column of `quantity` per axis for which `keep(i)`.
+    fn per_axis(&mut self, quantity: Quantity, keep: impl Fn(usize) -> bool, f: impl Fn(&AxisRecord) -> f64 + Copy) {
         for i in (0..A).filter(|&i| keep(i)) {
-            self.add(format!("{stem}{}{suffix}", i + 1), move |r| f(&r.axes[i]));
+            self.add(quantity, Some(i), move |r| f(&r.axes[i]));
         }
     }
 }
 
+/// The columns of `trajectory.csv`, in order: time; true positions,
+/// velocities, pressures (A and B per axis) and commands; reference and
+/// error of the axes that have one; spool and acceleration; with
+/// laboratory sensors what the controller saw; the controllers' channels,
+/// one channel at a time across the axes.
 fn columns<const A: usize>(records: &[Record<A>], axes: &[Axis; A], sensors: &SensorModel) -> Table {
-    let mut c = Columns { records, out: Vec::new() };
+    let mut c = Columns { records, table: Table::default() };
     let all = |_| true;
-    c.add("t".into(), |r| r.t);
-    c.per_axis("x", "", all, |a| a.truth.position);
-    c.per_axis("v", "", all, |a| a.truth.velocity);
+    c.add(Quantity::Time, None, |r| r.t);
+    c.per_axis(Quantity::Position, all, |a| a.truth.position);
+    c.per_axis(Quantity::Velocity, all, |a| a.truth.velocity);
     for i in 0..A {
-        c.add(format!("pA{}", i + 1), move |r| r.axes[i].truth.pressure_a);
-        c.add(format!("pB{}", i + 1), move |r| r.axes[i].truth.pressure_b);
+        c.add(Quantity::PressureA, Some(i), move |r| r.axes[i].truth.pressure_a);
+        c.add(Quantity::PressureB, Some(i), move |r| r.axes[i].truth.pressure_b);
     }
-    c.per_axis("u", "", all, |a| a.control.u);
+    c.per_axis(Quantity::Command, all, |a| a.control.u);
     for (i, axis) in axes.iter().enumerate() {
         if axis.reference.range().is_some() {
-            c.add(format!("x{}_ref", i + 1), move |r| r.axes[i].reference.map_or(f64::NAN, |x| x.position));
-            c.add(format!("e{}", i + 1), move |r| r.axes[i].error.unwrap_or(f64::NAN));
+            c.add(Quantity::Reference, Some(i), move |r| r.axes[i].reference.map_or(f64::NAN, |x| x.position));
+            c.add(Quantity::Error, Some(i), move |r| r.axes[i].error.unwrap_or(f64::NAN));
         }
     }
-    c.per_axis("spool", "", all, |a| a.truth.spool);
-    c.per_axis("a", "", all, |a| a.truth.acceleration);
+    c.per_axis(Quantity::Spool, all, |a| a.truth.spool);
+    c.per_axis(Quantity::Acceleration, all, |a| a.truth.acceleration);
     if *sensors != SensorModel::Ideal {
-        c.per_axis("x", "_meas", all, |a| a.measured.position);
-        c.per_axis("v", "_meas", all, |a| a.measured.velocity);
-        c.per_axis("pA", "_meas", all, |a| a.measured.pressure_a);
-        c.per_axis("pB", "_meas", all, |a| a.measured.pressure_b);
+        c.per_axis(Quantity::MeasuredPosition, all, |a| a.measured.position);
+        c.per_axis(Quantity::MeasuredVelocity, all, |a| a.measured.velocity);
+        c.per_axis(Quantity::MeasuredPressureA, all, |a| a.measured.pressure_a);
+        c.per_axis(Quantity::MeasuredPressureB, all, |a| a.measured.pressure_b);
     }
-    c.per_axis("nu", "", |i| axes[i].controller.logs_nu(), |a| a.control.nu);
-    for (i, axis) in axes.iter().enumerate() {
-        if axis.controller.is_adaptive() {
-            for j in 0..3 {
-                c.add(format!("a{}_{}", j + 1, i + 1), move |r| r.axes[i].control.a_hat[j]);
+    for name in channel_names(axes) {
+        for (i, axis) in axes.iter().enumerate() {
+            if let Some(j) = axis.controller.channels().iter().position(|ch| ch.name == name) {
+                c.add(Quantity::Channel(name), Some(i), move |r| r.axes[i].control.channels[j]);
             }
         }
     }
-    Table { columns: c.out }
+    c.table
+}
+
+/// The channel names of all axes, each once, in order of first appearance.
+fn channel_names(axes: &[Axis]) -> Vec<&'static str> {
+    let mut names: Vec<&'static str> = Vec::new();
+    for ch in axes.iter().flat_map(|a| a.controller.channels()) {
+        if !names.contains(&ch.name) {
+            names.push(ch.name);
+        }
+    }
+    names
+}
+
+fn axis_info(name: &str, axis: usize, controller: &Controller) -> AxisInfo {
+    AxisInfo {
+        axis: name.to_string(),
+        controller: controller.name().to_string(),
+        derived: controller
+            .parameters()
+            .into_iter()
+            .map(|p| Derived { name: p.name, value: p.value, unit: p.unit.to_string() })
+            .collect(),
+        channels: controller
+            .channels()
+            .iter()
+            .map(|ch| ChannelInfo {
+                name: ch.name.to_string(),
+                column: Quantity::Channel(ch.name).column(axis),
+                unit: ch.unit.to_string(),
+                description: ch.description.to_string(),
+            })
+            .collect(),
+    }
 }
 
 fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usize) -> Metrics {
-    let axis_name = |i: usize| format!("hss{}", i + 1);
     let windows = s
         .windows
         .iter()
@@ -173,11 +204,14 @@ fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usi
             name: name.clone(),
             start_s: w.start,
             end_s: w.end,
-            axes: (0..A)
-                .map(|i| {
+            axes: s
+                .axes
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
                     let st = error_stats(records, i, *w);
                     AxisStats {
-                        axis: axis_name(i),
+                        axis: a.name.clone(),
                         rms_m: st.map(|x| x.rms),
                         max_abs_m: st.map(|x| x.max_abs),
                         rms_mm: st.map(|x| x.rms * 1e3),
@@ -194,13 +228,7 @@ fn metrics<const A: usize>(s: &Scenario, records: &[Record<A>], evaluations: usi
         sample_rate_hz: s.config.sample_rate,
         duration_s: s.config.duration,
         rhs_evaluations: evaluations,
-        axes: (0..A)
-            .map(|i| AxisInfo {
-                axis: axis_name(i),
-                controller: s.axes[i].controller.name().to_string(),
-                derived: s.derived[i].clone(),
-            })
-            .collect(),
+        axes: s.axes.iter().enumerate().map(|(i, a)| axis_info(&a.name, i, &a.axis.controller)).collect(),
         windows,
     }
 }

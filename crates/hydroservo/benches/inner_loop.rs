@@ -7,13 +7,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
-use hydroservo::control::linear::{LinearGains, LinearisedAxis};
-use hydroservo::control::{ControlInput, Controller, ControllerState, Measurement};
+use hydroservo::control::linear::{Linear, ProportionalGain};
+use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller};
 use hydroservo::plant::Plant;
 use hydroservo::reference;
 use hydroservo::sensing::{LabSensors, SensorModel};
+use hydroservo::signals::{Measurement, RefSample};
 use hydroservo::sim::integrator::rk4_step;
-use hydroservo::sim::trajectory::RefSample;
 
 fn plant(c: &mut Criterion) {
     let robot = reference::robot();
@@ -30,11 +30,10 @@ fn plant(c: &mut Criterion) {
 }
 
 fn controllers(c: &mut Criterion) {
-    let model = reference::robot().axis_models()[0];
-    let lin = LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke);
+    let model = AxisModel::nominal_models(&reference::robot())[0];
     let law = FlscLaw { model, gains: [40.0, 800.0], lambda: 1e-8 };
     let laws = [
-        Controller::Linear(LinearGains { k_p: lin.gain_for_margin(2.0), k_ff: lin.feedforward_gain() }),
+        Controller::Linear(Linear::design("hss1", &model, ProportionalGain::GainMargin(2.0), true).expect("GM 2")),
         Controller::Flpc(Flpc::new(model, [350.0, 41600.0, 1.74e6])),
         Controller::Flsc(Flsc::new(law)),
         Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
@@ -53,7 +52,7 @@ fn controllers(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("controller step");
     for law in &laws {
-        let state = ControllerState::default();
+        let state = law.initial_state();
         g.bench_function(law.name(), |b| b.iter(|| law.step(black_box(&state), black_box(&input))));
     }
     g.finish();

@@ -1,10 +1,13 @@
 //! hydroservo: electro-hydraulic servo plants, feedback-linearising
 //! controllers and a fast closed-loop simulator.
 //!
-//! The plant is a servo valve feeding a double-rod cylinder (paper Eqs. 1-5,
+//! The plant is a servo valve feeding a cylinder (paper Eqs. 1-5,
 //! corrected), alone on a mass or driving a two-link arm; the simulator runs
 //! the controllers in discrete time with a zero-order hold and integrates the
 //! plant between samples with RK4 or an adaptive Dormand-Prince method.
+//!
+//! Layers import one way: [`signals`] (the types that pass between layers)
+//! and [`plant`] ← [`sensing`] ← [`control`] ← [`sim`].
 //!
 //! ```
 //! use hydroservo::prelude::*;
@@ -12,12 +15,9 @@
 //! // The reference robot, both cylinders tracking model.md's sweep with the
 //! // linear baseline (gain margin 2 at mid stroke, velocity feed-forward).
 //! let robot = reference::robot();
-//! let axes = robot.axis_models().map(|model| {
-//!     let lin = LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke);
-//!     Axis {
-//!         controller: Controller::Linear(LinearGains { k_p: lin.gain_for_margin(2.0), k_ff: lin.feedforward_gain() }),
-//!         reference: Reference::sweep(model.cylinder.stroke, reference::SWEEP_PERIOD),
-//!     }
+//! let axes = AxisModel::nominal_models(&robot).map(|model| Axis {
+//!     controller: Controller::from(Linear::design("hss", &model, ProportionalGain::GainMargin(2.0), true).unwrap()),
+//!     reference: Reference::sweep(model.cylinder.stroke, reference::SWEEP_PERIOD),
 //! });
 //! let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);
 //! let x0 = robot.rest_state(0.0, &start).unwrap();
@@ -33,19 +33,21 @@ pub mod math;
 pub mod plant;
 pub mod reference;
 pub mod sensing;
+pub mod signals;
 pub mod sim;
 
 /// The types a closed-loop run needs.
 pub mod prelude {
-    pub use crate::control::linear::{LinearGains, LinearisedAxis};
+    pub use crate::control::linear::{Linear, LinearGains, LinearisedAxis, ProportionalGain};
     pub use crate::control::signal::Signal;
-    pub use crate::control::{AxisModel, Controller, Measurement};
+    pub use crate::control::{AxisModel, ControlInput, ControlLaw, ControlOutput, Controller, Needs};
     pub use crate::error::SimError;
     pub use crate::plant::Plant;
     pub use crate::plant::actuator::ActuatorOnMass;
     pub use crate::plant::robot::Robot;
     pub use crate::reference;
     pub use crate::sensing::SensorModel;
+    pub use crate::signals::{CylinderSignals, Measurement, RefSample};
     pub use crate::sim::closed_loop::{Axis, SimConfig, simulate};
     pub use crate::sim::integrator::Integrator;
     pub use crate::sim::metrics::{Window, error_stats};

@@ -52,14 +52,7 @@ pub fn actuator(i: usize) -> Actuator {
     let (area, stroke, dead, viscous, flow) =
         if i == 0 { (2.0e-3, 0.25, 5.0e-5, 2000.0, 40.0) } else { (1.0e-3, 0.12, 3.0e-5, 800.0, 10.0) };
     Actuator {
-        cylinder: CylinderParams {
-            piston_area: area,
-            stroke,
-            dead_volume_a: dead,
-            dead_volume_b: dead,
-            bulk_modulus: 1.0e9,
-            leakage: 1.0e-13,
-        },
+        cylinder: CylinderParams::double_rod(area, stroke, dead, dead, 1.0e9, 1.0e-13),
         valve: Valve::new(ValveParams {
             rated_flow: flow * LITRE_PER_MINUTE,
             rated_drop: 35.0 * BAR,

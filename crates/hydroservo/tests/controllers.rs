@@ -9,16 +9,17 @@ use proptest::prelude::*;
 use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
-use hydroservo::control::linear::LinearGains;
-use hydroservo::control::{AxisModel, ControlInput, Controller, ControllerState, Measurement};
+use hydroservo::control::linear::{Linear, LinearGains, LinearisedAxis};
+use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller, ControllerState};
 use hydroservo::math::BAR;
-use hydroservo::plant::Plant;
 use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::{AxisLoad, Plant};
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
+use hydroservo::signals::{Measurement, RefSample};
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo::sim::trajectory::{RefSample, Reference};
+use hydroservo::sim::trajectory::Reference;
 
 const MASS: f64 = 680.0;
 const LOAD: f64 = 1500.0;
@@ -29,7 +30,7 @@ fn plant() -> ActuatorOnMass {
 }
 
 fn exact_model(p: &ActuatorOnMass) -> AxisModel {
-    AxisModel::nominal(&p.actuator, p.mass, p.load_force)
+    AxisModel::nominal(&p.actuator, AxisLoad { mass: p.mass, force: p.load_force })
 }
 
 /// A constant reference at mid stroke (a cosine of zero amplitude).
@@ -49,14 +50,14 @@ proptest! {
         let flpc = Flpc::new(exact_model(&p), [350.0, 41600.0, 1.74e6]);
         let a = &p.actuator;
         let (dpa, dpb) = a.pressure_rates(x, v, pa, pb, u);
-        let force_rate = a.cylinder.piston_area * (dpa - dpb);
+        let force_rate = a.cylinder.area_a * (dpa - dpb);
         let lie = flpc.lie_derivatives(x, v, pa, pb, u >= 0.0);
         let split = lie.lf_h + lie.lg_h * u;
         let scale = lie.lf_h.abs() + (lie.lg_h * u).abs();
         prop_assert!((force_rate - split).abs() <= 1e-9 * scale, "{force_rate} vs {split}");
         // The drift alone is the force rate at u = 0.
         let (dpa0, dpb0) = a.pressure_rates(x, v, pa, pb, 0.0);
-        prop_assert!((a.cylinder.piston_area * (dpa0 - dpb0) - lie.lf_h).abs() <= 1e-9 * lie.lf_h.abs().max(1.0));
+        prop_assert!((a.cylinder.area_a * (dpa0 - dpb0) - lie.lf_h).abs() <= 1e-9 * lie.lf_h.abs().max(1.0));
         // L_g h > 0 on both branches inside (p_T, p_S).
         prop_assert!(lie.lg_h > 0.0);
     }
@@ -128,7 +129,7 @@ fn flsc_error_approaches_the_reduced_model_as_beta_grows() {
 #[test]
 fn aflsc_without_adaptation_is_flsc() {
     let robot = reference::robot();
-    let models = robot.axis_models();
+    let models = AxisModel::nominal_models(&robot);
     let run = |adaptive: bool| {
         let axes: [Axis; 2] = std::array::from_fn(|i| {
             let law = FlscLaw { model: models[i], gains: [200.0, 11600.0], lambda: 1e-8 };
@@ -150,7 +151,7 @@ fn aflsc_without_adaptation_is_flsc() {
     for (ra, rf) in a.records.iter().zip(&f.records) {
         for i in 0..2 {
             assert_eq!(ra.axes[i].control.u, rf.axes[i].control.u);
-            assert_eq!(ra.axes[i].control.a_hat, rf.axes[i].control.a_hat);
+            assert_eq!(ra.axes[i].control.channels[0], rf.axes[i].control.channels[0]);
         }
     }
 }
@@ -177,19 +178,20 @@ fn aflsc_adapts_a3_to_an_unmodelled_load() {
     let adapted = run(1000.0);
     let last = |o: &hydroservo::sim::closed_loop::SimOutput<6, 1>| o.records.last().unwrap().axes[0];
     assert!(
-        last(&adapted).control.a_hat[2] > 0.5 * LOAD * 1e-8 / model.cylinder.piston_area,
+        last(&adapted).control.channels[3] > 0.5 * LOAD * 1e-8 / model.cylinder.area_a,
         "a3 = {}",
-        last(&adapted).control.a_hat[2]
+        last(&adapted).control.channels[3]
     );
     assert!(last(&adapted).error.unwrap().abs() < 0.1 * last(&fixed).error.unwrap().abs());
 }
 
 fn controllers() -> Vec<Controller> {
     let robot = reference::robot();
-    let m = robot.axis_models()[0];
+    let m = AxisModel::nominal_models(&robot)[0];
     let law = FlscLaw { model: m, gains: [40.0, 800.0], lambda: 1e-8 };
+    let plant = LinearisedAxis::at(&m, 0.125);
     vec![
-        Controller::Linear(LinearGains { k_p: 4.0, k_ff: 2.3 }),
+        Controller::Linear(Linear { gains: LinearGains { k_p: 4.0, k_ff: 2.3 }, plant }),
         Controller::Flpc(Flpc::new(m, [350.0, 41600.0, 1.74e6])),
         Controller::Flsc(Flsc::new(law)),
         Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [1.0, 1.0, 1.0])),
@@ -214,9 +216,16 @@ proptest! {
             measured: Measurement { position: x, velocity: v, acceleration: has_acc.then_some(acc), pressure_a: pa, pressure_b: pb },
         };
         for c in controllers() {
-            let (next, out) = c.step(&ControllerState { integral }, &input);
+            let state = match &c {
+                Controller::Aflsc(_) => ControllerState::Aflsc(integral),
+                _ => c.initial_state(),
+            };
+            let (next, out) = c.step(&state, &input);
             prop_assert!(out.u.is_finite() && out.u.abs() <= 1.0, "{}: u = {}", c.name(), out.u);
-            prop_assert!(out.nu.is_finite() && next.integral.iter().all(|v| v.is_finite()));
+            prop_assert!(out.channels.iter().all(|v| v.is_finite()), "{}: {:?}", c.name(), out.channels);
+            if let ControllerState::Aflsc(next) = next {
+                prop_assert!(next.iter().all(|v| v.is_finite()));
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 //! adaptive Dormand-Prince method.
 
 use hydroservo::control::Controller;
+use hydroservo::control::open_loop::OpenLoop;
 use hydroservo::control::signal::Signal;
 use hydroservo::math::StateVec;
 use hydroservo::plant::Plant;
@@ -13,7 +14,9 @@ use hydroservo::sim::trajectory::Reference;
 
 fn open_loop_axes() -> [Axis; 2] {
     let sine = |phase| Axis {
-        controller: Controller::OpenLoop(Signal::Sine { amplitude: 0.2, frequency: 0.5, phase, offset: 0.0 }),
+        controller: Controller::OpenLoop(OpenLoop {
+            signal: Signal::Sine { amplitude: 0.2, frequency: 0.5, phase, offset: 0.0 },
+        }),
         reference: Reference::None,
     };
     [sine(0.0), sine(std::f64::consts::FRAC_PI_2)]

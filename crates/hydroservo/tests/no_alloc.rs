@@ -10,14 +10,15 @@ use std::cell::Cell;
 use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
-use hydroservo::control::linear::LinearGains;
-use hydroservo::control::{ControlInput, Controller, ControllerState, Measurement};
+use hydroservo::control::linear::{Linear, LinearGains, LinearisedAxis};
+use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller};
 use hydroservo::plant::Plant;
 use hydroservo::reference;
 use hydroservo::sensing::{LabSensors, SensorModel};
+use hydroservo::signals::{Measurement, RefSample};
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo::sim::trajectory::{RefSample, Reference};
+use hydroservo::sim::trajectory::Reference;
 
 struct Counting;
 
@@ -44,11 +45,14 @@ fn allocations() -> usize {
 }
 
 fn axes(kind: usize) -> [Axis; 2] {
-    let models = reference::robot().axis_models();
+    let models = AxisModel::nominal_models(&reference::robot());
     std::array::from_fn(|i| {
         let law = FlscLaw { model: models[i], gains: [40.0, 800.0], lambda: 1e-8 };
         let controller = match kind {
-            0 => Controller::Linear(LinearGains { k_p: 4.0, k_ff: 2.3 }),
+            0 => Controller::Linear(Linear {
+                gains: LinearGains { k_p: 4.0, k_ff: 2.3 },
+                plant: LinearisedAxis::at(&models[i], 0.06),
+            }),
             1 => Controller::Flpc(Flpc::new(models[i], [350.0, 41600.0, 1.74e6])),
             2 => Controller::Flsc(Flsc::new(law)),
             _ => Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
@@ -81,7 +85,7 @@ fn inner_loop_allocates_nothing() {
     for kind in 0..4 {
         let [axis, _] = axes(kind);
         let before = allocations();
-        let mut state = ControllerState::default();
+        let mut state = axis.controller.initial_state();
         for _ in 0..1000 {
             state = axis.controller.step(&state, &input).0;
         }

@@ -2,6 +2,7 @@
 //! balance, the hydraulic natural frequency, and the pressure floor.
 
 use hydroservo::control::Controller;
+use hydroservo::control::open_loop::OpenLoop;
 use hydroservo::control::signal::Signal;
 use hydroservo::math::{StateVec, Vec2};
 use hydroservo::plant::Plant;
@@ -99,7 +100,7 @@ fn static_balance_gives_zero_rates() {
         // The balance is A_p p_L = g_i / r_i.
         let f = tight.static_forces(reference::PAYLOAD, pos);
         for i in 0..2 {
-            let a = tight.joints[i].actuator.cylinder.piston_area;
+            let a = tight.joints[i].actuator.cylinder.area_a;
             assert!((a * (x[4 + 2 * i] - x[5 + 2 * i]) - f[i]).abs() < 1e-9 * f[i].abs());
         }
         let dx = leaky.derivatives(0.0, &x, &[0.0, 0.0]);
@@ -122,7 +123,10 @@ fn hydraulic_natural_frequency_of_the_single_actuator() {
     let mut x0 = plant.rest_state(0.0, &[x_p]).unwrap();
     x0[1] = 0.0;
     plant.load_force = 1000.0; // the step, at t = 0
-    let axes = [Axis { controller: Controller::OpenLoop(Signal::Constant { value: 0.0 }), reference: Reference::None }];
+    let axes = [Axis {
+        controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
+        reference: Reference::None,
+    }];
     let config =
         SimConfig { sample_rate: 20_000.0, duration: 0.3, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
     let out = simulate(&plant, x0, &axes, &SensorModel::Ideal, &config).unwrap();
@@ -154,11 +158,15 @@ fn pressures_stay_non_negative_under_cavitation() {
         let x0 = robot.rest_state(0.0, &[0.125, 0.06]).unwrap();
         let axes = [
             Axis {
-                controller: Controller::OpenLoop(Signal::Step { time: 0.0, initial: 0.0, final_value: u1 }),
+                controller: Controller::OpenLoop(OpenLoop {
+                    signal: Signal::Step { time: 0.0, initial: 0.0, final_value: u1 },
+                }),
                 reference: Reference::None,
             },
             Axis {
-                controller: Controller::OpenLoop(Signal::Step { time: 0.5, initial: 0.0, final_value: u2 }),
+                controller: Controller::OpenLoop(OpenLoop {
+                    signal: Signal::Step { time: 0.5, initial: 0.0, final_value: u2 },
+                }),
                 reference: Reference::None,
             },
         ];

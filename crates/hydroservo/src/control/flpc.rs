@@ -24,9 +24,12 @@
 //! measured pressure beyond supply or tank would otherwise flip or zero it,
 //! and the division would blow up; at the floor the command saturates.
 
-use crate::control::AxisModel;
-use crate::plant::valve::signed_sqrt;
-use crate::sim::trajectory::RefSample;
+use nalgebra::Complex;
+
+use crate::control::poles::gains_from_poles;
+use crate::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
+use crate::error::SimError;
+use crate::signals::{Measurement, RefSample, SignalSet};
 
 /// Fraction of the nominal `L_g h` below which it is not trusted.
 pub const LGH_FLOOR_FRACTION: f64 = 1e-3;
@@ -43,21 +46,6 @@ pub struct Flpc {
     lgh_floor: f64,
 }
 
-/// The measured signals FLPC uses.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FlpcInput {
-    /// x_p [m]
-    pub position: f64,
-    /// x_p' [m/s]
-    pub velocity: f64,
-    /// x_p'' [m/s^2]
-    pub acceleration: f64,
-    /// p_A [Pa]
-    pub pressure_a: f64,
-    /// p_B [Pa]
-    pub pressure_b: f64,
-}
-
 /// The two Lie derivatives at one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LieDerivatives {
@@ -68,6 +56,12 @@ pub struct LieDerivatives {
 }
 
 impl Flpc {
+    /// FLPC for `model` with the error poles `poles` (three); `key` names
+    /// them in errors.
+    pub fn design(key: &str, model: AxisModel, poles: &[Complex<f64>]) -> Result<Self, SimError> {
+        Ok(Flpc::new(model, gains_from_poles(key, poles)?))
+    }
+
     /// FLPC for `model` with gains `[k_a, k_v, k_p]` and `K^ = 0`.
     pub fn new(model: AxisModel, gains: [f64; 3]) -> Self {
         let mut f = Flpc { model, gains, k_hat: 0.0, lgh_floor: 0.0 };
@@ -83,35 +77,29 @@ impl Flpc {
         let m = &self.model;
         let c = &m.cylinder;
         let (v_a, v_b) = c.volumes(x_p.clamp(0.0, c.stroke));
-        let ba = c.bulk_modulus * c.piston_area;
+        let ba = c.bulk_modulus * c.area_a;
         let p_l = p_a - p_b;
-        let lf_h = -ba * (1.0 / v_a + 1.0 / v_b) * (c.piston_area * v + c.leakage * p_l);
-        let (dp_tr, sq) = (m.transition_pressure, m.transition_pressure.sqrt());
-        let (ps, pt) = (m.supply.supply_pressure, m.supply.tank_pressure);
-        let (h, i) = if extending {
-            (signed_sqrt(ps - p_a, dp_tr, sq), signed_sqrt(p_b - pt, dp_tr, sq))
-        } else {
-            (signed_sqrt(p_a - pt, dp_tr, sq), signed_sqrt(ps - p_b, dp_tr, sq))
-        };
-        let k_v = m.valve_coefficient;
-        LieDerivatives { lf_h, lg_h: ba * k_v * (h / v_a + i / v_b) }
+        let lf_h = -ba * (1.0 / v_a + 1.0 / v_b) * (c.area_a * v + c.leakage * p_l);
+        let (h, i) = m.valve.edge_roots(extending, p_a, p_b, &m.supply);
+        LieDerivatives { lf_h, lg_h: ba * m.valve.k_v() * (h / v_a + i / v_b) }
     }
 
     /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` [N/s].
     #[inline]
-    pub fn virtual_input(&self, meas: &FlpcInput, r: &RefSample) -> f64 {
+    pub fn virtual_input(&self, meas: &Measurement, r: &RefSample) -> f64 {
         let [k_a, k_v, k_p] = self.gains;
+        let acceleration = meas.acceleration.unwrap_or(0.0);
         let e = meas.position - r.position;
         let de = meas.velocity - r.velocity;
-        let dde = meas.acceleration - r.acceleration;
-        self.model.mass * (r.jerk - k_a * dde - k_v * de - k_p * e)
-            + self.model.viscous * meas.acceleration
-            + self.k_hat
+        let dde = acceleration - r.acceleration;
+        self.model.mass * (r.jerk - k_a * dde - k_v * de - k_p * e) + self.model.viscous * acceleration + self.k_hat
     }
 
     /// `(u, nu)`: the command saturated to [-1, 1] and the virtual input.
+    /// A missing acceleration counts as 0 ([`check_pairing`](crate::control::check_pairing)
+    /// refuses that pairing before a run).
     #[inline]
-    pub fn command(&self, meas: &FlpcInput, r: &RefSample) -> (f64, f64) {
+    pub fn command(&self, meas: &Measurement, r: &RefSample) -> (f64, f64) {
         let nu = self.virtual_input(meas, r);
         let drift = self.lie_derivatives(meas.position, meas.velocity, meas.pressure_a, meas.pressure_b, true).lf_h;
         let demand = nu - drift;
@@ -121,5 +109,44 @@ impl Flpc {
             .lg_h
             .max(self.lgh_floor);
         ((demand / lg_h).clamp(-1.0, 1.0), nu)
+    }
+}
+
+/// The channels of [`Flpc`].
+const FLPC_CHANNELS: [Channel; 1] =
+    [Channel { name: "nu", unit: "N/s", description: "virtual input, the demanded force rate" }];
+
+impl ControlLaw for Flpc {
+    type State = ();
+
+    fn name(&self) -> &'static str {
+        "FLPC"
+    }
+
+    fn needs(&self) -> Needs {
+        Needs { reference: true, signals: SignalSet { acceleration: true, pressures: true } }
+    }
+
+    fn channels(&self) -> &'static [Channel] {
+        &FLPC_CHANNELS
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        vec![
+            Parameter::new("k_a", self.gains[0], "1/s"),
+            Parameter::new("k_v", self.gains[1], "1/s^2"),
+            Parameter::new("k_p", self.gains[2], "1/s^3"),
+            Parameter::new("M^_eq", self.model.mass, "kg"),
+            Parameter::new("B^_t", self.model.viscous, "N s/m"),
+            Parameter::new("beta^", self.model.cylinder.bulk_modulus, "Pa"),
+        ]
+    }
+
+    fn initial_state(&self) {}
+
+    #[inline]
+    fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
+        let (u, nu) = self.command(&input.measured, &input.reference_or_hold());
+        ((), ControlOutput::with_channels(u, &[nu]))
     }
 }

@@ -19,8 +19,13 @@
 //! cannot overcome in that direction, the command saturates instead of
 //! dividing by zero.
 
-use crate::control::AxisModel;
+use nalgebra::Complex;
+
+use crate::control::poles::gains_from_poles;
+use crate::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
+use crate::error::{SimError, require_non_negative};
 use crate::math::sign_nonneg;
+use crate::signals::{Measurement, RefSample, SignalSet};
 
 /// Smallest radicand, as a fraction of `p_S - p_T`.
 pub const RADICAND_FLOOR_FRACTION: f64 = 1e-3;
@@ -36,29 +41,33 @@ pub struct FlscLaw {
     pub lambda: f64,
 }
 
-/// The measured signals FLSC uses.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FlscInput {
-    /// x_p [m]
-    pub position: f64,
-    /// x_p' [m/s]
-    pub velocity: f64,
-    /// p_L = p_A - p_B [Pa]
-    pub load_pressure: f64,
-}
-
-impl From<&crate::control::Measurement> for FlscInput {
-    fn from(m: &crate::control::Measurement) -> Self {
-        FlscInput { position: m.position, velocity: m.velocity, load_pressure: m.pressure_a - m.pressure_b }
-    }
-}
-
 impl FlscLaw {
+    /// The law for `model` with error poles `poles` (two) and pressure
+    /// feedback `lambda` [m/(s Pa)]; `key` names the controller's table in
+    /// errors (`{key}.poles`, `{key}.lambda`).
+    pub fn design(key: &str, model: AxisModel, poles: &[Complex<f64>], lambda: f64) -> Result<Self, SimError> {
+        let gains = gains_from_poles(&format!("{key}.poles"), poles)?;
+        let lambda = require_non_negative(&format!("{key}.lambda"), lambda, "m/(s Pa)")?;
+        Ok(FlscLaw { model, gains, lambda })
+    }
+
+    /// Gains, pressure feedback and the given initial estimates, for reports.
+    pub fn parameters(&self, a_hat0: &[f64; 3]) -> Vec<Parameter> {
+        vec![
+            Parameter::new("k_v", self.gains[0], "1/s"),
+            Parameter::new("k_p", self.gains[1], "1/s^2"),
+            Parameter::new("lambda", self.lambda, "m/(s Pa)"),
+            Parameter::new("a^1(0)", a_hat0[0], "s"),
+            Parameter::new("a^2(0)", a_hat0[1], ""),
+            Parameter::new("a^3(0)", a_hat0[2], "m/s"),
+        ]
+    }
+
     /// The nominal estimates `[a1, a2, a3]` of Eq. 27, with `p_L` in `a3` the
     /// static load pressure `F_L / A_p`.
     pub fn nominal_estimates(&self) -> [f64; 3] {
         let m = &self.model;
-        let a = m.cylinder.piston_area;
+        let a = m.cylinder.area_a;
         let p_l = m.load_force / a;
         [
             m.mass * self.lambda / a,
@@ -69,7 +78,7 @@ impl FlscLaw {
 
     /// The regressor `w = [x_d'' - k_v e' - k_p e, x_p', 1]` and the error `e`.
     #[inline]
-    pub fn regressor(&self, meas: &FlscInput, r: &crate::sim::trajectory::RefSample) -> ([f64; 3], f64) {
+    pub fn regressor(&self, meas: &Measurement, r: &RefSample) -> ([f64; 3], f64) {
         let [k_v, k_p] = self.gains;
         let e = meas.position - r.position;
         let de = meas.velocity - r.velocity;
@@ -83,9 +92,9 @@ impl FlscLaw {
         let m = &self.model;
         let nu = a_hat[0] * w[0] + a_hat[1] * w[1] + a_hat[2] * w[2];
         let demand = nu - self.lambda * load_pressure;
-        let span = m.supply.supply_pressure - m.supply.tank_pressure;
+        let span = m.pressure_span();
         let radicand = (span - sign_nonneg(demand) * load_pressure).max(RADICAND_FLOOR_FRACTION * span);
-        let u = std::f64::consts::SQRT_2 * m.cylinder.piston_area * demand / (m.valve_coefficient * radicand.sqrt());
+        let u = std::f64::consts::SQRT_2 * m.cylinder.area_a * demand / (m.valve.k_v() * radicand.sqrt());
         (u.clamp(-1.0, 1.0), nu)
     }
 }
@@ -103,5 +112,38 @@ impl Flsc {
     /// FLSC with the nominal estimates of Eq. 27.
     pub fn new(law: FlscLaw) -> Self {
         Flsc { a_hat: law.nominal_estimates(), law }
+    }
+}
+
+/// The channel FLSC and AFLSC share: the virtual input.
+pub(crate) const NU: Channel = Channel { name: "nu", unit: "m/s", description: "virtual input nu = a^ . w" };
+
+impl ControlLaw for Flsc {
+    type State = ();
+
+    fn name(&self) -> &'static str {
+        "FLSC"
+    }
+
+    fn needs(&self) -> Needs {
+        Needs { reference: true, signals: SignalSet { acceleration: false, pressures: true } }
+    }
+
+    fn channels(&self) -> &'static [Channel] {
+        std::slice::from_ref(&NU)
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        self.law.parameters(&self.a_hat)
+    }
+
+    fn initial_state(&self) {}
+
+    #[inline]
+    fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
+        let m = &input.measured;
+        let (w, _) = self.law.regressor(m, &input.reference_or_hold());
+        let (u, nu) = self.law.command(&self.a_hat, &w, m.load_pressure());
+        ((), ControlOutput::with_channels(u, &[nu]))
     }
 }

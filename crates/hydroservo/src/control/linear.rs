@@ -29,7 +29,8 @@
 //! The feed-forward `K_ff = A_p / K_q` makes the valve deliver the
 //! reference's displacement flow at the nominal pressure drop.
 
-use crate::control::AxisModel;
+use crate::control::{AxisModel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
+use crate::error::SimError;
 
 /// Gains of the linear baseline.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +39,78 @@ pub struct LinearGains {
     pub k_p: f64,
     /// Velocity feed-forward gain K_ff [s/m]; 0 for pure P control.
     pub k_ff: f64,
+}
+
+/// How the proportional gain is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ProportionalGain {
+    /// `K_p` that leaves this gain margin (a factor > 1; 2 is 6 dB) at mid stroke.
+    GainMargin(f64),
+    /// `K_p` as given [1/m].
+    Fixed(f64),
+}
+
+/// The linear baseline: its gains and the linearisation they were designed on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linear {
+    /// The gains in use.
+    pub gains: LinearGains,
+    /// The controller's model linearised at mid stroke.
+    pub plant: LinearisedAxis,
+}
+
+impl Linear {
+    /// Designs the baseline on `model` at mid stroke; `key` names the
+    /// controller's table in errors (`{key}.gain_margin`, `{key}.k_p`).
+    pub fn design(
+        key: &str,
+        model: &AxisModel,
+        gain: ProportionalGain,
+        velocity_feedforward: bool,
+    ) -> Result<Self, SimError> {
+        let plant = LinearisedAxis::at(model, 0.5 * model.cylinder.stroke);
+        let k_p = match gain {
+            ProportionalGain::Fixed(k_p) => crate::error::require_positive(&format!("{key}.k_p"), k_p, "1/m")?,
+            ProportionalGain::GainMargin(gm) => {
+                if !(gm.is_finite() && gm > 1.0) {
+                    return Err(SimError::invalid(format!("{key}.gain_margin"), gm, "> 1 (a factor; 2 is 6 dB)"));
+                }
+                plant.gain_for_margin(gm)
+            }
+        };
+        let k_ff = if velocity_feedforward { plant.feedforward_gain() } else { 0.0 };
+        Ok(Linear { gains: LinearGains { k_p, k_ff }, plant })
+    }
+}
+
+impl ControlLaw for Linear {
+    type State = ();
+
+    fn name(&self) -> &'static str {
+        "linear P"
+    }
+
+    fn needs(&self) -> Needs {
+        Needs { reference: true, ..Default::default() }
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        vec![
+            Parameter::new("K_p", self.gains.k_p, "1/m"),
+            Parameter::new("K_ff", self.gains.k_ff, "s/m"),
+            Parameter::new("gain margin", self.plant.gain_margin(self.gains.k_p), ""),
+            Parameter::new("w_h", self.plant.natural_frequency(), "rad/s"),
+            Parameter::new("zeta_h", self.plant.damping_ratio(), ""),
+        ]
+    }
+
+    fn initial_state(&self) {}
+
+    #[inline]
+    fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
+        let r = input.reference_or_hold();
+        ((), ControlOutput::command(self.gains.command(input.measured.position, r.position, r.velocity)))
+    }
 }
 
 /// The linearised valve-cylinder-mass plant at one operating point.
@@ -62,12 +135,12 @@ impl LinearisedAxis {
     pub fn at(model: &AxisModel, x_p: f64) -> Self {
         let c = &model.cylinder;
         let (v_a, v_b) = c.volumes(x_p);
-        let span = model.supply.supply_pressure - model.supply.tank_pressure;
+        let span = model.pressure_span();
         LinearisedAxis {
-            area: c.piston_area,
+            area: c.area_a,
             mass: model.mass,
             viscous: model.viscous,
-            flow_gain: model.valve_coefficient * (0.5 * span).sqrt(),
+            flow_gain: model.valve.k_v() * (0.5 * span).sqrt(),
             flow_pressure: c.leakage,
             compliance: c.bulk_modulus * (1.0 / v_a + 1.0 / v_b),
         }
@@ -127,7 +200,7 @@ mod tests {
     use crate::reference;
 
     fn hss1() -> LinearisedAxis {
-        let model = reference::robot().axis_models()[0];
+        let model = AxisModel::nominal_models(&reference::robot())[0];
         LinearisedAxis::at(&model, 0.5 * model.cylinder.stroke)
     }
 

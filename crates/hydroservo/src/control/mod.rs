@@ -1,41 +1,33 @@
 //! Controllers: what turns measurements and a reference into valve commands.
 //!
-//! A controller is logic with its own parameter estimates ([`AxisModel`]);
-//! it never sees the plant's state or parameters, only a [`Measurement`].
-//! Its memory (the adaptive estimates of AFLSC) is an explicit
-//! [`ControllerState`] that the simulator advances and logs.
+//! Every law implements [`ControlLaw`]: it has its own state type (the
+//! adaptive integral of AFLSC, nothing for the others) that the simulator
+//! advances and logs, declares the signals it needs, and publishes its
+//! internals (the virtual input `nu`, the estimates `a^`) as named
+//! [`Channel`]s. A law sees only a [`Measurement`], the reference and its
+//! own estimates ([`AxisModel`]), never the plant.
+//!
+//! [`Controller`] is the enum of the built-in laws: static dispatch in the
+//! inner loop, one registration line per law. A law of your own works with
+//! the simulator directly: `simulate` is generic over `ControlLaw`.
+//!
+//! ```text
+//! (state_k, measurement_k, reference_k) -> (state_k+1, u_k, channels_k)
+//! ```
 
 pub mod aflsc;
 pub mod flpc;
 pub mod flsc;
 pub mod linear;
+pub mod model;
+pub mod open_loop;
 pub mod poles;
 pub mod signal;
 
-use crate::plant::actuator::Actuator;
-use crate::plant::cylinder::CylinderParams;
-use crate::plant::valve::Supply;
-use crate::sim::trajectory::RefSample;
-use aflsc::Aflsc;
-use flpc::{Flpc, FlpcInput};
-use flsc::{Flsc, FlscInput};
-use linear::LinearGains;
-use signal::Signal;
+use crate::error::SimError;
+use crate::signals::{Measurement, RefSample, SignalSet};
 
-/// What the sensors deliver to a controller at one sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Measurement {
-    /// Piston position [m].
-    pub position: f64,
-    /// Piston velocity [m/s].
-    pub velocity: f64,
-    /// Piston acceleration [m/s^2], when a sensor provides it.
-    pub acceleration: Option<f64>,
-    /// Chamber A pressure [Pa].
-    pub pressure_a: f64,
-    /// Chamber B pressure [Pa].
-    pub pressure_b: f64,
-}
+pub use model::AxisModel;
 
 /// Everything a controller may use at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,163 +42,209 @@ pub struct ControlInput {
     pub measured: Measurement,
 }
 
-/// A controller's memory between samples.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControllerState {
-    /// AFLSC: the integral of `e w dt` in its adaptation law. Zero otherwise.
-    pub integral: [f64; 3],
+impl ControlInput {
+    /// The reference, or (for an axis without one) the measured position
+    /// held still.
+    #[inline]
+    pub fn reference_or_hold(&self) -> RefSample {
+        self.reference.unwrap_or(RefSample { position: self.measured.position, ..Default::default() })
+    }
+}
+
+/// Most internal signals one law publishes per sample.
+pub const MAX_CHANNELS: usize = 6;
+
+/// An internal signal of a law, logged at every sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Channel {
+    /// Short name, the stem of its column: `nu` gives `nu1`, `a1` gives `a1_1`.
+    pub name: &'static str,
+    /// Unit, `""` for none.
+    pub unit: &'static str,
+    /// What it is, in words.
+    pub description: &'static str,
 }
 
 /// What a controller returns at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControlOutput {
-    /// Valve command in [-1, 1].
+    /// Valve command; the simulator saturates it to [-1, 1] and turns a
+    /// non-finite one into 0.
     pub u: f64,
-    /// Virtual input nu of the feedback-linearising laws (0 for others).
-    pub nu: f64,
-    /// Parameter estimates in use (FLSC/AFLSC: a^1, a^2, a^3; 0 for others).
-    pub a_hat: [f64; 3],
+    /// Values of the law's [`ControlLaw::channels`], in their order; the rest 0.
+    pub channels: [f64; MAX_CHANNELS],
 }
 
-/// The controller's own model of one axis: its estimates, not the truth.
-/// A copy made when the controller is designed; nothing links it to the plant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AxisModel {
-    /// Cylinder geometry, bulk modulus and leakage, as the controller believes them.
-    pub cylinder: CylinderParams,
-    /// Valve coefficient K_v [m^3/(s sqrt(Pa))].
-    pub valve_coefficient: f64,
-    /// Laminar transition pressure of the valve dp_tr [Pa].
-    pub transition_pressure: f64,
-    /// Supply and tank pressures.
-    pub supply: Supply,
-    /// Equivalent moving mass M^_eq [kg].
-    pub mass: f64,
-    /// Viscous friction B^_t [N s/m].
-    pub viscous: f64,
-    /// Static load F^_L [N] (positive opposes extension).
-    pub load_force: f64,
-}
+impl ControlOutput {
+    /// A command with no channels.
+    #[inline]
+    pub fn command(u: f64) -> Self {
+        ControlOutput { u, channels: [0.0; MAX_CHANNELS] }
+    }
 
-impl AxisModel {
-    /// The nominal model of `actuator` with mass and load estimates.
-    pub fn nominal(actuator: &Actuator, mass: f64, load_force: f64) -> Self {
-        AxisModel {
-            cylinder: actuator.cylinder,
-            valve_coefficient: actuator.valve.k_v(),
-            transition_pressure: actuator.valve.params.transition_pressure,
-            supply: actuator.supply,
-            mass,
-            viscous: actuator.friction.viscous,
-            load_force,
-        }
+    /// A command with channel values (at most [`MAX_CHANNELS`]).
+    #[inline]
+    pub fn with_channels(u: f64, values: &[f64]) -> Self {
+        let mut out = ControlOutput::command(u);
+        out.channels[..values.len()].copy_from_slice(values);
+        out
     }
 }
 
-/// One axis's control law.
+/// What a law needs to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Needs {
+    /// A reference trajectory to track.
+    pub reference: bool,
+    /// Measured signals beyond position and velocity.
+    pub signals: SignalSet,
+}
+
+/// A designed parameter of a law (a gain, an estimate), for reports.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Controller {
-    /// Open loop: `u = signal(t)`.
-    OpenLoop(Signal),
-    /// The linear baseline `u = K_p (x_d - x_p) + K_ff x_d'`.
-    Linear(LinearGains),
-    /// Feedback linearisation of the pressure dynamics (paper Eq. 22).
-    Flpc(Flpc),
-    /// Simplified feedback linearisation (paper Eq. 31).
-    Flsc(Flsc),
-    /// Adaptive simplified feedback linearisation (paper Eqs. 32-33).
-    Aflsc(Aflsc),
+pub struct Parameter {
+    /// Its name, with the paper's symbol (`k_v`, `a^1(0)`).
+    pub name: String,
+    /// Its value, SI.
+    pub value: f64,
+    /// Its unit, `""` for none.
+    pub unit: &'static str,
 }
 
-impl Controller {
+impl Parameter {
+    /// A parameter.
+    pub fn new(name: impl Into<String>, value: f64, unit: &'static str) -> Self {
+        Parameter { name: name.into(), value, unit }
+    }
+}
+
+/// A discrete-time control law for one axis.
+///
+/// `step` must be allocation-free: it runs at every sample.
+pub trait ControlLaw {
+    /// The law's memory between samples.
+    type State: Copy + std::fmt::Debug + PartialEq;
+
     /// Short name for tables and titles.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Controller::OpenLoop(_) => "open loop",
-            Controller::Linear(_) => "linear P",
-            Controller::Flpc(_) => "FLPC",
-            Controller::Flsc(_) => "FLSC",
-            Controller::Aflsc(_) => "AFLSC",
-        }
+    fn name(&self) -> &'static str;
+
+    /// The signals the law needs.
+    fn needs(&self) -> Needs;
+
+    /// The internal signals the law publishes, in the order of
+    /// [`ControlOutput::channels`].
+    fn channels(&self) -> &'static [Channel] {
+        &[]
     }
 
-    /// Whether the law tracks a reference.
-    pub fn needs_reference(&self) -> bool {
-        !matches!(self, Controller::OpenLoop(_))
-    }
-
-    /// Whether the law has a virtual input nu worth logging.
-    pub fn logs_nu(&self) -> bool {
-        matches!(self, Controller::Flpc(_) | Controller::Flsc(_) | Controller::Aflsc(_))
-    }
-
-    /// Whether the law adapts its estimates a^ (logged as `a1_i, a2_i, a3_i`).
-    pub fn is_adaptive(&self) -> bool {
-        matches!(self, Controller::Aflsc(_))
-    }
-
-    /// Whether the law needs the piston acceleration.
-    pub fn needs_acceleration(&self) -> bool {
-        matches!(self, Controller::Flpc(_))
+    /// The designed gains and estimates, for reports.
+    fn parameters(&self) -> Vec<Parameter> {
+        Vec::new()
     }
 
     /// The state a run starts from.
-    pub fn initial_state(&self) -> ControllerState {
-        ControllerState::default()
-    }
+    fn initial_state(&self) -> Self::State;
 
-    /// One control sample: the command and the next controller state.
-    /// Allocation-free; the command is always finite and in [-1, 1].
-    ///
-    /// A law that tracks a reference holds the measured position when the
-    /// input carries none, and FLPC takes a missing acceleration as 0;
-    /// [`simulate`](crate::sim::closed_loop::simulate) rejects both pairings
-    /// before a run starts.
-    pub fn step(&self, state: &ControllerState, input: &ControlInput) -> (ControllerState, ControlOutput) {
-        let m = &input.measured;
-        let r = input.reference.unwrap_or(RefSample { position: m.position, ..Default::default() });
-        let mut next = *state;
-        let out = match self {
-            Controller::OpenLoop(signal) => ControlOutput { u: signal.value(input.t), ..Default::default() },
-            Controller::Linear(gains) => {
-                ControlOutput { u: gains.command(m.position, r.position, r.velocity), ..Default::default() }
-            }
-            Controller::Flpc(f) => {
-                let meas = FlpcInput {
-                    position: m.position,
-                    velocity: m.velocity,
-                    acceleration: m.acceleration.unwrap_or(0.0),
-                    pressure_a: m.pressure_a,
-                    pressure_b: m.pressure_b,
-                };
-                let (u, nu) = f.command(&meas, &r);
-                ControlOutput { u, nu, a_hat: [0.0; 3] }
-            }
-            Controller::Flsc(f) => {
-                let meas = FlscInput::from(m);
-                let (w, _) = f.law.regressor(&meas, &r);
-                let (u, nu) = f.law.command(&f.a_hat, &w, meas.load_pressure);
-                ControlOutput { u, nu, a_hat: f.a_hat }
-            }
-            Controller::Aflsc(f) => {
-                let meas = FlscInput::from(m);
-                let (w, e) = f.law.regressor(&meas, &r);
-                for j in 0..3 {
-                    next.integral[j] += e * w[j] * input.dt;
-                }
-                let a_hat = f.estimates(&next.integral, e, &w);
-                let (u, nu) = f.law.command(&a_hat, &w, meas.load_pressure);
-                ControlOutput { u, nu, a_hat }
-            }
-        };
-        (next, finite_command(out))
+    /// One control sample: the next state and the output.
+    fn step(&self, state: &Self::State, input: &ControlInput) -> (Self::State, ControlOutput);
+}
+
+/// Checks that a law gets what it needs: a reference when it tracks one,
+/// and the signals the sensors provide. `key` names the law in the error.
+pub fn check_pairing<C: ControlLaw>(
+    key: &str,
+    law: &C,
+    has_reference: bool,
+    provided: SignalSet,
+) -> Result<(), SimError> {
+    let needs = law.needs();
+    let missing = if needs.reference && !has_reference {
+        Some("a reference to track")
+    } else if needs.signals.acceleration && !provided.acceleration {
+        Some("sensors that measure the piston acceleration it needs")
+    } else if needs.signals.pressures && !provided.pressures {
+        Some("sensors that measure the chamber pressures it needs")
+    } else {
+        None
+    };
+    match missing {
+        None => Ok(()),
+        Some(what) => Err(SimError::invalid(key, law.name(), format!("given {what}"))),
     }
 }
 
-/// Saturates `u` to [-1, 1]; a non-finite command (which only a non-finite
-/// measurement can cause) becomes 0, the valve's safe null.
-#[inline]
-fn finite_command(mut out: ControlOutput) -> ControlOutput {
-    out.u = if out.u.is_finite() { out.u.clamp(-1.0, 1.0) } else { 0.0 };
-    out
+/// Declares [`Controller`] and [`ControllerState`], the enums over the
+/// built-in laws, and delegates [`ControlLaw`] to the law inside.
+macro_rules! register_controllers {
+    ($($variant:ident($law:ty)),* $(,)?) => {
+        /// One axis's control law, one of the built-in ones.
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum Controller {
+            $(
+                #[doc = concat!("[`", stringify!($law), "`].")]
+                $variant($law),
+            )*
+        }
+
+        /// The state of a [`Controller`].
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub enum ControllerState {
+            $(
+                #[doc = concat!("The state of [`", stringify!($law), "`].")]
+                $variant(<$law as ControlLaw>::State),
+            )*
+        }
+
+        $(impl From<$law> for Controller {
+            fn from(law: $law) -> Self {
+                Controller::$variant(law)
+            }
+        })*
+
+        impl ControlLaw for Controller {
+            type State = ControllerState;
+
+            fn name(&self) -> &'static str {
+                match self { $(Controller::$variant(law) => law.name(),)* }
+            }
+
+            fn needs(&self) -> Needs {
+                match self { $(Controller::$variant(law) => law.needs(),)* }
+            }
+
+            fn channels(&self) -> &'static [Channel] {
+                match self { $(Controller::$variant(law) => law.channels(),)* }
+            }
+
+            fn parameters(&self) -> Vec<Parameter> {
+                match self { $(Controller::$variant(law) => law.parameters(),)* }
+            }
+
+            fn initial_state(&self) -> ControllerState {
+                match self { $(Controller::$variant(law) => ControllerState::$variant(law.initial_state()),)* }
+            }
+
+            /// A state of another law (never made by `initial_state`) is
+            /// replaced by this law's initial state.
+            #[inline]
+            fn step(&self, state: &ControllerState, input: &ControlInput) -> (ControllerState, ControlOutput) {
+                match (self, state) {
+                    $((Controller::$variant(law), ControllerState::$variant(s)) => {
+                        let (next, out) = law.step(s, input);
+                        (ControllerState::$variant(next), out)
+                    })*
+                    #[allow(unreachable_patterns)]
+                    (law, _) => law.step(&law.initial_state(), input),
+                }
+            }
+        }
+    };
+}
+
+register_controllers! {
+    OpenLoop(open_loop::OpenLoop),
+    Linear(linear::Linear),
+    Flpc(flpc::Flpc),
+    Flsc(flsc::Flsc),
+    Aflsc(aflsc::Aflsc),
 }

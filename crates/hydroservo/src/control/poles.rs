@@ -6,7 +6,7 @@
 //! `k_v = 200` and `k_p = 11600`; adding `-150` gives
 //! `s^3 + 350 s^2 + 41600 s + 1740000` (`k_a, k_v, k_p`).
 
-use nalgebra::Complex;
+pub use nalgebra::Complex;
 
 use crate::error::SimError;
 
@@ -78,33 +78,25 @@ pub fn format_pole(p: Complex<f64>) -> String {
     }
 }
 
-/// Parses `-150`, `-100+40i`, `-100-40i`, `-100 + 40i` or `-20-20j`.
+/// Parses `-150`, `-100+40i`, `-100-40i`, `-100 - 40i` or `-20-20j`
+/// (`num_complex`'s syntax); `None` unless both parts are finite.
 pub fn parse_pole(text: &str) -> Option<Complex<f64>> {
-    let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
-    if s.is_empty() {
-        return None;
-    }
-    let Some(body) = s.strip_suffix('i').or_else(|| s.strip_suffix('j')) else {
-        return s.parse::<f64>().ok().filter(|v| v.is_finite()).map(|re| Complex::new(re, 0.0));
-    };
-    // Split at the last sign that is not the leading one nor an exponent's.
-    let bytes = body.as_bytes();
-    let split = (1..bytes.len())
-        .rev()
-        .find(|&i| (bytes[i] == b'+' || bytes[i] == b'-') && !matches!(bytes[i - 1], b'e' | b'E'));
-    let (re, im) = match split {
-        Some(i) => (body[..i].parse::<f64>().ok()?, parse_imag(&body[i..])?),
-        None => (0.0, parse_imag(body)?),
-    };
-    (re.is_finite() && im.is_finite()).then_some(Complex::new(re, im))
+    text.trim().parse::<Complex<f64>>().ok().filter(|p| p.re.is_finite() && p.im.is_finite())
 }
 
-fn parse_imag(s: &str) -> Option<f64> {
-    match s {
-        "+" | "" => Some(1.0),
-        "-" => Some(-1.0),
-        _ => s.parse().ok(),
+/// The `N` gains `[k_{N-1}, ..., k_0]` of the error equation of order `N`
+/// whose poles are `poles`. `key` names the poles in errors.
+pub fn gains_from_poles<const N: usize>(key: &str, poles: &[Complex<f64>]) -> Result<[f64; N], SimError> {
+    if poles.len() != N {
+        let list = poles.iter().map(|p| format!("{:?}", format_pole(*p))).collect::<Vec<_>>().join(", ");
+        return Err(SimError::invalid(
+            key,
+            format!("[{list}]"),
+            format!("a list of {N} poles (the error equation is of order {N})"),
+        ));
     }
+    let k = characteristic_coefficients(key, poles)?;
+    Ok(std::array::from_fn(|i| k[i]))
 }
 
 #[cfg(test)]

@@ -11,9 +11,10 @@ use crate::math::StateVec;
 use crate::plant::cylinder::CylinderParams;
 use crate::plant::friction::{EndStopParams, FrictionParams};
 use crate::plant::valve::{Supply, Valve};
-use crate::plant::{CylinderSignals, Plant};
+use crate::plant::{AxisLoad, Plant};
+use crate::signals::CylinderSignals;
 
-/// A servo valve feeding a double-rod cylinder: the hydraulic half of an axis.
+/// A servo valve feeding a cylinder: the hydraulic half of an axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuator {
     /// Cylinder geometry and fluid.
@@ -50,10 +51,10 @@ impl Actuator {
         self.cylinder.pressure_rates(x_p, v, p_a, p_b, q_a, q_b)
     }
 
-    /// Piston force `F_p = A_p p_L - B_t v - F_c(v) + F_stop` [N].
+    /// Piston force `F_p = A_A p_A - A_B p_B - B_t v - F_c(v) + F_stop` [N].
     #[inline]
     pub fn piston_force(&self, x_p: f64, v: f64, p_a: f64, p_b: f64) -> f64 {
-        self.cylinder.piston_area * (p_a - p_b) - self.friction.force(v)
+        self.cylinder.hydraulic_force(p_a, p_b) - self.friction.force(v)
             + self.end_stop.force(x_p, v, self.cylinder.stroke)
     }
 
@@ -63,7 +64,7 @@ impl Actuator {
     pub fn balanced_pressures(&self, key: &str, force: f64) -> Result<(f64, f64), SimError> {
         let (ps, pt) = (self.supply.supply_pressure, self.supply.tank_pressure);
         let (p_a, p_b) = self.cylinder.balanced_pressures(force, ps + pt);
-        let max_force = self.cylinder.piston_area * (ps - pt);
+        let max_force = self.cylinder.area_a * (ps - pt);
         if !(p_a >= pt && p_b >= pt && p_a <= ps && p_b <= ps) {
             return Err(SimError::invalid(
                 key,
@@ -135,7 +136,11 @@ impl Plant<6, 1> for ActuatorOnMass {
         Ok(StateVec::<6>::from([positions[0], 0.0, p_a, p_b, 0.0, 0.0]))
     }
 
-    fn strokes(&self) -> [f64; 1] {
-        [self.actuator.cylinder.stroke]
+    fn actuator(&self, _axis: usize) -> &Actuator {
+        &self.actuator
+    }
+
+    fn axis_loads(&self, _t: f64, _positions: &[f64; 1]) -> [AxisLoad; 1] {
+        [AxisLoad { mass: self.mass, force: self.load_force }]
     }
 }

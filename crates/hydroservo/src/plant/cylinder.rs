@@ -1,13 +1,15 @@
 //! Cylinder chambers: the continuity equations (paper Eqs. 3-4).
 //!
 //! ```text
-//! V_A = V_A0 + A_p x_p              V_B = V_B0 + A_p (S - x_p)
-//! p_A' = beta_A / V_A (Q_A - A_p x_p' - C_L p_L)
-//! p_B' = beta_B / V_B (A_p x_p' - Q_B + C_L p_L)        p_L = p_A - p_B
+//! V_A = V_A0 + A_A x_p              V_B = V_B0 + A_B (S - x_p)
+//! p_A' = beta_A / V_A (Q_A - A_A x_p' - C_L p_L)
+//! p_B' = beta_B / V_B (A_B x_p' - Q_B + C_L p_L)        p_L = p_A - p_B
+//! F_h  = A_A p_A - A_B p_B
 //! ```
 //!
-//! Double-rod (equal area) cylinder, `x_p` in [0, S] from the fully retracted
-//! end, absolute pressures.
+//! Piston area `A_A` on the cap side, `A_B` on the rod side: the paper's
+//! double-rod cylinder has `A_A = A_B = A_p` ([`CylinderParams::double_rod`]).
+//! `x_p` in [0, S] from the fully retracted end, absolute pressures.
 //!
 //! **Cavitation.** Real oil does not hold a negative absolute pressure: below
 //! a few bar dissolved air comes out and the mixture turns soft. The
@@ -29,11 +31,13 @@ pub const CAVITATION_PRESSURE: f64 = 10.0e5;
 /// contact; it keeps `beta / V` finite.
 pub const MIN_VOLUME_FRACTION: f64 = 0.01;
 
-/// Geometry and fluid of one double-rod cylinder.
+/// Geometry and fluid of one cylinder.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CylinderParams {
-    /// Piston area A_p (each side) [m^2].
-    pub piston_area: f64,
+    /// Piston area of chamber A (cap side) A_A [m^2].
+    pub area_a: f64,
+    /// Piston area of chamber B (rod side) A_B [m^2]; `A_A` for a double-rod cylinder.
+    pub area_b: f64,
     /// Stroke S [m].
     pub stroke: f64,
     /// Dead volume of chamber A at x_p = 0, V_A0 [m^3] (hoses included).
@@ -68,13 +72,40 @@ fn chamber_rate(beta_over_volume: f64, p: f64, q_net: f64) -> f64 {
 }
 
 impl CylinderParams {
+    /// A double-rod cylinder: piston area `piston_area` [m^2] on both sides.
+    pub fn double_rod(
+        piston_area: f64,
+        stroke: f64,
+        dead_volume_a: f64,
+        dead_volume_b: f64,
+        bulk_modulus: f64,
+        leakage: f64,
+    ) -> Self {
+        CylinderParams {
+            area_a: piston_area,
+            area_b: piston_area,
+            stroke,
+            dead_volume_a,
+            dead_volume_b,
+            bulk_modulus,
+            leakage,
+        }
+    }
+
+    /// Hydraulic force on the piston `A_A p_A - A_B p_B` [N], written as
+    /// `A_A p_L + (A_A - A_B) p_B` so that equal areas give `A_p p_L` exactly.
+    #[inline]
+    pub fn hydraulic_force(&self, p_a: f64, p_b: f64) -> f64 {
+        self.area_a * (p_a - p_b) + (self.area_a - self.area_b) * p_b
+    }
+
     /// Chamber volumes `(V_A, V_B)` [m^3] at piston position `x_p`, never
     /// below [`MIN_VOLUME_FRACTION`] of the dead volumes.
     #[inline]
     pub fn volumes(&self, x_p: f64) -> (f64, f64) {
-        let v_a = (self.dead_volume_a + self.piston_area * x_p).max(MIN_VOLUME_FRACTION * self.dead_volume_a);
+        let v_a = (self.dead_volume_a + self.area_a * x_p).max(MIN_VOLUME_FRACTION * self.dead_volume_a);
         let v_b =
-            (self.dead_volume_b + self.piston_area * (self.stroke - x_p)).max(MIN_VOLUME_FRACTION * self.dead_volume_b);
+            (self.dead_volume_b + self.area_b * (self.stroke - x_p)).max(MIN_VOLUME_FRACTION * self.dead_volume_b);
         (v_a, v_b)
     }
 
@@ -87,23 +118,23 @@ impl CylinderParams {
         // One division for both chambers: 1/V_A = V_B / (V_A V_B).
         let beta_over = self.bulk_modulus / (v_a * v_b);
         let leak = self.leakage * (p_a - p_b);
-        let displaced = self.piston_area * v;
         (
-            chamber_rate(beta_over * v_b, p_a, q_a - displaced - leak),
-            chamber_rate(beta_over * v_a, p_b, displaced - q_b + leak),
+            chamber_rate(beta_over * v_b, p_a, q_a - self.area_a * v - leak),
+            chamber_rate(beta_over * v_a, p_b, self.area_b * v - q_b + leak),
         )
     }
 
-    /// Hydraulic stiffness `beta A_p^2 (1/V_A + 1/V_B)` [N/m] at `x_p`.
+    /// Hydraulic stiffness `beta (A_A^2 / V_A + A_B^2 / V_B)` [N/m] at `x_p`.
     pub fn hydraulic_stiffness(&self, x_p: f64) -> f64 {
         let (v_a, v_b) = self.volumes(x_p);
-        self.bulk_modulus * self.piston_area.powi(2) * (1.0 / v_a + 1.0 / v_b)
+        self.bulk_modulus * (self.area_a.powi(2) / v_a + self.area_b.powi(2) / v_b)
     }
 
     /// Chamber pressures `(p_A, p_B)` that carry the piston force `force`
-    /// [N] with `p_A + p_B = p_sum` (static balance: `A_p p_L = force`).
+    /// [N] with `p_A + p_B = p_sum` (static balance of a double-rod
+    /// cylinder: `A_A p_L = force`).
     pub fn balanced_pressures(&self, force: f64, p_sum: f64) -> (f64, f64) {
-        let p_l = force / self.piston_area;
+        let p_l = force / self.area_a;
         (0.5 * (p_sum + p_l), 0.5 * (p_sum - p_l))
     }
 }
@@ -113,14 +144,7 @@ mod tests {
     use super::*;
 
     fn cylinder() -> CylinderParams {
-        CylinderParams {
-            piston_area: 2.0e-3,
-            stroke: 0.25,
-            dead_volume_a: 5.0e-5,
-            dead_volume_b: 5.0e-5,
-            bulk_modulus: 1.0e9,
-            leakage: 0.0,
-        }
+        CylinderParams::double_rod(2.0e-3, 0.25, 5.0e-5, 5.0e-5, 1.0e9, 0.0)
     }
 
     #[test]
@@ -140,7 +164,7 @@ mod tests {
         let mut c = cylinder();
         c.leakage = 1e-13;
         let (pa, pb) = c.balanced_pressures(1500.0, 121e5);
-        assert!((c.piston_area * (pa - pb) - 1500.0).abs() < 1e-9);
+        assert!((c.hydraulic_force(pa, pb) - 1500.0).abs() < 1e-9);
         // With the leakage flow supplied by the valve the rates vanish too.
         let leak = c.leakage * (pa - pb);
         assert_eq!(c.pressure_rates(0.12, 0.0, pa, pb, leak, leak), (0.0, 0.0));

@@ -15,23 +15,18 @@ pub mod valve;
 
 use crate::error::SimError;
 use crate::math::StateVec;
+use crate::signals::CylinderSignals;
+use actuator::{Actuator, ActuatorOnMass};
+use robot::Robot;
 
-/// The true signals of one cylinder at one instant: what an ideal sensor
-/// would read. Controllers never get this; sensors turn it into measurements.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct CylinderSignals {
-    /// Piston position x_p [m], 0 at the retracted end.
-    pub position: f64,
-    /// Piston velocity x_p' [m/s].
-    pub velocity: f64,
-    /// Piston acceleration x_p'' [m/s^2].
-    pub acceleration: f64,
-    /// Chamber A pressure p_A [Pa, absolute].
-    pub pressure_a: f64,
-    /// Chamber B pressure p_B [Pa, absolute].
-    pub pressure_b: f64,
-    /// Spool position the flow law sees, in [-1, 1].
-    pub spool: f64,
+/// What one axis carries at an operating point: the mass it moves and the
+/// static force it holds, both seen at its piston.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisLoad {
+    /// Equivalent moving mass M_eq [kg].
+    pub mass: f64,
+    /// Static load F_L [N], positive opposing extension.
+    pub force: f64,
 }
 
 /// A plant with `N` states and `A` valve-controlled cylinders (axes).
@@ -56,6 +51,79 @@ pub trait Plant<const N: usize, const A: usize> {
     /// spool centred.
     fn rest_state(&self, t: f64, positions: &[f64; A]) -> Result<StateVec<N>, SimError>;
 
+    /// The valve-controlled cylinder of axis `axis` (0-based, `< A`).
+    fn actuator(&self, axis: usize) -> &Actuator;
+
+    /// Mass and static load each piston sees at rest at `positions` [m] at
+    /// time `t` (the payload in effect then).
+    fn axis_loads(&self, t: f64, positions: &[f64; A]) -> [AxisLoad; A];
+
     /// Stroke of each cylinder [m].
-    fn strokes(&self) -> [f64; A];
+    fn strokes(&self) -> [f64; A] {
+        std::array::from_fn(|i| self.actuator(i).cylinder.stroke)
+    }
+
+    /// Mid-stroke positions [m], the operating point of nominal designs.
+    fn mid_stroke(&self) -> [f64; A] {
+        self.strokes().map(|s| 0.5 * s)
+    }
+}
+
+/// Something to do with a plant of any kind, generic over its state size:
+/// the static dispatch over [`AnyPlant`].
+pub trait PlantVisitor {
+    /// What the visit returns.
+    type Output;
+    /// Called with the concrete plant.
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output;
+}
+
+/// A plant of one of the built-in kinds. The one place that matches on the
+/// plant kind: everything else goes through [`AnyPlant::visit`] or the
+/// methods here.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnyPlant {
+    /// The two-link arm with two cylinders.
+    Robot(Box<Robot>),
+    /// One cylinder on a mass.
+    Actuator(ActuatorOnMass),
+}
+
+impl AnyPlant {
+    /// Runs `visitor` on the concrete plant.
+    pub fn visit<V: PlantVisitor>(&self, visitor: V) -> V::Output {
+        match self {
+            AnyPlant::Robot(r) => visitor.visit(r.as_ref()),
+            AnyPlant::Actuator(a) => visitor.visit(a),
+        }
+    }
+
+    /// Number of axes (valve-controlled cylinders).
+    pub fn axes(&self) -> usize {
+        match self {
+            AnyPlant::Robot(_) => 2,
+            AnyPlant::Actuator(_) => 1,
+        }
+    }
+
+    /// The cylinder of axis `axis`.
+    pub fn actuator(&self, axis: usize) -> &Actuator {
+        match self {
+            AnyPlant::Robot(r) => r.actuator(axis),
+            AnyPlant::Actuator(a) => a.actuator(axis),
+        }
+    }
+
+    /// The robot, when the plant is one.
+    pub fn robot(&self) -> Option<&Robot> {
+        match self {
+            AnyPlant::Robot(r) => Some(r),
+            AnyPlant::Actuator(_) => None,
+        }
+    }
+
+    /// Payload steps `(t [s], added mass [kg])`; none on a single actuator.
+    pub fn payload_steps(&self) -> &[(f64, f64)] {
+        self.robot().map_or(&[], |r| r.payload.steps.as_slice())
+    }
 }

@@ -18,13 +18,13 @@
 //! `r q'` and acceleration `r q'' + r' q'^2` are what [`Plant::signals`]
 //! reports; [`Robot::joint_angles`] gives the angles.
 
-use crate::control::AxisModel;
 use crate::error::SimError;
 use crate::math::{StateVec, Vec2};
 use crate::plant::actuator::Actuator;
 use crate::plant::arm::{ArmParams, ArmTrig};
 use crate::plant::mount::{Mount, MountParams, MountPose};
-use crate::plant::{CylinderSignals, Plant};
+use crate::plant::{AxisLoad, Plant};
+use crate::signals::CylinderSignals;
 
 /// Number of states of [`Robot`].
 pub const ROBOT_STATES: usize = 12;
@@ -136,17 +136,6 @@ impl Robot {
         [0, 1].map(|i| m[(i, i)] / pose.mounts[i].moment_arm.powi(2))
     }
 
-    /// The nominal per-axis models a controller designer would start from:
-    /// both pistons at mid stroke, the initial payload, `M_eq = M_ii / r_i^2`
-    /// and the static load `F_L = g_i / r_i` there.
-    pub fn axis_models(&self) -> [AxisModel; 2] {
-        let mid = self.strokes().map(|s| 0.5 * s);
-        let m_p = self.payload.initial_mass;
-        let mass = self.equivalent_masses(m_p, mid);
-        let load = self.static_forces(m_p, mid);
-        [0, 1].map(|i| AxisModel::nominal(&self.joints[i].actuator, mass[i], load[i]))
-    }
-
     #[inline(always)]
     fn evaluate(
         &self,
@@ -230,7 +219,14 @@ impl Plant<ROBOT_STATES, 2> for Robot {
         Ok(x)
     }
 
-    fn strokes(&self) -> [f64; 2] {
-        [self.joints[0].actuator.cylinder.stroke, self.joints[1].actuator.cylinder.stroke]
+    fn actuator(&self, axis: usize) -> &Actuator {
+        &self.joints[axis].actuator
+    }
+
+    fn axis_loads(&self, t: f64, positions: &[f64; 2]) -> [AxisLoad; 2] {
+        let m_p = self.payload.mass(t);
+        let mass = self.equivalent_masses(m_p, *positions);
+        let force = self.static_forces(m_p, *positions);
+        [0, 1].map(|i| AxisLoad { mass: mass[i], force: force[i] })
     }
 }

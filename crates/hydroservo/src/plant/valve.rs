@@ -104,18 +104,22 @@ impl Valve {
     /// `u >= 0` branch; the flows are zero there either way).
     #[inline]
     pub fn flow_gains(&self, extending: bool, p_a: f64, p_b: f64, supply: &Supply) -> FlowGains {
-        let (k_v, dp_tr, sq) = (self.k_v, self.params.transition_pressure, self.sqrt_dp_tr);
+        let (h, i) = self.edge_roots(extending, p_a, p_b, supply);
+        FlowGains { into_a: self.k_v * h, out_of_b: self.k_v * i }
+    }
+
+    /// The signed roots `s(dp)` across the two metering edges that the
+    /// branch `extending` (`u >= 0`) opens: `(s(p_S - p_A), s(p_B - p_T))`
+    /// extending, `(s(p_A - p_T), s(p_S - p_B))` retracting (erratum 1).
+    /// [`Valve::flow_gains`] is `K_v` times these.
+    #[inline]
+    pub fn edge_roots(&self, extending: bool, p_a: f64, p_b: f64, supply: &Supply) -> (f64, f64) {
+        let (dp_tr, sq) = (self.params.transition_pressure, self.sqrt_dp_tr);
         let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
         if extending {
-            FlowGains {
-                into_a: k_v * signed_sqrt(ps - p_a, dp_tr, sq),
-                out_of_b: k_v * signed_sqrt(p_b - pt, dp_tr, sq),
-            }
+            (signed_sqrt(ps - p_a, dp_tr, sq), signed_sqrt(p_b - pt, dp_tr, sq))
         } else {
-            FlowGains {
-                into_a: k_v * signed_sqrt(p_a - pt, dp_tr, sq),
-                out_of_b: k_v * signed_sqrt(ps - p_b, dp_tr, sq),
-            }
+            (signed_sqrt(p_a - pt, dp_tr, sq), signed_sqrt(ps - p_b, dp_tr, sq))
         }
     }
 

@@ -21,9 +21,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use crate::control::Measurement;
 use crate::error::SimError;
-use crate::plant::CylinderSignals;
+use crate::signals::{CylinderSignals, Measurement, SignalSet};
 use filter::{Biquad, BiquadState};
 
 /// The laboratory's sensors.
@@ -83,9 +82,9 @@ pub struct SensorState<const A: usize> {
 }
 
 impl SensorModel {
-    /// Whether the model delivers the piston acceleration.
-    pub fn provides_acceleration(&self) -> bool {
-        matches!(self, SensorModel::Ideal)
+    /// The signals the model delivers beyond position and velocity.
+    pub fn provides(&self) -> SignalSet {
+        SignalSet { acceleration: matches!(self, SensorModel::Ideal), pressures: true }
     }
 
     /// Sensor state at the start of a run: filters settled on the initial

@@ -2,7 +2,8 @@
 //!
 //! At each sample `t_k = k / f_s`:
 //! 1. the plant's true signals at `x(t_k)` go through the sensor model;
-//! 2. each axis's controller maps measurement and reference to `u_k`;
+//! 2. each axis's controller maps measurement and reference to `u_k`,
+//!    saturated to [-1, 1] ([`valve_command`]);
 //! 3. `u_k` is held over `[t_k, t_k+1)` (zero-order hold) while the
 //!    integrator advances the plant;
 //! 4. a non-finite state stops the run with the time and the variable.
@@ -10,13 +11,14 @@
 //! One [`Record`] is logged per sample, into a buffer reserved up front: the
 //! loop itself allocates nothing.
 
-use crate::control::{ControlInput, ControlOutput, Controller, ControllerState, Measurement};
+use crate::control::{ControlInput, ControlLaw, ControlOutput, Controller, check_pairing};
 use crate::error::SimError;
 use crate::math::StateVec;
-use crate::plant::{CylinderSignals, Plant};
+use crate::plant::Plant;
 use crate::sensing::SensorModel;
+use crate::signals::{CylinderSignals, Measurement, RefSample};
 use crate::sim::integrator::{Integrator, Stepper};
-use crate::sim::trajectory::{RefSample, Reference};
+use crate::sim::trajectory::Reference;
 
 /// Timing and numerics of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,9 +35,9 @@ pub struct SimConfig {
 
 /// One controlled cylinder: its law and its reference.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
+pub struct Axis<C = Controller> {
     /// Control law.
-    pub controller: Controller,
+    pub controller: C,
     /// Reference trajectory.
     pub reference: Reference,
 }
@@ -51,7 +53,8 @@ pub struct AxisRecord {
     pub reference: Option<RefSample>,
     /// Tracking error `e = x_p - x_d` of the true position [m].
     pub error: Option<f64>,
-    /// The controller's output at this sample (held until the next).
+    /// The controller's output at this sample (held until the next), its
+    /// command saturated.
     pub control: ControlOutput,
 }
 
@@ -82,44 +85,42 @@ impl SimConfig {
     }
 }
 
+/// The command the valve gets: `u` saturated to [-1, 1]; a non-finite
+/// command (which only a non-finite measurement can cause) becomes 0, the
+/// valve's safe null.
+#[inline]
+pub fn valve_command(u: f64) -> f64 {
+    if u.is_finite() { u.clamp(-1.0, 1.0) } else { 0.0 }
+}
+
 /// Runs the closed loop from `x0`.
 ///
-/// Fails with [`SimError::NonFinite`] when the state diverges and with
-/// [`SimError::Integrator`] when the adaptive integrator gives up.
-pub fn simulate<P, const N: usize, const A: usize>(
+/// Fails with [`SimError::InvalidParameter`] when a law lacks a reference or
+/// a signal it needs, with [`SimError::NonFinite`] when the state diverges
+/// and with [`SimError::Integrator`] when the adaptive integrator gives up.
+pub fn simulate<P, C, const N: usize, const A: usize>(
     plant: &P,
     x0: StateVec<N>,
-    axes: &[Axis; A],
+    axes: &[Axis<C>; A],
     sensors: &SensorModel,
     config: &SimConfig,
 ) -> Result<SimOutput<N, A>, SimError>
 where
     P: Plant<N, A>,
+    C: ControlLaw,
 {
     let dt = 1.0 / config.sample_rate;
     let n = config.intervals();
     let mut records = Vec::with_capacity(n + 1);
     let mut stepper = Stepper::new(config.integrator, plant.state_scales());
-    let mut ctrl_state: [ControllerState; A] = std::array::from_fn(|i| axes[i].controller.initial_state());
+    let mut ctrl_state: [C::State; A] = std::array::from_fn(|i| axes[i].controller.initial_state());
     let mut x = x0;
     check_finite(plant, 0.0, &x)?;
     let mut u = [0.0; A];
     let mut sensor_state = sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed, config.sample_rate)?;
     for (i, axis) in axes.iter().enumerate() {
-        if axis.controller.needs_acceleration() && !sensors.provides_acceleration() {
-            return Err(SimError::invalid(
-                format!("axis {} controller", i + 1),
-                axis.controller.name(),
-                "paired with sensors that measure the acceleration it needs",
-            ));
-        }
-        if axis.controller.needs_reference() && axis.reference == Reference::None {
-            return Err(SimError::invalid(
-                format!("axis {} controller", i + 1),
-                axis.controller.name(),
-                "given a reference to track",
-            ));
-        }
+        let key = format!("axis {} controller", i + 1);
+        check_pairing(&key, &axis.controller, axis.reference != Reference::None, sensors.provides())?;
     }
 
     for k in 0..=n {
@@ -132,7 +133,8 @@ where
         for i in 0..A {
             let reference = axes[i].reference.sample(t);
             let input = ControlInput { t, dt, reference, measured: measured[i] };
-            let (next, out) = axes[i].controller.step(&ctrl_state[i], &input);
+            let (next, mut out) = axes[i].controller.step(&ctrl_state[i], &input);
+            out.u = valve_command(out.u);
             ctrl_state[i] = next;
             u[i] = out.u;
             axis_records[i] = AxisRecord {

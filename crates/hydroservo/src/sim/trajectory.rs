@@ -10,18 +10,7 @@
 
 use std::f64::consts::TAU;
 
-/// The reference and its first three derivatives at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RefSample {
-    /// x_d [m]
-    pub position: f64,
-    /// x_d' [m/s]
-    pub velocity: f64,
-    /// x_d'' [m/s^2]
-    pub acceleration: f64,
-    /// x_d''' [m/s^3]
-    pub jerk: f64,
-}
+use crate::signals::RefSample;
 
 /// A reference trajectory for one cylinder.
 #[derive(Debug, Clone, Copy, PartialEq)]

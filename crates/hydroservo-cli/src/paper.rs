@@ -1,0 +1,48 @@
+//! The paper's scenarios (model.md section 6) and the windows its claims
+//! are measured over: the one table that the claims, the figures and the
+//! report read.
+
+use hydroservo::sim::metrics::Window;
+
+/// One scenario of the paper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperScenario {
+    /// Preset name.
+    pub id: &'static str,
+    /// Label in legends.
+    pub label: &'static str,
+    /// The paper's figure, if it has one.
+    pub figure: Option<&'static str>,
+}
+
+/// The scenarios of model.md section 6, in figure order.
+pub const SCENARIOS: [PaperScenario; 6] = [
+    PaperScenario { id: "fig2-flpc-sim", label: "FLPC, simulation (Fig. 2)", figure: Some("Fig. 2") },
+    PaperScenario { id: "fig3-flsc-sim", label: "FLSC, simulation (Fig. 3)", figure: Some("Fig. 3") },
+    PaperScenario { id: "fig4-flsc-lab", label: "FLSC, laboratory (Fig. 4)", figure: Some("Fig. 4") },
+    PaperScenario { id: "fig6-aflsc-sim", label: "AFLSC, simulation (Fig. 6)", figure: Some("Fig. 6") },
+    PaperScenario { id: "fig7-aflsc-lab", label: "AFLSC, laboratory (Fig. 7)", figure: Some("Fig. 7") },
+    PaperScenario { id: "linear-sim", label: "linear P, simulation", figure: None },
+];
+
+/// The scenario with preset name `id`.
+pub fn scenario(id: &str) -> Option<&'static PaperScenario> {
+    SCENARIOS.iter().find(|s| s.id == id)
+}
+
+/// Legend label of a run: the paper's label, or the preset name.
+pub fn label(id: &str) -> String {
+    scenario(id).map_or_else(|| id.to_string(), |s| s.label.to_string())
+}
+
+/// Window of the RMS claims [s]: after the start-up transient.
+pub const SETTLED: Window = Window { start: 1.0, end: 12.0 };
+/// Window after the 50 kg payload step of Fig. 2 [s].
+pub const AFTER_STEP: Window = Window { start: 6.0, end: 12.0 };
+/// The last reference period [s].
+pub const LAST_PERIOD: Window = Window { start: 9.0, end: 12.0 };
+
+/// `[start, end] s`.
+pub fn window_text(w: Window) -> String {
+    format!("[{}, {}] s", w.start, w.end)
+}

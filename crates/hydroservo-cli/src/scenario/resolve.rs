@@ -1,0 +1,479 @@
+//! Raw scenario → validated library objects: the one place where every
+//! default is filled in (from the reference robot of model.md), every unit
+//! at the edge converted to SI, and every range checked.
+
+use std::f64::consts::TAU;
+use std::path::Path;
+
+use hydroservo::control::{AxisModel, ControlLaw};
+use hydroservo::error::{SimError, require_finite, require_in, require_non_negative, require_positive};
+use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
+use hydroservo::plant::actuator::{Actuator, ActuatorOnMass};
+use hydroservo::plant::arm::ArmParams;
+use hydroservo::plant::cylinder::CylinderParams;
+use hydroservo::plant::friction::{EndStopParams, FrictionParams};
+use hydroservo::plant::mount::MountParams;
+use hydroservo::plant::robot::{Payload, Robot};
+use hydroservo::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
+use hydroservo::plant::{AnyPlant, Plant, PlantVisitor};
+use hydroservo::reference;
+use hydroservo::sensing::{LabSensors, SensorModel};
+use hydroservo::sim::closed_loop::{Axis, SimConfig};
+use hydroservo::sim::integrator::Integrator;
+use hydroservo::sim::metrics::Window;
+use hydroservo::sim::trajectory::Reference;
+
+use super::control::{self, AxisContext};
+use super::document::Document;
+use super::raw::*;
+use super::{AxisSpec, InputError, Res, Scenario};
+
+/// A value outside its range, as an input error.
+pub fn bad(key: &str, value: impl std::fmt::Display, allowed: impl std::fmt::Display) -> InputError {
+    SimError::invalid(key, value, allowed.to_string()).into()
+}
+
+/// The value in `slot`, or `default` written into it.
+pub fn take<T: Clone>(slot: &mut Option<T>, default: T) -> T {
+    slot.get_or_insert(default).clone()
+}
+
+/// A unit at the edge of the scenario file: its name and its size in SI.
+#[derive(Debug, Clone, Copy)]
+pub struct Unit(pub &'static str, pub f64);
+
+/// An SI unit, by name.
+pub const fn si(name: &'static str) -> Unit {
+    Unit(name, 1.0)
+}
+
+/// Pressure in bar.
+pub const IN_BAR: Unit = Unit("bar", BAR);
+/// Flow in L/min.
+pub const IN_LPM: Unit = Unit("L/min", LITRE_PER_MINUTE);
+/// Length in micrometres.
+pub const IN_UM: Unit = Unit("um", UM);
+
+/// The keys of one table, `prefix.name`: each takes its value from the file
+/// or its default (given in SI), checks it in the file's unit, returns SI.
+pub struct Keys<'a>(pub &'a str);
+
+impl Keys<'_> {
+    /// `prefix.name`.
+    pub fn key(&self, name: &str) -> String {
+        format!("{}.{name}", self.0)
+    }
+
+    /// A value > 0.
+    pub fn positive(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
+        Ok(require_positive(&self.key(name), take(slot, default / unit.1), unit.0)? * unit.1)
+    }
+
+    /// A value >= 0.
+    pub fn non_negative(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
+        Ok(require_non_negative(&self.key(name), take(slot, default / unit.1), unit.0)? * unit.1)
+    }
+
+    /// A finite value.
+    pub fn finite(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
+        Ok(require_finite(&self.key(name), take(slot, default / unit.1), unit.0)? * unit.1)
+    }
+
+    /// A value in `[lo, hi]` (in the file's unit).
+    pub fn within(&self, name: &str, slot: &mut Option<f64>, default: f64, lo: f64, hi: f64, unit: Unit) -> Res<f64> {
+        Ok(require_in(&self.key(name), take(slot, default / unit.1), lo, hi, unit.0)? * unit.1)
+    }
+
+    /// Supply and tank pressures (`supply_pressure_bar`, `tank_pressure_bar`).
+    pub fn supply(&self, supply: &mut Option<f64>, tank: &mut Option<f64>, d: &Supply) -> Res<Supply> {
+        let ps = self.positive("supply_pressure_bar", supply, d.supply_pressure, IN_BAR)?;
+        let pt = self.non_negative("tank_pressure_bar", tank, d.tank_pressure, IN_BAR)?;
+        if ps <= pt {
+            return Err(bad(
+                &self.key("supply_pressure_bar"),
+                ps / BAR,
+                format!("> {} = {} bar", self.key("tank_pressure_bar"), pt / BAR),
+            ));
+        }
+        Ok(Supply { supply_pressure: ps, tank_pressure: pt })
+    }
+
+    /// The cylinder keys shared by `[hssN.cylinder]` and `[hssN.control.model]`.
+    pub fn cylinder(&self, slots: [&mut Option<f64>; 6], d: &CylinderParams) -> Res<CylinderParams> {
+        let [area, stroke, va, vb, beta, leak] = slots;
+        Ok(CylinderParams::double_rod(
+            self.positive("piston_area", area, d.area_a, si("m^2"))?,
+            self.positive("stroke", stroke, d.stroke, si("m"))?,
+            self.positive("dead_volume_a", va, d.dead_volume_a, si("m^3"))?,
+            self.positive("dead_volume_b", vb, d.dead_volume_b, si("m^3"))?,
+            self.positive("bulk_modulus", beta, d.bulk_modulus, si("Pa"))?,
+            self.non_negative("leakage", leak, d.leakage, si("m^3/(s Pa)"))?,
+        ))
+    }
+}
+
+/// The kind of the table at `path` (its `kind`, or `key`), one of `options`,
+/// `default` when absent.
+pub fn kind_of(doc: &Document, path: &str, key: &str, default: &str, options: &[&str]) -> Res<String> {
+    let kind = doc.string(path, key)?.unwrap_or_else(|| default.to_string());
+    choice(&format!("{path}.{key}"), &kind, options).map(str::to_string)
+}
+
+/// `v` if it is one of `options`.
+pub fn choice<'a>(key: &str, v: &str, options: &[&'a str]) -> Res<&'a str> {
+    options.iter().find(|o| **o == v).copied().ok_or_else(|| {
+        bad(
+            key,
+            format!("{v:?}"),
+            format!("one of {}", options.iter().map(|o| format!("{o:?}")).collect::<Vec<_>>().join(", ")),
+        )
+    })
+}
+
+/// Validates `raw` and fills in every default. `name` is the scenario's
+/// identifier when the file does not give one; `base_dir` anchors relative
+/// paths (CSV inputs).
+pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
+    let name = take(&mut raw.name, name.to_string());
+    let description = take(&mut raw.description, String::new());
+    let duration = require_positive("duration", take(&mut raw.duration, 12.0), "s")?;
+    let sample_rate = require_positive("sample_rate", take(&mut raw.sample_rate, 1000.0), "Hz")?;
+    let intervals = duration * sample_rate;
+    if !(1.0..=1.0e8).contains(&intervals) {
+        return Err(bad("duration * sample_rate", intervals, "between 1 and 1e8 samples"));
+    }
+    let seed = take(&mut raw.seed, 0);
+    if seed < 0 {
+        return Err(bad("seed", seed, ">= 0"));
+    }
+    let integrator = resolve_integrator(doc, &mut raw.integrator)?;
+    let config = SimConfig { sample_rate, duration, integrator, seed: seed as u64 };
+
+    let plant_kind = kind_of(doc, "plant", "kind", "robot", &["robot", "actuator"])?;
+    let n_axes = if plant_kind == "robot" { 2 } else { 1 };
+    if n_axes == 1 && raw.hss2.is_some() {
+        return Err(InputError::Message(
+            "hss2: the actuator plant has one cylinder, hss1; remove the [hss2] section".into(),
+        ));
+    }
+    let mut axes_raw: Vec<RawAxis> =
+        [raw.hss1.take(), raw.hss2.take()].into_iter().take(n_axes).map(Option::unwrap_or_default).collect();
+    let plant = if plant_kind == "robot" {
+        let mut p: RawRobotPlant = doc.table("plant", "plant kind \"robot\"")?;
+        p.kind = Some(plant_kind);
+        let supply =
+            Keys("plant").supply(&mut p.supply_pressure_bar, &mut p.tank_pressure_bar, &reference::supply())?;
+        let mut joints = Vec::new();
+        for (i, a) in axes_raw.iter_mut().enumerate() {
+            let key = format!("hss{}", i + 1);
+            let actuator = resolve_actuator(&key, i, a, supply)?;
+            let mount = resolve_mount(&format!("{key}.mount"), i, a.mount.get_or_insert_with(Default::default))?;
+            joints.push((mount, actuator));
+        }
+        let (arm, payload) = resolve_arm(&mut p, duration)?;
+        raw.plant = Some(to_table(&p));
+        let [j1, j2]: [_; 2] = joints.try_into().expect("the robot has two joints");
+        AnyPlant::Robot(Box::new(Robot::new(arm, payload, [j1, j2])?))
+    } else {
+        let mut p: RawActuatorPlant = doc.table("plant", "plant kind \"actuator\"")?;
+        p.kind = Some(plant_kind);
+        let supply =
+            Keys("plant").supply(&mut p.supply_pressure_bar, &mut p.tank_pressure_bar, &reference::supply())?;
+        let actuator = resolve_actuator("hss1", 0, &mut axes_raw[0], supply)?;
+        if axes_raw[0].mount.is_some() {
+            return Err(InputError::Message(
+                "hss1.mount: the actuator plant has no mount; remove the [hss1.mount] section".into(),
+            ));
+        }
+        // HSS 1's equivalent mass on the reference robot at mid stroke.
+        let default_mass = AxisModel::nominal_models(&reference::robot())[0].mass;
+        let k = Keys("plant");
+        let mass = k.positive("mass", &mut p.mass, default_mass, si("kg"))?;
+        let load_force = k.finite("load_force", &mut p.load_force, 0.0, si("N"))?;
+        raw.plant = Some(to_table(&p));
+        AnyPlant::Actuator(ActuatorOnMass { actuator, mass, load_force })
+    };
+
+    let nominal = plant.visit(NominalModels);
+    let sensors = resolve_measurement(doc, &mut raw.measurement, sample_rate)?;
+
+    let mut axes = Vec::new();
+    for (i, a) in axes_raw.iter_mut().enumerate() {
+        let key = format!("hss{}", i + 1);
+        let stroke = plant.actuator(i).cylinder.stroke;
+        let reference = resolve_reference(doc, &format!("{key}.reference"), &mut a.reference, stroke)?;
+        let ctx = AxisContext {
+            key: format!("{key}.control"),
+            model: nominal[i],
+            has_reference: reference != Reference::None,
+            base_dir,
+            duration,
+        };
+        let (controller, resolved) = control::resolve(doc, &ctx)?;
+        a.control = Some(resolved);
+        if controller.needs().signals.acceleration && !sensors.provides().acceleration {
+            return Err(InputError::Message(format!(
+                "{key}.control.kind = {:?} needs the piston acceleration, which measurement.kind = {:?} does not provide (only \"ideal\" does)",
+                a.control.as_ref().and_then(|c| c.get("kind")).and_then(|k| k.as_str()).unwrap_or(""),
+                raw.measurement.as_ref().and_then(|m| m.get("kind")).and_then(|k| k.as_str()).unwrap_or("")
+            )));
+        }
+        let default_start = reference.sample(0.0).map(|r| r.position).unwrap_or(0.5 * stroke);
+        let start = take(&mut a.initial_position, default_start);
+        require_in(&format!("{key}.initial_position"), start, 0.0, stroke, "m (the stroke)")?;
+        axes.push(AxisSpec { name: key, axis: Axis { controller, reference }, initial_position: start });
+    }
+
+    // The initial state must exist (static balance within the supply).
+    let starts: Vec<f64> = axes.iter().map(|a| a.initial_position).collect();
+    plant.visit(RestState(&starts))?;
+
+    let windows = resolve_windows(raw.metrics.get_or_insert_with(Default::default), duration)?;
+
+    let mut axes_raw = axes_raw.into_iter();
+    raw.hss1 = axes_raw.next();
+    raw.hss2 = axes_raw.next();
+    Ok(Scenario { name, description, plant, axes, sensors, config, windows, resolved: raw })
+}
+
+/// The controllers' nominal models of every axis.
+struct NominalModels;
+
+impl PlantVisitor for NominalModels {
+    type Output = Vec<AxisModel>;
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Vec<AxisModel> {
+        AxisModel::nominal_models(plant).to_vec()
+    }
+}
+
+/// Whether the plant can rest at the given piston positions.
+struct RestState<'a>(&'a [f64]);
+
+impl PlantVisitor for RestState<'_> {
+    type Output = Res<()>;
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Res<()> {
+        let positions: [f64; A] = std::array::from_fn(|i| self.0[i]);
+        plant.rest_state(0.0, &positions)?;
+        Ok(())
+    }
+}
+
+fn resolve_integrator(doc: &Document, slot: &mut Option<toml::Table>) -> Res<Integrator> {
+    let method = kind_of(doc, "integrator", "method", "rk4", &["rk4", "dopri5"])?;
+    if method == "rk4" {
+        let mut r: RawRk4 = doc.table("integrator", "integrator method \"rk4\"")?;
+        r.method = Some(method);
+        let n = take(&mut r.substeps, 10);
+        if !(1..=100_000).contains(&n) {
+            return Err(bad("integrator.substeps", n, "an integer in [1, 100000]"));
+        }
+        *slot = Some(to_table(&r));
+        Ok(Integrator::Rk4 { substeps: n as usize })
+    } else {
+        let mut r: RawDopri5 = doc.table("integrator", "integrator method \"dopri5\"")?;
+        r.method = Some(method);
+        let rtol = take(&mut r.rtol, 1e-8);
+        if !(1e-14..1.0).contains(&rtol) {
+            return Err(bad("integrator.rtol", rtol, "in [1e-14, 1)"));
+        }
+        *slot = Some(to_table(&r));
+        Ok(Integrator::Dopri5 { rtol })
+    }
+}
+
+fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res<Actuator> {
+    let d = reference::actuator(i);
+    let c = a.cylinder.get_or_insert_with(Default::default);
+    let key_cylinder = format!("{key}.cylinder");
+    let k = Keys(&key_cylinder);
+    let slots = [
+        &mut c.piston_area,
+        &mut c.stroke,
+        &mut c.dead_volume_a,
+        &mut c.dead_volume_b,
+        &mut c.bulk_modulus,
+        &mut c.leakage,
+    ];
+    let cylinder = k.cylinder(slots, &d.cylinder)?;
+    let friction = FrictionParams {
+        viscous: k.non_negative("viscous_friction", &mut c.viscous_friction, d.friction.viscous, si("N s/m"))?,
+        coulomb: k.non_negative("coulomb_friction", &mut c.coulomb_friction, d.friction.coulomb, si("N"))?,
+        coulomb_velocity: k.positive(
+            "coulomb_velocity",
+            &mut c.coulomb_velocity,
+            d.friction.coulomb_velocity,
+            si("m/s"),
+        )?,
+    };
+    let end_stop = EndStopParams {
+        stiffness: k.positive("end_stop_stiffness", &mut c.end_stop_stiffness, d.end_stop.stiffness, si("N/m"))?,
+        damping: k.non_negative("end_stop_damping", &mut c.end_stop_damping, d.end_stop.damping, si("N s/m"))?,
+    };
+    let v = a.valve.get_or_insert_with(Default::default);
+    let key_valve = format!("{key}.valve");
+    let k = Keys(&key_valve);
+    let spool = reference::lab_spool();
+    let dynamics = take(&mut v.spool_dynamics, false);
+    let spool_frequency =
+        k.positive("spool_frequency_hz", &mut v.spool_frequency_hz, spool.natural_frequency, Unit("Hz", TAU))?;
+    let spool_damping = k.positive("spool_damping", &mut v.spool_damping, spool.damping, si(""))?;
+    let flow =
+        valve_flow(&k, [&mut v.rated_flow_lpm, &mut v.rated_drop_bar, &mut v.transition_pressure_bar], &d.valve)?;
+    let valve = ValveParams {
+        spool: dynamics.then_some(SpoolParams { natural_frequency: spool_frequency, damping: spool_damping }),
+        ..flow
+    };
+    Ok(Actuator { cylinder, valve: Valve::new(valve), supply, friction, end_stop })
+}
+
+/// The valve keys shared by `[hssN.valve]` and `[hssN.control.model]`:
+/// rated flow and drop, transition pressure. No spool dynamics.
+pub fn valve_flow(k: &Keys, slots: [&mut Option<f64>; 3], d: &Valve) -> Res<ValveParams> {
+    let [flow, drop, transition] = slots;
+    let dv = d.params;
+    Ok(ValveParams {
+        rated_flow: k.positive("rated_flow_lpm", flow, dv.rated_flow, IN_LPM)?,
+        rated_drop: k.positive("rated_drop_bar", drop, dv.rated_drop, IN_BAR)?,
+        transition_pressure: k.positive("transition_pressure_bar", transition, dv.transition_pressure, IN_BAR)?,
+        spool: None,
+    })
+}
+
+fn resolve_mount(key: &str, i: usize, m: &mut RawMount) -> Res<MountParams> {
+    let d = reference::mount(i);
+    let k = Keys(key);
+    Ok(MountParams {
+        a: k.positive("a", &mut m.a, d.a, si("m"))?,
+        b: k.positive("b", &mut m.b, d.b, si("m"))?,
+        phi: k.within("phi_deg", &mut m.phi_deg, d.phi.to_degrees(), -180.0, 180.0, si("deg"))?.to_radians(),
+        l_min: k.positive("l_min", &mut m.l_min, d.l_min, si("m"))?,
+    })
+}
+
+fn resolve_arm(p: &mut RawRobotPlant, duration: f64) -> Res<(ArmParams, Payload)> {
+    let d = reference::arm();
+    let a = p.arm.get_or_insert_with(Default::default);
+    let k = Keys("plant.arm");
+    let l1 = k.positive("l1", &mut a.l1, d.l1, si("m"))?;
+    let l2 = k.positive("l2", &mut a.l2, d.l2, si("m"))?;
+    let m1 = k.positive("m1", &mut a.m1, d.m1, si("kg"))?;
+    let m2 = k.positive("m2", &mut a.m2, d.m2, si("kg"))?;
+    let arm = ArmParams {
+        l1,
+        l2,
+        m1,
+        m2,
+        lc1: k.within("lc1", &mut a.lc1, d.lc1, 0.0, l1, si("m (along link 1)"))?,
+        lc2: k.within("lc2", &mut a.lc2, d.lc2, 0.0, l2, si("m (along link 2)"))?,
+        i1: k.non_negative("i1", &mut a.i1, m1 * l1 * l1 / 12.0, si("kg m^2"))?,
+        i2: k.non_negative("i2", &mut a.i2, m2 * l2 * l2 / 12.0, si("kg m^2"))?,
+        gravity: k.non_negative("gravity", &mut a.gravity, d.gravity, si("m/s^2"))?,
+    };
+    let initial_mass = k.non_negative("payload", &mut a.payload, reference::PAYLOAD, si("kg"))?;
+    let mut steps = Vec::new();
+    let mut total = initial_mass;
+    for (j, s) in p.payload_steps.get_or_insert_with(Vec::new).iter_mut().enumerate() {
+        let key = format!("plant.payload_steps[{j}]");
+        let time =
+            s.time.ok_or_else(|| InputError::Message(format!("{key}.time is missing (the time of the step, s)")))?;
+        let mass = s.mass.ok_or_else(|| InputError::Message(format!("{key}.mass is missing (the mass added, kg)")))?;
+        require_in(&format!("{key}.time"), time, 0.0, duration, "s (the run)")?;
+        total += require_finite(&format!("{key}.mass"), mass, "kg")?;
+        if total < 0.0 {
+            return Err(bad(
+                &format!("{key}.mass"),
+                mass,
+                format!(">= {} kg, so that the payload stays >= 0", mass - total),
+            ));
+        }
+        steps.push((time, mass));
+    }
+    Ok((arm, Payload { initial_mass, steps }))
+}
+
+fn resolve_measurement(doc: &Document, slot: &mut Option<toml::Table>, sample_rate: f64) -> Res<SensorModel> {
+    let kind = kind_of(doc, "measurement", "kind", "ideal", &["ideal", "laboratory"])?;
+    if kind == "ideal" {
+        let mut m: RawIdealSensors = doc.table("measurement", "measurement kind \"ideal\"")?;
+        m.kind = Some(kind);
+        *slot = Some(to_table(&m));
+        return Ok(SensorModel::Ideal);
+    }
+    let mut m: RawLabSensors = doc.table("measurement", "measurement kind \"laboratory\"")?;
+    m.kind = Some(kind);
+    let d = LabSensors::paper();
+    let nyquist = 0.5 * sample_rate;
+    let cutoff = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 && v < nyquist {
+            Ok(v)
+        } else {
+            Err(bad(
+                key,
+                v,
+                format!("in (0, {nyquist}) Hz, below the Nyquist frequency of sample_rate = {sample_rate} Hz"),
+            ))
+        }
+    };
+    let k = Keys("measurement");
+    let sensors = LabSensors {
+        position_noise: k.non_negative("position_noise_um", &mut m.position_noise_um, d.position_noise, IN_UM)?,
+        position_resolution: k.non_negative(
+            "position_resolution_um",
+            &mut m.position_resolution_um,
+            d.position_resolution,
+            IN_UM,
+        )?,
+        pressure_noise: k.non_negative("pressure_noise_bar", &mut m.pressure_noise_bar, d.pressure_noise, IN_BAR)?,
+        filter_cutoff: cutoff("measurement.filter_cutoff_hz", take(&mut m.filter_cutoff_hz, d.filter_cutoff))?,
+        velocity_filter_cutoff: cutoff(
+            "measurement.velocity_filter_cutoff_hz",
+            take(&mut m.velocity_filter_cutoff_hz, d.velocity_filter_cutoff),
+        )?,
+    };
+    *slot = Some(to_table(&m));
+    Ok(SensorModel::Laboratory(sensors))
+}
+
+fn resolve_reference(doc: &Document, path: &str, slot: &mut Option<toml::Table>, stroke: f64) -> Res<Reference> {
+    let kind = kind_of(doc, path, "kind", "sweep", &["sweep", "none"])?;
+    if kind == "none" {
+        let mut r: RawNoReference = doc.table(path, "reference kind \"none\"")?;
+        r.kind = Some(kind);
+        *slot = Some(to_table(&r));
+        return Ok(Reference::None);
+    }
+    let mut r: RawSweep = doc.table(path, "reference kind \"sweep\"")?;
+    r.kind = Some(kind);
+    let Reference::Cosine { centre, amplitude, period } = Reference::sweep(stroke, reference::SWEEP_PERIOD) else {
+        unreachable!("a sweep is a cosine")
+    };
+    let k = Keys(path);
+    let centre = k.within("centre", &mut r.centre, centre, 0.0, stroke, si("m"))?;
+    let amplitude = k.non_negative("amplitude", &mut r.amplitude, amplitude, si("m"))?;
+    let period = k.positive("period", &mut r.period, period, si("s"))?;
+    if centre - amplitude < 0.0 || centre + amplitude > stroke {
+        return Err(bad(
+            &k.key("amplitude"),
+            amplitude,
+            format!("<= {} m, so that the reference stays in the stroke [0, {stroke}] m", centre.min(stroke - centre)),
+        ));
+    }
+    *slot = Some(to_table(&r));
+    Ok(Reference::Cosine { centre, amplitude, period })
+}
+
+fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window)>> {
+    let mut out = vec![("whole run".to_string(), Window { start: 0.0, end: duration })];
+    for (j, w) in m.windows.get_or_insert_with(Vec::new).iter_mut().enumerate() {
+        let key = format!("metrics.windows[{j}]");
+        let k = Keys(&key);
+        let start = k.within("start", &mut w.start, 0.0, 0.0, duration, si("s"))?;
+        let end = k.within("end", &mut w.end, duration, 0.0, duration, si("s"))?;
+        if end <= start {
+            return Err(bad(&k.key("end"), end, format!("> {key}.start = {start} s")));
+        }
+        let name = take(&mut w.name, format!("[{start}, {end}] s"));
+        out.push((name, Window { start, end }));
+    }
+    Ok(out)
+}

@@ -1,0 +1,72 @@
+//! The signals that pass between the layers: what a cylinder does
+//! ([`CylinderSignals`], from the plant), what a controller is told
+//! ([`Measurement`], from the sensors) and what it is asked to do
+//! ([`RefSample`], from the reference trajectory).
+//!
+//! Every layer speaks these types, and none of them knows another layer's
+//! models: the plant produces `CylinderSignals`, the sensors turn them into
+//! a `Measurement`, a controller maps a `Measurement` and a `RefSample` to a
+//! valve command.
+
+/// The true signals of one cylinder at one instant: what an ideal sensor
+/// would read. Controllers never get this; sensors turn it into measurements.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CylinderSignals {
+    /// Piston position x_p [m], 0 at the retracted end.
+    pub position: f64,
+    /// Piston velocity x_p' [m/s].
+    pub velocity: f64,
+    /// Piston acceleration x_p'' [m/s^2].
+    pub acceleration: f64,
+    /// Chamber A pressure p_A [Pa, absolute].
+    pub pressure_a: f64,
+    /// Chamber B pressure p_B [Pa, absolute].
+    pub pressure_b: f64,
+    /// Spool position the flow law sees, in [-1, 1].
+    pub spool: f64,
+}
+
+/// What the sensors deliver to a controller at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// Piston position [m].
+    pub position: f64,
+    /// Piston velocity [m/s].
+    pub velocity: f64,
+    /// Piston acceleration [m/s^2], when a sensor provides it.
+    pub acceleration: Option<f64>,
+    /// Chamber A pressure [Pa].
+    pub pressure_a: f64,
+    /// Chamber B pressure [Pa].
+    pub pressure_b: f64,
+}
+
+impl Measurement {
+    /// Load pressure `p_L = p_A - p_B` [Pa].
+    #[inline]
+    pub fn load_pressure(&self) -> f64 {
+        self.pressure_a - self.pressure_b
+    }
+}
+
+/// The reference and its first three derivatives at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RefSample {
+    /// x_d [m]
+    pub position: f64,
+    /// x_d' [m/s]
+    pub velocity: f64,
+    /// x_d'' [m/s^2]
+    pub acceleration: f64,
+    /// x_d''' [m/s^3]
+    pub jerk: f64,
+}
+
+/// Which signals a sensor chain delivers, or a control law needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SignalSet {
+    /// The piston acceleration x_p''.
+    pub acceleration: bool,
+    /// The chamber pressures p_A, p_B.
+    pub pressures: bool,
+}
