@@ -304,8 +304,6 @@ raw_table!(
 impl SignalTable for RawConstant {
     const SIGNAL: &'static str = "constant";
     fn signal(&mut self, ctx: &AxisContext) -> Res<Signal> {
-        self.kind = None;
-        self.signal = None;
         Ok(Signal::Constant { value: command(&Keys(&ctx.key), "value", &mut self.value, 0.0)? })
     }
 }
@@ -326,8 +324,6 @@ raw_table!(
 impl SignalTable for RawStep {
     const SIGNAL: &'static str = "step";
     fn signal(&mut self, ctx: &AxisContext) -> Res<Signal> {
-        self.kind = None;
-        self.signal = None;
         let k = Keys(&ctx.key);
         Ok(Signal::Step {
             time: k.finite("time", &mut self.time, 0.0, si("s"))?,
@@ -354,8 +350,6 @@ raw_table!(
 impl SignalTable for RawSine {
     const SIGNAL: &'static str = "sine";
     fn signal(&mut self, ctx: &AxisContext) -> Res<Signal> {
-        self.kind = None;
-        self.signal = None;
         let k = Keys(&ctx.key);
         Ok(Signal::Sine {
             amplitude: command(&k, "amplitude", &mut self.amplitude, 0.1)?,
@@ -385,8 +379,6 @@ raw_table!(
 impl SignalTable for RawChirp {
     const SIGNAL: &'static str = "chirp";
     fn signal(&mut self, ctx: &AxisContext) -> Res<Signal> {
-        self.kind = None;
-        self.signal = None;
         let k = Keys(&ctx.key);
         Ok(Signal::Chirp {
             amplitude: command(&k, "amplitude", &mut self.amplitude, 0.1)?,
@@ -411,8 +403,6 @@ raw_table!(
 impl SignalTable for RawCsvSignal {
     const SIGNAL: &'static str = "csv";
     fn signal(&mut self, ctx: &AxisContext) -> Res<Signal> {
-        self.kind = None;
-        self.signal = None;
         let key = format!("{}.file", ctx.key);
         let file = self
             .file
