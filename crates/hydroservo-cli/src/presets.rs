@@ -10,6 +10,9 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("fig6-aflsc-sim", include_str!("../presets/fig6-aflsc-sim.toml")),
     ("fig7-aflsc-lab", include_str!("../presets/fig7-aflsc-lab.toml")),
     ("linear-sim", include_str!("../presets/linear-sim.toml")),
+    ("single-rod-open-loop", include_str!("../presets/single-rod-open-loop.toml")),
+    ("single-rod-flsc-sim", include_str!("../presets/single-rod-flsc-sim.toml")),
+    ("single-rod-pid-step", include_str!("../presets/single-rod-pid-step.toml")),
 ];
 
 /// The TOML text of preset `name`.

@@ -38,7 +38,8 @@ pub mod sim;
 
 /// The types a closed-loop run needs.
 pub mod prelude {
-    pub use crate::control::linear::{Linear, LinearGains, LinearisedAxis, ProportionalGain};
+    pub use crate::control::linear::{Linear, LinearGains, ProportionalGain};
+    pub use crate::control::linearised::LinearisedAxis;
     pub use crate::control::signal::Signal;
     pub use crate::control::{AxisModel, ControlInput, ControlLaw, ControlOutput, Controller, Needs};
     pub use crate::error::SimError;

@@ -57,6 +57,7 @@ pub fn actuator(i: usize) -> Actuator {
             rated_flow: flow * LITRE_PER_MINUTE,
             rated_drop: 35.0 * BAR,
             transition_pressure: BAR,
+            lap: 0.0,
             spool: None,
         }),
         supply: supply(),

@@ -9,7 +9,8 @@ use proptest::prelude::*;
 use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
-use hydroservo::control::linear::{Linear, LinearGains, LinearisedAxis};
+use hydroservo::control::linear::{Linear, LinearGains};
+use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller, ControllerState};
 use hydroservo::math::BAR;
 use hydroservo::plant::actuator::ActuatorOnMass;
@@ -26,7 +27,7 @@ const LOAD: f64 = 1500.0;
 const OFFSET: f64 = 1e-3;
 
 fn plant() -> ActuatorOnMass {
-    ActuatorOnMass { actuator: reference::actuator(0), mass: MASS, load_force: LOAD }
+    ActuatorOnMass::new(reference::actuator(0), MASS, LOAD)
 }
 
 fn exact_model(p: &ActuatorOnMass) -> AxisModel {

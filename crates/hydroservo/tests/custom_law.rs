@@ -51,7 +51,7 @@ impl ControlLaw for BangBang {
 
 #[test]
 fn a_law_defined_outside_the_library_runs_in_the_simulator() {
-    let plant = ActuatorOnMass { actuator: reference::actuator(0), mass: 680.0, load_force: 0.0 };
+    let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
     let target = 0.15;
     let law = BangBang { level: 0.2, band: 0.5e-3 };
     let axes = [Axis { controller: law, reference: Reference::Cosine { centre: target, amplitude: 0.0, period: 1.0 } }];
@@ -96,7 +96,7 @@ fn a_law_that_needs_the_acceleration_is_refused_with_laboratory_sensors() {
             ((), ControlOutput::command(0.0))
         }
     }
-    let plant = ActuatorOnMass { actuator: reference::actuator(0), mass: 680.0, load_force: 0.0 };
+    let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
     let x0 = plant.rest_state(0.0, &[0.1]).unwrap();
     let axes = [Axis { controller: NeedsAcceleration, reference: Reference::None }];
     let lab = SensorModel::Laboratory(hydroservo::sensing::LabSensors::paper());

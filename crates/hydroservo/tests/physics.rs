@@ -118,7 +118,7 @@ fn static_balance_gives_zero_rates() {
 /// closed rings at `sqrt(beta A^2 (1/V_A + 1/V_B) / M)`.
 #[test]
 fn hydraulic_natural_frequency_of_the_single_actuator() {
-    let mut plant = ActuatorOnMass { actuator: reference::actuator(0), mass: 680.0, load_force: 0.0 };
+    let mut plant = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
     let x_p = 0.125;
     let mut x0 = plant.rest_state(0.0, &[x_p]).unwrap();
     x0[1] = 0.0;

@@ -51,7 +51,7 @@ proptest! {
         u in -1.0..1.0f64,
         load in -3000.0..3000.0f64,
     ) {
-        let plant = ActuatorOnMass { actuator: reference::actuator(0), mass: 680.0, load_force: load };
+        let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, load);
         let state = StateVec::<6>::from([x, v, pa, pb, s, sd]);
         let dx = plant.derivatives(0.0, &state, &[u]);
         prop_assert!(dx.iter().all(|v| v.is_finite()), "{dx:?} at {state:?}");

@@ -16,6 +16,7 @@ use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
 use hydroservo::control::linear::{Linear, ProportionalGain};
 use hydroservo::control::open_loop::OpenLoop;
+use hydroservo::control::pid::Pid;
 use hydroservo::control::poles::{Complex, parse_pole};
 use hydroservo::control::signal::Signal;
 use hydroservo::control::{AxisModel, Controller};
@@ -23,8 +24,8 @@ use hydroservo::error::{require_finite, require_in};
 use hydroservo::plant::valve::Valve;
 
 use super::document::Document;
-use super::raw::{RawModel, raw_table, to_table};
-use super::resolve::{IN_BAR, IN_LPM, Keys, bad, kind_of, si, take, valve_flow};
+use super::raw::{CylinderKeys, RawModel, ValveFlowKeys, raw_table, to_table};
+use super::resolve::{IN_BAR, IN_LPM, Keys, bad, kind_of, si, take};
 use super::{InputError, Res};
 
 /// Everything a control kind's resolution needs to know about its axis.
@@ -69,6 +70,7 @@ pub const CONTROL_KINDS: &[ControlKind] = &[
     ControlKind::of::<RawFlpc>(),
     ControlKind::of::<RawFlsc>(),
     ControlKind::of::<RawAflsc>(),
+    ControlKind::of::<RawPid>(),
 ];
 
 fn resolve_table<T: ControlTable>(doc: &Document, ctx: &AxisContext) -> Res<(Controller, toml::Table)> {
@@ -125,25 +127,16 @@ fn triple(key: &str, slot: &mut Option<Vec<f64>>, default: [f64; 3]) -> Res<[f64
 fn resolve_model(key: &str, slot: &mut Option<RawModel>, nominal: &AxisModel) -> Res<AxisModel> {
     let m = slot.get_or_insert_with(Default::default);
     let k = Keys(key);
-    let slots = [
-        &mut m.piston_area,
-        &mut m.stroke,
-        &mut m.dead_volume_a,
-        &mut m.dead_volume_b,
-        &mut m.bulk_modulus,
-        &mut m.leakage,
-    ];
-    let cylinder = k.cylinder(slots, &nominal.cylinder)?;
+    let cylinder = k.cylinder(m.cylinder_keys(), &nominal.cylinder)?;
+    let supply = k.supply(&mut m.supply_pressure_bar, &mut m.tank_pressure_bar, &nominal.supply)?;
     // The rated flow defaults to the nominal valve coefficient at the rated drop.
     let rated_drop = k.positive("rated_drop_bar", &mut m.rated_drop_bar, nominal.valve.params.rated_drop, IN_BAR)?;
-    let default_flow = nominal.valve.k_v() * rated_drop.sqrt();
-    k.positive("rated_flow_lpm", &mut m.rated_flow_lpm, default_flow, IN_LPM)?;
-    let flow =
-        valve_flow(&k, [&mut m.rated_flow_lpm, &mut m.rated_drop_bar, &mut m.transition_pressure_bar], &nominal.valve)?;
+    k.positive("rated_flow_lpm", &mut m.rated_flow_lpm, nominal.valve.k_v() * rated_drop.sqrt(), IN_LPM)?;
+    let flow = k.valve_flow(m.valve_flow_keys(), &nominal.valve.params, &supply)?;
     Ok(AxisModel {
         cylinder,
         valve: Valve::new(flow),
-        supply: k.supply(&mut m.supply_pressure_bar, &mut m.tank_pressure_bar, &nominal.supply)?,
+        supply,
         mass: k.positive("mass", &mut m.mass, nominal.mass, si("kg"))?,
         viscous: k.non_negative("viscous_friction", &mut m.viscous_friction, nominal.viscous, si("N s/m"))?,
         load_force: k.finite("load_force", &mut m.load_force, nominal.load_force, si("N"))?,
@@ -249,6 +242,37 @@ impl ControlTable for RawAflsc {
         let gamma = triple(&format!("{}.gamma", ctx.key), &mut self.gamma, GAMMA)?;
         let alpha = triple(&format!("{}.alpha", ctx.key), &mut self.alpha, [0.0; 3])?;
         Ok(Aflsc::design(&ctx.key, law, gamma, alpha)?.into())
+    }
+}
+
+raw_table!(
+    /// `kind = "pid"`.
+    RawPid [] {
+        pub kind: Option<String>,
+        /// [1/m]
+        pub k_p: Option<f64>,
+        /// [1/(m s)]
+        pub k_i: Option<f64>,
+        /// [s/m]
+        pub k_d: Option<f64>,
+        /// [s]
+        pub derivative_filter: Option<f64>,
+        pub anti_windup: Option<bool>,
+    }
+);
+
+impl ControlTable for RawPid {
+    const KIND: &'static str = "pid";
+    fn design(&mut self, ctx: &AxisContext) -> Res<Controller> {
+        // Defaults: a fifth of the linear baseline's margin-2 gain as K_p on
+        // the reference axis is far too timid for a step; these suit the
+        // reference cylinders (about 20 /m) and are meant to be set.
+        let k_p = take(&mut self.k_p, 20.0);
+        let k_i = take(&mut self.k_i, 0.0);
+        let k_d = take(&mut self.k_d, 0.0);
+        let t_f = take(&mut self.derivative_filter, 0.0);
+        let anti_windup = take(&mut self.anti_windup, true);
+        Ok(Pid::design(&ctx.key, k_p, k_i, k_d, t_f, anti_windup)?.into())
     }
 }
 

@@ -20,12 +20,20 @@ use serde::Serialize;
 /// `supply` (supply and tank pressures).
 macro_rules! raw_table {
     ($(#[$meta:meta])* $name:ident [$($group:ident),*] { $($body:tt)* }) => {
-        raw_table!(@munch [$(#[$meta])*] $name [$($group),*] [$($body)*]);
+        raw_table!(@munch [$(#[$meta])*] $name [$($group),*] [$($body)*] []);
     };
-    (@munch $m:tt $name:ident [cylinder $(, $rest:ident)*] [$($acc:tt)*]) => {
+    (@munch $m:tt $name:ident [cylinder $(, $rest:ident)*] [$($acc:tt)*] [$($impls:tt)*]) => {
         raw_table!(@munch $m $name [$($rest),*] [$($acc)*
             /// Piston area of a double-rod cylinder [m^2].
             pub piston_area: Option<f64>,
+            /// Cap-side piston area A_A [m^2].
+            pub area_a: Option<f64>,
+            /// Rod-side annulus area A_B [m^2].
+            pub area_b: Option<f64>,
+            /// Bore D [m]: A_A = pi D^2 / 4.
+            pub bore_diameter: Option<f64>,
+            /// Rod d [m]: A_B = pi (D^2 - d^2) / 4.
+            pub rod_diameter: Option<f64>,
             /// [m]
             pub stroke: Option<f64>,
             /// [m^3]
@@ -36,9 +44,26 @@ macro_rules! raw_table {
             pub bulk_modulus: Option<f64>,
             /// [m^3/(s Pa)]
             pub leakage: Option<f64>,
+        ] [$($impls)*
+            impl $crate::scenario::raw::CylinderKeys for $name {
+                fn cylinder_keys(&mut self) -> $crate::scenario::raw::CylinderSlots<'_> {
+                    $crate::scenario::raw::CylinderSlots {
+                        piston_area: &mut self.piston_area,
+                        area_a: &mut self.area_a,
+                        area_b: &mut self.area_b,
+                        bore_diameter: &mut self.bore_diameter,
+                        rod_diameter: &mut self.rod_diameter,
+                        stroke: &mut self.stroke,
+                        dead_volume_a: &mut self.dead_volume_a,
+                        dead_volume_b: &mut self.dead_volume_b,
+                        bulk_modulus: &mut self.bulk_modulus,
+                        leakage: &mut self.leakage,
+                    }
+                }
+            }
         ]);
     };
-    (@munch $m:tt $name:ident [valve_flow $(, $rest:ident)*] [$($acc:tt)*]) => {
+    (@munch $m:tt $name:ident [valve_flow $(, $rest:ident)*] [$($acc:tt)*] [$($impls:tt)*]) => {
         raw_table!(@munch $m $name [$($rest),*] [$($acc)*
             /// [L/min]
             pub rated_flow_lpm: Option<f64>,
@@ -46,23 +71,72 @@ macro_rules! raw_table {
             pub rated_drop_bar: Option<f64>,
             /// [bar]
             pub transition_pressure_bar: Option<f64>,
+            /// Fraction of spool travel, > 0 overlap, < 0 underlap.
+            pub lap: Option<f64>,
+        ] [$($impls)*
+            impl $crate::scenario::raw::ValveFlowKeys for $name {
+                fn valve_flow_keys(&mut self) -> $crate::scenario::raw::ValveFlowSlots<'_> {
+                    $crate::scenario::raw::ValveFlowSlots {
+                        rated_flow_lpm: &mut self.rated_flow_lpm,
+                        rated_drop_bar: &mut self.rated_drop_bar,
+                        transition_pressure_bar: &mut self.transition_pressure_bar,
+                        lap: &mut self.lap,
+                    }
+                }
+            }
         ]);
     };
-    (@munch $m:tt $name:ident [supply $(, $rest:ident)*] [$($acc:tt)*]) => {
+    (@munch $m:tt $name:ident [supply $(, $rest:ident)*] [$($acc:tt)*] [$($impls:tt)*]) => {
         raw_table!(@munch $m $name [$($rest),*] [$($acc)*
             /// [bar]
             pub supply_pressure_bar: Option<f64>,
             /// [bar]
             pub tank_pressure_bar: Option<f64>,
-        ]);
+        ] [$($impls)*]);
     };
-    (@munch [$(#[$meta:meta])*] $name:ident [] [$($acc:tt)*]) => {
+    (@munch [$(#[$meta:meta])*] $name:ident [] [$($acc:tt)*] [$($impls:tt)*]) => {
         $(#[$meta])*
         #[derive(Debug, Clone, Default, PartialEq, serde::Deserialize, serde::Serialize)]
         #[serde(default, deny_unknown_fields)]
         pub struct $name { $($acc)* }
+        $($impls)*
     };
 }
+
+/// The cylinder keys of a table, by reference.
+pub struct CylinderSlots<'a> {
+    pub piston_area: &'a mut Option<f64>,
+    pub area_a: &'a mut Option<f64>,
+    pub area_b: &'a mut Option<f64>,
+    pub bore_diameter: &'a mut Option<f64>,
+    pub rod_diameter: &'a mut Option<f64>,
+    pub stroke: &'a mut Option<f64>,
+    pub dead_volume_a: &'a mut Option<f64>,
+    pub dead_volume_b: &'a mut Option<f64>,
+    pub bulk_modulus: &'a mut Option<f64>,
+    pub leakage: &'a mut Option<f64>,
+}
+
+/// A table with the `cylinder` key group.
+pub trait CylinderKeys {
+    /// Its cylinder keys.
+    fn cylinder_keys(&mut self) -> CylinderSlots<'_>;
+}
+
+/// The valve flow-law keys of a table, by reference.
+pub struct ValveFlowSlots<'a> {
+    pub rated_flow_lpm: &'a mut Option<f64>,
+    pub rated_drop_bar: &'a mut Option<f64>,
+    pub transition_pressure_bar: &'a mut Option<f64>,
+    pub lap: &'a mut Option<f64>,
+}
+
+/// A table with the `valve_flow` key group.
+pub trait ValveFlowKeys {
+    /// Its valve flow-law keys.
+    fn valve_flow_keys(&mut self) -> ValveFlowSlots<'_>;
+}
+
 pub(crate) use raw_table;
 
 raw_table!(
@@ -166,6 +240,10 @@ raw_table!(
         pub mass: Option<f64>,
         /// [N]
         pub load_force: Option<f64>,
+        /// [N/m]
+        pub spring_stiffness: Option<f64>,
+        /// [N]
+        pub spring_preload: Option<f64>,
     }
 );
 
@@ -235,6 +313,36 @@ raw_table!(
         pub centre: Option<f64>,
         pub amplitude: Option<f64>,
         pub period: Option<f64>,
+    }
+);
+
+raw_table!(
+    /// `[hssN.reference]` of kind `"step"`.
+    RawStepReference [] {
+        pub kind: Option<String>,
+        /// [m]
+        pub initial: Option<f64>,
+        /// [m]
+        #[serde(rename = "final")]
+        pub final_value: Option<f64>,
+        /// [s]
+        pub time: Option<f64>,
+    }
+);
+
+raw_table!(
+    /// `[hssN.reference]` of kind `"smooth-step"`.
+    RawSmoothStepReference [] {
+        pub kind: Option<String>,
+        /// [m]
+        pub initial: Option<f64>,
+        /// [m]
+        #[serde(rename = "final")]
+        pub final_value: Option<f64>,
+        /// [s]
+        pub time: Option<f64>,
+        /// [s]
+        pub rise_time: Option<f64>,
     }
 );
 

@@ -99,16 +99,94 @@ impl Keys<'_> {
     }
 
     /// The cylinder keys shared by `[hssN.cylinder]` and `[hssN.control.model]`.
-    pub fn cylinder(&self, slots: [&mut Option<f64>; 6], d: &CylinderParams) -> Res<CylinderParams> {
-        let [area, stroke, va, vb, beta, leak] = slots;
-        Ok(CylinderParams::double_rod(
-            self.positive("piston_area", area, d.area_a, si("m^2"))?,
-            self.positive("stroke", stroke, d.stroke, si("m"))?,
-            self.positive("dead_volume_a", va, d.dead_volume_a, si("m^3"))?,
-            self.positive("dead_volume_b", vb, d.dead_volume_b, si("m^3"))?,
-            self.positive("bulk_modulus", beta, d.bulk_modulus, si("Pa"))?,
-            self.non_negative("leakage", leak, d.leakage, si("m^3/(s Pa)"))?,
-        ))
+    /// The areas take one of three forms: `piston_area` (double rod),
+    /// `area_a` and `area_b`, or `bore_diameter` and `rod_diameter`; with
+    /// none, the form of the default `d` is written out.
+    pub fn cylinder(&self, s: CylinderSlots, d: &CylinderParams) -> Res<CylinderParams> {
+        let forms = [
+            (s.piston_area.is_some(), "piston_area"),
+            (s.area_a.is_some() || s.area_b.is_some(), "area_a and area_b"),
+            (s.bore_diameter.is_some() || s.rod_diameter.is_some(), "bore_diameter and rod_diameter"),
+        ];
+        let given: Vec<&str> = forms.iter().filter(|f| f.0).map(|f| f.1).collect();
+        if given.len() > 1 {
+            return Err(InputError::Message(format!(
+                "{}: {} given together; the piston areas take one form: piston_area (double rod), \
+                 area_a and area_b, or bore_diameter and rod_diameter",
+                self.0,
+                given.iter().map(|g| self.key(g)).collect::<Vec<_>>().join(" and ")
+            )));
+        }
+        let m2 = si("m^2");
+        let (area_a, area_b) = if s.bore_diameter.is_some() || s.rod_diameter.is_some() {
+            let (Some(_), Some(_)) = (*s.bore_diameter, *s.rod_diameter) else {
+                return Err(InputError::Message(format!(
+                    "{}: give both bore_diameter and rod_diameter (m), or piston_area, or area_a and area_b",
+                    self.0
+                )));
+            };
+            let bore = self.positive("bore_diameter", s.bore_diameter, 0.0, si("m"))?;
+            let rod = self.non_negative("rod_diameter", s.rod_diameter, 0.0, si("m"))?;
+            if rod >= bore {
+                return Err(bad(&self.key("rod_diameter"), rod, format!("< {} = {bore} m", self.key("bore_diameter"))));
+            }
+            let quarter_pi = 0.25 * std::f64::consts::PI;
+            (quarter_pi * bore * bore, quarter_pi * (bore * bore - rod * rod))
+        } else if s.area_a.is_some() || s.area_b.is_some() || d.area_a != d.area_b {
+            let a = self.positive("area_a", s.area_a, d.area_a, m2)?;
+            let b = self.positive("area_b", s.area_b, d.area_b, m2)?;
+            if b > a {
+                return Err(bad(
+                    &self.key("area_b"),
+                    b,
+                    format!("<= {} = {a} m^2 (chamber A is the cap side, B the rod side)", self.key("area_a")),
+                ));
+            }
+            (a, b)
+        } else {
+            let a = self.positive("piston_area", s.piston_area, d.area_a, m2)?;
+            (a, a)
+        };
+        let mut c = CylinderParams::double_rod(
+            area_a,
+            self.positive("stroke", s.stroke, d.stroke, si("m"))?,
+            self.positive("dead_volume_a", s.dead_volume_a, d.dead_volume_a, si("m^3"))?,
+            self.positive("dead_volume_b", s.dead_volume_b, d.dead_volume_b, si("m^3"))?,
+            self.positive("bulk_modulus", s.bulk_modulus, d.bulk_modulus, si("Pa"))?,
+            self.non_negative("leakage", s.leakage, d.leakage, si("m^3/(s Pa)"))?,
+        );
+        c.area_b = area_b;
+        Ok(c)
+    }
+
+    /// The valve keys shared by `[hssN.valve]` and `[hssN.control.model]`:
+    /// rated flow and drop, transition pressure, lap. No spool dynamics.
+    pub fn valve_flow(&self, s: ValveFlowSlots, d: &ValveParams, supply: &Supply) -> Res<ValveParams> {
+        let transition =
+            self.positive("transition_pressure_bar", s.transition_pressure_bar, d.transition_pressure, IN_BAR)?;
+        let span = supply.supply_pressure - supply.tank_pressure;
+        if transition >= span {
+            return Err(bad(
+                &self.key("transition_pressure_bar"),
+                transition / BAR,
+                format!("< p_S - p_T = {} bar (the laminar region is a small part of the pressure range)", span / BAR),
+            ));
+        }
+        let lap = take(s.lap, d.lap);
+        if !(lap.is_finite() && lap > -0.5 && lap < 0.5) {
+            return Err(bad(
+                &self.key("lap"),
+                lap,
+                "in (-0.5, 0.5) (a fraction of spool travel; > 0 overlap, < 0 underlap)",
+            ));
+        }
+        Ok(ValveParams {
+            rated_flow: self.positive("rated_flow_lpm", s.rated_flow_lpm, d.rated_flow, IN_LPM)?,
+            rated_drop: self.positive("rated_drop_bar", s.rated_drop_bar, d.rated_drop, IN_BAR)?,
+            transition_pressure: transition,
+            lap,
+            spool: None,
+        })
     }
 }
 
@@ -188,10 +266,15 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
         // HSS 1's equivalent mass on the reference robot at mid stroke.
         let default_mass = AxisModel::nominal_models(&reference::robot())[0].mass;
         let k = Keys("plant");
-        let mass = k.positive("mass", &mut p.mass, default_mass, si("kg"))?;
-        let load_force = k.finite("load_force", &mut p.load_force, 0.0, si("N"))?;
+        let plant = ActuatorOnMass {
+            actuator,
+            mass: k.positive("mass", &mut p.mass, default_mass, si("kg"))?,
+            load_force: k.finite("load_force", &mut p.load_force, 0.0, si("N"))?,
+            spring_stiffness: k.non_negative("spring_stiffness", &mut p.spring_stiffness, 0.0, si("N/m"))?,
+            spring_preload: k.finite("spring_preload", &mut p.spring_preload, 0.0, si("N"))?,
+        };
         raw.plant = Some(to_table(&p));
-        AnyPlant::Actuator(ActuatorOnMass { actuator, mass, load_force })
+        AnyPlant::Actuator(Box::new(plant))
     };
 
     let nominal = plant.visit(NominalModels);
@@ -286,15 +369,7 @@ fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res
     let c = a.cylinder.get_or_insert_with(Default::default);
     let key_cylinder = format!("{key}.cylinder");
     let k = Keys(&key_cylinder);
-    let slots = [
-        &mut c.piston_area,
-        &mut c.stroke,
-        &mut c.dead_volume_a,
-        &mut c.dead_volume_b,
-        &mut c.bulk_modulus,
-        &mut c.leakage,
-    ];
-    let cylinder = k.cylinder(slots, &d.cylinder)?;
+    let cylinder = k.cylinder(c.cylinder_keys(), &d.cylinder)?;
     let friction = FrictionParams {
         viscous: k.non_negative("viscous_friction", &mut c.viscous_friction, d.friction.viscous, si("N s/m"))?,
         coulomb: k.non_negative("coulomb_friction", &mut c.coulomb_friction, d.friction.coulomb, si("N"))?,
@@ -317,26 +392,12 @@ fn resolve_actuator(key: &str, i: usize, a: &mut RawAxis, supply: Supply) -> Res
     let spool_frequency =
         k.positive("spool_frequency_hz", &mut v.spool_frequency_hz, spool.natural_frequency, Unit("Hz", TAU))?;
     let spool_damping = k.positive("spool_damping", &mut v.spool_damping, spool.damping, si(""))?;
-    let flow =
-        valve_flow(&k, [&mut v.rated_flow_lpm, &mut v.rated_drop_bar, &mut v.transition_pressure_bar], &d.valve)?;
+    let flow = k.valve_flow(v.valve_flow_keys(), &d.valve.params, &supply)?;
     let valve = ValveParams {
         spool: dynamics.then_some(SpoolParams { natural_frequency: spool_frequency, damping: spool_damping }),
         ..flow
     };
     Ok(Actuator { cylinder, valve: Valve::new(valve), supply, friction, end_stop })
-}
-
-/// The valve keys shared by `[hssN.valve]` and `[hssN.control.model]`:
-/// rated flow and drop, transition pressure. No spool dynamics.
-pub fn valve_flow(k: &Keys, slots: [&mut Option<f64>; 3], d: &Valve) -> Res<ValveParams> {
-    let [flow, drop, transition] = slots;
-    let dv = d.params;
-    Ok(ValveParams {
-        rated_flow: k.positive("rated_flow_lpm", flow, dv.rated_flow, IN_LPM)?,
-        rated_drop: k.positive("rated_drop_bar", drop, dv.rated_drop, IN_BAR)?,
-        transition_pressure: k.positive("transition_pressure_bar", transition, dv.transition_pressure, IN_BAR)?,
-        spool: None,
-    })
 }
 
 fn resolve_mount(key: &str, i: usize, m: &mut RawMount) -> Res<MountParams> {
@@ -435,31 +496,64 @@ fn resolve_measurement(doc: &Document, slot: &mut Option<toml::Table>, sample_ra
 }
 
 fn resolve_reference(doc: &Document, path: &str, slot: &mut Option<toml::Table>, stroke: f64) -> Res<Reference> {
-    let kind = kind_of(doc, path, "kind", "sweep", &["sweep", "none"])?;
-    if kind == "none" {
-        let mut r: RawNoReference = doc.table(path, "reference kind \"none\"")?;
-        r.kind = Some(kind);
-        *slot = Some(to_table(&r));
-        return Ok(Reference::None);
-    }
-    let mut r: RawSweep = doc.table(path, "reference kind \"sweep\"")?;
-    r.kind = Some(kind);
-    let Reference::Cosine { centre, amplitude, period } = Reference::sweep(stroke, reference::SWEEP_PERIOD) else {
-        unreachable!("a sweep is a cosine")
-    };
+    let kind = kind_of(doc, path, "kind", "sweep", &["sweep", "step", "smooth-step", "none"])?;
     let k = Keys(path);
-    let centre = k.within("centre", &mut r.centre, centre, 0.0, stroke, si("m"))?;
-    let amplitude = k.non_negative("amplitude", &mut r.amplitude, amplitude, si("m"))?;
-    let period = k.positive("period", &mut r.period, period, si("s"))?;
-    if centre - amplitude < 0.0 || centre + amplitude > stroke {
-        return Err(bad(
-            &k.key("amplitude"),
-            amplitude,
-            format!("<= {} m, so that the reference stays in the stroke [0, {stroke}] m", centre.min(stroke - centre)),
-        ));
+    let in_stroke =
+        |name: &str, v: &mut Option<f64>, default: f64| k.within(name, v, default, 0.0, stroke, si("m (the stroke)"));
+    match kind.as_str() {
+        "none" => {
+            let mut r: RawNoReference = doc.table(path, "reference kind \"none\"")?;
+            r.kind = Some(kind);
+            *slot = Some(to_table(&r));
+            Ok(Reference::None)
+        }
+        "step" => {
+            let mut r: RawStepReference = doc.table(path, "reference kind \"step\"")?;
+            r.kind = Some(kind);
+            let reference = Reference::Step {
+                initial: in_stroke("initial", &mut r.initial, 0.45 * stroke)?,
+                final_value: in_stroke("final", &mut r.final_value, 0.55 * stroke)?,
+                time: k.non_negative("time", &mut r.time, 0.0, si("s"))?,
+            };
+            *slot = Some(to_table(&r));
+            Ok(reference)
+        }
+        "smooth-step" => {
+            let mut r: RawSmoothStepReference = doc.table(path, "reference kind \"smooth-step\"")?;
+            r.kind = Some(kind);
+            let reference = Reference::SmoothStep {
+                initial: in_stroke("initial", &mut r.initial, 0.45 * stroke)?,
+                final_value: in_stroke("final", &mut r.final_value, 0.55 * stroke)?,
+                time: k.non_negative("time", &mut r.time, 0.0, si("s"))?,
+                rise_time: k.positive("rise_time", &mut r.rise_time, 0.5, si("s"))?,
+            };
+            *slot = Some(to_table(&r));
+            Ok(reference)
+        }
+        _ => {
+            let mut r: RawSweep = doc.table(path, "reference kind \"sweep\"")?;
+            r.kind = Some(kind);
+            let Reference::Cosine { centre, amplitude, period } = Reference::sweep(stroke, reference::SWEEP_PERIOD)
+            else {
+                unreachable!("a sweep is a cosine")
+            };
+            let centre = k.within("centre", &mut r.centre, centre, 0.0, stroke, si("m"))?;
+            let amplitude = k.non_negative("amplitude", &mut r.amplitude, amplitude, si("m"))?;
+            let period = k.positive("period", &mut r.period, period, si("s"))?;
+            if centre - amplitude < 0.0 || centre + amplitude > stroke {
+                return Err(bad(
+                    &k.key("amplitude"),
+                    amplitude,
+                    format!(
+                        "<= {} m, so that the reference stays in the stroke [0, {stroke}] m",
+                        centre.min(stroke - centre)
+                    ),
+                ));
+            }
+            *slot = Some(to_table(&r));
+            Ok(Reference::Cosine { centre, amplitude, period })
+        }
     }
-    *slot = Some(to_table(&r));
-    Ok(Reference::Cosine { centre, amplitude, period })
 }
 
 fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window)>> {

@@ -101,7 +101,7 @@ impl ControlLaw for Aflsc {
             next[j] += e * w[j] * input.dt;
         }
         let a_hat = self.estimates(&next, e, &w);
-        let (u, nu) = self.law.command(&a_hat, &w, m.load_pressure());
+        let (u, nu) = self.law.command(&a_hat, &w, m);
         (next, ControlOutput::with_channels(u, &[nu, a_hat[0], a_hat[1], a_hat[2]]))
     }
 }

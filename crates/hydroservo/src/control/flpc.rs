@@ -2,21 +2,38 @@
 //! force as output (paper Eq. 22, corrected by model.md errata 2-4).
 //!
 //! ```text
-//! y     = A_p p_L
-//! L_f h = -beta A_p (1/V_A + 1/V_B)(A_p x_p' + C_L p_L)
-//! L_g h =  beta A_p (H / V_A + I / V_B),  H = Q_A/u, I = Q_B/u on the branch of sign(u)
+//! y     = A_A p_A - A_B p_B
+//! L_f h = -beta [A_A (A_A x_p' + C_L p_L) / V_A + A_B (A_B x_p' + C_L p_L) / V_B]
+//! L_g h =  beta (A_A H / V_A + A_B I / V_B),  H = Q_A/u, I = Q_B/u on the branch of sign(u)
 //! nu    = M^_eq (x_d''' - k_a e'' - k_v e' - k_p e) + B^_t x_p'' + K^
 //! u     = (nu - L_f h) / L_g h
 //! ```
 //!
-//! `y' = L_f h + L_g h u` is the force rate `A_p (p_A' - p_B')` of Eqs. 3-4,
-//! so the law makes `y' = nu`. With `M x''' + B x'' + K = y'` (the time
+//! Derivation for unequal areas (model.md section 9): with the chamber
+//! equations `p_A' = beta/V_A (Q_A - A_A x_p' - C_L p_L)` and
+//! `p_B' = beta/V_B (A_B x_p' - Q_B + C_L p_L)`, the force rate is
+//! `y' = A_A p_A' - A_B p_B'`; the terms without `Q` are `L_f h` and those
+//! with `Q_A = u H`, `Q_B = u I` are `L_g h u`. At `A_A = A_B = A_p` it is the
+//! paper's `L_f h = -beta A_p (1/V_A + 1/V_B)(A_p x_p' + C_L p_L)`,
+//! `L_g h = beta A_p (H/V_A + I/V_B)` (Eq. 22), and it is computed as
+//! `-beta A_A (1/V_A + alpha/V_B)(A_A x_p' + C_L p_L) - beta A_A alpha (A_B - A_A) x_p' / V_B`,
+//! whose last term vanishes there.
+//!
+//! `y' = L_f h + L_g h u` is the force rate of the chamber equations, so
+//! the law makes `y' = nu`. With `M x''' + B x'' + K = y'` (the time
 //! derivative of Eq. 1) and exact estimates, the error obeys
 //! `e''' + k_a e'' + k_v e' + k_p e = 0`. The loop is third order: it needs
 //! `x_d'''` and the piston acceleration `x_p''` (errata 3).
 //!
 //! `L_g h > 0` on both branches while `p_T < p_A, p_B < p_S`, so `u` has the
 //! sign of `nu - L_f h`, which selects the branch.
+//!
+//! **Lap.** `u` above is the edge opening; an overlapped valve gets the lap
+//! added in the direction of the opening ([`Valve::command_for_opening`]),
+//! so the law crosses the dead band at once. Inside an underlap's centre
+//! region the real flow gain is up to twice `L_g h`; the feedback absorbs it.
+//!
+//! [`Valve::command_for_opening`]: crate::plant::valve::Valve::command_for_opening
 //!
 //! **Guards.** The chamber volumes use the measured position clamped to the
 //! stroke. `L_g h` is floored at [`LGH_FLOOR_FRACTION`] of its value at the
@@ -78,10 +95,12 @@ impl Flpc {
         let c = &m.cylinder;
         let (v_a, v_b) = c.volumes(x_p.clamp(0.0, c.stroke));
         let ba = c.bulk_modulus * c.area_a;
+        let alpha = c.area_ratio();
         let p_l = p_a - p_b;
-        let lf_h = -ba * (1.0 / v_a + 1.0 / v_b) * (c.area_a * v + c.leakage * p_l);
+        let lf_h = -ba * (1.0 / v_a + alpha / v_b) * (c.area_a * v + c.leakage * p_l)
+            - ba * alpha * (c.area_b - c.area_a) * v / v_b;
         let (h, i) = m.valve.edge_roots(extending, p_a, p_b, &m.supply);
-        LieDerivatives { lf_h, lg_h: ba * m.valve.k_v() * (h / v_a + i / v_b) }
+        LieDerivatives { lf_h, lg_h: ba * m.valve.k_v() * (h / v_a + alpha * i / v_b) }
     }
 
     /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` [N/s].
@@ -108,7 +127,7 @@ impl Flpc {
             .lie_derivatives(meas.position, meas.velocity, meas.pressure_a, meas.pressure_b, extending)
             .lg_h
             .max(self.lgh_floor);
-        ((demand / lg_h).clamp(-1.0, 1.0), nu)
+        (self.model.valve.command_for_opening(demand / lg_h).clamp(-1.0, 1.0), nu)
     }
 }
 

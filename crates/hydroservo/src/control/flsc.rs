@@ -7,6 +7,25 @@
 //! a1 = M_eq lambda / A_p,  a2 = (B_t lambda + A_p) / A_p,  a3 = (F_L lambda + C_L p_L) / A_p
 //! ```
 //!
+//! **Unequal areas** (model.md section 9). With `alpha = A_B / A_A` the
+//! force-equivalent pressure `p_F = p_A - alpha p_B` takes the place of
+//! `p_L` (`A_A p_F` is the hydraulic force), the law commands the flow into
+//! chamber A, `Q_A = A_A (nu - lambda p_F)`, and the quasi-static balance of
+//! the two chambers (`Q_B = alpha Q_A`, so `p_B - p_T = alpha^2 (p_S - p_A)`
+//! extending and `p_S - p_B = alpha^2 (p_A - p_T)` retracting) gives the
+//! drop across the metering edge from `p_F` alone:
+//!
+//! ```text
+//! u = sqrt(1 + alpha^3) A_A (nu - lambda p_F) / (K_v sqrt(r)),
+//! r = p_S - alpha p_T - p_F  (u >= 0),   r = alpha p_S - p_T + p_F  (u < 0)
+//! a1 = M_eq lambda / A_A,  a2 = (B_t lambda + A_A) / A_A,  a3 = (F_L lambda + C_L p_L0) / A_A
+//! ```
+//!
+//! with `p_L0` the load pressure at rest against `F_L`. At `alpha = 1` this is
+//! the paper's law term by term (`sqrt(1 + alpha^3) = sqrt(2)`, `p_F = p_L`,
+//! `r = p_S - p_T -+ p_L`). An overlapped valve gets its lap added to the
+//! command, as in FLPC.
+//!
 //! Neglecting the pressure dynamics (the valve's load flow equals the
 //! displacement plus leakage flow, Eq. 23) and feeding back `lambda p_L`, the
 //! motion obeys `nu = a1 x_p'' + a2 x_p' + a3` (Eq. 27); with exact `a^` the
@@ -14,7 +33,7 @@
 //! as a flow-pressure coefficient `A_p lambda` and damps the hydraulic
 //! resonance.
 //!
-//! **Guard.** The radicand `p_S - p_T - sign(u) p_L` is floored at
+//! **Guard.** The radicand `r` is floored at
 //! [`RADICAND_FLOOR_FRACTION`] of `p_S - p_T`: at a load pressure the valve
 //! cannot overcome in that direction, the command saturates instead of
 //! dividing by zero.
@@ -68,7 +87,7 @@ impl FlscLaw {
     pub fn nominal_estimates(&self) -> [f64; 3] {
         let m = &self.model;
         let a = m.cylinder.area_a;
-        let p_l = m.load_force / a;
+        let p_l = m.cylinder.rest_load_pressure(m.load_force, m.supply.supply_pressure, m.supply.tank_pressure);
         [
             m.mass * self.lambda / a,
             (m.viscous * self.lambda + a) / a,
@@ -85,17 +104,23 @@ impl FlscLaw {
         ([r.acceleration - k_v * de - k_p * e, meas.velocity, 1.0], e)
     }
 
-    /// `(u, nu)` for estimates `a_hat` and regressor `w`: the command
-    /// saturated to [-1, 1] and the virtual input `nu = a^ . w`.
+    /// `(u, nu)` for estimates `a_hat`, regressor `w` and the measured
+    /// pressures: the command saturated to [-1, 1] and the virtual input
+    /// `nu = a^ . w`.
     #[inline]
-    pub fn command(&self, a_hat: &[f64; 3], w: &[f64; 3], load_pressure: f64) -> (f64, f64) {
+    pub fn command(&self, a_hat: &[f64; 3], w: &[f64; 3], meas: &Measurement) -> (f64, f64) {
         let m = &self.model;
+        let alpha = m.cylinder.area_ratio();
+        let (ps, pt) = (m.supply.supply_pressure, m.supply.tank_pressure);
+        let p_f = meas.pressure_a - alpha * meas.pressure_b;
         let nu = a_hat[0] * w[0] + a_hat[1] * w[1] + a_hat[2] * w[2];
-        let demand = nu - self.lambda * load_pressure;
+        let demand = nu - self.lambda * p_f;
         let span = m.pressure_span();
-        let radicand = (span - sign_nonneg(demand) * load_pressure).max(RADICAND_FLOOR_FRACTION * span);
-        let u = std::f64::consts::SQRT_2 * m.cylinder.area_a * demand / (m.valve.k_v() * radicand.sqrt());
-        (u.clamp(-1.0, 1.0), nu)
+        let radicand = if sign_nonneg(demand) > 0.0 { (ps - alpha * pt) - p_f } else { (alpha * ps - pt) + p_f };
+        let radicand = radicand.max(RADICAND_FLOOR_FRACTION * span);
+        let opening =
+            (1.0 + alpha * alpha * alpha).sqrt() * m.cylinder.area_a * demand / (m.valve.k_v() * radicand.sqrt());
+        (m.valve.command_for_opening(opening).clamp(-1.0, 1.0), nu)
     }
 }
 
@@ -143,7 +168,7 @@ impl ControlLaw for Flsc {
     fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
         let m = &input.measured;
         let (w, _) = self.law.regressor(m, &input.reference_or_hold());
-        let (u, nu) = self.law.command(&self.a_hat, &w, m.load_pressure());
+        let (u, nu) = self.law.command(&self.a_hat, &w, m);
         ((), ControlOutput::with_channels(u, &[nu]))
     }
 }

@@ -19,8 +19,10 @@ pub mod aflsc;
 pub mod flpc;
 pub mod flsc;
 pub mod linear;
+pub mod linearised;
 pub mod model;
 pub mod open_loop;
+pub mod pid;
 pub mod poles;
 pub mod signal;
 
@@ -247,4 +249,5 @@ register_controllers! {
     Flpc(flpc::Flpc),
     Flsc(flsc::Flsc),
     Aflsc(aflsc::Aflsc),
+    Pid(pid::Pid),
 }

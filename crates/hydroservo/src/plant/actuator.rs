@@ -58,26 +58,28 @@ impl Actuator {
             + self.end_stop.force(x_p, v, self.cylinder.stroke)
     }
 
-    /// Chamber pressures that hold a piston at rest against `force` [N], with
-    /// `p_A + p_B = p_S + p_T`. Fails when that needs a pressure outside
-    /// [p_T, p_S]; `key` names the load in the error.
+    /// Chamber pressures that hold a piston at rest against `force` [N]
+    /// ([`CylinderParams::balanced_pressures`]). Fails when that needs a
+    /// pressure outside [p_T, p_S]; `key` names the load in the error.
     pub fn balanced_pressures(&self, key: &str, force: f64) -> Result<(f64, f64), SimError> {
         let (ps, pt) = (self.supply.supply_pressure, self.supply.tank_pressure);
-        let (p_a, p_b) = self.cylinder.balanced_pressures(force, ps + pt);
-        let max_force = self.cylinder.area_a * (ps - pt);
+        let (p_a, p_b) = self.cylinder.balanced_pressures(force, ps, pt);
         if !(p_a >= pt && p_b >= pt && p_a <= ps && p_b <= ps) {
-            return Err(SimError::invalid(
-                key,
-                format!("{force} N"),
-                format!("within ±{max_force} N, the force A_p (p_S - p_T) the supply can hold"),
-            ));
+            let c = &self.cylinder;
+            let (lo, hi) = (c.hydraulic_force(pt, ps), c.hydraulic_force(ps, pt));
+            let allowed = if c.area_a == c.area_b {
+                format!("within ±{hi} N, the force A_p (p_S - p_T) the supply can hold")
+            } else {
+                format!("in [{lo}, {hi}] N, the forces A_A p_A - A_B p_B the supply can hold")
+            };
+            return Err(SimError::invalid(key, format!("{force} N"), allowed));
         }
         Ok((p_a, p_b))
     }
 }
 
-/// A single actuator moving a mass against a constant load:
-/// `M_eq x_p'' = F_p - F_L`. State `[x_p, x_p', p_A, p_B, u, u']`.
+/// A single actuator moving a mass against a constant load and a spring:
+/// `M_eq x_p'' = F_p - F_L - k_s x_p - F_s0`. State `[x_p, x_p', p_A, p_B, u, u']`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorOnMass {
     /// The valve-controlled cylinder.
@@ -86,6 +88,10 @@ pub struct ActuatorOnMass {
     pub mass: f64,
     /// Constant external load F_L [N], opposing extension when positive.
     pub load_force: f64,
+    /// Spring stiffness k_s [N/m], the spring relaxed at x_p = 0.
+    pub spring_stiffness: f64,
+    /// Spring preload F_s0 [N] at x_p = 0, opposing extension when positive.
+    pub spring_preload: f64,
 }
 
 /// State names of [`ActuatorOnMass`].
@@ -93,11 +99,22 @@ pub const ACTUATOR_STATE_NAMES: [&str; 6] =
     ["x1 [m]", "v1 [m/s]", "pA1 [Pa]", "pB1 [Pa]", "spool1 [-]", "spool_rate1 [1/s]"];
 
 impl ActuatorOnMass {
+    /// `actuator` on `mass` [kg] against `load_force` [N], no spring.
+    pub fn new(actuator: Actuator, mass: f64, load_force: f64) -> Self {
+        ActuatorOnMass { actuator, mass, load_force, spring_stiffness: 0.0, spring_preload: 0.0 }
+    }
+
+    /// External force opposing extension at `x_p` [N]: `F_L + k_s x_p + F_s0`.
+    #[inline]
+    pub fn external_force(&self, x_p: f64) -> f64 {
+        self.load_force + (self.spring_stiffness * x_p + self.spring_preload)
+    }
+
     fn evaluate(&self, x: &StateVec<6>, u_cmd: f64) -> (StateVec<6>, CylinderSignals) {
         let a = &self.actuator;
         let (x_p, v, p_a, p_b) = (x[0], x[1], x[2], x[3]);
         let (u, ds, dds) = a.spool(x[4], x[5], u_cmd);
-        let acc = (a.piston_force(x_p, v, p_a, p_b) - self.load_force) / self.mass;
+        let acc = (a.piston_force(x_p, v, p_a, p_b) - self.external_force(x_p)) / self.mass;
         let (dpa, dpb) = a.pressure_rates(x_p, v, p_a, p_b, u);
         let sig = CylinderSignals {
             position: x_p,
@@ -132,7 +149,13 @@ impl Plant<6, 1> for ActuatorOnMass {
     }
 
     fn rest_state(&self, _t: f64, positions: &[f64; 1]) -> Result<StateVec<6>, SimError> {
-        let (p_a, p_b) = self.actuator.balanced_pressures("plant.load_force", self.load_force)?;
+        let force = self.external_force(positions[0]);
+        let key = if self.spring_stiffness == 0.0 && self.spring_preload == 0.0 {
+            "plant.load_force".to_string()
+        } else {
+            format!("plant.load_force + spring at x = {} m", positions[0])
+        };
+        let (p_a, p_b) = self.actuator.balanced_pressures(&key, force)?;
         Ok(StateVec::<6>::from([positions[0], 0.0, p_a, p_b, 0.0, 0.0]))
     }
 
@@ -140,7 +163,7 @@ impl Plant<6, 1> for ActuatorOnMass {
         &self.actuator
     }
 
-    fn axis_loads(&self, _t: f64, _positions: &[f64; 1]) -> [AxisLoad; 1] {
-        [AxisLoad { mass: self.mass, force: self.load_force }]
+    fn axis_loads(&self, _t: f64, positions: &[f64; 1]) -> [AxisLoad; 1] {
+        [AxisLoad { mass: self.mass, force: self.external_force(positions[0]) }]
     }
 }

@@ -130,12 +130,42 @@ impl CylinderParams {
         self.bulk_modulus * (self.area_a.powi(2) / v_a + self.area_b.powi(2) / v_b)
     }
 
-    /// Chamber pressures `(p_A, p_B)` that carry the piston force `force`
-    /// [N] with `p_A + p_B = p_sum` (static balance of a double-rod
-    /// cylinder: `A_A p_L = force`).
-    pub fn balanced_pressures(&self, force: f64, p_sum: f64) -> (f64, f64) {
-        let p_l = force / self.area_a;
-        (0.5 * (p_sum + p_l), 0.5 * (p_sum - p_l))
+    /// Area ratio `alpha = A_B / A_A` [-]; 1 for a double-rod cylinder.
+    #[inline]
+    pub fn area_ratio(&self) -> f64 {
+        self.area_b / self.area_a
+    }
+
+    /// Chamber pressures `(p_A, p_B)` [Pa] that hold the piston at rest
+    /// against `force` [N] between supply `p_s` and tank `p_t` (model.md
+    /// section 9): `A_A p_A - A_B p_B = F` with `p_B - p_T = alpha^2 (p_S - p_A)`,
+    /// the balance a small extending command holds (`Q_B / Q_A = alpha`),
+    ///
+    /// ```text
+    /// p_A = (F + A_B (p_T + alpha^2 p_S)) / (A_A + alpha^2 A_B),   p_B = p_T + alpha^2 (p_S - p_A)
+    /// ```
+    ///
+    /// For equal areas this is `A_p p_L = F` with `p_A + p_B = p_S + p_T`,
+    /// computed in that form.
+    pub fn balanced_pressures(&self, force: f64, p_s: f64, p_t: f64) -> (f64, f64) {
+        if self.area_a == self.area_b {
+            let p_l = force / self.area_a;
+            let p_sum = p_s + p_t;
+            return (0.5 * (p_sum + p_l), 0.5 * (p_sum - p_l));
+        }
+        let a2 = self.area_ratio().powi(2);
+        let p_a = (force + self.area_b * (p_t + a2 * p_s)) / (self.area_a + a2 * self.area_b);
+        (p_a, p_t + a2 * (p_s - p_a))
+    }
+
+    /// The load pressure `p_L = p_A - p_B` [Pa] at rest against `force` [N]
+    /// (the pressure that drives the leakage); `force / A_p` for equal areas.
+    pub fn rest_load_pressure(&self, force: f64, p_s: f64, p_t: f64) -> f64 {
+        if self.area_a == self.area_b {
+            return force / self.area_a;
+        }
+        let (p_a, p_b) = self.balanced_pressures(force, p_s, p_t);
+        p_a - p_b
     }
 }
 
@@ -163,13 +193,36 @@ mod tests {
     fn static_balance_gives_zero_rates() {
         let mut c = cylinder();
         c.leakage = 1e-13;
-        let (pa, pb) = c.balanced_pressures(1500.0, 121e5);
+        let (pa, pb) = c.balanced_pressures(1500.0, 120e5, 1e5);
         assert!((c.hydraulic_force(pa, pb) - 1500.0).abs() < 1e-9);
         // With the leakage flow supplied by the valve the rates vanish too.
         let leak = c.leakage * (pa - pb);
         assert_eq!(c.pressure_rates(0.12, 0.0, pa, pb, leak, leak), (0.0, 0.0));
         c.leakage = 0.0;
         assert_eq!(c.pressure_rates(0.12, 0.0, pa, pb, 0.0, 0.0), (0.0, 0.0));
+    }
+
+    #[test]
+    fn single_rod_rest_state_balances_force_and_flow_ratio() {
+        // Bore 63 mm, rod 36 mm: A_A = pi D^2/4, A_B = pi (D^2 - d^2)/4.
+        let (d, r) = (0.063f64, 0.036f64);
+        let (a_a, a_b) = (std::f64::consts::PI * d * d / 4.0, std::f64::consts::PI * (d * d - r * r) / 4.0);
+        let mut c = cylinder();
+        (c.area_a, c.area_b) = (a_a, a_b);
+        let (ps, pt, f) = (160e5, 1e5, 5000.0);
+        let (pa, pb) = c.balanced_pressures(f, ps, pt);
+        let alpha = a_b / a_a;
+        assert!((c.hydraulic_force(pa, pb) - f).abs() < 1e-9 * f);
+        assert!((pb - pt - alpha * alpha * (ps - pa)).abs() < 1e-6);
+        // By hand: alpha = 0.673469, alpha^2 = 0.453561, p_A = 50.2404 bar, p_B = 50.7827 bar.
+        assert!((pa - 50.2404e5).abs() < 0.001e5, "p_A = {} bar", pa / 1e5);
+        assert!((pb - 50.7827e5).abs() < 0.001e5, "p_B = {} bar", pb / 1e5);
+        // The general form reduces to the double-rod balance at alpha = 1.
+        let e = cylinder();
+        let (qa, qb) = e.balanced_pressures(f, ps, pt);
+        let a2 = 1.0;
+        let pa_general = (f + e.area_b * (pt + a2 * ps)) / (e.area_a + a2 * e.area_b);
+        assert!((qa - pa_general).abs() < 1e-9 && (qb - (pt + ps - pa_general)).abs() < 1e-9);
     }
 
     #[test]

@@ -86,7 +86,7 @@ pub enum AnyPlant {
     /// The two-link arm with two cylinders.
     Robot(Box<Robot>),
     /// One cylinder on a mass.
-    Actuator(ActuatorOnMass),
+    Actuator(Box<ActuatorOnMass>),
 }
 
 impl AnyPlant {
@@ -94,7 +94,7 @@ impl AnyPlant {
     pub fn visit<V: PlantVisitor>(&self, visitor: V) -> V::Output {
         match self {
             AnyPlant::Robot(r) => visitor.visit(r.as_ref()),
-            AnyPlant::Actuator(a) => visitor.visit(a),
+            AnyPlant::Actuator(a) => visitor.visit(a.as_ref()),
         }
     }
 

@@ -16,6 +16,20 @@
 //! `sign(dp) sqrt(|dp|)`. The two pieces meet at `|dp| = dp_tr` with the same
 //! value `sqrt(dp_tr)`.
 //!
+//! **Lap** (model.md section 9). With lap `l` as a fraction of spool travel
+//! (`l > 0` overlap, `l < 0` underlap) each metering edge opens by its own
+//! amount and passes `K_v * opening * s(dp)` across its own drop:
+//!
+//! ```text
+//! Q_A = K_v [max(0, u - l) s(p_S - p_A) - max(0, -u - l) s(p_A - p_T)]
+//! Q_B = K_v [max(0, u - l) s(p_B - p_T) - max(0, -u - l) s(p_S - p_B)]
+//! ```
+//!
+//! With overlap no edge is open for `|u| <= l` and the flow at `u = 1` is
+//! `(1 - l)` times the rated flow; with underlap all four edges are open by
+//! `|l|` around `u = 0` (the centre flow). Zero lap is the two branches
+//! above exactly, and is computed in that form.
+//!
 //! Optional spool dynamics, second order from the command `u_c` to the spool:
 //! `u'' = w_v^2 (u_c - u) - 2 zeta_v w_v u'`. The spool saturates at
 //! `|u| <= 1`: the flow law only ever sees the clamped position.
@@ -38,6 +52,9 @@ pub struct ValveParams {
     pub rated_drop: f64,
     /// Laminar transition pressure dp_tr [Pa]. Reference robot: 1 bar.
     pub transition_pressure: f64,
+    /// Lap l as a fraction of spool travel, in (-0.5, 0.5): > 0 overlap,
+    /// < 0 underlap, 0 the critically centred valve of Eq. 2.
+    pub lap: f64,
     /// Spool dynamics; `None` makes the spool follow its command instantly.
     pub spool: Option<SpoolParams>,
 }
@@ -127,8 +144,26 @@ impl Valve {
     #[inline]
     pub fn flows(&self, u: f64, p_a: f64, p_b: f64, supply: &Supply) -> (f64, f64) {
         let u = u.clamp(-1.0, 1.0);
-        let g = self.flow_gains(u >= 0.0, p_a, p_b, supply);
-        (u * g.into_a, u * g.out_of_b)
+        let lap = self.params.lap;
+        if lap == 0.0 {
+            let g = self.flow_gains(u >= 0.0, p_a, p_b, supply);
+            return (u * g.into_a, u * g.out_of_b);
+        }
+        let (extend, retract) = ((u - lap).max(0.0), (-u - lap).max(0.0));
+        let (s_pa, s_bt) = self.edge_roots(true, p_a, p_b, supply);
+        let (s_at, s_pb) = self.edge_roots(false, p_a, p_b, supply);
+        (self.k_v * (extend * s_pa - retract * s_at), self.k_v * (extend * s_bt - retract * s_pb))
+    }
+
+    /// The spool command that opens the metering edges by `opening` (the
+    /// `u` a zero-lap valve would need): `opening + l sign(opening)` for an
+    /// overlapped valve, so that a law's command crosses the dead band;
+    /// `opening` itself for zero lap or underlap (the centre flow of an
+    /// underlapped valve is left to the feedback).
+    #[inline]
+    pub fn command_for_opening(&self, opening: f64) -> f64 {
+        let lap = self.params.lap;
+        if lap > 0.0 && opening != 0.0 { opening + lap.copysign(opening) } else { opening }
     }
 }
 
@@ -152,6 +187,7 @@ mod tests {
                 rated_flow: 40.0 * LITRE_PER_MINUTE,
                 rated_drop: 35.0 * BAR,
                 transition_pressure: BAR,
+                lap: 0.0,
                 spool: None,
             }),
             Supply { supply_pressure: 120.0 * BAR, tank_pressure: BAR },
@@ -217,6 +253,44 @@ mod tests {
         let k = v.k_v();
         assert!((qa + 0.5 * k * (49.0 * BAR).sqrt()).abs() < 1e-15);
         assert!((qb + 0.5 * k * (70.0 * BAR).sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn zero_lap_is_the_branch_form_and_overlap_closes_the_centre() {
+        let (v, s) = valve();
+        let mut lapped = v;
+        lapped.params.lap = 0.1;
+        let (pa, pb) = (70.0 * BAR, 40.0 * BAR);
+        // Inside the overlap no edge is open.
+        for u in [-0.1, -0.05, 0.0, 0.03, 0.1] {
+            assert_eq!(lapped.flows(u, pa, pb, &s), (0.0, 0.0), "u = {u}");
+        }
+        // Beyond it the valve passes what a zero-lap valve passes at u - l.
+        for u in [0.3, -0.6, 1.0] {
+            let (qa, qb) = lapped.flows(u, pa, pb, &s);
+            let (za, zb) = v.flows(u - 0.1f64.copysign(u), pa, pb, &s);
+            assert!((qa - za).abs() < 1e-15 && (qb - zb).abs() < 1e-15);
+        }
+        // The lap inverse maps an opening back to the command that gives it.
+        for o in [0.2, -0.5] {
+            let (qa, _) = lapped.flows(lapped.command_for_opening(o), pa, pb, &s);
+            assert!((qa - v.flows(o, pa, pb, &s).0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn underlap_passes_the_centre_flow_at_null() {
+        // All four edges open by |l| at u = 0: Q_A = K_v |l| (s(p_S - p_A) - s(p_A - p_T)).
+        let (mut v, s) = valve();
+        v.params.lap = -0.05;
+        let (pa, pb) = (80.0 * BAR, 30.0 * BAR);
+        let (qa, qb) = v.flows(0.0, pa, pb, &s);
+        let k = v.k_v();
+        let qa_hand = k * 0.05 * ((120.0e5f64 - 80.0e5).sqrt() - (80.0e5f64 - 1.0e5).sqrt());
+        let qb_hand = k * 0.05 * ((30.0e5f64 - 1.0e5).sqrt() - (120.0e5f64 - 30.0e5).sqrt());
+        assert!((qa - qa_hand).abs() < 1e-15 && (qb - qb_hand).abs() < 1e-15, "{qa} {qb}");
+        // p_A above mid drains more than it fills; p_B below mid fills (Q_B < 0 means into B).
+        assert!(qa < 0.0 && qb < 0.0);
     }
 
     #[test]

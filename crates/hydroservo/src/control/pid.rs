@@ -1,0 +1,170 @@
+//! PID position control with a filtered derivative and anti-windup by
+//! conditional integration (clamping). The output is the valve command.
+//!
+//! ```text
+//! e   = x_d - x_p                                  (positive e extends)
+//! u   = K_p e + I + D
+//! I_k = I_{k-1} + K_i e_k T          unless the command is saturated and e_k
+//!                                     drives it further into saturation
+//! D_k = (T_f D_{k-1} + K_d (e_k - e_{k-1})) / (T_f + T)
+//! ```
+//!
+//! `D` is `K_d s / (T_f s + 1)` applied to `e`, discretised by the backward
+//! difference (stable for any `T_f >= 0`; `T_f = 0` is the plain backward
+//! difference). The first sample takes `e_{-1} = e_0`, so a run does not
+//! start with a derivative kick. The integral is the rectangle rule at the
+//! sample period `T`.
+//!
+//! **Anti-windup.** While the valve is saturated (`|u| > 1` before the
+//! simulator's clamp) and `e` has the sign of `u`, integrating would only
+//! wind the integral up; it is held instead, and resumes as soon as the
+//! error turns or the command leaves saturation. Without it (`anti_windup =
+//! false`) the integral grows during a long saturated transient and the
+//! step overshoots by as much as it wound up.
+
+use crate::control::{Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
+use crate::error::{SimError, require_non_negative};
+
+/// The PID gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pid {
+    /// Proportional gain K_p [1/m].
+    pub k_p: f64,
+    /// Integral gain K_i [1/(m s)].
+    pub k_i: f64,
+    /// Derivative gain K_d [s/m].
+    pub k_d: f64,
+    /// Derivative filter time constant T_f [s].
+    pub derivative_filter: f64,
+    /// Conditional integration while saturated.
+    pub anti_windup: bool,
+}
+
+/// The memory of [`Pid`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PidState {
+    /// Integral term I [-].
+    pub integral: f64,
+    /// Filtered derivative term D [-].
+    pub derivative: f64,
+    /// Error of the previous sample [m].
+    pub last_error: f64,
+    /// Whether a sample has been taken.
+    pub started: bool,
+}
+
+impl Pid {
+    /// A PID law, the gains checked (finite, >= 0); `key` names the
+    /// controller's table in errors.
+    pub fn design(
+        key: &str,
+        k_p: f64,
+        k_i: f64,
+        k_d: f64,
+        derivative_filter: f64,
+        anti_windup: bool,
+    ) -> Result<Self, SimError> {
+        Ok(Pid {
+            k_p: require_non_negative(&format!("{key}.k_p"), k_p, "1/m")?,
+            k_i: require_non_negative(&format!("{key}.k_i"), k_i, "1/(m s)")?,
+            k_d: require_non_negative(&format!("{key}.k_d"), k_d, "s/m")?,
+            derivative_filter: require_non_negative(&format!("{key}.derivative_filter"), derivative_filter, "s")?,
+            anti_windup,
+        })
+    }
+}
+
+const PID_CHANNELS: [Channel; 2] = [
+    Channel { name: "i_term", unit: "", description: "integral term I of the command" },
+    Channel { name: "d_term", unit: "", description: "filtered derivative term D of the command" },
+];
+
+impl ControlLaw for Pid {
+    type State = PidState;
+
+    fn name(&self) -> &'static str {
+        "PID"
+    }
+
+    fn needs(&self) -> Needs {
+        Needs { reference: true, ..Default::default() }
+    }
+
+    fn channels(&self) -> &'static [Channel] {
+        &PID_CHANNELS
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        vec![
+            Parameter::new("K_p", self.k_p, "1/m"),
+            Parameter::new("K_i", self.k_i, "1/(m s)"),
+            Parameter::new("K_d", self.k_d, "s/m"),
+            Parameter::new("T_f", self.derivative_filter, "s"),
+            Parameter::new("anti-windup", if self.anti_windup { 1.0 } else { 0.0 }, ""),
+        ]
+    }
+
+    fn initial_state(&self) -> PidState {
+        PidState::default()
+    }
+
+    #[inline]
+    fn step(&self, state: &PidState, input: &ControlInput) -> (PidState, ControlOutput) {
+        let e = input.reference_or_hold().position - input.measured.position;
+        let last = if state.started { state.last_error } else { e };
+        let t_f = self.derivative_filter;
+        let derivative = (t_f * state.derivative + self.k_d * (e - last)) / (t_f + input.dt);
+        let proportional = self.k_p * e;
+        let mut integral = state.integral + self.k_i * e * input.dt;
+        let u = proportional + integral + derivative;
+        if self.anti_windup && u.abs() > 1.0 && e * u > 0.0 {
+            integral = state.integral;
+        }
+        let u = proportional + integral + derivative;
+        let next = PidState { integral, derivative, last_error: e, started: true };
+        (next, ControlOutput::with_channels(u, &[integral, derivative]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::signals::{Measurement, RefSample};
+
+    fn input(x: f64, xd: f64) -> ControlInput {
+        ControlInput {
+            t: 0.0,
+            dt: 1e-3,
+            reference: Some(RefSample { position: xd, ..Default::default() }),
+            measured: Measurement { position: x, ..Default::default() },
+        }
+    }
+
+    #[test]
+    fn hand_computed_samples() {
+        let pid = Pid { k_p: 10.0, k_i: 50.0, k_d: 0.2, derivative_filter: 4e-3, anti_windup: true };
+        // First sample: e = 0.01, no derivative kick, I = 50 * 0.01 * 1e-3.
+        let (s1, o1) = pid.step(&pid.initial_state(), &input(0.10, 0.11));
+        assert!((o1.u - (0.1 + 5e-4)).abs() < 1e-15, "{}", o1.u);
+        assert_eq!(s1.derivative, 0.0);
+        // Second: e = 0.008, D = (0 + 0.2 (0.008 - 0.01)) / (4e-3 + 1e-3) = -0.08.
+        let (s2, o2) = pid.step(&s1, &input(0.102, 0.11));
+        assert!((s2.derivative + 0.08).abs() < 1e-12);
+        assert!((s2.integral - (5e-4 + 4e-4)).abs() < 1e-15);
+        assert!((o2.u - (0.08 + 9e-4 - 0.08)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_integral_holds_while_saturated_in_the_error_direction() {
+        let pid = Pid { k_p: 100.0, k_i: 50.0, k_d: 0.0, derivative_filter: 0.0, anti_windup: true };
+        let (s, o) = pid.step(&pid.initial_state(), &input(0.0, 0.05));
+        assert!(o.u > 1.0 && s.integral == 0.0);
+        // The same error without anti-windup winds up.
+        let free = Pid { anti_windup: false, ..pid };
+        assert!(free.step(&free.initial_state(), &input(0.0, 0.05)).0.integral > 0.0);
+        // An error that drives the command out of saturation integrates.
+        let wound = PidState { integral: 2.0, started: true, ..Default::default() };
+        let (s, _) = pid.step(&wound, &input(0.001, 0.0));
+        assert!(s.integral < 2.0);
+    }
+}
