@@ -10,6 +10,8 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("fig6-aflsc-sim", include_str!("../presets/fig6-aflsc-sim.toml")),
     ("fig7-aflsc-lab", include_str!("../presets/fig7-aflsc-lab.toml")),
     ("linear-sim", include_str!("../presets/linear-sim.toml")),
+    ("fig7-aflsc-lab-kalman", include_str!("../presets/fig7-aflsc-lab-kalman.toml")),
+    ("fig7-aflsc-lab-60s", include_str!("../presets/fig7-aflsc-lab-60s.toml")),
     ("single-rod-open-loop", include_str!("../presets/single-rod-open-loop.toml")),
     ("single-rod-flsc-sim", include_str!("../presets/single-rod-flsc-sim.toml")),
     ("single-rod-pid-step", include_str!("../presets/single-rod-pid-step.toml")),

@@ -126,7 +126,8 @@ impl<const A: usize> Columns<'_, A> {
 /// The columns of `trajectory.csv`, in order: time; true positions,
 /// velocities, pressures (A and B per axis) and commands; reference and
 /// error of the axes that have one; spool and acceleration; with
-/// laboratory sensors what the controller saw; the controllers' channels,
+/// laboratory sensors what the controller saw (`_meas`, or `_est` for the
+/// Kalman estimator's position, velocity and acceleration); the controllers' channels,
 /// one channel at a time across the axes.
 fn columns<const A: usize>(records: &[Record<A>], axes: &[Axis; A], sensors: &SensorModel) -> Table {
     let mut c = Columns { records, table: Table::default() };
@@ -147,7 +148,13 @@ fn columns<const A: usize>(records: &[Record<A>], axes: &[Axis; A], sensors: &Se
     }
     c.per_axis(Quantity::Spool, all, |a| a.truth.spool);
     c.per_axis(Quantity::Acceleration, all, |a| a.truth.acceleration);
-    if *sensors != SensorModel::Ideal {
+    if sensors.estimates_state() {
+        c.per_axis(Quantity::EstimatedPosition, all, |a| a.measured.position);
+        c.per_axis(Quantity::EstimatedVelocity, all, |a| a.measured.velocity);
+        c.per_axis(Quantity::EstimatedAcceleration, all, |a| a.measured.acceleration.unwrap_or(f64::NAN));
+        c.per_axis(Quantity::MeasuredPressureA, all, |a| a.measured.pressure_a);
+        c.per_axis(Quantity::MeasuredPressureB, all, |a| a.measured.pressure_b);
+    } else if *sensors != SensorModel::Ideal {
         c.per_axis(Quantity::MeasuredPosition, all, |a| a.measured.position);
         c.per_axis(Quantity::MeasuredVelocity, all, |a| a.measured.velocity);
         c.per_axis(Quantity::MeasuredPressureA, all, |a| a.measured.pressure_a);

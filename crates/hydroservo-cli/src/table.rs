@@ -33,6 +33,12 @@ pub enum Quantity {
     MeasuredPressureA,
     /// Measured chamber B pressure `pB_meas` [Pa].
     MeasuredPressureB,
+    /// Estimated position `x_est` [m] (Kalman estimator).
+    EstimatedPosition,
+    /// Estimated velocity `v_est` [m/s].
+    EstimatedVelocity,
+    /// Estimated acceleration `a_est` [m/s^2].
+    EstimatedAcceleration,
     /// A controller's channel, by its name.
     Channel(&'static str),
 }
@@ -58,6 +64,9 @@ impl Quantity {
             Quantity::MeasuredVelocity => format!("v{n}_meas"),
             Quantity::MeasuredPressureA => format!("pA{n}_meas"),
             Quantity::MeasuredPressureB => format!("pB{n}_meas"),
+            Quantity::EstimatedPosition => format!("x{n}_est"),
+            Quantity::EstimatedVelocity => format!("v{n}_est"),
+            Quantity::EstimatedAcceleration => format!("a{n}_est"),
             Quantity::Channel(name) if name.ends_with(|c: char| c.is_ascii_digit()) => format!("{name}_{n}"),
             Quantity::Channel(name) => format!("{name}{n}"),
         }

@@ -101,7 +101,8 @@ fn bad_single_rod_lap_and_spring_inputs_name_the_key() {
             &["hss1.reference.rise_time is not a key of reference kind \"step\""],
         ),
         ("[hss1.reference]\nkind = \"smooth-step\"\nrise_time = 0.0\n", &["hss1.reference.rise_time = 0", "> 0"]),
-        ("[hss1.control]\nkind = \"pid\"\nk_i = -1.0\n", &["hss1.control.k_i = -1", ">= 0"]),
+        ("[hss1.control]\nkind = \"pid\"\nk_p = 4.0\nk_i = -1.0\n", &["hss1.control.k_i = -1", ">= 0"]),
+        ("[hss1.control]\nkind = \"pid\"\n", &["hss1.control.k_p is missing"]),
         (
             "[hss1.control]\nkind = \"pid\"\nlambda = 1.0\n",
             &["hss1.control.lambda is not a key of control kind \"pid\""],

@@ -27,6 +27,23 @@ fn plant(c: &mut Criterion) {
     c.bench_function("robot RK4 step", |b| {
         b.iter(|| rk4_step(&robot, black_box(0.5), black_box(&x), black_box(&u), 1e-4))
     });
+    // The same robot with single-rod cylinders (alpha = 0.6), then also
+    // with overlapped valves (four metering edges instead of two).
+    let mut single_rod = robot.clone();
+    for j in &mut single_rod.joints {
+        j.actuator.cylinder.area_b = 0.6 * j.actuator.cylinder.area_a;
+    }
+    let xs = single_rod.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");
+    c.bench_function("robot right-hand side, single-rod cylinders", |b| {
+        b.iter(|| single_rod.derivatives(black_box(0.5), black_box(&xs), black_box(&u)))
+    });
+    let mut lapped = single_rod.clone();
+    for j in &mut lapped.joints {
+        j.actuator.valve.params.lap = 0.02;
+    }
+    c.bench_function("robot right-hand side, single-rod cylinders, lapped valves", |b| {
+        b.iter(|| lapped.derivatives(black_box(0.5), black_box(&xs), black_box(&u)))
+    });
 }
 
 fn controllers(c: &mut Criterion) {

@@ -231,6 +231,11 @@ raw_table!(
         pub lambda: Option<f64>,
         pub gamma: Option<Vec<f64>>,
         pub alpha: Option<Vec<f64>>,
+        /// sigma-modification [1/s], beyond the paper
+        pub sigma: Option<Vec<f64>>,
+        /// projection bounds, beyond the paper
+        pub a_min: Option<Vec<f64>>,
+        pub a_max: Option<Vec<f64>>,
         pub model: Option<RawModel>,
     }
 );
@@ -241,7 +246,20 @@ impl ControlTable for RawAflsc {
         let law = flsc_law(ctx, &mut self.poles, &mut self.lambda, &mut self.model)?;
         let gamma = triple(&format!("{}.gamma", ctx.key), &mut self.gamma, GAMMA)?;
         let alpha = triple(&format!("{}.alpha", ctx.key), &mut self.alpha, [0.0; 3])?;
-        Ok(Aflsc::design(&ctx.key, law, gamma, alpha)?.into())
+        let sigma = triple(&format!("{}.sigma", ctx.key), &mut self.sigma, [0.0; 3])?;
+        let bounds = match (self.a_min.take(), self.a_max.take()) {
+            (None, None) => None,
+            (Some(lo), Some(hi)) => {
+                let lo = triple(&format!("{}.a_min", ctx.key), &mut Some(lo), [0.0; 3])?;
+                let hi = triple(&format!("{}.a_max", ctx.key), &mut Some(hi), [0.0; 3])?;
+                (self.a_min, self.a_max) = (Some(lo.to_vec()), Some(hi.to_vec()));
+                Some((lo, hi))
+            }
+            _ => {
+                return Err(InputError::Message(format!("{}: give both a_min and a_max, or neither", ctx.key)));
+            }
+        };
+        Ok(Aflsc::design(&ctx.key, law, gamma, alpha)?.bounded(&ctx.key, sigma, bounds)?.into())
     }
 }
 
@@ -264,10 +282,15 @@ raw_table!(
 impl ControlTable for RawPid {
     const KIND: &'static str = "pid";
     fn design(&mut self, ctx: &AxisContext) -> Res<Controller> {
-        // Defaults: a fifth of the linear baseline's margin-2 gain as K_p on
-        // the reference axis is far too timid for a step; these suit the
-        // reference cylinders (about 20 /m) and are meant to be set.
-        let k_p = take(&mut self.k_p, 20.0);
+        // No default gain: a stable K_p depends on the axis (the linear
+        // baseline's margin-2 gain is 4.2 /m on HSS 1, 40 /m suits the
+        // single-rod preset), so it must be set.
+        let k_p = self.k_p.ok_or_else(|| {
+            InputError::Message(format!(
+                "{}.k_p is missing: the proportional gain of kind \"pid\" (1/m; the linear kind's gain_margin design gives a stable one)",
+                ctx.key
+            ))
+        })?;
         let k_i = take(&mut self.k_i, 0.0);
         let k_d = take(&mut self.k_d, 0.0);
         let t_f = take(&mut self.derivative_filter, 0.0);

@@ -287,6 +287,12 @@ raw_table!(
         pub pressure_noise_bar: Option<f64>,
         pub filter_cutoff_hz: Option<f64>,
         pub velocity_filter_cutoff_hz: Option<f64>,
+        /// 0 for raw pressures.
+        pub pressure_filter_cutoff_hz: Option<f64>,
+        /// "butterworth" or "kalman"
+        pub estimator: Option<String>,
+        /// kalman only [m^2/s^5]
+        pub process_noise: Option<f64>,
     }
 );
 

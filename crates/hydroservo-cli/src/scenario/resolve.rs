@@ -17,7 +17,7 @@ use hydroservo::plant::robot::{Payload, Robot};
 use hydroservo::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
 use hydroservo::plant::{AnyPlant, Plant, PlantVisitor};
 use hydroservo::reference;
-use hydroservo::sensing::{LabSensors, SensorModel};
+use hydroservo::sensing::{Estimator, LabSensors, SensorModel};
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::integrator::Integrator;
 use hydroservo::sim::metrics::Window;
@@ -53,6 +53,10 @@ pub const IN_BAR: Unit = Unit("bar", BAR);
 pub const IN_LPM: Unit = Unit("L/min", LITRE_PER_MINUTE);
 /// Length in micrometres.
 pub const IN_UM: Unit = Unit("um", UM);
+
+/// Default jerk density of the Kalman estimator [m^2/s^5]: the middle of
+/// the 100-1000 that suits the laboratory's 5 um noise at 1 kHz.
+const KALMAN_PROCESS_NOISE: f64 = 300.0;
 
 /// The keys of one table, `prefix.name`: each takes its value from the file
 /// or its default (given in SI), checks it in the file's unit, returns SI.
@@ -476,20 +480,52 @@ fn resolve_measurement(doc: &Document, slot: &mut Option<toml::Table>, sample_ra
         }
     };
     let k = Keys("measurement");
-    let sensors = LabSensors {
-        position_noise: k.non_negative("position_noise_um", &mut m.position_noise_um, d.position_noise, IN_UM)?,
-        position_resolution: k.non_negative(
-            "position_resolution_um",
-            &mut m.position_resolution_um,
-            d.position_resolution,
-            IN_UM,
-        )?,
-        pressure_noise: k.non_negative("pressure_noise_bar", &mut m.pressure_noise_bar, d.pressure_noise, IN_BAR)?,
-        filter_cutoff: cutoff("measurement.filter_cutoff_hz", take(&mut m.filter_cutoff_hz, d.filter_cutoff))?,
-        velocity_filter_cutoff: cutoff(
+    let estimator_name = take(&mut m.estimator, "butterworth".into());
+    let kalman = choice("measurement.estimator", &estimator_name, &["butterworth", "kalman"])? == "kalman";
+    let misplaced: &[(&str, bool)] = if kalman {
+        &[
+            ("filter_cutoff_hz", m.filter_cutoff_hz.is_some()),
+            ("velocity_filter_cutoff_hz", m.velocity_filter_cutoff_hz.is_some()),
+        ]
+    } else {
+        &[("process_noise", m.process_noise.is_some())]
+    };
+    if let Some((key, _)) = misplaced.iter().find(|(_, given)| *given) {
+        return Err(InputError::Message(format!(
+            "measurement.{key} is not a key of estimator {estimator_name:?} (the Butterworth chain has filter_cutoff_hz and velocity_filter_cutoff_hz, the Kalman filter process_noise)"
+        )));
+    }
+    let position_noise = k.non_negative("position_noise_um", &mut m.position_noise_um, d.position_noise, IN_UM)?;
+    let position_resolution =
+        k.non_negative("position_resolution_um", &mut m.position_resolution_um, d.position_resolution, IN_UM)?;
+    let pressure_noise = k.non_negative("pressure_noise_bar", &mut m.pressure_noise_bar, d.pressure_noise, IN_BAR)?;
+    let (estimator, filter_cutoff, velocity_filter_cutoff, default_pressure_cutoff) = if kalman {
+        let q = k.positive("process_noise", &mut m.process_noise, KALMAN_PROCESS_NOISE, si("m^2/s^5"))?;
+        if position_noise == 0.0 && position_resolution == 0.0 {
+            return Err(InputError::Message(
+                "measurement.estimator = \"kalman\" needs a noisy or quantised position (position_noise_um or position_resolution_um > 0) to weigh".into(),
+            ));
+        }
+        (Estimator::Kalman { process_noise: q }, d.filter_cutoff, d.velocity_filter_cutoff, 0.0)
+    } else {
+        let f = cutoff("measurement.filter_cutoff_hz", take(&mut m.filter_cutoff_hz, d.filter_cutoff))?;
+        let v = cutoff(
             "measurement.velocity_filter_cutoff_hz",
             take(&mut m.velocity_filter_cutoff_hz, d.velocity_filter_cutoff),
-        )?,
+        )?;
+        (Estimator::Butterworth, f, v, f)
+    };
+    let pressure_cutoff = take(&mut m.pressure_filter_cutoff_hz, default_pressure_cutoff);
+    let pressure_filter_cutoff =
+        if pressure_cutoff == 0.0 { 0.0 } else { cutoff("measurement.pressure_filter_cutoff_hz", pressure_cutoff)? };
+    let sensors = LabSensors {
+        position_noise,
+        position_resolution,
+        pressure_noise,
+        filter_cutoff,
+        velocity_filter_cutoff,
+        pressure_filter_cutoff,
+        estimator,
     };
     *slot = Some(to_table(&m));
     Ok(SensorModel::Laboratory(sensors))

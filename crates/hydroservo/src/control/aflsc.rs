@@ -10,6 +10,19 @@
 //! so no derivative of `e w` is taken. The integral is the law's state,
 //! advanced by the rectangle rule at each sample; with `gamma = alpha = 0`
 //! AFLSC is FLSC exactly.
+//!
+//! **Bounded adaptation** (beyond the paper; off by default). Over long runs
+//! with noisy measurements the estimates drift. Two standard remedies, in
+//! the same integrated form:
+//!
+//! - sigma-modification, `d/dt a^ = -gamma e w - sigma (a^ - a^(0))`, a
+//!   leakage towards the initial estimates. With `a^ = a^(0) - gamma I` it is
+//!   `I' = e w - sigma I`, so the state stays the integral `I` and
+//!   `sigma = 0` is the paper's law bit for bit;
+//! - projection of `a^(0) - gamma I` onto bounds `[a_min, a_max]`: where an
+//!   update would carry an estimate past a bound, the integral is set so
+//!   that it sits on the bound, and the estimate leaves it as soon as the
+//!   adaptation turns.
 
 use crate::control::flsc::{FlscLaw, NU};
 use crate::control::{Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
@@ -27,6 +40,10 @@ pub struct Aflsc {
     pub gamma: [f64; 3],
     /// Proportional gains alpha, one per element of `w`.
     pub alpha: [f64; 3],
+    /// sigma-modification rates sigma [1/s], one per estimate; 0 for the paper's law.
+    pub sigma: [f64; 3],
+    /// Bounds `(a_min, a_max)` of the integrated estimates, if any.
+    pub bounds: Option<([f64; 3], [f64; 3])>,
 }
 
 impl Aflsc {
@@ -43,7 +60,36 @@ impl Aflsc {
 
     /// AFLSC starting from FLSC's nominal estimates.
     pub fn new(law: FlscLaw, gamma: [f64; 3], alpha: [f64; 3]) -> Self {
-        Aflsc { a_hat0: law.nominal_estimates(), law, gamma, alpha }
+        Aflsc { a_hat0: law.nominal_estimates(), law, gamma, alpha, sigma: [0.0; 3], bounds: None }
+    }
+
+    /// This law with sigma-modification `sigma` [1/s] and bounds; `key`
+    /// names the controller's table in errors. The bounds must hold the
+    /// initial estimates.
+    pub fn bounded(
+        mut self,
+        key: &str,
+        sigma: [f64; 3],
+        bounds: Option<([f64; 3], [f64; 3])>,
+    ) -> Result<Self, SimError> {
+        for s in sigma {
+            require_non_negative(&format!("{key}.sigma"), s, "1/s")?;
+        }
+        if let Some((lo, hi)) = bounds {
+            for j in 0..3 {
+                let a0 = self.a_hat0[j];
+                if !(lo[j].is_finite() && hi[j].is_finite() && lo[j] <= a0 && a0 <= hi[j]) {
+                    return Err(SimError::invalid(
+                        format!("{key}.a_min / {key}.a_max"),
+                        format!("[{}, {}] for a^{}", lo[j], hi[j], j + 1),
+                        format!("finite bounds around the initial estimate a^{}(0) = {a0}", j + 1),
+                    ));
+                }
+            }
+        }
+        self.sigma = sigma;
+        self.bounds = bounds;
+        Ok(self)
     }
 
     /// The estimates for integral `integral` (including this sample) and the
@@ -85,6 +131,17 @@ impl ControlLaw for Aflsc {
                 p.push(Parameter::new(format!("{name}_{}", j + 1), *g, ""));
             }
         }
+        if self.sigma != [0.0; 3] {
+            for (j, s) in self.sigma.iter().enumerate() {
+                p.push(Parameter::new(format!("sigma_{}", j + 1), *s, "1/s"));
+            }
+        }
+        if let Some((lo, hi)) = &self.bounds {
+            for j in 0..3 {
+                p.push(Parameter::new(format!("a^{}_min", j + 1), lo[j], ""));
+                p.push(Parameter::new(format!("a^{}_max", j + 1), hi[j], ""));
+            }
+        }
         p
     }
 
@@ -98,10 +155,97 @@ impl ControlLaw for Aflsc {
         let (w, e) = self.law.regressor(m, &input.reference_or_hold());
         let mut next = *integral;
         for j in 0..3 {
-            next[j] += e * w[j] * input.dt;
+            next[j] += (e * w[j] - self.sigma[j] * integral[j]) * input.dt;
+        }
+        if let Some((lo, hi)) = &self.bounds {
+            for j in 0..3 {
+                if self.gamma[j] > 0.0 {
+                    let theta = (self.a_hat0[j] - self.gamma[j] * next[j]).clamp(lo[j], hi[j]);
+                    next[j] = (self.a_hat0[j] - theta) / self.gamma[j];
+                }
+            }
         }
         let a_hat = self.estimates(&next, e, &w);
         let (u, nu) = self.law.command(&a_hat, &w, m);
         (next, ControlOutput::with_channels(u, &[nu, a_hat[0], a_hat[1], a_hat[2]]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::AxisModel;
+    use crate::reference;
+    use crate::signals::{Measurement, RefSample};
+
+    fn law() -> FlscLaw {
+        FlscLaw { model: AxisModel::nominal_models(&reference::robot())[0], gains: [40.0, 800.0], lambda: 1e-8 }
+    }
+
+    fn input(x: f64, xd: f64) -> ControlInput {
+        ControlInput {
+            t: 0.0,
+            dt: 1e-3,
+            reference: Some(RefSample { position: xd, ..Default::default() }),
+            measured: Measurement {
+                position: x,
+                velocity: 0.1,
+                pressure_a: 60e5,
+                pressure_b: 55e5,
+                ..Default::default()
+            },
+        }
+    }
+
+    #[test]
+    fn one_adaptation_step_by_hand() {
+        // e = 2 mm, w = [-k_v e' - k_p e, v, 1] with e' = 0.1 m/s.
+        let a = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.5, 0.0, 0.0]);
+        let (next, out) = a.step(&[0.0; 3], &input(0.102, 0.1));
+        let e: f64 = 0.002;
+        let w = [-40.0 * 0.1 - 800.0 * e, 0.1, 1.0];
+        for j in 0..3 {
+            assert!((next[j] - e * w[j] * 1e-3).abs() < 1e-18);
+        }
+        let a1 = a.a_hat0[0] - 10.0 * e * w[0] * 1e-3 - 0.5 * e * w[0];
+        assert!((out.channels[1] - a1).abs() < 1e-15, "{} vs {a1}", out.channels[1]);
+        assert!((out.channels[3] - (a.a_hat0[2] - 1000.0 * e * 1e-3)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn sigma_modification_leaks_the_integral_and_zero_sigma_is_the_paper_law() {
+        let paper = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]);
+        let leaky = paper.bounded("c", [0.0, 0.2, 0.0], None).unwrap();
+        let i0 = [1e-4, 2e-4, -3e-4];
+        // At zero error the integral decays by sigma dt per sample.
+        let (next, _) = leaky.step(&i0, &input(0.1, 0.1));
+        assert_eq!(next[0], i0[0]);
+        assert!((next[1] - i0[1] * (1.0 - 0.2e-3)).abs() < 1e-18);
+        let same = paper.bounded("c", [0.0; 3], None).unwrap();
+        let inp = input(0.1023, 0.1);
+        assert_eq!(same.step(&i0, &inp), paper.step(&i0, &inp));
+    }
+
+    #[test]
+    fn projection_keeps_the_estimates_in_their_bounds() {
+        let a0 = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]).a_hat0;
+        let lo = [0.9 * a0[0], 0.99 * a0[1], a0[2] - 1e-3];
+        let hi = [1.1 * a0[0], 1.01 * a0[1], a0[2] + 1e-3];
+        let a = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]).bounded("c", [0.0; 3], Some((lo, hi))).unwrap();
+        // A persistent error drives every estimate to a bound and holds it there.
+        let mut s = [0.0; 3];
+        let mut out = ControlOutput::default();
+        for _ in 0..20_000 {
+            (s, out) = a.step(&s, &input(0.11, 0.1));
+        }
+        for j in 0..3 {
+            let est = out.channels[j + 1];
+            assert!(est >= lo[j] - 1e-15 && est <= hi[j] + 1e-15, "a^{} = {est}", j + 1);
+        }
+        assert!((out.channels[3] - lo[2]).abs() < 1e-12 || (out.channels[3] - hi[2]).abs() < 1e-12);
+        // The error turns: the estimate leaves the bound at once.
+        let (_, back) = a.step(&s, &input(0.09, 0.1));
+        assert_ne!(back.channels[3], out.channels[3]);
+        assert!(a.bounded("c", [0.0; 3], Some((hi, lo))).is_err());
     }
 }

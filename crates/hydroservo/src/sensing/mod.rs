@@ -4,10 +4,14 @@
 //! - [`SensorModel::Ideal`] ("simulation"): the exact position, velocity,
 //!   acceleration and pressures at each sample.
 //! - [`SensorModel::Laboratory`]: the paper's lab. Position with Gaussian
-//!   noise and quantisation, pressures with Gaussian noise, each through a
+//!   noise and quantisation, pressures with Gaussian noise. The position
+//!   goes to an estimator: [`Estimator::Butterworth`] (the paper's chain: a
 //!   second-order Butterworth low-pass; velocity from differentiating the
-//!   filtered position (backward difference), filtered again; no
-//!   acceleration. The noise comes from ChaCha8 seeded by the scenario, a
+//!   filtered position, backward difference, filtered again; no
+//!   acceleration) or [`Estimator::Kalman`] (the steady-state Kalman filter
+//!   of [`kalman`]: position, velocity and acceleration without lag). The
+//!   pressures go through their own Butterworth low-pass, or raw with a
+//!   cut-off of 0. The noise comes from ChaCha8 seeded by the scenario, a
 //!   portable generator: the same seed gives the same noise everywhere and
 //!   bit-identical runs on a given platform.
 //!
@@ -15,6 +19,7 @@
 //! Coulomb friction) belong to the plant's parameters, not to the sensors.
 
 pub mod filter;
+pub mod kalman;
 
 use rand::RngExt;
 use rand::SeedableRng;
@@ -24,6 +29,8 @@ use rand_distr::StandardNormal;
 use crate::error::SimError;
 use crate::signals::{CylinderSignals, Measurement, SignalSet};
 use filter::{Biquad, BiquadState};
+use kalman::KinematicKalman;
+use nalgebra::Vector3;
 
 /// The laboratory's sensors.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,10 +41,26 @@ pub struct LabSensors {
     pub position_resolution: f64,
     /// Pressure noise, one standard deviation [Pa]. Lab: 0.3 bar.
     pub pressure_noise: f64,
-    /// Cut-off of the position and pressure filters [Hz]. Lab: 100 Hz.
+    /// Cut-off of the position filter of the Butterworth chain [Hz]. Lab: 100 Hz.
     pub filter_cutoff: f64,
-    /// Cut-off of the velocity filter [Hz]. Lab: 100 Hz.
+    /// Cut-off of the velocity filter of the Butterworth chain [Hz]. Lab: 100 Hz.
     pub velocity_filter_cutoff: f64,
+    /// Cut-off of the pressure filters [Hz]; 0 passes the pressures raw. Lab: 100 Hz.
+    pub pressure_filter_cutoff: f64,
+    /// What turns the position samples into position, velocity (and acceleration).
+    pub estimator: Estimator,
+}
+
+/// The laboratory's position estimator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Estimator {
+    /// The paper's chain: filtered position, differentiated and filtered velocity.
+    Butterworth,
+    /// The steady-state Kalman filter of a constant-acceleration model.
+    Kalman {
+        /// Jerk spectral density q [m^2/s^5].
+        process_noise: f64,
+    },
 }
 
 impl LabSensors {
@@ -49,7 +72,15 @@ impl LabSensors {
             pressure_noise: 0.3e5,
             filter_cutoff: 100.0,
             velocity_filter_cutoff: 100.0,
+            pressure_filter_cutoff: 100.0,
+            estimator: Estimator::Butterworth,
         }
+    }
+
+    /// Variance of one position sample [m^2]: noise plus quantisation,
+    /// `sigma^2 + Delta^2 / 12`.
+    pub fn position_variance(&self) -> f64 {
+        self.position_noise.powi(2) + self.position_resolution.powi(2) / 12.0
     }
 }
 
@@ -70,6 +101,7 @@ struct AxisFilters {
     pressure_b: BiquadState,
     velocity: BiquadState,
     last_position: f64,
+    kalman: Vector3<f64>,
 }
 
 /// The sensors' memory between samples: filter states and the noise generator.
@@ -78,13 +110,25 @@ pub struct SensorState<const A: usize> {
     rng: ChaCha8Rng,
     signal_filter: Biquad,
     velocity_filter: Biquad,
+    pressure_filter: Option<Biquad>,
+    kalman: Option<KinematicKalman>,
     axes: [AxisFilters; A],
 }
 
 impl SensorModel {
     /// The signals the model delivers beyond position and velocity.
     pub fn provides(&self) -> SignalSet {
-        SignalSet { acceleration: matches!(self, SensorModel::Ideal), pressures: true }
+        let acceleration = match self {
+            SensorModel::Ideal => true,
+            SensorModel::Laboratory(l) => matches!(l.estimator, Estimator::Kalman { .. }),
+        };
+        SignalSet { acceleration, pressures: true }
+    }
+
+    /// Whether the controller sees a state estimate (position, velocity,
+    /// acceleration of the Kalman filter) rather than filtered samples.
+    pub fn estimates_state(&self) -> bool {
+        matches!(self, SensorModel::Laboratory(LabSensors { estimator: Estimator::Kalman { .. }, .. }))
     }
 
     /// Sensor state at the start of a run: filters settled on the initial
@@ -96,20 +140,39 @@ impl SensorModel {
         seed: u64,
         sample_rate: f64,
     ) -> Result<SensorState<A>, SimError> {
-        let (cut, vcut) = match self {
-            SensorModel::Ideal => (0.25 * sample_rate, 0.25 * sample_rate),
-            SensorModel::Laboratory(l) => (l.filter_cutoff, l.velocity_filter_cutoff),
+        let (cut, vcut, pcut) = match self {
+            SensorModel::Ideal => (0.25 * sample_rate, 0.25 * sample_rate, 0.25 * sample_rate),
+            SensorModel::Laboratory(l) => (l.filter_cutoff, l.velocity_filter_cutoff, l.pressure_filter_cutoff),
         };
         let signal_filter = Biquad::butterworth_lowpass(cut, sample_rate)?;
         let velocity_filter = Biquad::butterworth_lowpass(vcut, sample_rate)?;
+        let pressure_filter = if pcut > 0.0 { Some(Biquad::butterworth_lowpass(pcut, sample_rate)?) } else { None };
+        let kalman = match self {
+            SensorModel::Laboratory(l) => match l.estimator {
+                Estimator::Kalman { process_noise } => {
+                    Some(KinematicKalman::steady_state(process_noise, l.position_variance(), 1.0 / sample_rate)?)
+                }
+                Estimator::Butterworth => None,
+            },
+            SensorModel::Ideal => None,
+        };
+        let pressure = pressure_filter.unwrap_or(signal_filter);
         let axes = truth.map(|s| AxisFilters {
             position: signal_filter.settled(s.position),
-            pressure_a: signal_filter.settled(s.pressure_a),
-            pressure_b: signal_filter.settled(s.pressure_b),
+            pressure_a: pressure.settled(s.pressure_a),
+            pressure_b: pressure.settled(s.pressure_b),
             velocity: velocity_filter.settled(s.velocity),
             last_position: s.position,
+            kalman: KinematicKalman::settled(s.position, s.velocity),
         });
-        Ok(SensorState { rng: ChaCha8Rng::seed_from_u64(seed), signal_filter, velocity_filter, axes })
+        Ok(SensorState {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            signal_filter,
+            velocity_filter,
+            pressure_filter,
+            kalman,
+            axes,
+        })
     }
 
     /// Measurements at one sample, `dt` after the previous one. Allocation-free.
@@ -138,20 +201,25 @@ impl SensorModel {
                         x = (x / lab.position_resolution).round() * lab.position_resolution;
                     }
                     let f = &mut state.axes[i];
-                    let xf = state.signal_filter.step(&mut f.position, x);
-                    let v_raw = (xf - f.last_position) / dt;
-                    f.last_position = xf;
-                    out[i] = Measurement {
-                        position: xf,
-                        velocity: state.velocity_filter.step(&mut f.velocity, v_raw),
-                        acceleration: None,
-                        pressure_a: state
-                            .signal_filter
-                            .step(&mut f.pressure_a, s.pressure_a + lab.pressure_noise * noise_a),
-                        pressure_b: state
-                            .signal_filter
-                            .step(&mut f.pressure_b, s.pressure_b + lab.pressure_noise * noise_b),
+                    let (position, velocity, acceleration) = match &state.kalman {
+                        Some(k) => {
+                            k.step(&mut f.kalman, x);
+                            (f.kalman[0], f.kalman[1], Some(f.kalman[2]))
+                        }
+                        None => {
+                            let xf = state.signal_filter.step(&mut f.position, x);
+                            let v_raw = (xf - f.last_position) / dt;
+                            f.last_position = xf;
+                            (xf, state.velocity_filter.step(&mut f.velocity, v_raw), None)
+                        }
                     };
+                    let (p_a, p_b) =
+                        (s.pressure_a + lab.pressure_noise * noise_a, s.pressure_b + lab.pressure_noise * noise_b);
+                    let (pressure_a, pressure_b) = match &state.pressure_filter {
+                        Some(pf) => (pf.step(&mut f.pressure_a, p_a), pf.step(&mut f.pressure_b, p_b)),
+                        None => (p_a, p_b),
+                    };
+                    out[i] = Measurement { position, velocity, acceleration, pressure_a, pressure_b };
                 }
                 out
             }
