@@ -12,6 +12,7 @@ use crate::presets;
 use crate::reproduce;
 use crate::run::{self, RunOutput};
 use crate::scenario::{self, InputError, Scenario};
+use crate::sweep;
 
 /// Electro-hydraulic servo simulation and feedback-linearisation control.
 #[derive(Debug, Parser)]
@@ -53,6 +54,42 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Monte-Carlo and grid studies of a scenario: samples.csv, summary.json,
+    /// figures and sweep.html.
+    Sweep {
+        /// Sweep file (TOML).
+        file: Option<PathBuf>,
+        /// Run a built-in sweep instead of a file (`fig7-robustness`).
+        #[arg(long, conflicts_with = "file")]
+        preset: Option<String>,
+        /// Output directory, created if missing.
+        #[arg(long, default_value = "sweep-out")]
+        out: PathBuf,
+        /// Worker threads (default: one per core).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        jobs: Option<u64>,
+        /// Run only part I of N (0 <= I < N); `sweep-merge` joins the parts.
+        #[arg(long, value_parser = sweep::results::Shard::parse, default_value = "0/1")]
+        shard: sweep::results::Shard,
+        /// Samples whose files go to samples/NNNNNN/.
+        #[arg(long, value_enum, default_value = "none")]
+        keep_trajectories: sweep::sample::Keep,
+        /// No progress bar, no summary.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Merge the directories of `sweep --shard 0/N` ... `N-1/N` into one sweep.
+    SweepMerge {
+        /// The shard directories, each once.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output directory, created if missing.
+        #[arg(long, default_value = "sweep-out")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the built-in scenarios.
     List,
     /// Print a built-in scenario's TOML (a starting point for your own).
@@ -88,6 +125,16 @@ fn dispatch(args: Args) -> Result<(), Failure> {
         Command::Reproduce { out, check, jobs, quiet } => {
             reproduce::reproduce(&reproduce::Options { out, check, jobs: jobs.map(|j| j as usize), quiet })
         }
+        Command::Sweep { file, preset, out, jobs, shard, keep_trajectories, quiet } => sweep::sweep(&sweep::Options {
+            file,
+            preset,
+            out,
+            jobs: jobs.map(|j| j as usize),
+            shard,
+            keep: keep_trajectories,
+            quiet,
+        }),
+        Command::SweepMerge { shards, out, quiet } => sweep::merge::merge(&shards, &out, quiet),
         Command::Run { file, preset, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             prepare_out_dir(&out)?;

@@ -1,0 +1,225 @@
+//! One sample: draw, build its scenario through the scenario module (so
+//! every range check applies), run it, keep its metrics and, if asked, its
+//! files.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use hydroservo::error::SimError;
+use hydroservo::plant::{Plant, PlantVisitor};
+use hydroservo::sim::closed_loop::{Axis, simulate};
+use hydroservo::sim::metrics::error_stats;
+
+use super::draw::draw;
+use super::plan::{Plan, Stat};
+use crate::output::{Staged, csv_bytes, write_run};
+use crate::run::{self, RunOutput};
+use crate::scenario::{self, Scenario, to_toml};
+
+/// How a sample ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// Ran to the end.
+    Ok,
+    /// The run stopped: the time and the variable, in words.
+    Diverged(String),
+    /// A drawn value outside its physical range: the message.
+    Invalid(String),
+}
+
+impl Status {
+    /// The `status` column.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Diverged(_) => "diverged",
+            Status::Invalid(_) => "invalid",
+        }
+    }
+
+    /// The `detail` column.
+    pub fn detail(&self) -> &str {
+        match self {
+            Status::Ok => "",
+            Status::Diverged(d) | Status::Invalid(d) => d,
+        }
+    }
+
+    /// Parses the two columns back.
+    pub fn parse(name: &str, detail: &str) -> Option<Status> {
+        match name {
+            "ok" => Some(Status::Ok),
+            "diverged" => Some(Status::Diverged(detail.to_string())),
+            "invalid" => Some(Status::Invalid(detail.to_string())),
+            _ => None,
+        }
+    }
+
+    pub fn failed(&self) -> bool {
+        *self != Status::Ok
+    }
+}
+
+/// Which samples keep their files under `samples/`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Keep {
+    /// None: only the rows of `samples.csv`.
+    None,
+    /// Diverged and invalid samples.
+    Failed,
+    /// Every sample.
+    All,
+}
+
+/// One row of `samples.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub sample: u64,
+    pub status: Status,
+    /// One per varied key.
+    pub values: Vec<f64>,
+    /// One per metric column; NaN where there is none.
+    pub metrics: Vec<f64>,
+}
+
+/// The directory of a kept sample.
+pub fn sample_dir(out: &Path, i: u64) -> PathBuf {
+    out.join("samples").join(format!("{i:06}"))
+}
+
+/// The metric columns from a run's `metrics.json`.
+fn metric_values(plan: &Plan, r: &RunOutput) -> Vec<f64> {
+    plan.metrics
+        .iter()
+        .map(|m| {
+            let stats =
+                r.metrics.windows.iter().find(|w| w.name == m.window)?.axes.iter().find(|a| a.axis == m.axis)?;
+            match m.stat {
+                Stat::RmsMm => stats.rms_mm,
+                Stat::MaxAbsMm => stats.max_abs_mm,
+            }
+        })
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// Runs a scenario for its metric columns only: the simulation of
+/// `run::run` without building the trajectory's columns. The values are
+/// computed as `run` computes `metrics.json`'s.
+struct MetricsOnly<'a>(&'a Plan, &'a Scenario);
+
+impl PlantVisitor for MetricsOnly<'_> {
+    type Output = Result<Vec<f64>, SimError>;
+
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
+        let (plan, s) = (self.0, self.1);
+        let axes: [Axis; A] = std::array::from_fn(|i| s.axes[i].axis.clone());
+        let start: [f64; A] = std::array::from_fn(|i| s.axes[i].initial_position);
+        let x0 = plant.rest_state(0.0, &start)?;
+        let out = simulate(plant, x0, &axes, &s.sensors, &s.config)?;
+        let value = |m: &super::plan::Metric| {
+            let (_, window) = s.windows.iter().find(|(name, _)| *name == m.window)?;
+            let axis = s.axes.iter().position(|a| a.name == m.axis)?;
+            let st = error_stats(&out.records, axis, *window)?;
+            Some(match m.stat {
+                Stat::RmsMm => st.rms * 1e3,
+                Stat::MaxAbsMm => st.max_abs * 1e3,
+            })
+        };
+        Ok(plan.metrics.iter().map(|m| value(m).unwrap_or(f64::NAN)).collect())
+    }
+}
+
+/// The metric columns of a run of `s`, without its trajectory.
+pub fn run_metrics(plan: &Plan, s: &Scenario) -> Result<Vec<f64>, SimError> {
+    s.plant.visit(MetricsOnly(plan, s))
+}
+
+/// Runs sample `i`; errors are only those of writing kept files.
+pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
+    let d = draw(&plan.spec, i);
+    let nan = || vec![f64::NAN; plan.metrics.len()];
+    let text = match plan.sample_text(&d) {
+        Ok(t) => t,
+        Err(e) => return Ok(Row { sample: i, status: Status::Invalid(e), values: d.values, metrics: nan() }),
+    };
+    let origin = format!("sample {i}");
+    let s = match scenario::from_text(&text, &origin, &plan.base_name, &plan.base_dir) {
+        Ok(s) => s,
+        Err(e) => {
+            let status = Status::Invalid(e.to_string());
+            if keep != Keep::None {
+                keep_failed(out, i, &text, &status, None)?;
+            }
+            return Ok(Row { sample: i, status, values: d.values, metrics: nan() });
+        }
+    };
+    let result = if keep == Keep::All {
+        run::run(&s).map(|r| (metric_values(plan, &r), Some(r)))
+    } else {
+        run_metrics(plan, &s).map(|m| (m, None))
+    };
+    let (status, metrics) = match result {
+        Ok((metrics, run)) => {
+            if let Some(r) = run {
+                let dir = sample_dir(out, i);
+                fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+                write_run(&dir, &s, &r)?;
+            }
+            (Status::Ok, metrics)
+        }
+        Err(e) => {
+            let status = match &e {
+                SimError::InvalidParameter { .. } => Status::Invalid(format!("{origin}: {e}")),
+                _ => Status::Diverged(e.to_string()),
+            };
+            if keep != Keep::None {
+                keep_failed(out, i, &to_toml(&s.resolved), &status, stop_time(&e).map(|t| (&s, t)))?;
+            }
+            (status, nan())
+        }
+    };
+    Ok(Row { sample: i, status, values: d.values, metrics })
+}
+
+fn stop_time(e: &SimError) -> Option<f64> {
+    match e {
+        SimError::NonFinite { t_s, .. } | SimError::Integrator { t_s, .. } => Some(*t_s),
+        SimError::InvalidParameter { .. } => None,
+    }
+}
+
+/// A failed sample's files: its scenario (which `hydroservo run` accepts
+/// and which fails the same way), `status.txt`, and for a run that
+/// stopped, the trajectory up to the last sample before the stop (the
+/// same run cut short: the noise and the states are the same up to there).
+fn keep_failed(
+    out: &Path,
+    i: u64,
+    scenario_text: &str,
+    status: &Status,
+    stopped: Option<(&Scenario, f64)>,
+) -> Result<()> {
+    let dir = sample_dir(out, i);
+    fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut staged = Staged::default();
+    staged.write(&dir.join("scenario.toml"), scenario_text.as_bytes())?;
+    staged.write(&dir.join("status.txt"), format!("{}: {}\n", status.name(), status.detail()).as_bytes())?;
+    if let Some((s, t_stop)) = stopped {
+        let dt = 1.0 / s.config.sample_rate;
+        let duration = ((t_stop / dt).round() - 1.0) * dt;
+        if duration >= dt {
+            let mut cut = s.clone();
+            cut.config.duration = duration;
+            for (_, w) in &mut cut.windows {
+                w.start = w.start.min(duration);
+                w.end = w.end.min(duration);
+            }
+            if let Ok(r) = run::run(&cut) {
+                staged.write(&dir.join("trajectory.csv"), &csv_bytes(&r.table)?)?;
+            }
+        }
+    }
+    staged.commit()
+}
