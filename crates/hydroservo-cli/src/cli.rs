@@ -53,6 +53,9 @@ pub enum Command {
         /// No progress bar, no table.
         #[arg(long)]
         quiet: bool,
+        /// Embed the figures in report.html, so that it works alone.
+        #[arg(long)]
+        single_file: bool,
     },
     /// Monte-Carlo and grid studies of a scenario: samples.csv, summary.json,
     /// figures and sweep.html.
@@ -122,8 +125,8 @@ fn dispatch(args: Args) -> Result<(), Failure> {
             print!("{text}");
             Ok(())
         }
-        Command::Reproduce { out, check, jobs, quiet } => {
-            reproduce::reproduce(&reproduce::Options { out, check, jobs: jobs.map(|j| j as usize), quiet })
+        Command::Reproduce { out, check, jobs, quiet, single_file } => {
+            reproduce::reproduce(&reproduce::Options { out, check, jobs: jobs.map(|j| j as usize), quiet, single_file })
         }
         Command::Sweep { file, preset, out, jobs, shard, keep_trajectories, quiet } => sweep::sweep(&sweep::Options {
             file,

@@ -1,10 +1,19 @@
-//! The figures of the reproduction, built from the runs' columns.
+//! The figures of the reproduction, built from the runs' columns (every
+//! sample, not the decimated CSV): per run its error (true and, in the
+//! laboratory, measured), position against reference, chamber pressures and
+//! valve command; across runs the error envelopes, AFLSC's estimates and
+//! the laboratory valve commands.
 
 use std::collections::BTreeMap;
 
+use hydroservo::math::BAR;
+use hydroservo::plant::cylinder::CAVITATION_PRESSURE;
+use hydroservo::sim::metrics::{Window, window_stats};
+
 use crate::claims::stats_mm;
-use crate::paper::{self, SCENARIOS, SETTLED, window_text};
-use crate::plot::{COLORS, Figure, Line, Panel};
+use crate::paper::{self, SCENARIOS, SETTLED, Stat, claim_windows, window_text};
+use crate::plot::{COLORS, Dash, Figure, GREY, Level, Line, Panel, Span};
+use crate::report::format::typeset;
 use crate::run::RunOutput;
 use crate::scenario::Scenario;
 use crate::table::{Quantity, Table};
@@ -20,6 +29,19 @@ fn column(table: &Table, quantity: Quantity, axis: usize) -> Vec<f64> {
 
 fn scaled(table: &Table, quantity: Quantity, axis: usize, factor: f64) -> Vec<f64> {
     table.axis(quantity, axis).map(|v| v.iter().map(|x| x * factor).collect()).unwrap_or_default()
+}
+
+/// The measured tracking error `x_meas - x_ref` [mm], what the controller
+/// (and the paper's laboratory plots) could see; `None` with ideal sensors.
+pub fn measured_error_mm(table: &Table, axis: usize) -> Option<Vec<f64>> {
+    let x = table.axis(Quantity::MeasuredPosition, axis)?;
+    let r = table.axis(Quantity::Reference, axis)?;
+    Some(x.iter().zip(r).map(|(x, r)| (x - r) * 1e3).collect())
+}
+
+/// RMS and max |y| of `y` over `window` of `t`, by the library's rule.
+pub fn stats_of(t: &[f64], y: &[f64], window: Window) -> Option<(f64, f64)> {
+    window_stats(t.iter().copied().zip(y.iter().copied()), window).map(|s| (s.rms, s.max_abs))
 }
 
 /// Max |y| over consecutive windows of `width` [s]: `(window centre, max)`.
@@ -45,34 +67,167 @@ pub fn envelope(t: &[f64], y: &[f64], width: f64) -> (Vec<f64>, Vec<f64>) {
 
 /// Payload steps of a scenario as figure marks.
 fn payload_marks(s: &Scenario) -> Vec<(f64, String)> {
-    s.plant.payload_steps().iter().map(|(t, m)| (*t, format!("{m:+} kg payload"))).collect()
+    s.plant.payload_steps().iter().map(|(t, m)| (*t, format!("{m:+} kg payload at {t} s"))).collect()
+}
+
+/// The windows the claims measure on this run, shaded.
+fn claim_spans(id: &str) -> Vec<Span> {
+    claim_windows(id)
+        .map(|c| Span {
+            start: c.window.start,
+            end: c.window.end,
+            label: format!(
+                "claim {}: {} over {}",
+                c.id,
+                if c.stat == Stat::Rms { "RMS e" } else { "max |e|" },
+                window_text(c.window)
+            ),
+        })
+        .collect()
+}
+
+fn stats_label(stats: Option<(f64, f64)>) -> String {
+    stats.map_or(String::new(), |(rms, max)| {
+        format!(": RMS {rms:.4} mm, max |e| {max:.4} mm over {}", window_text(SETTLED))
+    })
 }
 
 /// Tracking error of HSS 1 and HSS 2 in mm against time, like the paper's
-/// figures 2, 3, 4, 6 and 7.
+/// figures 2, 3, 4, 6 and 7; with laboratory sensors the measured error in
+/// a panel below the true one.
 pub fn error_figure(s: &Scenario, run: &RunOutput) -> Figure {
     let t = run.table.time().to_vec();
     let marks = payload_marks(s);
+    let spans = claim_spans(&s.name);
+    let mut panels = Vec::new();
+    for i in 0..s.axes.len() {
+        let true_label = format!("true e = x_p − x_d, HSS {}{}", i + 1, stats_label(stats_mm(run, i, SETTLED)));
+        panels.push(Panel {
+            y_label: format!("e, HSS {} [mm]", i + 1),
+            lines: vec![Line::new(true_label, t.clone(), scaled(&run.table, Quantity::Error, i, 1e3), COLORS[0], 1)],
+            marks: marks.clone(),
+            spans: spans.clone(),
+            ..Default::default()
+        });
+        if let Some(e) = measured_error_mm(&run.table, i) {
+            let label = format!("measured e = x_meas − x_d, HSS {}{}", i + 1, stats_label(stats_of(&t, &e, SETTLED)));
+            panels.push(Panel {
+                y_label: format!("e_meas, HSS {} [mm]", i + 1),
+                lines: vec![Line::new(label, t.clone(), e, COLORS[1], 1)],
+                spans: spans.clone(),
+                ..Default::default()
+            });
+        }
+    }
+    let what = if panels.len() > s.axes.len() { "true and measured tracking error" } else { "tracking error" };
+    Figure { title: format!("{}: {what}", typeset(&s.description)), x_label: "t [s]".into(), panels }
+}
+
+/// Piston position against its reference, per cylinder.
+pub fn position_figure(s: &Scenario, run: &RunOutput) -> Figure {
+    let t = run.table.time().to_vec();
     let panels = (0..s.axes.len())
         .map(|i| {
-            let rms = stats_mm(run, i, SETTLED).map_or(String::new(), |(rms, max)| {
-                format!(" (RMS {rms:.4} mm, max {max:.4} mm over {})", window_text(SETTLED))
-            });
+            let mut lines =
+                vec![Line::new("x_p (true)", t.clone(), scaled(&run.table, Quantity::Position, i, 1e3), COLORS[0], 2)];
+            if run.table.axis(Quantity::Reference, i).is_some() {
+                let x_d = scaled(&run.table, Quantity::Reference, i, 1e3);
+                lines.push(Line::new("x_d (reference)", t.clone(), x_d, COLORS[1], 2));
+            }
+            let stroke = s.plant.actuator(i).cylinder.stroke * 1e3;
             Panel {
-                y_label: format!("e, HSS {} [mm]", i + 1),
-                lines: vec![Line {
-                    label: format!("HSS {}{rms}", i + 1),
-                    x: t.clone(),
-                    y: scaled(&run.table, Quantity::Error, i, 1e3),
-                    color: COLORS[i],
-                    width: 1,
-                }],
-                marks: marks.clone(),
+                y_label: format!("x, HSS {} [mm]", i + 1),
+                lines,
+                levels: vec![
+                    Level { y: 0.0, label: "end stops".into(), color: GREY, dash: Dash::Dotted },
+                    Level { y: stroke, label: String::new(), color: GREY, dash: Dash::Dotted },
+                ],
+                marks: payload_marks(s),
+                dashes: vec![Dash::Solid, Dash::Dashed],
                 ..Default::default()
             }
         })
         .collect();
-    Figure { title: format!("{}: tracking error e = x_p - x_d", s.description), x_label: "t [s]".into(), panels }
+    Figure {
+        title: format!("{}: piston position and reference", typeset(&s.description)),
+        x_label: "t [s]".into(),
+        panels,
+    }
+}
+
+/// Chamber pressures with the supply pressure and the cavitation region.
+pub fn pressure_figure(s: &Scenario, run: &RunOutput) -> Figure {
+    let t = run.table.time().to_vec();
+    let panels = (0..s.axes.len())
+        .map(|i| {
+            let supply = s.plant.actuator(i).supply;
+            Panel {
+                y_label: format!("p, HSS {} [bar]", i + 1),
+                lines: vec![
+                    Line::new("p_A", t.clone(), scaled(&run.table, Quantity::PressureA, i, 1.0 / BAR), COLORS[0], 1),
+                    Line::new("p_B", t.clone(), scaled(&run.table, Quantity::PressureB, i, 1.0 / BAR), COLORS[1], 1),
+                ],
+                levels: vec![
+                    Level {
+                        y: supply.supply_pressure / BAR,
+                        label: format!("supply p_S = {} bar", supply.supply_pressure / BAR),
+                        color: COLORS[6],
+                        dash: Dash::Dashed,
+                    },
+                    Level {
+                        y: CAVITATION_PRESSURE / BAR,
+                        label: format!("cavitation softening below {} bar", CAVITATION_PRESSURE / BAR),
+                        color: COLORS[4],
+                        dash: Dash::Dotted,
+                    },
+                    Level {
+                        y: 0.0,
+                        label: "cavitation floor 0 bar (absolute)".into(),
+                        color: COLORS[4],
+                        dash: Dash::Solid,
+                    },
+                ],
+                marks: payload_marks(s),
+                ..Default::default()
+            }
+        })
+        .collect();
+    Figure {
+        title: format!("{}: chamber pressures (absolute)", typeset(&s.description)),
+        x_label: "t [s]".into(),
+        panels,
+    }
+}
+
+fn saturation_levels() -> Vec<Level> {
+    vec![
+        Level { y: 1.0, label: "saturation |u| = 1".into(), color: COLORS[6], dash: Dash::Dashed },
+        Level { y: -1.0, label: String::new(), color: COLORS[6], dash: Dash::Dashed },
+    ]
+}
+
+/// The valve command with its saturation.
+pub fn command_figure(s: &Scenario, run: &RunOutput) -> Figure {
+    let t = run.table.time().to_vec();
+    let panels = (0..s.axes.len())
+        .map(|i| {
+            let u = column(&run.table, Quantity::Command, i);
+            let saturated = u.iter().filter(|v| v.abs() >= 1.0).count();
+            let share = 100.0 * saturated as f64 / u.len().max(1) as f64;
+            Panel {
+                y_label: format!("u, HSS {} [−]", i + 1),
+                lines: vec![Line::new(format!("u (saturated in {share:.1} % of samples)"), t.clone(), u, COLORS[0], 1)],
+                levels: saturation_levels(),
+                marks: payload_marks(s),
+                ..Default::default()
+            }
+        })
+        .collect();
+    Figure {
+        title: format!("{}: valve command u (normalised spool command)", typeset(&s.description)),
+        x_label: "t [s]".into(),
+        panels,
+    }
 }
 
 /// All controllers' error envelopes per cylinder, log scale.
@@ -87,12 +242,13 @@ pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                     let run = runs.get(p.id)?;
                     let (x, y) =
                         envelope(run.table.time(), &scaled(&run.table, Quantity::Error, i, 1e3), ENVELOPE_WINDOW);
-                    Some(Line { label: p.label.to_string(), x, y, color: COLORS[k], width: 2 })
+                    Some(Line::new(p.label, x, y, COLORS[k], 2))
                 })
                 .collect(),
+            dashes: (0..SCENARIOS.len()).map(Dash::nth).collect(),
             log_y: true,
             log_floor: LOG_FLOOR_MM,
-            marks: Vec::new(),
+            ..Default::default()
         })
         .collect();
     Figure {
@@ -104,7 +260,7 @@ pub fn comparison_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
 
 /// AFLSC's adaptive estimates against time, simulation and laboratory.
 pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
-    let names = [("a1", "a^1", "s"), ("a2", "a^2", "-"), ("a3", "a^3", "m/s")];
+    let names = [("a1", "â₁", "s"), ("a2", "â₂", "−"), ("a3", "â₃", "m/s")];
     let panels = names
         .iter()
         .map(|(channel, name, unit)| Panel {
@@ -115,21 +271,18 @@ pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
                 .flat_map(|(k, id)| {
                     (0..2).filter_map(move |i| {
                         let run = runs.get(*id)?;
-                        Some(Line {
-                            label: format!("{}, HSS {}", paper::label(id), i + 1),
-                            x: run.table.time().to_vec(),
-                            y: column(&run.table, Quantity::Channel(channel), i),
-                            color: COLORS[2 * k + i],
-                            width: 2,
-                        })
+                        let y = column(&run.table, Quantity::Channel(channel), i);
+                        let label = format!("{}, HSS {}", paper::label(id), i + 1);
+                        Some(Line::new(label, run.table.time().to_vec(), y, COLORS[2 * k + i], 2))
                     })
                 })
                 .collect(),
+            dashes: (0..4).map(Dash::nth).collect(),
             ..Default::default()
         })
         .collect();
     Figure {
-        title: "AFLSC: adaptive estimates a^ (initial values from paper Eq. 27)".into(),
+        title: "AFLSC: adaptive estimates â (initial values from paper Eq. 27)".into(),
         x_label: "t [s]".into(),
         panels,
     }
@@ -139,21 +292,17 @@ pub fn estimates_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
 pub fn valve_figure(runs: &BTreeMap<String, RunOutput>) -> Figure {
     let panels = (0..2)
         .map(|i| Panel {
-            y_label: format!("u, HSS {} [-]", i + 1),
+            y_label: format!("u, HSS {} [−]", i + 1),
             lines: ["fig4-flsc-lab", "fig7-aflsc-lab"]
                 .iter()
                 .enumerate()
                 .filter_map(|(k, id)| {
                     let run = runs.get(*id)?;
-                    Some(Line {
-                        label: paper::label(id),
-                        x: run.table.time().to_vec(),
-                        y: column(&run.table, Quantity::Command, i),
-                        color: COLORS[2 + k],
-                        width: 1,
-                    })
+                    let u = column(&run.table, Quantity::Command, i);
+                    Some(Line::new(paper::label(id), run.table.time().to_vec(), u, COLORS[1 + k], 1))
                 })
                 .collect(),
+            levels: saturation_levels(),
             ..Default::default()
         })
         .collect();

@@ -4,15 +4,18 @@
 
 pub mod claims;
 pub mod cli;
+pub mod evidence;
 pub mod failure;
 pub mod figures;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod plot_style;
 pub mod presets;
 pub mod report;
 pub mod reproduce;
 pub mod run;
 pub mod scenario;
+pub mod schematic;
 pub mod sweep;
 pub mod table;

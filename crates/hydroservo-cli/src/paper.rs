@@ -46,3 +46,41 @@ pub const LAST_PERIOD: Window = Window { start: 9.0, end: 12.0 };
 pub fn window_text(w: Window) -> String {
     format!("[{}, {}] s", w.start, w.end)
 }
+
+/// The statistic a claim measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stat {
+    /// RMS of e.
+    Rms,
+    /// max |e|.
+    MaxAbs,
+}
+
+/// What one claim of model.md section 7 measures: on which run, over which
+/// window. `claims` holds the thresholds; this table is for drawing them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClaimWindow {
+    /// The claim's id without the cylinder, e.g. `"4a"`.
+    pub id: &'static str,
+    /// The run it measures.
+    pub scenario: &'static str,
+    pub window: Window,
+    pub stat: Stat,
+}
+
+/// Every claim's measured run and window, in the order of model.md section 7.
+pub const CLAIM_WINDOWS: [ClaimWindow; 8] = [
+    ClaimWindow { id: "1a", scenario: "fig2-flpc-sim", window: SETTLED, stat: Stat::Rms },
+    ClaimWindow { id: "1b", scenario: "fig2-flpc-sim", window: AFTER_STEP, stat: Stat::MaxAbs },
+    ClaimWindow { id: "2", scenario: "fig3-flsc-sim", window: SETTLED, stat: Stat::Rms },
+    ClaimWindow { id: "3", scenario: "fig4-flsc-lab", window: SETTLED, stat: Stat::Rms },
+    ClaimWindow { id: "4a", scenario: "fig7-aflsc-lab", window: LAST_PERIOD, stat: Stat::MaxAbs },
+    ClaimWindow { id: "4b", scenario: "fig7-aflsc-lab", window: SETTLED, stat: Stat::Rms },
+    ClaimWindow { id: "5", scenario: "fig6-aflsc-sim", window: SETTLED, stat: Stat::Rms },
+    ClaimWindow { id: "6", scenario: "linear-sim", window: SETTLED, stat: Stat::Rms },
+];
+
+/// The claim windows measured on run `id`.
+pub fn claim_windows(id: &str) -> impl Iterator<Item = &'static ClaimWindow> + '_ {
+    CLAIM_WINDOWS.iter().filter(move |c| c.scenario == id)
+}

@@ -1,10 +1,13 @@
 //! Figures: time series in stacked panels, drawn with plotters to PNG and
-//! SVG. Text uses the DejaVu Sans font shipped in `assets/`, so nothing
-//! depends on the system's fonts.
+//! SVG, at desktop width or at phone width with larger text. Text uses the
+//! DejaVu Sans font shipped in `assets/`, so nothing depends on the
+//! system's fonts.
 //!
-//! Long series are reduced to the minimum and maximum of each pixel column
-//! before drawing: the plotted envelope is exactly the data's, chattering
-//! included, and an SVG stays small.
+//! Each panel's legend sits in a strip above its plotting area, never on
+//! the data; event marks (a payload step) are drawn in a headroom above the
+//! data. Long series are reduced to the minimum and maximum of each pixel
+//! column before drawing: the plotted envelope is exactly the data's,
+//! chattering included, and an SVG stays small.
 
 use std::sync::Once;
 
@@ -13,22 +16,15 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Width and height of the PNGs [px].
-pub const SIZE: (u32, u32) = (1200, 760);
+pub use crate::plot_style::{COLORS, Dash, GREY};
+use crate::plot_style::{Layout, tick_label};
+
 const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-/// Distinguishable line colours (Tableau 10).
-pub const COLORS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
+/// Fraction of a linear panel's y range kept free above the data for marks.
+const HEADROOM: f64 = 0.14;
 
 /// One line of a panel.
 #[derive(Debug, Clone)]
@@ -41,9 +37,43 @@ pub struct Line {
     pub y: Vec<f64>,
     /// Colour.
     pub color: RGBColor,
-    /// Stroke width [px]. Keep 1 for raw, chattering signals: plotters joins
-    /// wider polylines with miters, which spike at sharp reversals.
+    /// Stroke width [px at desktop size]. Keep 1 for raw, chattering
+    /// signals: plotters joins wider polylines with miters, which spike at
+    /// sharp reversals.
     pub width: u32,
+}
+
+impl Line {
+    /// A line.
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, color: RGBColor, width: u32) -> Self {
+        Line { label: label.into(), x, y, color, width }
+    }
+}
+
+/// A horizontal level across a panel: a supply pressure, a saturation limit.
+#[derive(Debug, Clone)]
+pub struct Level {
+    pub y: f64,
+    pub label: String,
+    pub color: RGBColor,
+    pub dash: Dash,
+}
+
+/// A horizontal band `[lo, hi]`, e.g. a claim's threshold `±0.5 mm`.
+#[derive(Debug, Clone)]
+pub struct Band {
+    pub lo: f64,
+    pub hi: f64,
+    pub label: String,
+    pub color: RGBColor,
+}
+
+/// A shaded time window `[start, end]`, e.g. the window a metric is taken over.
+#[derive(Debug, Clone)]
+pub struct Span {
+    pub start: f64,
+    pub end: f64,
+    pub label: String,
 }
 
 /// One panel of a figure.
@@ -57,12 +87,29 @@ pub struct Panel {
     pub log_y: bool,
     /// Floor of a log axis.
     pub log_floor: f64,
-    /// Vertical markers `(x, label)`, e.g. a mass step.
+    /// Event markers `(x, label)`, e.g. a mass step, drawn above the data.
     pub marks: Vec<(f64, String)>,
+    /// Horizontal levels; the y range includes them.
+    pub levels: Vec<Level>,
+    /// Horizontal bands; the y range includes them.
+    pub bands: Vec<Band>,
+    /// Shaded time windows.
+    pub spans: Vec<Span>,
+    /// Dash pattern of each line, by index; missing ones are solid.
+    pub dashes: Vec<Dash>,
+    /// The x range; `None` for the data's. The first panel's is the figure's.
+    pub x_range: Option<(f64, f64)>,
+}
+
+impl Panel {
+    /// Dash pattern of line `k`.
+    pub fn dash(&self, k: usize) -> Dash {
+        self.dashes.get(k).copied().unwrap_or_default()
+    }
 }
 
 /// A figure: a title over stacked panels sharing the x axis.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Figure {
     /// Title.
     pub title: String,
@@ -70,6 +117,15 @@ pub struct Figure {
     pub x_label: String,
     /// Panels, top to bottom.
     pub panels: Vec<Panel>,
+}
+
+/// Desktop or phone rendering.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Size {
+    /// 1200 px wide, for a page about 1000 px wide.
+    Desktop,
+    /// 800 px wide with twice the text, shown about 360 px wide on a phone.
+    Phone,
 }
 
 fn register_font() -> Result<()> {
@@ -119,11 +175,25 @@ pub fn min_max_decimate(x: &[f64], y: &[f64], buckets: usize) -> (Vec<f64>, Vec<
 }
 
 impl Figure {
-    fn decimated(&self) -> Figure {
+    /// The x range drawn: the figure's, else the data's.
+    fn x_span(&self) -> (f64, f64) {
+        let (lo, hi) = self.panels.iter().find_map(|p| p.x_range).unwrap_or_else(|| {
+            finite_range(self.panels.iter().flat_map(|p| p.lines.iter().flat_map(|l| l.x.iter().copied())))
+                .unwrap_or((0.0, 1.0))
+        });
+        if hi > lo { (lo, hi) } else { (lo, lo + 1.0) }
+    }
+
+    /// Only the samples inside the x range, each line reduced to its
+    /// per-pixel-column envelope.
+    fn decimated(&self, width: u32) -> Figure {
+        let (lo, hi) = self.x_span();
         let mut f = self.clone();
         for p in &mut f.panels {
             for l in &mut p.lines {
-                let (x, y) = min_max_decimate(&l.x, &l.y, SIZE.0 as usize);
+                let a = l.x.partition_point(|x| *x < lo).saturating_sub(1);
+                let b = (l.x.partition_point(|x| *x <= hi) + 1).min(l.x.len());
+                let (x, y) = min_max_decimate(&l.x[a..b], &l.y[a..b.min(l.y.len())], width as usize);
                 l.x = x;
                 l.y = y;
             }
@@ -131,15 +201,31 @@ impl Figure {
         f
     }
 
-    /// The figure as PNG bytes.
+    fn layout(&self, size: Size) -> Layout {
+        let mut layout = Layout::new(size == Size::Phone);
+        layout.legend_rows = self
+            .panels
+            .iter()
+            .map(|p| layout.legend_places(&legend_entries(p).iter().map(Entry::label).collect::<Vec<_>>()).1)
+            .collect();
+        layout
+    }
+
+    /// The figure as PNG bytes at desktop size.
     pub fn png(&self) -> Result<Vec<u8>> {
+        self.png_at(Size::Desktop)
+    }
+
+    /// The figure as PNG bytes.
+    pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
         register_font()?;
-        let fig = self.decimated();
-        let (w, h) = SIZE;
+        let layout = self.layout(size);
+        let fig = self.decimated(layout.width);
+        let (w, h) = (layout.width, layout.height(self.panels.len(), layout.title_lines(&self.title).len()));
         let mut rgb = vec![0u8; (w * h * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-            draw(&root, &fig).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
             root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
         }
         let mut out = Vec::new();
@@ -147,20 +233,23 @@ impl Figure {
             let mut enc = png::Encoder::new(&mut out, w, h);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
+            enc.set_compression(png::Compression::High);
             let mut writer = enc.write_header().context("PNG header")?;
             writer.write_image_data(&rgb).context("PNG data")?;
         }
         Ok(out)
     }
 
-    /// The figure as an SVG document.
+    /// The figure as an SVG document (desktop layout; it scales with its box).
     pub fn svg(&self) -> Result<String> {
         register_font()?;
-        let fig = self.decimated();
+        let layout = self.layout(Size::Desktop);
+        let fig = self.decimated(layout.width);
         let mut text = String::new();
         {
-            let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
-            draw(&root, &fig).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+            let dims = (layout.width, layout.height(self.panels.len(), layout.title_lines(&self.title).len()));
+            let root = SVGBackend::with_string(&mut text, dims).into_drawing_area();
+            draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
             root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
         }
         Ok(text)
@@ -173,39 +262,85 @@ fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
         .fold(None, |acc, v| Some(acc.map_or((v, v), |(lo, hi): (f64, f64)| (lo.min(v), hi.max(v)))))
 }
 
+/// A legend entry: what its swatch looks like and its text.
+pub enum Entry<'a> {
+    Line(&'a Line, Dash),
+    Level(&'a Level),
+    Band(&'a Band),
+    Span(&'a Span),
+}
+
+impl Entry<'_> {
+    pub fn label(&self) -> &str {
+        match self {
+            Entry::Line(l, _) => &l.label,
+            Entry::Level(l) => &l.label,
+            Entry::Band(b) => &b.label,
+            Entry::Span(s) => &s.label,
+        }
+    }
+}
+
+fn legend_entries(p: &Panel) -> Vec<Entry<'_>> {
+    let mut v: Vec<Entry> = p
+        .lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| !l.label.is_empty())
+        .map(|(k, l)| Entry::Line(l, p.dash(k)))
+        .collect();
+    v.extend(p.levels.iter().filter(|l| !l.label.is_empty()).map(Entry::Level));
+    v.extend(p.bands.iter().filter(|b| !b.label.is_empty()).map(Entry::Band));
+    v.extend(p.spans.iter().filter(|s| !s.label.is_empty()).map(Entry::Span));
+    v
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
+    layout: &Layout,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let root = root.titled(&fig.title, (FONT, 26).into_font())?;
-    let x_range = finite_range(fig.panels.iter().flat_map(|p| p.lines.iter().flat_map(|l| l.x.iter().copied())))
-        .unwrap_or((0.0, 1.0));
-    let x_range = if x_range.1 > x_range.0 { x_range.0..x_range.1 } else { x_range.0..x_range.0 + 1.0 };
-    let areas = root.split_evenly((fig.panels.len().max(1), 1));
-    for (k, (area, panel)) in areas.iter().zip(&fig.panels).enumerate() {
+    let title = layout.title_lines(&fig.title);
+    let (head, root) = root.split_vertically(layout.title_height(title.len()));
+    let style = (FONT, layout.font(24)).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
+    for (k, line) in title.iter().enumerate() {
+        let at = ((layout.width / 2) as i32, (layout.px(8) + k as u32 * layout.px(30)) as i32);
+        head.draw(&Text::new(line.clone(), at, style.clone()))?;
+    }
+    let (x0, x1) = fig.x_span();
+    let mut rest = root;
+    for (k, panel) in fig.panels.iter().enumerate() {
         let last = k + 1 == fig.panels.len();
-        let ys = panel.lines.iter().flat_map(|l| l.y.iter().copied());
-        let mut builder = ChartBuilder::on(area);
-        builder.margin(12).margin_right(36).x_label_area_size(if last { 48 } else { 28 }).y_label_area_size(90);
+        let (area, below) = rest.split_vertically(layout.panel_height(k, last));
+        rest = below;
+        let (strip, area) = area.split_vertically(layout.strip_height(k));
+        draw_legend(&strip, &legend_entries(panel), layout)?;
+        let ys = panel.lines.iter().flat_map(|l| {
+            let a = l.x.partition_point(|x| *x < x0);
+            let b = l.x.partition_point(|x| *x <= x1);
+            l.y[a.min(l.y.len())..b.min(l.y.len())].iter().copied()
+        });
+        let extra = panel.levels.iter().map(|l| l.y).chain(panel.bands.iter().flat_map(|b| [b.lo, b.hi]));
+        let mut builder = ChartBuilder::on(&area);
+        builder
+            .margin(layout.px(8))
+            .margin_right(layout.px(28))
+            .x_label_area_size(layout.px(if last { 48 } else { 26 }))
+            .y_label_area_size(layout.px(92));
         if panel.log_y {
             let floor = panel.log_floor.max(f64::MIN_POSITIVE);
-            let (lo, hi) = finite_range(ys.map(|v| v.max(floor))).unwrap_or((floor, 10.0 * floor));
-            let hi = if hi > lo { hi * 1.5 } else { lo * 10.0 };
-            let mut chart = builder.build_cartesian_2d(x_range.clone(), (lo.max(floor)..hi).log_scale())?;
-            mesh(&mut chart, fig, panel, last)?;
-            series(&mut chart, panel, floor)?;
-            marks(&mut chart, panel, lo.max(floor), hi)?;
-            legend(&mut chart)?;
+            let (lo, hi) = finite_range(ys.chain(extra).map(|v| v.max(floor))).unwrap_or((floor, 10.0 * floor));
+            // Headroom of a decade and a half for the marks.
+            let hi = if hi > lo { hi * 30.0 } else { lo * 100.0 };
+            let mut chart = builder.build_cartesian_2d(x0..x1, (lo.max(floor)..hi).log_scale())?;
+            decorate(&mut chart, fig, panel, layout, last, lo.max(floor), hi, true)?;
         } else {
-            let (lo, hi) = finite_range(ys).unwrap_or((-1.0, 1.0));
-            let pad = 0.08 * (hi - lo).max(1e-12);
-            let (lo, hi) = (lo - pad, hi + pad);
-            let mut chart = builder.build_cartesian_2d(x_range.clone(), lo..hi)?;
-            mesh(&mut chart, fig, panel, last)?;
-            series(&mut chart, panel, f64::NEG_INFINITY)?;
-            marks(&mut chart, panel, lo, hi)?;
-            legend(&mut chart)?;
+            let (lo, hi) = finite_range(ys.chain(extra)).unwrap_or((-1.0, 1.0));
+            let span = (hi - lo).max(1e-12 * hi.abs().max(1.0));
+            let (lo, hi) = (lo - 0.06 * span, hi + (0.06 + HEADROOM) * span);
+            let mut chart = builder.build_cartesian_2d(x0..x1, lo..hi)?;
+            decorate(&mut chart, fig, panel, layout, last, lo, hi, false)?;
         }
     }
     Ok(())
@@ -213,102 +348,159 @@ fn draw<DB: DrawingBackend>(
 
 type Chart<'a, DB, Y> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>;
 
-fn mesh<'a, DB: DrawingBackend + 'a, Y>(
+/// Mesh, shading, bands, levels, lines and marks, back to front.
+#[allow(clippy::too_many_arguments)]
+fn decorate<'a, DB: DrawingBackend + 'a, Y>(
     chart: &mut Chart<'a, DB, Y>,
     fig: &Figure,
     panel: &Panel,
+    layout: &Layout,
     last: bool,
+    lo: f64,
+    hi: f64,
+    log: bool,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
 where
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
+    let (x0, x1) = fig.x_span();
+    // Top of the data region: marks live above it.
+    let top = if log { hi / 20.0 } else { hi - HEADROOM * (hi - lo) / (1.0 + HEADROOM) };
+    for s in &panel.spans {
+        let rect = [(s.start.max(x0), lo), (s.end.min(x1), top)];
+        chart.draw_series(std::iter::once(Rectangle::new(rect, GREY.mix(0.10).filled())))?;
+    }
+    for b in &panel.bands {
+        let rect = [(x0, b.lo.max(lo)), (x1, b.hi.min(hi))];
+        chart.draw_series(std::iter::once(Rectangle::new(rect, b.color.mix(0.16).filled())))?;
+    }
+    let x_step = tick_step(x1 - x0, layout.x_ticks());
+    let y_step = tick_step(hi - lo, 6);
+    let fx = move |v: &f64| tick_label(*v, x_step, false);
+    let fy = move |v: &f64| tick_label(*v, y_step, log);
     let mut m = chart.configure_mesh();
     m.y_desc(panel.y_label.as_str())
-        .label_style((FONT, 16))
-        .axis_desc_style((FONT, 18))
-        .light_line_style(RGBColor(235, 235, 235));
+        .label_style((FONT, layout.font(16)))
+        .axis_desc_style((FONT, layout.font(18)))
+        .x_labels(layout.x_ticks())
+        .y_labels(6)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215));
     if last {
         m.x_desc(fig.x_label.as_str());
     }
-    m.draw()
-}
-
-fn series<'a, DB: DrawingBackend + 'a, Y>(
-    chart: &mut Chart<'a, DB, Y>,
-    panel: &Panel,
-    floor: f64,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    Y: Ranged<ValueType = f64>,
-{
-    for l in &panel.lines {
-        let color = l.color;
-        let points =
-            l.x.iter().zip(&l.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, y.max(floor)));
-        chart
-            .draw_series(LineSeries::new(points, color.stroke_width(l.width)))?
-            .label(l.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3)));
+    m.draw()?;
+    for l in &panel.levels {
+        let style = l.color.stroke_width(layout.px(2));
+        draw_path(chart, vec![(x0, l.y), (x1, l.y)], l.dash, style, layout)?;
     }
-    Ok(())
-}
-
-fn marks<'a, DB: DrawingBackend + 'a, Y>(
-    chart: &mut Chart<'a, DB, Y>,
-    panel: &Panel,
-    lo: f64,
-    hi: f64,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    Y: Ranged<ValueType = f64>,
-{
+    for (k, l) in panel.lines.iter().enumerate() {
+        let floor = if log { panel.log_floor.max(f64::MIN_POSITIVE) } else { f64::NEG_INFINITY };
+        let points: Vec<(f64, f64)> =
+            l.x.iter()
+                .zip(&l.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(|(x, y)| (*x, y.max(floor)))
+                .collect();
+        draw_path(chart, points, panel.dash(k), l.color.stroke_width(layout.px(l.width)), layout)?;
+    }
     for (x, label) in &panel.marks {
-        let grey = RGBColor(90, 90, 90);
-        // Dashed vertical line.
-        let n = 40;
-        for i in (0..n).step_by(2) {
-            let frac = |i: usize| {
-                if chart_is_log(lo, hi) {
-                    lo * (hi / lo).powf(i as f64 / n as f64)
-                } else {
-                    lo + (hi - lo) * i as f64 / n as f64
-                }
-            };
-            chart.draw_series(std::iter::once(PathElement::new(
-                vec![(*x, frac(i)), (*x, frac(i + 1))],
-                grey.stroke_width(2),
-            )))?;
-        }
-        // Label near the bottom, clear of the legend in the upper right.
-        let y_text = if chart_is_log(lo, hi) { lo * (hi / lo).powf(0.1) } else { lo + 0.1 * (hi - lo) };
+        let y_base = if log { top * 1.5 } else { top + 0.15 * (hi - top) };
+        let y_text = if log { hi / 1.6 } else { hi - 0.1 * (hi - top) };
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(*x, y_base), (*x, hi)],
+            BLACK.stroke_width(layout.px(2)),
+        )))?;
         chart.draw_series(std::iter::once(Text::new(
             format!(" {label}"),
             (*x, y_text),
-            (FONT, 17).into_font().color(&grey),
+            (FONT, layout.font(16)).into_font().color(&BLACK),
         )))?;
     }
     Ok(())
 }
 
-/// A log axis has `lo > 0` and spans more than a decade in our figures; a
-/// linear one usually crosses zero. Only used to space the dashes evenly.
-fn chart_is_log(lo: f64, hi: f64) -> bool {
-    lo > 0.0 && hi / lo > 10.0
-}
-
-fn legend<'a, DB: DrawingBackend + 'a, Y>(
+fn draw_path<'a, DB: DrawingBackend + 'a, Y>(
     chart: &mut Chart<'a, DB, Y>,
+    points: Vec<(f64, f64)>,
+    dash: Dash,
+    style: ShapeStyle,
+    layout: &Layout,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
 where
     Y: Ranged<ValueType = f64>,
 {
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font((FONT, 16))
-        .draw()
+    match dash.pattern() {
+        None => chart.draw_series(LineSeries::new(points, style)).map(|_| ()),
+        Some((on, off)) => chart
+            .draw_series(DashedLineSeries::new(points, layout.px(on) as i32, layout.px(off) as i32, style))
+            .map(|_| ()),
+    }
+}
+
+/// A round tick step for `ticks` ticks over `range` (1, 2 or 5 times a power of ten).
+fn tick_step(range: f64, ticks: usize) -> f64 {
+    let raw = range.abs().max(f64::MIN_POSITIVE) / ticks.max(1) as f64;
+    let p = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= raw).unwrap_or(10.0 * p)
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+    layout: &Layout,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let font = (FONT, layout.font(16)).into_font().color(&BLACK);
+    let swatch = layout.px(30) as i32;
+    let row_h = layout.legend_line() as i32;
+    let labels: Vec<&str> = entries.iter().map(Entry::label).collect();
+    let (places, _) = layout.legend_places(&labels);
+    for (e, (x, row, lines)) in entries.iter().zip(places) {
+        let (x, y) = (x as i32, layout.px(6) as i32 + row as i32 * row_h);
+        let mid = y + row_h / 2 - layout.px(2) as i32;
+        let h = layout.px(7) as i32;
+        match e {
+            Entry::Line(l, dash) => swatch_line(strip, (x, mid), swatch, l.color, l.width.max(2), *dash, layout)?,
+            Entry::Level(l) => swatch_line(strip, (x, mid), swatch, l.color, 2, l.dash, layout)?,
+            Entry::Band(b) => {
+                strip.draw(&Rectangle::new([(x, mid - h), (x + swatch, mid + h)], b.color.mix(0.3).filled()))?
+            }
+            Entry::Span(_) => {
+                strip.draw(&Rectangle::new([(x, mid - h), (x + swatch, mid + h)], GREY.mix(0.25).filled()))?
+            }
+        }
+        for (k, line) in lines.into_iter().enumerate() {
+            let pos = (x + swatch + layout.px(8) as i32, y + layout.px(2) as i32 + k as i32 * row_h);
+            strip.draw(&Text::new(line, pos, font.clone()))?;
+        }
+    }
+    Ok(())
+}
+
+fn swatch_line<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    (x, y): (i32, i32),
+    len: i32,
+    color: RGBColor,
+    width: u32,
+    dash: Dash,
+    layout: &Layout,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let style = color.stroke_width(layout.px(width));
+    match dash.pattern() {
+        None => strip.draw(&PathElement::new(vec![(x, y), (x + len, y)], style)),
+        Some((on, off)) => {
+            let (on, off) = (layout.px(on) as i32, layout.px(off) as i32);
+            let mut a = x;
+            while a < x + len {
+                strip.draw(&PathElement::new(vec![(a, y), ((a + on).min(x + len), y)], style))?;
+                a += on + off;
+            }
+            Ok(())
+        }
+    }
 }
 
 #[cfg(test)]
@@ -330,7 +522,14 @@ mod tests {
     }
 
     #[test]
-    fn renders_png_and_svg() {
+    fn tick_steps_are_round() {
+        assert_eq!(tick_step(12.0, 12), 1.0);
+        assert_eq!(tick_step(1.2, 6), 0.2);
+        assert!((tick_step(0.003, 6) - 0.0005).abs() < 1e-15);
+    }
+
+    #[test]
+    fn renders_png_and_svg_with_legends_levels_bands_and_spans() {
         let x: Vec<f64> = (0..1000).map(|i| i as f64 * 0.01).collect();
         let fig = Figure {
             title: "test".into(),
@@ -338,34 +537,31 @@ mod tests {
             panels: vec![
                 Panel {
                     y_label: "e [mm]".into(),
-                    lines: vec![Line {
-                        label: "a".into(),
-                        y: x.iter().map(|v| v.sin()).collect(),
-                        x: x.clone(),
-                        color: COLORS[0],
-                        width: 1,
-                    }],
+                    lines: vec![Line::new("a", x.clone(), x.iter().map(|v| v.sin()).collect(), COLORS[0], 1)],
                     marks: vec![(6.0, "+50 kg".into())],
+                    levels: vec![Level { y: 1.2, label: "limit".into(), color: COLORS[1], dash: Dash::Dashed }],
+                    bands: vec![Band { lo: -0.5, hi: 0.5, label: "±0.5 mm".into(), color: COLORS[2] }],
+                    spans: vec![Span { start: 2.0, end: 4.0, label: "window".into() }],
                     ..Default::default()
                 },
                 Panel {
                     y_label: "|e| [mm]".into(),
-                    lines: vec![Line {
-                        label: "b".into(),
-                        y: x.iter().map(|v| v.sin().abs()).collect(),
-                        x,
-                        color: COLORS[1],
-                        width: 2,
-                    }],
+                    lines: vec![Line::new("b", x.clone(), x.iter().map(|v| v.sin().abs()).collect(), COLORS[1], 2)],
+                    dashes: vec![Dash::Dotted],
                     log_y: true,
                     log_floor: 1e-4,
                     ..Default::default()
                 },
             ],
         };
-        let png = fig.png().unwrap();
-        assert_eq!(&png[1..4], b"PNG");
+        for size in [Size::Desktop, Size::Phone] {
+            let png = fig.png_at(size).unwrap();
+            assert_eq!(&png[1..4], b"PNG");
+        }
         let svg = fig.svg().unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("e [mm]") && svg.contains("+50 kg"));
+        for text in ["e [mm]", "+50 kg", "±0.5 mm", "window", "limit"] {
+            assert!(svg.contains(text), "{text} missing");
+        }
+        assert!(!svg.contains(">-0<") && !svg.contains(">-0.0<"), "no negative zero tick");
     }
 }

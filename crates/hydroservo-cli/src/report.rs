@@ -1,53 +1,151 @@
-//! `report.html`: one self-contained page (inline style, no scripts, no
-//! network) with the claims, the metrics, the figures (PNG files beside it,
-//! SVG linked), the parameters and the errata.
+//! `report.html`: one page, inline style, no scripts, no network, that
+//! reads on a phone, a desktop and paper. Claims with their margins and a
+//! zoom of each claim's window; the paper's words beside our runs, figure by
+//! figure; parameters, solver and provenance. Figures are PNG files beside
+//! the report (with a phone-sized variant and an SVG), or embedded in it
+//! with `--single-file`.
+
+pub mod format;
+pub mod paper_side;
+pub mod params;
+pub mod provenance;
+pub mod style;
 
 use std::collections::BTreeMap;
-use std::f64::consts::TAU;
 use std::fmt::Write;
 
-use hydroservo::math::{BAR, LITRE_PER_MINUTE};
-use hydroservo::sensing::SensorModel;
-
-use crate::claims::Claim;
-use crate::paper::SCENARIOS;
+use crate::claims::{Claim, stats_mm};
+use crate::figures::{measured_error_mm, stats_of};
+use crate::paper::{CLAIM_WINDOWS, LAST_PERIOD, SCENARIOS, SETTLED, window_text};
 use crate::run::RunOutput;
 use crate::scenario::Scenario;
+use format::{esc, sig, typeset};
+use provenance::Provenance;
 
-/// A figure of the report: file stem (PNG and SVG beside the report) and caption.
+/// Measured within this fraction of its threshold, a claim is flagged thin.
+pub const THIN_MARGIN: f64 = 0.10;
+
+/// A figure of the report: file stem (PNGs and SVG beside the report),
+/// caption and pixel sizes of its desktop and phone PNGs.
 #[derive(Debug, Clone)]
 pub struct FigureRef {
     pub stem: String,
     pub caption: String,
+    pub desktop: (u32, u32),
+    pub phone: (u32, u32),
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+/// How the report refers to its figures and files.
+#[derive(Debug, Clone)]
+pub enum Links {
+    /// Files beside the report.
+    Files,
+    /// Everything embedded: each figure's desktop and phone PNG by stem.
+    SingleFile(BTreeMap<String, (Vec<u8>, Vec<u8>)>),
 }
 
-fn mm(v: Option<f64>) -> String {
-    v.map_or_else(|| "&ndash;".into(), |x| format!("{x:.4}"))
+impl Links {
+    /// A link to an output file, or its name where the report travels alone.
+    pub fn file(&self, path: &str, text: &str) -> String {
+        match self {
+            Links::Files => format!("<a href=\"{}\">{}</a>", esc(path), esc(text)),
+            Links::SingleFile(_) => esc(text),
+        }
+    }
+
+    fn figure(&self, f: &FigureRef) -> String {
+        let (desktop, phone, svg) = match self {
+            Links::Files => (
+                format!("{}.png", esc(&f.stem)),
+                format!("{}.phone.png", esc(&f.stem)),
+                format!(" (<a href=\"{}.svg\">SVG</a>)", esc(&f.stem)),
+            ),
+            Links::SingleFile(images) => {
+                let (d, p) = images.get(&f.stem).map_or((&[][..], &[][..]), |(d, p)| (d.as_slice(), p.as_slice()));
+                (data_uri(d), data_uri(p), String::new())
+            }
+        };
+        format!(
+            "<figure id=\"fig-{id}\"><picture><source media=\"(max-width: 700px)\" srcset=\"{phone}\" width=\"{pw}\" height=\"{ph}\">\
+             <img src=\"{desktop}\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\"></picture><figcaption>{cap}{svg}</figcaption></figure>\n",
+            id = esc(&f.stem.replace('/', "-")),
+            pw = f.phone.0,
+            ph = f.phone.1,
+            w = f.desktop.0,
+            h = f.desktop.1,
+            alt = esc(&f.caption),
+            cap = esc(&f.caption),
+        )
+    }
 }
 
-const STYLE: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}\
-table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}\
-td.n{text-align:right;font-variant-numeric:tabular-nums}th{background:#f3f3f3}\
-.pass{color:#17662c;font-weight:bold}.fail{color:#b00020;font-weight:bold}\
-figure{margin:1.5em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{color:#555}\
-code{background:#f3f3f3;padding:0 .2em}";
+fn data_uri(png: &[u8]) -> String {
+    format!("data:image/png;base64,{}", base64(png))
+}
+
+/// Standard base64 with padding (RFC 4648).
+pub fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n =
+            (u32::from(c[0]) << 16) | (u32::from(*c.get(1).unwrap_or(&0)) << 8) | u32::from(*c.get(2).unwrap_or(&0));
+        for k in 0..4 {
+            if k <= c.len() {
+                out.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// A table's header row in `<thead>`, so that print repeats it.
+pub fn table_head(h: &mut String, cols: &[&str]) {
+    h.push_str("<thead><tr>");
+    for c in cols {
+        let _ = write!(h, "<th scope=\"col\">{c}</th>");
+    }
+    h.push_str("</tr></thead>\n");
+}
+
+/// How the trajectories were decimated for `trajectory.csv`: per run, the
+/// rows written and the samples simulated.
+#[derive(Debug, Clone)]
+pub struct Decimation {
+    pub rate_hz: f64,
+    pub rows: BTreeMap<String, (usize, usize)>,
+}
+
+/// Everything the report shows.
+pub struct Inputs<'a> {
+    pub scenarios: &'a BTreeMap<String, Scenario>,
+    pub runs: &'a BTreeMap<String, RunOutput>,
+    pub claims: &'a [Claim],
+    /// Per scenario id, its figures.
+    pub run_figures: &'a BTreeMap<String, Vec<FigureRef>>,
+    /// Per claim id (`"4a"`), its zoom.
+    pub claim_figures: &'a BTreeMap<String, FigureRef>,
+    pub comparisons: &'a [FigureRef],
+    pub links: &'a Links,
+    pub decimation: &'a Decimation,
+    pub provenance: &'a Provenance,
+    /// The reference robot and the AFLSC loop, SVG documents.
+    pub robot_svg: &'a str,
+    pub block_svg: &'a str,
+}
 
 /// Renders the report.
-pub fn render(
-    scenarios: &BTreeMap<String, Scenario>,
-    runs: &BTreeMap<String, RunOutput>,
-    claims: &[Claim],
-    figures: &[FigureRef],
-) -> String {
-    let mut h = String::new();
-    let passed = claims.iter().filter(|c| c.pass).count();
+pub fn render(r: &Inputs) -> String {
+    let mut h = String::with_capacity(1 << 16);
+    let passed = r.claims.iter().filter(|c| c.pass).count();
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hydroservo: reproduction of the paper</title><style>{STYLE}</style></head><body>\n"
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
+         <title>hydroservo: reproduction of the paper</title><style>{}</style></head><body>\n",
+        style::STYLE
     );
     let _ = write!(
         h,
@@ -55,40 +153,252 @@ pub fn render(
          <p>Every figure of the paper rerun on the reference robot of <code>docs/model.md</code> by <code>hydroservo reproduce</code>. \
          <b>{passed} of {} claims hold.</b> Each scenario's directory holds its <code>trajectory.csv</code>, \
          <code>metrics.json</code> and the fully resolved <code>scenario.toml</code>, which <code>hydroservo run</code> accepts as is.</p>\n",
-        claims.len()
+        r.claims.len()
     );
+    h.push_str(
+        "<nav><ol><li><a href=\"#claims\">Claims and margins</a></li><li><a href=\"#evidence\">Each claim's window</a></li>\
+         <li><a href=\"#paper\">The paper beside us</a></li><li><a href=\"#compare\">All controllers</a></li>\
+         <li><a href=\"#metrics\">Metrics</a></li><li><a href=\"#parameters\">Parameters, solver</a></li>\
+         <li><a href=\"#errata\">Errata</a></li><li><a href=\"#provenance\">Provenance</a></li></ol></nav>\n",
+    );
+    claims_section(&mut h, r.claims);
+    ratios(&mut h, r.claims);
+    h.push_str("<h2 id=\"evidence\">Each claim's window</h2>\n<p>The error over exactly the window each claim measures, \
+                with the threshold as a band and the measured statistic as dashed levels; in the laboratory the measured error \
+                (what the controller saw) is dotted over the true one.</p>\n");
+    for cw in CLAIM_WINDOWS {
+        if let Some(f) = r.claim_figures.get(cw.id) {
+            h.push_str(&r.links.figure(f));
+        }
+    }
+    paper_section(&mut h, r);
+    h.push_str("<h2 id=\"compare\">All controllers</h2>\n");
+    for f in r.comparisons {
+        h.push_str(&r.links.figure(f));
+    }
+    metrics_section(&mut h, r);
+    h.push_str("<h2 id=\"parameters\">Parameters</h2>\n");
+    if let Some(s) = r.scenarios.get("fig3-flsc-sim") {
+        params::robot(&mut h, s);
+    }
+    if let Some(s) = r.scenarios.get("fig4-flsc-lab") {
+        params::laboratory(&mut h, s);
+    }
+    params::solvers(&mut h, r.scenarios);
+    params::gains(&mut h, r.scenarios, r.runs, r.links);
+    h.push_str(ERRATA);
+    provenance_section(&mut h, r.provenance);
+    h.push_str("</body></html>\n");
+    h
+}
 
-    h.push_str("<h2>Claims</h2>\n<table><tr><th>claim</th><th>the paper</th><th>quantity</th><th>measured [mm]</th><th></th><th>threshold [mm]</th><th>result</th></tr>\n");
+fn claims_section(h: &mut String, claims: &[Claim]) {
+    h.push_str("<h2 id=\"claims\">Claims and margins</h2>\n<div class=\"scroll\"><table class=\"wide\">");
+    table_head(
+        h,
+        &[
+            "claim",
+            "the paper",
+            "quantity",
+            "measured [mm]",
+            "",
+            "threshold [mm]",
+            "measured / threshold",
+            "margin",
+            "result",
+        ],
+    );
+    h.push_str("<tbody>\n");
     for c in claims {
+        let ratio = c.measured / c.threshold;
+        let le = c.comparison == "<=";
+        let thin = c.pass && if le { ratio > 1.0 - THIN_MARGIN } else { ratio < 1.0 + THIN_MARGIN };
+        let margin = match (le, thin) {
+            (true, true) => format!("<span class=\"flag\">thin: {:.1} % to spare</span>", 100.0 * (1.0 - ratio)),
+            (false, true) => format!("<span class=\"flag\">thin: {:.1} % above</span>", 100.0 * (ratio - 1.0)),
+            (true, false) if ratio <= 1.0 => format!("{}× below", sig(1.0 / ratio, 2)),
+            (false, false) if ratio >= 1.0 => format!("{}× above", sig(ratio, 2)),
+            _ => "misses".into(),
+        };
         let _ = writeln!(
             h,
-            "<tr><td>{}</td><td><i>&ldquo;{}&rdquo;</i></td><td>{}</td><td class=\"n\">{:.4}</td><td>{}</td><td class=\"n\">{:.4}<br><small>{}</small></td><td class=\"{}\">{}</td></tr>",
+            "<tr{}><td class=\"nowrap\"><a href=\"#fig-{}\">{}</a></td><td><i>&ldquo;{}&rdquo;</i></td><td>{}</td><td class=\"n\">{:.4}</td>\
+             <td>{}</td><td class=\"n\">{:.4}<br><small>{}</small></td><td class=\"n\">{}</td><td>{}</td><td class=\"{}\">{}</td></tr>",
+            if thin { " class=\"thin\"" } else { "" },
+            esc(&crate::evidence::stem(c.id.split('-').next().unwrap_or(&c.id))),
             esc(&c.id),
             esc(&c.paper),
-            esc(&c.quantity),
+            esc(&typeset(&c.quantity)),
             c.measured,
-            esc(&c.comparison),
+            if le { "≤" } else { "≥" },
             c.threshold,
-            esc(&c.threshold_from),
+            esc(&typeset(&c.threshold_from)),
+            sig(ratio, 3),
+            margin,
             if c.pass { "pass" } else { "fail" },
             if c.pass { "pass" } else { "FAIL" }
         );
     }
-    h.push_str("</table>\n");
-    h.push_str(
-        "<p>Claim 4a is set by the laboratory's position filter: AFLSC drives the <em>measured</em> (filtered) error to a few \
+    h.push_str("</tbody></table></div>\n");
+    let _ = writeln!(
+        h,
+        "<p>A claim is flagged <span class=\"flag\">thin</span> when its measured value lies within {:.0} % of its threshold. \
+         Claim 4a is set by the laboratory's position filter: AFLSC drives the <em>measured</em> (filtered) error to a few \
          hundredths of a millimetre, and the second-order 100 Hz Butterworth filter's group delay, about 2.25 ms, then leaves a \
-         true error of that delay times the piston speed, about 0.5 mm at HSS 1's peak speed of 0.24 m/s.</p>\n",
+         true error of that delay times the piston speed, about 0.5 mm at HSS 1's peak speed of 0.24 m/s.</p>",
+        100.0 * THIN_MARGIN
     );
+}
 
-    h.push_str("<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>controller</th><th>cylinder</th><th>window</th><th>RMS e [mm]</th><th>max |e| [mm]</th></tr>\n");
+fn measured(claims: &[Claim], id: &str) -> Option<f64> {
+    claims.iter().find(|c| c.id == id).map(|c| c.measured)
+}
+
+/// The ratio behind each ratio claim, said plainly against the paper's words.
+fn ratios(h: &mut String, claims: &[Claim]) {
+    h.push_str("<h3>The ratios behind the ratio claims</h3>\n<ul>\n");
+    let per_axis = |num: &str, den: &str| -> Option<[f64; 2]> {
+        let r =
+            |k: usize| Some(measured(claims, &format!("{num}-hss{k}"))? / measured(claims, &format!("{den}-hss{k}"))?);
+        Some([r(1)?, r(2)?])
+    };
+    let orders = |r: f64| format!("{:.1} orders of magnitude", r.log10());
+    if let Some([a, b]) = per_axis("3", "2") {
+        let _ = writeln!(
+            h,
+            "<li><b>Claim 3</b>, FLSC laboratory over simulation (RMS over {}): <b>{}×</b> (HSS 1, {}) and <b>{}×</b> (HSS 2, {}). \
+             The paper says &ldquo;approximately an order of magnitude&rdquo;, about 10×. Ours is {}: the claim as model.md states it \
+             (at least 5×) holds, but our emulated laboratory degrades FLSC far more than the paper's did, through the \
+             80 Hz limit cycle of its down-strokes (see <code>lab-valve</code> below).</li>",
+            window_text(SETTLED),
+            sig(a, 3),
+            orders(a),
+            sig(b, 3),
+            orders(b),
+            if a.max(b) > 30.0 {
+                "closer to two orders of magnitude than to one"
+            } else {
+                "about one order of magnitude"
+            }
+        );
+    }
+    if let Some([a, b]) = per_axis("3", "4b") {
+        let _ = writeln!(
+            h,
+            "<li><b>Claim 4b</b>, FLSC over AFLSC in the laboratory (RMS): <b>{}×</b> (HSS 1) and <b>{}×</b> (HSS 2). \
+             The paper says the adaptation &ldquo;improved significantly&rdquo; the performance; model.md asks for at least 3×.</li>",
+            sig(a, 3),
+            sig(b, 3)
+        );
+    }
+    if let Some([a, b]) = per_axis("2", "5") {
+        let _ = writeln!(
+            h,
+            "<li><b>Claim 5</b>, FLSC over AFLSC in simulation (RMS): <b>{}×</b> (HSS 1) and <b>{}×</b> (HSS 2); \
+             the paper calls AFLSC &ldquo;very good&rdquo;, model.md asks that it be no worse than FLSC (1×).</li>",
+            sig(a, 3),
+            sig(b, 3)
+        );
+    }
+    if let Some([a, b]) = per_axis("6", "2") {
+        let _ = writeln!(
+            h,
+            "<li><b>Claim 6</b>, linear baseline over FLSC in simulation (RMS): <b>{}×</b> (HSS 1) and <b>{}×</b> (HSS 2); \
+             the paper's premise is that linear controllers &ldquo;have to be dimensioned conservatively&rdquo;; model.md asks for at least 5×.</li>",
+            sig(a, 3),
+            sig(b, 3)
+        );
+    }
+    h.push_str("</ul>\n");
+}
+
+fn paper_section(h: &mut String, r: &Inputs) {
+    h.push_str(
+        "<h2 id=\"paper\">The paper beside us</h2>\n<p>For each of the paper's figures, what its text says (quoted) and \
+         what our rerun shows. The paper prints no error values, so most comparisons are with its words.</p>\n",
+    );
+    for pf in &paper_side::FIGURES {
+        let _ = write!(
+            h,
+            "<h3 id=\"paper-{}\">{}</h3>\n<div class=\"pair\"><div class=\"paper\"><p><b>The paper:</b> <i>{}</i></p>",
+            pf.figure.replace(". ", ""),
+            pf.figure,
+            esc(pf.caption)
+        );
+        for w in pf.words {
+            let _ = write!(h, "<blockquote>&ldquo;{}&rdquo;</blockquote>", esc(w));
+        }
+        let _ = write!(h, "<p>Numbers: {}</p>", esc(pf.numbers));
+        if !pf.error_shown.is_empty() {
+            let _ = write!(h, "<p>Error shown: {}.</p>", esc(pf.error_shown));
+        }
+        h.push_str("</div><div class=\"ours\">");
+        match (pf.figure, pf.scenario.and_then(|id| Some((id, r.runs.get(id)?)))) {
+            ("Fig. 1", _) => {
+                h.push_str(
+                    "<p><b>Ours:</b> the reference robot of model.md section 2, drawn to scale from its parameters \
+                            at mid stroke of both cylinders; dashed, the arm at the two ends of HSS 1's stroke.</p>",
+                );
+                h.push_str(r.robot_svg);
+            }
+            ("Fig. 5", _) => {
+                h.push_str("<p><b>Ours:</b> the AFLSC loop as implemented (<code>control/aflsc.rs</code>), from the \
+                            paper's Eqs. 28, 32 and 33; in the laboratory the controller sees only the sensors' signals.</p>");
+                h.push_str(r.block_svg);
+            }
+            (_, Some((id, run))) => ours(h, r, id, run),
+            _ => h.push_str("<p>No run.</p>"),
+        }
+        h.push_str("</div></div>\n");
+        if let Some(figs) = pf.scenario.and_then(|id| r.run_figures.get(id)) {
+            for f in figs {
+                h.push_str(&r.links.figure(f));
+            }
+        }
+    }
+    if let Some(figs) = r.run_figures.get("linear-sim") {
+        h.push_str("<h3 id=\"paper-linear\">The linear baseline (the paper's premise, no figure)</h3>\n");
+        h.push_str("<blockquote>&ldquo;the linear controllers have to be dimensioned conservatively to ensure stability&rdquo;</blockquote>\n");
+        if let Some(run) = r.runs.get("linear-sim") {
+            ours(h, r, "linear-sim", run);
+        }
+        for f in figs {
+            h.push_str(&r.links.figure(f));
+        }
+    }
+}
+
+/// Our side of one figure: the run's statistics, true and measured.
+fn ours(h: &mut String, r: &Inputs, id: &str, run: &RunOutput) {
+    let desc = r.scenarios.get(id).map_or(String::new(), |s| s.description.clone());
+    let _ = write!(h, "<p><b>Ours:</b> {} ({}).</p><ul>", esc(&desc), r.links.file(&format!("{id}/metrics.json"), id));
+    let t = run.table.time();
+    for i in 0..run.metrics.axes.len() {
+        for w in [SETTLED, LAST_PERIOD] {
+            let Some((rms, max)) = stats_mm(run, i, w) else { continue };
+            let _ = write!(h, "<li>HSS {} over {}: true RMS {rms:.4} mm, max |e| {max:.4} mm", i + 1, window_text(w));
+            if let Some((mr, mm)) = measured_error_mm(&run.table, i).and_then(|e| stats_of(t, &e, w)) {
+                let _ = write!(h, "; measured RMS {mr:.4} mm, max |e| {mm:.4} mm");
+            }
+            h.push_str("</li>");
+        }
+    }
+    h.push_str("</ul>");
+}
+
+fn metrics_section(h: &mut String, r: &Inputs) {
+    h.push_str("<h2 id=\"metrics\">Metrics</h2>\n<div class=\"scroll\"><table>");
+    table_head(h, &["scenario", "controller", "cylinder", "window", "RMS e [mm]", "max |e| [mm]"]);
+    h.push_str("<tbody>\n");
+    let mm = |v: Option<f64>| v.map_or_else(|| "&ndash;".into(), |x| format!("{x:.4}"));
     for id in SCENARIOS.map(|p| p.id) {
-        let Some(run) = runs.get(id) else { continue };
+        let Some(run) = r.runs.get(id) else { continue };
         for w in &run.metrics.windows {
             for (i, a) in w.axes.iter().enumerate() {
                 let _ = writeln!(
                     h,
-                    "<tr><td><a href=\"{id}/metrics.json\">{id}</a></td><td>{}</td><td>HSS {}</td><td>{} [{}, {}] s</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                    "<tr><td>{}</td><td>{}</td><td class=\"nowrap\">HSS {}</td><td>{} [{}, {}] s</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                    r.links.file(&format!("{id}/metrics.json"), id),
                     esc(&run.metrics.axes[i].controller),
                     i + 1,
                     esc(&w.name),
@@ -100,150 +410,52 @@ pub fn render(
             }
         }
     }
-    h.push_str("</table>\n");
-
-    h.push_str("<h2>Figures</h2>\n");
-    for f in figures {
-        let _ = writeln!(
-            h,
-            "<figure><img src=\"{0}.png\" alt=\"{1}\"><figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)</figcaption></figure>",
-            esc(&f.stem),
-            esc(&f.caption)
-        );
-    }
-
-    h.push_str("<h2>Parameters</h2>\n");
-    if let Some(s) = scenarios.get("fig3-flsc-sim") {
-        parameters(&mut h, s);
-    }
-    if let Some(s) = scenarios.get("fig4-flsc-lab") {
-        laboratory(&mut h, s);
-    }
-    h.push_str("<h3>Gains and estimates</h3>\n<table><tr><th>scenario</th><th>cylinder</th><th>controller</th><th>parameters</th></tr>\n");
-    for id in SCENARIOS.map(|p| p.id) {
-        let (Some(s), Some(run)) = (scenarios.get(id), runs.get(id)) else { continue };
-        for (i, a) in run.metrics.axes.iter().enumerate() {
-            let params: Vec<String> =
-                a.derived.iter().map(|d| format!("{} = {:.6e} {}", esc(&d.name), d.value, esc(&d.unit))).collect();
-            let _ = writeln!(
-                h,
-                "<tr><td><a href=\"{id}/scenario.toml\">{id}</a><br><small>{}</small></td><td>HSS {}</td><td>{}</td><td><small>{}</small></td></tr>",
-                esc(&s.description),
-                i + 1,
-                esc(&a.controller),
-                params.join("<br>")
-            );
-        }
-    }
-    h.push_str("</table>\n");
-
-    h.push_str(ERRATA);
-    h.push_str("</body></html>\n");
-    h
-}
-
-fn row(h: &mut String, name: &str, values: &[String]) {
-    let _ = write!(h, "<tr><td>{}</td>", esc(name));
-    for v in values {
-        let _ = write!(h, "<td class=\"n\">{}</td>", esc(v));
-    }
-    h.push_str("</tr>\n");
-}
-
-fn parameters(h: &mut String, s: &Scenario) {
-    let Some(r) = s.plant.robot() else { return };
-    h.push_str("<h3>Reference robot</h3>\n<table><tr><th></th><th>HSS 1</th><th>HSS 2</th></tr>\n");
-    let per = |f: &dyn Fn(usize) -> String| [f(0), f(1)];
-    let j = &r.joints;
-    row(h, "piston area A_p [m^2]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.area_a)));
-    row(h, "stroke S [m]", &per(&|i| format!("{}", j[i].actuator.cylinder.stroke)));
-    row(h, "dead volumes V_A0 = V_B0 [m^3]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.dead_volume_a)));
-    row(
-        h,
-        "mount a, b [m], phi [deg], L_min [m]",
-        &per(&|i| {
-            let m = &j[i].mount.params;
-            format!("{}, {}, {}, {}", m.a, m.b, m.phi.to_degrees(), m.l_min)
-        }),
-    );
-    row(h, "viscous friction B_t [N s/m]", &per(&|i| format!("{}", j[i].actuator.friction.viscous)));
-    row(
-        h,
-        "rated flow Q_N [L/min] at dp_N [bar]",
-        &per(&|i| {
-            let v = &j[i].actuator.valve.params;
-            format!("{} at {}", v.rated_flow / LITRE_PER_MINUTE, v.rated_drop / BAR)
-        }),
-    );
-    row(h, "leakage C_L [m^3/(s Pa)]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.leakage)));
-    row(h, "bulk modulus beta [Pa]", &per(&|i| format!("{:e}", j[i].actuator.cylinder.bulk_modulus)));
-    row(
-        h,
-        "supply / tank pressure [bar]",
-        &per(&|i| {
-            let p = &j[i].actuator.supply;
-            format!("{} / {}", p.supply_pressure / BAR, p.tank_pressure / BAR)
-        }),
-    );
-    row(
-        h,
-        "laminar transition dp_tr [bar]",
-        &per(&|i| format!("{}", j[i].actuator.valve.params.transition_pressure / BAR)),
-    );
-    row(
-        h,
-        "end stop k [N/m], c [N s/m]",
-        &per(&|i| format!("{:e}, {:e}", j[i].actuator.end_stop.stiffness, j[i].actuator.end_stop.damping)),
-    );
-    let m = r.equivalent_masses(
-        r.payload.initial_mass,
-        [0.5 * j[0].actuator.cylinder.stroke, 0.5 * j[1].actuator.cylinder.stroke],
-    );
-    row(h, "equivalent mass at mid stroke M_eq [kg]", &per(&|i| format!("{:.1}", m[i])));
-    h.push_str("</table>\n");
-    let a = &r.arm;
+    h.push_str("</tbody></table></div>\n");
+    let d = r.decimation;
+    let rows: Vec<String> = d.rows.iter().map(|(id, (rows, samples))| format!("{id}: {rows} of {samples}")).collect();
     let _ = writeln!(
         h,
-        "<p>Arm: l1 = {} m, l2 = {} m, m1 = {} kg, m2 = {} kg, lc1 = {} m, lc2 = {} m, I1 = {:.4} kg m^2, I2 = {:.4} kg m^2, g = {} m/s^2; \
-         tool payload {} kg (fig2-flpc-sim adds 50 kg at t = 6 s). Reference: x_d = S/2 - 0.45 S cos(2 pi t / 3 s).</p>",
-        a.l1, a.l2, a.m1, a.m2, a.lc1, a.lc2, a.i1, a.i2, a.gravity, r.payload.initial_mass
+        "<p class=\"note\">Metrics, claims and figures are computed from every simulated sample. To keep the output small, \
+         each run's <code>trajectory.csv</code> holds every k-th sample, k chosen for {} Hz (rows written of samples simulated: {}). \
+         <code>hydroservo run</code> on a scenario's <code>scenario.toml</code> writes every sample.</p>",
+        sig(d.rate_hz, 4),
+        esc(&rows.join("; "))
     );
 }
 
-fn laboratory(h: &mut String, s: &Scenario) {
-    let act = s.plant.actuator(0);
-    let spool = act
-        .valve
-        .params
-        .spool
-        .map_or("none".to_string(), |sp| format!("{} Hz, damping {}", sp.natural_frequency / TAU, sp.damping));
-    let sensors = match &s.sensors {
-        SensorModel::Laboratory(l) => format!(
-            "position noise {} um (1 sigma), quantisation {} um, pressure noise {} bar, second-order Butterworth filters at {} Hz (position, pressures) and {} Hz (velocity, from the differentiated filtered position), no acceleration",
-            l.position_noise * 1e6,
-            l.position_resolution * 1e6,
-            l.pressure_noise / BAR,
-            l.filter_cutoff,
-            l.velocity_filter_cutoff
+fn provenance_section(h: &mut String, p: &Provenance) {
+    let _ = writeln!(
+        h,
+        "<section id=\"provenance\"><h2>Provenance</h2>\n<ul><li>hydroservo {}</li><li>source commit: {}</li>\
+         <li>run on {}</li><li>command: <code>{}</code></li></ul></section>",
+        esc(&p.version),
+        p.commit.as_deref().map_or_else(
+            || "unknown (no source tree beside the binary)".into(),
+            |c| format!("<code>{}</code>", esc(c))
         ),
-        SensorModel::Ideal => "ideal".into(),
-    };
-    let _ = writeln!(
-        h,
-        "<h3>Emulated laboratory</h3>\n<p>Sample rate {} Hz. Sensors: {}. Plant: true bulk modulus {:e} Pa (the controllers assume 1.0e9 Pa), \
-         Coulomb friction {} N, spool dynamics {}.</p>",
-        s.config.sample_rate,
-        esc(&sensors),
-        act.cylinder.bulk_modulus,
-        act.friction.coulomb,
-        esc(&spool)
+        esc(&p.date),
+        esc(&p.command)
     );
 }
 
-const ERRATA: &str = "<h2>Errata: where the implementation departs from the paper's printed equations</h2>\n<ol>\n\
-<li>Eq. 2: the <i>u</i> &lt; 0 branches of Q_A and Q_B are swapped in the paper; for <i>u</i> &lt; 0 chamber A drains to tank (p_A &minus; p_T) and chamber B fills from supply (p_S &minus; p_B).</li>\n\
-<li>Eq. 10 has the wrong sign pattern; Eq. 22's L_f h = &minus;&beta; A_p (1/V_A + 1/V_B)(A_p x_p' + C_L p_L) is the correct one.</li>\n\
-<li>Eqs. 15&ndash;17: the pressure-linearised loop is third order, M x''' + B x'' + K = &nu;, so Eq. 17 needs x_d''' (not x_d'') and B^ x_p'' (not B^ x_p'); Eq. 18's left side is e''' + &hellip;</li>\n\
-<li>Eqs. 21 and 30: the companion matrix's last row is [&minus;k_p, &minus;k_v, &minus;k_a] ([&minus;k_p, &minus;k_v]) for the state [e, e', e''] ([e, e']).</li>\n\
-<li>Eq. 32: the left side is the rate of a^, not a^; it is implemented in integrated form, a^(t) = a^(0) &minus; &gamma; &int; e w dt &minus; &alpha; e w.</li>\n\
+const ERRATA: &str = "<h2 id=\"errata\">Errata: where the implementation departs from the paper's printed equations</h2>\n<ol>\n\
+<li>Eq. 2: the <i>u</i> &lt; 0 branches of Q<sub>A</sub> and Q<sub>B</sub> are swapped in the paper; for <i>u</i> &lt; 0 chamber A drains to tank (p<sub>A</sub> &minus; p<sub>T</sub>) and chamber B fills from supply (p<sub>S</sub> &minus; p<sub>B</sub>).</li>\n\
+<li>Eq. 10 has the wrong sign pattern; Eq. 22's L<sub>f</sub>h = &minus;&beta; A<sub>p</sub> (1/V<sub>A</sub> + 1/V<sub>B</sub>)(A<sub>p</sub> &#x1E8B;<sub>p</sub> + C<sub>L</sub> p<sub>L</sub>) is the correct one.</li>\n\
+<li>Eqs. 15&ndash;17: the pressure-linearised loop is third order, M x&#x20DB; + B &#x1E8D; + K = &nu;, so Eq. 17 needs x&#x20DB;<sub>d</sub> (not &#x1E8D;<sub>d</sub>) and B&#x302; &#x1E8D;<sub>p</sub> (not B&#x302; &#x1E8B;<sub>p</sub>); Eq. 18's left side is e&#x20DB; + &hellip;</li>\n\
+<li>Eqs. 21 and 30: the companion matrix's last row is [&minus;k<sub>p</sub>, &minus;k<sub>v</sub>, &minus;k<sub>a</sub>] ([&minus;k<sub>p</sub>, &minus;k<sub>v</sub>]) for the state [e, &#x117;, &euml;] ([e, &#x117;]).</li>\n\
+<li>Eq. 32: the left side is the rate of &acirc;, not &acirc;; it is implemented in integrated form, &acirc;(t) = &acirc;(0) &minus; &gamma; &int; e w dt &minus; &alpha; e w.</li>\n\
 </ol>\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_rfc_4648() {
+        assert_eq!(base64(b""), "");
+        assert_eq!(base64(b"f"), "Zg==");
+        assert_eq!(base64(b"fo"), "Zm8=");
+        assert_eq!(base64(b"foo"), "Zm9v");
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    }
+}

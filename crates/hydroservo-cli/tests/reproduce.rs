@@ -27,10 +27,10 @@ fn svg_ok(path: &Path) {
     assert!(doc.descendants().filter(|n| n.has_tag_name("polyline") || n.has_tag_name("path")).count() > 2);
 }
 
-/// The `src` and `href` attributes of the report.
+/// The `src`, `srcset` and `href` attributes of the report.
 fn links(html: &str) -> Vec<String> {
     let mut out = Vec::new();
-    for attr in ["src=\"", "href=\""] {
+    for attr in ["src=\"", "srcset=\"", "href=\""] {
         let mut rest = html;
         while let Some(i) = rest.find(attr) {
             rest = &rest[i + attr.len()..];
@@ -82,17 +82,40 @@ fn reproduce_check_passes_and_writes_a_complete_report() {
         svg_ok(&out.join(format!("{stem}.svg")));
     }
 
+    // trajectory.csv keeps every 25th sample of a 5 kHz run; the metrics
+    // count every sample.
+    let (_, rows) = read_csv(&out.join("fig3-flsc-sim/trajectory.csv"));
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fig3-flsc-sim/metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["samples"].as_u64(), Some(60_001));
+    assert_eq!(rows.len(), 2401);
+    assert!((rows[1][0] - 0.005).abs() < 1e-12, "second row at t = 5 ms");
+    let total: u64 = walk(&out).iter().map(|p| std::fs::metadata(p).unwrap().len()).sum();
+    assert!(total <= 20_000_000, "reproduce wrote {total} bytes");
+
     // The report is self-contained and links only files that exist.
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(
         html.contains("Claims") && html.contains("Errata") && html.contains("Parameters") && html.contains("Metrics")
     );
-    assert!(!html.contains("http://") && !html.contains("https://") && !html.contains("<script"));
+    assert!(!html.contains("https://") && !html.contains("<script"));
+    // The only http:// is the SVG namespace of the inline drawings.
+    assert_eq!(html.matches("http://").count(), html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count());
+    assert!(html.contains("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"));
+    assert!(html.contains("@media print") && html.contains("<thead>"));
+    assert_eq!(html.matches("<table").count(), html.matches("<div class=\"scroll\"><table").count());
+    for w in ["thin: 1.0 % to spare", "<b>111×</b>", "<b>52×</b>", "rad/s", "RK4, 2 substeps per sample"] {
+        assert!(html.contains(w), "the report lacks {w:?}");
+    }
     let linked = links(&html);
     assert!(linked.len() > 20, "{linked:?}");
     for l in &linked {
-        assert!(out.join(l).is_file(), "report.html links {l}, which does not exist");
+        match l.strip_prefix('#') {
+            Some(id) => assert!(html.contains(&format!("id=\"{id}\"")), "report.html links #{id}, which it lacks"),
+            None => assert!(out.join(l).is_file(), "report.html links {l}, which does not exist"),
+        }
     }
+    assert!(linked.iter().any(|l| l.ends_with(".phone.png")), "phone figures are linked");
     // No temporary file is left behind.
     let stray: Vec<_> = walk(&out).into_iter().filter(|p| p.contains(".partial-")).collect();
     assert!(stray.is_empty(), "{stray:?}");
@@ -136,8 +159,15 @@ fn reproduce_is_deterministic() {
         assert!(stdout(&o).is_empty(), "--quiet prints nothing");
         outputs.push(out);
     }
-    for f in ["claims.json", "report.html", "fig7-aflsc-lab/trajectory.csv", "fig4-flsc-lab/metrics.json"] {
+    for f in ["claims.json", "fig7-aflsc-lab/trajectory.csv", "fig4-flsc-lab/metrics.json", "claim-4a.png"] {
         let (a, b) = (std::fs::read(outputs[0].join(f)).unwrap(), std::fs::read(outputs[1].join(f)).unwrap());
         assert!(a == b, "{f} differs between two runs");
     }
+    // The report differs only in its provenance (date, command line).
+    let report = |dir: &Path| {
+        let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+        let (a, b) = (html.find("<section id=\"provenance\">").unwrap(), html.find("</section>").unwrap());
+        format!("{}{}", &html[..a], &html[b..])
+    };
+    assert!(report(&outputs[0]) == report(&outputs[1]), "report.html differs beyond its provenance");
 }
