@@ -15,15 +15,59 @@ use crate::table::Table;
 
 /// The trajectory as CSV: a header row, then one row per sample. Numbers
 /// in shortest round-trip form; `NaN`, `inf`, `-inf` for the others.
+///
+/// Formatting the numbers is most of the time a `run` spends outside the
+/// simulation, so the rows are formatted directly (no field quoting is
+/// needed for numbers) and, for long tables, in parallel chunks.
 pub fn csv_bytes(table: &Table) -> Result<Vec<u8>> {
     let rows = table.rows();
-    let out = Vec::with_capacity(rows * table.columns.len() * 20 + 256);
-    let mut w = csv::WriterBuilder::new().from_writer(out);
-    w.write_record(table.columns.iter().map(|c| c.name.as_str()))?;
+    let columns: Vec<&[f64]> = table.columns.iter().map(|c| c.values.as_slice()).collect();
+    if columns.iter().any(|c| c.len() != rows) {
+        return Err(anyhow!("writing the CSV: columns of unequal length"));
+    }
+    let mut out = Vec::with_capacity(rows * columns.len() * 20 + 256);
+    for (k, c) in table.columns.iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        csv_field(&mut out, &c.name);
+    }
+    out.push(b'\n');
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(4);
+    let threads = if rows >= ROWS_PER_THREAD { threads.min(rows / ROWS_PER_THREAD).max(1) } else { 1 };
+    let bounds: Vec<usize> = (0..=threads).map(|k| k * rows / threads).collect();
+    let chunks: Vec<Vec<u8>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = bounds[1..]
+            .iter()
+            .zip(&bounds)
+            .skip(1)
+            .map(|(&end, &start)| {
+                let columns = &columns;
+                scope.spawn(move || csv_rows(columns, start, end))
+            })
+            .collect();
+        let mut chunks = vec![csv_rows(&columns, bounds[0], bounds[1])];
+        chunks.extend(handles.into_iter().map(|h| h.join().unwrap_or_default()));
+        chunks
+    });
+    for c in chunks {
+        out.extend_from_slice(&c);
+    }
+    Ok(out)
+}
+
+/// Below this many rows per thread, spawning costs more than it saves.
+const ROWS_PER_THREAD: usize = 1500;
+
+fn csv_rows(columns: &[&[f64]], start: usize, end: usize) -> Vec<u8> {
+    let mut out = Vec::with_capacity((end - start) * columns.len() * 20);
     let mut buf = ryu::Buffer::new();
-    for r in 0..rows {
-        for c in &table.columns {
-            let v = c.values[r];
+    for r in start..end {
+        for (k, c) in columns.iter().enumerate() {
+            if k > 0 {
+                out.push(b',');
+            }
+            let v = c[r];
             let text: &[u8] = if v.is_finite() {
                 buf.format_finite(v).as_bytes()
             } else if v.is_nan() {
@@ -33,11 +77,22 @@ pub fn csv_bytes(table: &Table) -> Result<Vec<u8>> {
             } else {
                 b"-inf"
             };
-            w.write_field(text)?;
+            out.extend_from_slice(text);
         }
-        w.write_record(None::<&[u8]>)?;
+        out.push(b'\n');
     }
-    w.into_inner().map_err(|e| anyhow!("writing the CSV: {}", e.error()))
+    out
+}
+
+/// A header field, quoted as RFC 4180 asks when it holds a comma, quote or newline.
+fn csv_field(out: &mut Vec<u8>, name: &str) {
+    if name.contains([',', '"', '\n', '\r']) {
+        out.push(b'"');
+        out.extend_from_slice(name.replace('"', "\"\"").as_bytes());
+        out.push(b'"');
+    } else {
+        out.extend_from_slice(name.as_bytes());
+    }
 }
 
 /// Files staged under temporary names, renamed into place by [`Staged::commit`].
@@ -100,4 +155,44 @@ pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunOutput) -> Result<
     let mut staged = Staged::default();
     stage_run(&mut staged, dir, scenario, result)?;
     staged.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::Quantity;
+
+    /// The same bytes as the `csv` crate writes, whichever way the rows are split.
+    #[test]
+    fn csv_matches_the_csv_crate() {
+        for rows in [0usize, 1, 7, 5000] {
+            let mut t = Table::default();
+            t.push(Quantity::Time, None, (0..rows).map(|k| k as f64 * 1e-3).collect());
+            let odd = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 1e-300, 123456789.125];
+            t.push(Quantity::Error, Some(0), (0..rows).map(|k| odd[k % odd.len()] * (k as f64 + 0.5)).collect());
+            let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+            w.write_record(t.columns.iter().map(|c| c.name.as_str())).unwrap();
+            let mut buf = ryu::Buffer::new();
+            for r in 0..rows {
+                let fields: Vec<String> = t
+                    .columns
+                    .iter()
+                    .map(|c| {
+                        let v = c.values[r];
+                        if v.is_finite() {
+                            buf.format_finite(v).to_string()
+                        } else if v.is_nan() {
+                            "NaN".into()
+                        } else if v > 0.0 {
+                            "inf".into()
+                        } else {
+                            "-inf".into()
+                        }
+                    })
+                    .collect();
+                w.write_record(&fields).unwrap();
+            }
+            assert_eq!(csv_bytes(&t).unwrap(), w.into_inner().unwrap(), "{rows} rows");
+        }
+    }
 }

@@ -222,7 +222,7 @@ fn claims_section(h: &mut String, claims: &[Claim]) {
         };
         let _ = writeln!(
             h,
-            "<tr{}><td class=\"nowrap\"><a href=\"#fig-{}\">{}</a></td><td><i>&ldquo;{}&rdquo;</i></td><td>{}</td><td class=\"n\">{:.4}</td>\
+            "<tr{}><td class=\"nowrap\"><a href=\"#fig-{}\">{}</a></td><td class=\"quote\"><i>&ldquo;{}&rdquo;</i></td><td>{}</td><td class=\"n\">{:.4}</td>\
              <td>{}</td><td class=\"n\">{:.4}<br><small>{}</small></td><td class=\"n\">{}</td><td>{}</td><td class=\"{}\">{}</td></tr>",
             if thin { " class=\"thin\"" } else { "" },
             esc(&crate::evidence::stem(c.id.split('-').next().unwrap_or(&c.id))),
@@ -232,7 +232,12 @@ fn claims_section(h: &mut String, claims: &[Claim]) {
             c.measured,
             if le { "≤" } else { "≥" },
             c.threshold,
-            esc(&typeset(&c.threshold_from)),
+            // A fixed threshold is its own explanation.
+            if c.threshold_from.ends_with(" mm") && c.threshold_from.len() < 12 {
+                String::new()
+            } else {
+                esc(&typeset(&c.threshold_from))
+            },
             sig(ratio, 3),
             margin,
             if c.pass { "pass" } else { "fail" },

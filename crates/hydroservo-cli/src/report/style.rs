@@ -15,6 +15,7 @@ nav ol{columns:2 14rem;padding-left:1.2rem}
 .scroll{overflow-x:auto;-webkit-overflow-scrolling:touch;max-width:100%;margin:1rem 0}
 table{border-collapse:collapse;font-size:.92rem}
 table.wide{min-width:56rem}
+td.quote{min-width:16rem}
 th,td{border:1px solid #ccc;padding:.3rem .5rem;text-align:left;vertical-align:top}
 thead th{background:#f1f3f5}
 td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
