@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use anyhow::anyhow;
 use clap::{Parser, Subcommand};
 
+use crate::analyze;
 use crate::failure::Failure;
 use crate::output::{prepare_out_dir, write_run};
 use crate::presets;
@@ -93,6 +94,27 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// The scenario's plant linearised across the stroke: hydraulic modes,
+    /// frequency responses, margins; analysis.json, figures, analysis.html.
+    Analyze {
+        /// Scenario file (TOML).
+        file: Option<PathBuf>,
+        /// Analyse a built-in scenario instead of a file (see `list`).
+        #[arg(long, conflicts_with = "file")]
+        preset: Option<String>,
+        /// Operating points across the stroke besides mid stroke (5 % to 95 %).
+        #[arg(long, default_value = "9", value_parser = clap::value_parser!(u64).range(1..=1000))]
+        positions: u64,
+        /// Analyse at these piston positions instead [m], one per axis, comma-separated.
+        #[arg(long, value_delimiter = ',', conflicts_with = "positions")]
+        at: Option<Vec<f64>>,
+        /// Output directory, created if missing.
+        #[arg(long, default_value = "analyze-out")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the built-in scenarios.
     List,
     /// Print a built-in scenario's TOML (a starting point for your own).
@@ -138,6 +160,28 @@ fn dispatch(args: Args) -> Result<(), Failure> {
             quiet,
         }),
         Command::SweepMerge { shards, out, quiet } => sweep::merge::merge(&shards, &out, quiet),
+        Command::Analyze { file, preset, positions, at, out, quiet } => {
+            let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
+            let points = match at {
+                Some(x) => analyze::Points::At(check_positions(&scenario, &x)?),
+                None => analyze::Points::Across(positions as usize),
+            };
+            let analysis = analyze::analyze(&scenario, &points).map_err(|e| match e {
+                hydroservo::error::SimError::InvalidParameter { .. } => {
+                    Failure::Input(anyhow!("scenario {}: {e}", scenario.name))
+                }
+                other => Failure::Run(anyhow!("scenario {}: {other}", scenario.name)),
+            })?;
+            prepare_out_dir(&out)?;
+            let mut staged = crate::output::Staged::default();
+            analyze::render::stage(&mut staged, &out, &analysis).map_err(Failure::Run)?;
+            staged.commit().map_err(Failure::Run)?;
+            if !quiet {
+                print!("{}", analyze::render::summary(&analysis));
+                println!("wrote {}/analysis.json, analysis.html and figures", out.display());
+            }
+            Ok(())
+        }
         Command::Run { file, preset, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             prepare_out_dir(&out)?;
@@ -180,4 +224,20 @@ fn print_summary(s: &Scenario, r: &RunOutput, out: &Path) {
         }
     }
     println!("wrote {}/trajectory.csv, metrics.json, scenario.toml", out.display());
+}
+
+/// `--at` positions: one per axis, each inside its stroke.
+fn check_positions(s: &Scenario, x: &[f64]) -> Result<Vec<f64>, InputError> {
+    if x.len() != s.axes.len() {
+        return Err(InputError::Message(format!(
+            "--at {}: give one position per cylinder ({} for this plant)",
+            x.iter().map(f64::to_string).collect::<Vec<_>>().join(","),
+            s.axes.len()
+        )));
+    }
+    for (i, &xi) in x.iter().enumerate() {
+        let stroke = s.plant.actuator(i).cylinder.stroke;
+        hydroservo::error::require_in(&format!("--at ({})", s.axes[i].name), xi, 0.0, stroke, "m (the stroke)")?;
+    }
+    Ok(x.to_vec())
 }

@@ -2,6 +2,7 @@
 //! paper's reproduction. The physics lives in the `hydroservo` library; this
 //! crate reads files and arguments and writes results.
 
+pub mod analyze;
 pub mod claims;
 pub mod cli;
 pub mod evidence;

@@ -27,6 +27,9 @@
 //! assert!(stats.max_abs < 0.02); // metres
 //! ```
 
+pub mod analysis;
+/// The linear algebra the library is written in, for its users.
+pub use nalgebra;
 pub mod control;
 pub mod error;
 pub mod math;

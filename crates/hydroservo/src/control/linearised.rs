@@ -25,7 +25,7 @@
 //! the textbook value `omega_h^2 = (k_A A_A^2 + k_B A_B^2) / M` neglects
 //! friction and leakage.
 
-use nalgebra::{Complex, Matrix3, Vector3};
+use nalgebra::{Complex, Matrix3, Matrix4, Vector3, Vector4};
 
 use crate::control::AxisModel;
 
@@ -99,12 +99,38 @@ impl LinearisedAxis {
         (a, Vector3::new(0.0, ka * self.flow_gain_a, -kb * self.flow_gain_b))
     }
 
+    /// The pressure unit [Pa per m/s] that balances the model: the raw
+    /// entries span 1e-6 to 1e13.
+    fn pressure_scale(&self) -> f64 {
+        (0.5 * (self.stiffness_a + self.stiffness_b) * self.mass).sqrt()
+    }
+
+    /// The state-space model `x' = A x + B u` of the states
+    /// `(x_p, v, p_A / s, p_B / s)`, `s` a pressure scale that balances the
+    /// matrix; the output `x_p` is the first state.
+    pub fn state_space(&self) -> (Matrix4<f64>, Vector4<f64>) {
+        let (a3, b3) = self.system();
+        let scale = self.pressure_scale();
+        let mut a = Matrix4::zeros();
+        a[(0, 1)] = 1.0;
+        for r in 0..3 {
+            for k in 0..3 {
+                let factor = match (r, k) {
+                    (0, 1) | (0, 2) => scale,
+                    (1, 0) | (2, 0) => 1.0 / scale,
+                    _ => 1.0,
+                };
+                a[(r + 1, k + 1)] = a3[(r, k)] * factor;
+            }
+        }
+        (a, Vector4::new(0.0, b3[0], b3[1] / scale, b3[2] / scale))
+    }
+
     /// The oscillatory eigenvalue pair's `(natural frequency [rad/s], damping [-])`.
     fn hydraulic_mode(&self) -> (f64, f64) {
         let (mut a, _) = self.system();
-        // Balance the velocity and pressure scales (a similarity, same
-        // eigenvalues): the raw entries span 1e-6 to 1e13.
-        let scale = (0.5 * (self.stiffness_a + self.stiffness_b) * self.mass).sqrt();
+        // Balance the velocity and pressure scales (a similarity, same eigenvalues).
+        let scale = self.pressure_scale();
         for j in 1..3 {
             a[(0, j)] *= scale;
             a[(j, 0)] /= scale;

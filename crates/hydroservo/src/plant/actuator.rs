@@ -11,7 +11,7 @@ use crate::math::StateVec;
 use crate::plant::cylinder::CylinderParams;
 use crate::plant::friction::{EndStopParams, FrictionParams};
 use crate::plant::valve::{Supply, Valve};
-use crate::plant::{AxisLoad, Plant};
+use crate::plant::{AxisLoad, AxisStates, Plant};
 use crate::signals::CylinderSignals;
 
 /// A servo valve feeding a cylinder: the hydraulic half of an axis.
@@ -161,6 +161,10 @@ impl Plant<6, 1> for ActuatorOnMass {
 
     fn actuator(&self, _axis: usize) -> &Actuator {
         &self.actuator
+    }
+
+    fn axis_states(&self, _axis: usize) -> AxisStates {
+        AxisStates { position: 0, rate: 1, pressure_a: 2, pressure_b: 3, spool: 4 }
     }
 
     fn axis_loads(&self, _t: f64, positions: &[f64; 1]) -> [AxisLoad; 1] {

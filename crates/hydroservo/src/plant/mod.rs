@@ -29,6 +29,21 @@ pub struct AxisLoad {
     pub force: f64,
 }
 
+/// Where one axis's quantities sit in a plant's state vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisStates {
+    /// Piston position x_p.
+    pub position: usize,
+    /// The axis's rate state (the piston velocity, or the joint rate of a robot).
+    pub rate: usize,
+    /// Chamber A pressure.
+    pub pressure_a: usize,
+    /// Chamber B pressure.
+    pub pressure_b: usize,
+    /// Spool position (its rate follows); it only moves with spool dynamics.
+    pub spool: usize,
+}
+
 /// A plant with `N` states and `A` valve-controlled cylinders (axes).
 ///
 /// `x' = f(t, x, u_c)` with `u_c` the valve commands, held constant by the
@@ -50,6 +65,9 @@ pub trait Plant<const N: usize, const A: usize> {
     /// balance (`A_p p_L` carries the load, `p_A + p_B = p_S + p_T`) and the
     /// spool centred.
     fn rest_state(&self, t: f64, positions: &[f64; A]) -> Result<StateVec<N>, SimError>;
+
+    /// Where axis `axis`'s quantities sit in the state vector.
+    fn axis_states(&self, axis: usize) -> AxisStates;
 
     /// The valve-controlled cylinder of axis `axis` (0-based, `< A`).
     fn actuator(&self, axis: usize) -> &Actuator;

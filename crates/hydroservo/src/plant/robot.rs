@@ -23,7 +23,7 @@ use crate::math::{StateVec, Vec2};
 use crate::plant::actuator::Actuator;
 use crate::plant::arm::{ArmParams, ArmTrig};
 use crate::plant::mount::{Mount, MountParams, MountPose};
-use crate::plant::{AxisLoad, Plant};
+use crate::plant::{AxisLoad, AxisStates, Plant};
 use crate::signals::CylinderSignals;
 
 /// Number of states of [`Robot`].
@@ -221,6 +221,16 @@ impl Plant<ROBOT_STATES, 2> for Robot {
 
     fn actuator(&self, axis: usize) -> &Actuator {
         &self.joints[axis].actuator
+    }
+
+    fn axis_states(&self, axis: usize) -> AxisStates {
+        AxisStates {
+            position: axis,
+            rate: 2 + axis,
+            pressure_a: 4 + 2 * axis,
+            pressure_b: 5 + 2 * axis,
+            spool: 8 + 2 * axis,
+        }
     }
 
     fn axis_loads(&self, t: f64, positions: &[f64; 2]) -> [AxisLoad; 2] {

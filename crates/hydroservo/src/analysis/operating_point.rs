@@ -1,0 +1,108 @@
+//! The operating point of a plant at rest: piston positions given, rates
+//! zero, the chamber pressures in static balance ([`Plant::rest_state`]:
+//! the force balance and model.md section 9's pressure level), and each
+//! valve at the command that holds its piston's force:
+//!
+//! ```text
+//! d/dt (A_A p_A - A_B p_B) = 0   at v = 0
+//! ```
+//!
+//! With leakage the valve must feed `C_L p_L` into the high-pressure side,
+//! so the holding command is small but not zero. The force rate is linear
+//! in `u` on each branch of the valve, so it is solved on the branch that
+//! opposes the leakage. A critically centred valve does not fix the mean
+//! chamber pressure at null (any level holds), which is why the level comes
+//! from the static balance rather than from `p_A' = p_B' = 0`; for a
+//! single-rod cylinder the holding command leaves the mean pressure a slow
+//! drift of order `(1 - alpha) C_L p_L`, which the analysis neglects.
+
+use crate::error::SimError;
+use crate::math::StateVec;
+use crate::plant::Plant;
+
+/// A plant's state at rest and the commands that hold it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint<const N: usize, const A: usize> {
+    /// Piston positions [m].
+    pub positions: [f64; A],
+    /// The state at rest.
+    pub state: StateVec<N>,
+    /// The valve commands that hold it [-].
+    pub commands: [f64; A],
+}
+
+/// Command step used to read the valve's gain on each branch [-].
+const BRANCH_STEP: f64 = 1e-3;
+
+/// The operating point at `positions` [m]. Fails when the supply cannot
+/// hold the load there, naming the axis and the load.
+pub fn operating_point<P: Plant<N, A>, const N: usize, const A: usize>(
+    plant: &P,
+    positions: &[f64; A],
+) -> Result<OperatingPoint<N, A>, SimError> {
+    for (i, &x) in positions.iter().enumerate() {
+        let stroke = plant.actuator(i).cylinder.stroke;
+        crate::error::require_in(&format!("hss{} operating position", i + 1), x, 0.0, stroke, "m (the stroke)")?;
+    }
+    let mut state = plant.rest_state(0.0, positions)?;
+    let mut commands = [0.0; A];
+    for i in 0..A {
+        let s = plant.axis_states(i);
+        let c = plant.actuator(i).cylinder;
+        let force_rate = |u: f64| {
+            let mut cmd = commands;
+            cmd[i] = u;
+            let mut x = state;
+            if plant.actuator(i).valve.params.spool.is_some() {
+                x[s.spool] = u;
+            }
+            let dx = plant.derivatives(0.0, &x, &cmd);
+            c.area_a * dx[s.pressure_a] - c.area_b * dx[s.pressure_b]
+        };
+        let g0 = force_rate(0.0);
+        let slope = if g0 <= 0.0 {
+            (force_rate(BRANCH_STEP) - g0) / BRANCH_STEP
+        } else {
+            (g0 - force_rate(-BRANCH_STEP)) / BRANCH_STEP
+        };
+        let u = if g0 == 0.0 { 0.0 } else { -g0 / slope };
+        if !(u.is_finite() && u.abs() <= 1.0) {
+            return Err(SimError::invalid(
+                format!("hss{} holding command at x = {} m", i + 1, positions[i]),
+                u,
+                "in [-1, 1]: the valve cannot make up the leakage there",
+            ));
+        }
+        commands[i] = u;
+        if plant.actuator(i).valve.params.spool.is_some() {
+            state[s.spool] = u;
+        }
+    }
+    Ok(OperatingPoint { positions: *positions, state, commands })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference;
+
+    #[test]
+    fn the_holding_command_cancels_the_leakage() {
+        let robot = reference::robot();
+        let op = operating_point(&robot, &[0.125, 0.06]).unwrap();
+        let dx = robot.derivatives(0.0, &op.state, &op.commands);
+        for i in 0..2 {
+            let c = robot.joints[i].actuator.cylinder;
+            let s = robot.axis_states(i);
+            // Without the command the force would drift at C_L p_L * beta A (1/V_A + 1/V_B).
+            let p_l = op.state[s.pressure_a] - op.state[s.pressure_b];
+            let (v_a, v_b) = c.volumes(op.positions[i]);
+            let drift = c.bulk_modulus * c.area_a * c.leakage * p_l * (1.0 / v_a + 1.0 / v_b);
+            let rate = c.area_a * (dx[s.pressure_a] - dx[s.pressure_b]);
+            assert!(rate.abs() < 1e-9 * drift.abs(), "hss{}: {rate} N/s left of {drift} N/s", i + 1);
+            assert!(op.commands[i] > 0.0 && op.commands[i] < 1e-3, "u = {}", op.commands[i]);
+            assert!(dx[s.rate].abs() < 1e-9);
+        }
+        assert!(operating_point(&robot, &[0.3, 0.06]).is_err());
+    }
+}

@@ -1,0 +1,143 @@
+//! The linearised drive against what it must equal: the analytic axis
+//! model, the textbook hydraulic frequency, the two-mass modes of the arm,
+//! the continuous-time gain margin, and the nonlinear plant itself.
+
+use nalgebra::{Matrix2, Vector2};
+
+use hydroservo::analysis::linear_model::{OUTPUTS_PER_AXIS, linearise};
+use hydroservo::analysis::loop_response::{LoopLaw, SampledAxis};
+use hydroservo::analysis::operating_point::operating_point;
+use hydroservo::analysis::sine_dwell::{DwellSettings, velocity_response};
+use hydroservo::control::AxisModel;
+use hydroservo::control::linearised::LinearisedAxis;
+use hydroservo::plant::Plant;
+use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::arm::ArmTrig;
+use hydroservo::reference;
+
+fn actuator() -> ActuatorOnMass {
+    ActuatorOnMass::new(reference::actuator(0), 680.0, 1500.0)
+}
+
+/// The central-difference Jacobian of the single actuator's right-hand side
+/// in `(v, p_A, p_B)` is the analytic matrix of `LinearisedAxis`. Without
+/// load the holding command is 0 and so is the valve's flow-pressure
+/// coefficient, which the analytic model neglects (under load it is
+/// `u* K_v / (2 sqrt(dp))`, 7 % of the leakage's here).
+#[test]
+fn the_jacobian_is_the_analytic_axis_model() {
+    let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    for x in [0.05, 0.125, 0.2] {
+        let op = operating_point(&p, &[x]).unwrap();
+        let model = linearise(&p, &op);
+        let lin = LinearisedAxis::at(&AxisModel::nominal(&p.actuator, p.axis_loads(0.0, &[x])[0]), x);
+        // Both in the same coordinates: (x, v, p_A / s, p_B / s) against the
+        // model's states scaled by their typical magnitudes.
+        let (a4, _) = lin.state_space();
+        // Both in SI: the analytic model's pressures are in units of sc, the
+        // linearisation's states in units of their typical magnitudes.
+        let sc = a4[(1, 2)] * p.mass / p.actuator.cylinder.area_a;
+        let d = |k: usize| if k >= 2 { sc } else { 1.0 };
+        let s = &model.scales;
+        for r in 0..4 {
+            for c in 0..4 {
+                let analytic = a4[(r, c)] * d(r) / d(c);
+                let numeric = model.a[(r, c)] * s[r] / s[c];
+                let tol = 1e-6 * analytic.abs() + 1e-9;
+                assert!((numeric - analytic).abs() <= tol, "x = {x}: A[{r},{c}] {numeric} vs {analytic}");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_single_actuator_mode_is_the_textbook_frequency() {
+    let p = actuator();
+    for x in [0.03, 0.125, 0.22] {
+        let op = operating_point(&p, &[x]).unwrap();
+        let modes = linearise(&p, &op).modes();
+        assert_eq!(modes.len(), 1);
+        let c = &p.actuator.cylinder;
+        let (v_a, v_b) = c.volumes(x);
+        let formula = (c.bulk_modulus * c.area_a.powi(2) * (1.0 / v_a + 1.0 / v_b) / p.mass).sqrt();
+        let w = modes[0].natural_frequency;
+        assert!((w - formula).abs() < 5e-3 * formula, "x = {x}: {w} vs {formula} rad/s");
+        assert!(modes[0].damping > 0.0 && modes[0].damping < 0.05);
+    }
+}
+
+/// The robot's coupled modes: with the hydraulics as joint springs
+/// `K = diag(r_i^2 k_h,i)` on the arm's mass matrix, the undamped modes are
+/// `sqrt(eig(M^-1 K))`; the linearisation's agree within 1 %.
+#[test]
+fn the_robots_coupled_modes_are_the_two_mass_modes() {
+    let robot = reference::robot();
+    let x = [0.125, 0.06];
+    let op = operating_point(&robot, &x).unwrap();
+    let modes = linearise(&robot, &op).modes();
+    assert_eq!(modes.len(), 2);
+    let poses = [0, 1].map(|i| robot.joints[i].mount.pose_from_piston(x[i]));
+    let trig = ArmTrig { c1: poses[0].cos_q, s1: poses[0].sin_q, c2: poses[1].cos_q, s2: poses[1].sin_q };
+    let m = robot.arm.mass_matrix(&trig, robot.payload.mass(0.0));
+    let k = Matrix2::from_diagonal(&Vector2::from_fn(|i, _| {
+        poses[i].moment_arm.powi(2) * robot.joints[i].actuator.cylinder.hydraulic_stiffness(x[i])
+    }));
+    let mut expected: Vec<f64> =
+        (m.try_inverse().unwrap() * k).complex_eigenvalues().iter().map(|l| l.re.sqrt()).collect();
+    expected.sort_by(f64::total_cmp);
+    for (mode, w) in modes.iter().zip(&expected) {
+        assert!((mode.natural_frequency - w).abs() < 0.01 * w, "{} vs {w} rad/s", mode.natural_frequency);
+    }
+    // The coupling splits them far from the per-axis values (other axis locked).
+    let loads = robot.axis_loads(0.0, &x);
+    let locked = LinearisedAxis::at(&AxisModel::nominal(&robot.joints[0].actuator, loads[0]), x[0]).natural_frequency();
+    assert!(modes[0].natural_frequency < 0.9 * locked);
+}
+
+/// At a high sample rate the hold's lag vanishes and the discrete margin is
+/// the continuous one the baseline was designed for; at 1 kHz the half
+/// sample's lag moves the phase crossover a little below the sharp
+/// resonance, where the loop gain is a little lower (the margin rises by
+/// about 0.5 %).
+#[test]
+fn the_sampled_margin_tends_to_the_continuous_design() {
+    let model = AxisModel::nominal_models(&reference::robot())[0];
+    let lin = LinearisedAxis::at(&model, 0.125);
+    let k_p = lin.gain_for_margin(2.0);
+    let law = LoopLaw::Proportional(k_p);
+    let fast = SampledAxis::new(&lin, 1e6).margins(&law, 0.1);
+    assert!((fast.gain_margin - 2.0).abs() < 1e-4, "{}", fast.gain_margin);
+    let slow = SampledAxis::new(&lin, 1e3).margins(&law, 0.1);
+    assert!(slow.gain_margin > 2.001 && slow.gain_margin < 2.02, "{}", slow.gain_margin);
+    assert!(slow.phase_crossover.unwrap() < fast.phase_crossover.unwrap());
+    // The integrator loop: crossover at K_p K_q / A_p with 90 deg of phase.
+    let w_gc = k_p * lin.flow_gain_a / lin.area_a;
+    assert!((fast.gain_crossover.unwrap() - w_gc).abs() < 1e-3 * w_gc);
+    assert!((fast.phase_margin_deg.unwrap() - 90.0).abs() < 0.5);
+    // The closed loop follows a unit step without overshoot, at that rate.
+    let step = SampledAxis::new(&lin, 1e3).step_response(&law, 3000);
+    let at_tau = step.iter().find(|(t, _)| *t >= 1.0 / w_gc).unwrap().1;
+    assert!((at_tau - (1.0 - (-1.0f64).exp())).abs() < 0.02, "{at_tau}");
+    assert!(step.iter().all(|(_, x)| *x < 1.0 + 1e-6));
+}
+
+/// The nonlinear robot, driven by a small valve sine about its holding
+/// command, moves as the linearisation says: within 1 dB and 5 degrees at
+/// eight frequencies below the first mode, on both axes.
+#[test]
+fn a_sine_dwell_on_the_nonlinear_robot_agrees_with_the_linearisation() {
+    let robot = reference::robot();
+    let op = operating_point(&robot, &[0.125, 0.06]).unwrap();
+    let model = linearise(&robot, &op);
+    let first = model.modes()[0].natural_frequency;
+    for axis in 0..2 {
+        for k in 0..8 {
+            let w = first / 20.0 * 10f64.powf(k as f64 / 7.0);
+            let sim = velocity_response(&robot, &op, axis, w, &DwellSettings::default()).unwrap();
+            let lin = model.response(OUTPUTS_PER_AXIS * axis + 1, axis, w);
+            let db = 20.0 * (sim.norm() / lin.norm()).log10();
+            let deg = (sim / lin).arg().to_degrees();
+            assert!(db.abs() < 1.0 && deg.abs() < 5.0, "axis {axis} at {w:.1} rad/s: {db:.3} dB, {deg:.2} deg");
+        }
+    }
+}
