@@ -109,7 +109,11 @@ impl Staged {
         let tmp = dir.join(format!(".{name}.partial-{}", std::process::id()));
         let mut f = fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
         f.write_all(bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.sync_all().ok();
+        // No fsync: the rename alone keeps an interrupted run from leaving a
+        // truncated file under the final name. fsync would add durability
+        // across a power loss, for outputs a rerun reproduces bit for bit, at
+        // about 1 ms per file: a third of a short `run`'s time outside the
+        // simulation.
         self.files.push((tmp, path.to_path_buf()));
         Ok(())
     }

@@ -228,16 +228,7 @@ impl Figure {
             draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
             root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
         }
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, w, h);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            enc.set_compression(png::Compression::High);
-            let mut writer = enc.write_header().context("PNG header")?;
-            writer.write_image_data(&rgb).context("PNG data")?;
-        }
-        Ok(out)
+        encode_png(&rgb, w, h)
     }
 
     /// The figure as an SVG document (desktop layout; it scales with its box).
@@ -254,6 +245,20 @@ impl Figure {
         }
         Ok(text)
     }
+}
+
+/// PNG bytes of an RGB image. Balanced compression: the best level took
+/// three quarters of `reproduce`'s time for a few per cent smaller files.
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Balanced);
+    let mut writer = enc.write_header().context("PNG header")?;
+    writer.write_image_data(rgb).context("PNG data")?;
+    writer.finish().context("PNG end")?;
+    Ok(out)
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {

@@ -120,7 +120,7 @@ pub fn robot_svg(r: &Robot) -> String {
         let m = r.joints[i].mount.params;
         line(&mut svg, &v, base, *inner, r##"stroke="#555" stroke-width="2""##);
         text(&mut svg, &v, *inner, -8.0, 22.0, &format!("a{} = {} m", i + 1, m.a));
-        text(&mut svg, &v, *outer, -30.0, -12.0, &format!("b{} = {} m", i + 1, m.b));
+        text(&mut svg, &v, *outer, 8.0, 24.0, &format!("b{} = {} m", i + 1, m.b));
     }
     line(&mut svg, &v, p.base, p.elbow, r##"stroke="#000" stroke-width="9" stroke-linecap="round""##);
     line(&mut svg, &v, p.elbow, p.tcp, r##"stroke="#000" stroke-width="7" stroke-linecap="round""##);
@@ -152,28 +152,28 @@ pub fn robot_svg(r: &Robot) -> String {
 pub fn aflsc_block_svg() -> String {
     // (x, y, w, h, lines of text)
     let boxes: [(f64, f64, f64, f64, &[&str]); 7] = [
-        (10.0, 40.0, 150.0, 70.0, &["reference", "x_d, ẋ_d, ẍ_d"]),
-        (210.0, 40.0, 190.0, 70.0, &["ν = â₁(ẍ_d − k_v ė − k_p e)", "+ â₂ ẋ_p + â₃  (Eq. 28)"]),
+        (10.0, 40.0, 140.0, 70.0, &["reference", "x_d, ẋ_d, ẍ_d"]),
+        (230.0, 40.0, 230.0, 70.0, &["ν = â₁(ẍ_d − k_v ė − k_p e)", "+ â₂ ẋ_p + â₃  (Eq. 28)"]),
         (
-            450.0,
+            540.0,
             40.0,
-            230.0,
+            250.0,
             70.0,
             &["u = √2 A_p (ν − λ p_L) /", "(K_v √(p_S − p_T − sign(u) p_L))", "(Eq. 33), |u| ≤ 1"],
         ),
-        (730.0, 40.0, 170.0, 70.0, &["servo valve,", "cylinder, arm"]),
-        (730.0, 190.0, 170.0, 80.0, &["sensors: noise,", "quantisation, filters,", "ẋ from differentiation"]),
+        (870.0, 40.0, 170.0, 70.0, &["servo valve,", "cylinder, arm"]),
+        (870.0, 190.0, 170.0, 80.0, &["sensors: noise,", "quantisation, filters,", "ẋ from differentiation"]),
         (
-            210.0,
+            230.0,
             190.0,
-            190.0,
+            230.0,
             80.0,
             &["adaptation (Eq. 32)", "â = â(0) − γ∫e w dt − α e w", "w = [ẍ_d − k_v ė − k_p e, ẋ_p, 1]"],
         ),
-        (450.0, 190.0, 230.0, 80.0, &["e = x_p − x_d, ė", "(measured)"]),
+        (540.0, 190.0, 250.0, 80.0, &["e = x_p − x_d, ė", "from the measured signals"]),
     ];
     let mut svg = String::from(
-        r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 910 300" width="910" height="300" font-family="sans-serif" font-size="13" role="img" aria-label="Block diagram of the AFLSC loop">
+        r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 1050 290" width="1050" height="290" font-family="sans-serif" font-size="13" role="img" aria-label="Block diagram of the AFLSC loop">
 <defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" markerHeight="7" orient="auto-start-reverse"><path d="M0 0 L10 5 L0 10 z"/></marker></defs>
 <rect width="100%" height="100%" fill="#fff"/>
 "##,
@@ -194,30 +194,23 @@ pub fn aflsc_block_svg() -> String {
             );
         }
     }
-    let arrows: [(&str, &str); 8] = [
-        ("M160 75 H210", ""),
-        ("M400 75 H450", "ν"),
-        ("M680 75 H730", "u"),
-        ("M815 110 V190", "x_p, p_A, p_B"),
-        ("M730 230 H680", "x_meas, p_meas"),
-        ("M450 230 H400", "e, ė"),
-        ("M305 190 V110", "â"),
-        ("M565 190 V110", "p_L, ẋ_p"),
+    // (path, label, label position): labels sit beside their arrows, clear of the boxes.
+    let arrows: [(&str, &str, (f64, f64)); 8] = [
+        ("M150 75 H230", "", (0.0, 0.0)),
+        ("M460 75 H540", "ν", (496.0, 68.0)),
+        ("M790 75 H870", "u", (826.0, 68.0)),
+        ("M955 110 V190", "x_p, p_A, p_B", (962.0, 155.0)),
+        ("M870 230 H790", "measured", (801.0, 222.0)),
+        ("M540 230 H460", "e, ė", (486.0, 222.0)),
+        ("M345 190 V110", "â", (352.0, 155.0)),
+        ("M665 190 V110", "p_L, ẋ_p", (672.0, 155.0)),
     ];
-    for (d, label) in arrows {
+    for (d, label, (x, y)) in arrows {
         let _ =
             writeln!(svg, r##"<path d="{d}" stroke="#000" stroke-width="1.6" fill="none" marker-end="url(#arrow)"/>"##);
         if !label.is_empty() {
-            let nums: Vec<f64> = d
-                .split(|c: char| !c.is_ascii_digit())
-                .filter(|s| !s.is_empty())
-                .filter_map(|s| s.parse().ok())
-                .collect();
-            let (x, y) = (nums[0], nums[1]);
-            let vertical = d.contains('V');
-            let (tx, ty) = if vertical { (x + 6.0, y + 45.0) } else { (x - 40.0 + 20.0, y - 6.0) };
             let _ =
-                writeln!(svg, r#"<text x="{tx}" y="{ty}" font-size="12">{}</text>"#, crate::report::format::esc(label));
+                writeln!(svg, r#"<text x="{x}" y="{y}" font-size="12">{}</text>"#, crate::report::format::esc(label));
         }
     }
     svg.push_str("</svg>\n");
