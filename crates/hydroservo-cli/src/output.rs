@@ -61,7 +61,9 @@ const ROWS_PER_THREAD: usize = 1500;
 
 fn csv_rows(columns: &[&[f64]], start: usize, end: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity((end - start) * columns.len() * 20);
-    let mut buf = ryu::Buffer::new();
+    // zmij prints the same shortest round-trip digits as ryu, in the same
+    // form (the test below checks), about twice as fast.
+    let mut buf = zmij::Buffer::new();
     for r in start..end {
         for (k, c) in columns.iter().enumerate() {
             if k > 0 {
@@ -174,6 +176,12 @@ mod tests {
             t.push(Quantity::Time, None, (0..rows).map(|k| k as f64 * 1e-3).collect());
             let odd = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 1e-300, 123456789.125];
             t.push(Quantity::Error, Some(0), (0..rows).map(|k| odd[k % odd.len()] * (k as f64 + 0.5)).collect());
+            // Magnitudes from 1e-12 to 1e12, where the two printers' exponent forms could differ.
+            t.push(
+                Quantity::Position,
+                Some(0),
+                (0..rows).map(|k| (k as f64 * 0.37).sin() * 10f64.powi(k as i32 % 25 - 12)).collect(),
+            );
             let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
             w.write_record(t.columns.iter().map(|c| c.name.as_str())).unwrap();
             let mut buf = ryu::Buffer::new();
