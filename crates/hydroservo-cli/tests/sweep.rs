@@ -216,3 +216,15 @@ fn bad_sweep_files_exit_2_naming_the_key() {
         assert!(stderr(&o).contains(expected), "{vary}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn the_built_in_sweep_checks_out() {
+    use hydroservo_cli::sweep::plan;
+    let (text, origin, name, dir) = plan::load_text(None, Some("fig7-robustness")).unwrap();
+    let p = plan::prepare(&text, &origin, &name, &dir).unwrap();
+    assert_eq!((p.spec.total(), p.spec.vary.len(), p.base_name.as_str()), (200, 5, "fig7-aflsc-lab"));
+    assert_eq!(p.spec.limits[0].metrics, ["hss1/last period/max_abs_mm", "hss2/last period/max_abs_mm"]);
+    let o = common::hydroservo(&["sweep", "--preset", "no-such-sweep"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("fig7-robustness"), "{}", stderr(&o));
+}

@@ -6,15 +6,17 @@
 
 use plotters::style::RGBColor;
 
-use crate::plot::{COLORS, Figure, Line, Panel};
+use crate::plot::{COLORS, Dash, Figure, Line, Panel, Span};
 
 use super::plan::{Metric, Stat};
 use super::results::{Meta, percentile};
 use super::sample::{Row, Status};
-use super::spec::Vary;
+use super::spec::{Limit, Vary};
 
 /// Bins of a continuous key in a sensitivity figure.
 const BINS: usize = 10;
+/// Steps of a CDF at most.
+const CDF_STEPS: usize = 4096;
 
 /// A figure and where it goes: `figures/{stem}.png` and `.svg`.
 #[derive(Debug, Clone)]
@@ -53,34 +55,52 @@ fn finite_sorted(values: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
+/// The empirical CDF as steps; past `CDF_STEPS` samples, the steps at
+/// evenly spaced ranks (finer than a pixel in both directions).
 fn cdf_line(label: String, sorted: &[f64], color: RGBColor) -> Line {
-    let n = sorted.len() as f64;
-    let (mut x, mut y) = (Vec::with_capacity(2 * sorted.len()), Vec::with_capacity(2 * sorted.len()));
-    for (k, v) in sorted.iter().enumerate() {
-        x.extend([*v, *v]);
-        y.extend([k as f64 / n, (k + 1) as f64 / n]);
+    let n = sorted.len();
+    let steps = n.min(CDF_STEPS);
+    let (mut x, mut y) = (Vec::with_capacity(2 * steps), Vec::with_capacity(2 * steps));
+    for j in 0..steps {
+        // Ranks 0..n-1, first and last included.
+        let k = if steps > 1 { j * (n - 1) / (steps - 1) } else { 0 };
+        x.extend([sorted[k], sorted[k]]);
+        y.extend([k as f64 / n as f64, (k + 1) as f64 / n as f64]);
     }
     line(label, x, y, color)
 }
 
 /// A solid line two pixels wide.
 fn line(label: String, x: Vec<f64>, y: Vec<f64>, color: RGBColor) -> Line {
-    Line { label, x, y, color, width: 2 }
+    Line::new(label, x, y, color, 2)
 }
 
-fn cdf(meta: &Meta, rows: &[Row], window: &str, stat: Stat) -> Option<SweepFigure> {
+/// The shaded range a limit allows.
+fn limit_span(l: &Limit) -> Span {
+    Span { start: 0.0_f64.min(l.max), end: l.max, label: format!("{}: <= {}", l.name, l.max) }
+}
+
+/// The CDF panel of metric columns `cols`, the limits on them shaded.
+fn cdf_panel(meta: &Meta, rows: &[Row], cols: &[(usize, &Metric)]) -> Panel {
     let mut panel = Panel { y_label: "fraction of samples that ran".into(), ..Default::default() };
-    for (a, (k, m)) in columns(meta, window, stat).enumerate() {
-        let sorted = finite_sorted(rows.iter().filter(|r| r.status == Status::Ok).map(|r| r.metrics[k]));
+    for (a, (k, m)) in cols.iter().enumerate() {
+        let sorted = finite_sorted(rows.iter().filter(|r| r.status == Status::Ok).map(|r| r.metrics[*k]));
         if !sorted.is_empty() {
-            panel.lines.push(cdf_line(format!("{} (n = {})", m.axis, sorted.len()), &sorted, COLORS[a % COLORS.len()]));
+            let label = format!("{} (n = {})", m.axis, sorted.len());
+            panel.lines.push(cdf_line(label, &sorted, COLORS[a % COLORS.len()]));
         }
         for l in meta.limits.iter().filter(|l| l.metrics.contains(&m.name())) {
-            if !panel.marks.iter().any(|(x, _)| *x == l.max) {
-                panel.marks.push((l.max, format!("{}: {}", l.name, l.max)));
+            if !panel.spans.iter().any(|s| s.end == l.max) {
+                panel.spans.push(limit_span(l));
             }
         }
     }
+    panel
+}
+
+fn cdf(meta: &Meta, rows: &[Row], window: &str, stat: Stat) -> Option<SweepFigure> {
+    let cols: Vec<(usize, &Metric)> = columns(meta, window, stat).collect();
+    let panel = cdf_panel(meta, rows, &cols);
     if panel.lines.is_empty() {
         return None;
     }
@@ -90,6 +110,30 @@ fn cdf(meta: &Meta, rows: &[Row], window: &str, stat: Stat) -> Option<SweepFigur
         figure: Figure {
             title: format!("{}: {} over \"{window}\"", meta.name, stat.label()),
             x_label: stat.label().into(),
+            panels: vec![panel],
+        },
+    })
+}
+
+/// A limit's metrics near its bound: their CDFs on `[0, 2 max]`.
+fn limit_figure(meta: &Meta, rows: &[Row], l: &Limit) -> Option<SweepFigure> {
+    let cols: Vec<(usize, &Metric)> =
+        meta.metrics.iter().enumerate().filter(|(_, m)| l.metrics.contains(&m.name())).collect();
+    let mut panel = cdf_panel(meta, rows, &cols);
+    if panel.lines.is_empty() || l.max <= 0.0 {
+        return None;
+    }
+    for (line, (_, m)) in panel.lines.iter_mut().zip(&cols) {
+        line.label = format!("{}/{}", m.axis, m.window);
+    }
+    panel.x_range = Some((0.0, 2.0 * l.max));
+    let unit = cols.first().map_or("", |(_, m)| m.stat.label());
+    Some(SweepFigure {
+        stem: format!("limit-{}", slug(&l.name)),
+        caption: format!("{}: the CDF of each metric it bounds near its bound {}", l.name, l.max),
+        figure: Figure {
+            title: format!("{}: {}, bound {} and the CDF of each metric it bounds", meta.name, l.name, l.max),
+            x_label: unit.into(),
             panels: vec![panel],
         },
     })
@@ -125,7 +169,7 @@ fn sensitivity(meta: &Meta, rows: &[Row], j: usize, window: &str) -> Option<Swee
     for stat in [Stat::RmsMm, Stat::MaxAbsMm] {
         let mut panel = Panel { y_label: stat.label().into(), ..Default::default() };
         for (a, (k, m)) in columns(meta, window, stat).enumerate() {
-            for (q, name, c) in [(0.5, "median", 2 * a), (0.95, "p95", 2 * a + 1)] {
+            for (q, name, dash) in [(0.5, "median", Dash::Solid), (0.95, "p95", Dash::Dashed)] {
                 let (mut x, mut y) = (Vec::new(), Vec::new());
                 for (bx, rs) in &bins {
                     let v = finite_sorted(rs.iter().filter(|r| r.status == Status::Ok).map(|r| r.metrics[k]));
@@ -134,7 +178,8 @@ fn sensitivity(meta: &Meta, rows: &[Row], j: usize, window: &str) -> Option<Swee
                         y.push(percentile(&v, q));
                     }
                 }
-                panel.lines.push(line(format!("{} {name}", m.axis), x, y, COLORS[c % COLORS.len()]));
+                panel.dashes.push(dash);
+                panel.lines.push(line(format!("{} {name}", m.axis), x, y, COLORS[a % COLORS.len()]));
             }
         }
         panels.push(panel);
@@ -145,9 +190,11 @@ fn sensitivity(meta: &Meta, rows: &[Row], j: usize, window: &str) -> Option<Swee
         bins.iter()
             .map(|(_, rs)| 100.0 * rs.iter().filter(|r| r.status.failed()).count() as f64 / rs.len() as f64)
             .collect(),
-        COLORS[3],
+        COLORS[6],
     );
-    panels.push(Panel { y_label: "failed samples [%]".into(), lines: vec![failed], ..Default::default() });
+    if rows.iter().any(|r| r.status.failed()) {
+        panels.push(Panel { y_label: "failed samples [%]".into(), lines: vec![failed], ..Default::default() });
+    }
     Some(SweepFigure {
         stem: format!("sens-{}-{}", slug(&vary.key), slug(window)),
         caption: format!(
@@ -162,10 +209,10 @@ fn sensitivity(meta: &Meta, rows: &[Row], j: usize, window: &str) -> Option<Swee
     })
 }
 
-/// Every figure of a sweep, CDFs first.
+/// Every figure of a sweep: the limits, the CDFs, the sensitivities.
 pub fn figures(meta: &Meta, rows: &[Row]) -> Vec<SweepFigure> {
     let windows = windows(meta);
-    let mut out = Vec::new();
+    let mut out: Vec<SweepFigure> = meta.limits.iter().filter_map(|l| limit_figure(meta, rows, l)).collect();
     for w in &windows {
         for stat in [Stat::RmsMm, Stat::MaxAbsMm] {
             out.extend(cdf(meta, rows, w, stat));
@@ -195,5 +242,9 @@ mod tests {
         assert_eq!(l.x, vec![1.0, 1.0, 2.0, 2.0, 4.0, 4.0]);
         assert_eq!(l.y.first(), Some(&0.0));
         assert_eq!(l.y.last(), Some(&1.0));
+        let many: Vec<f64> = (0..100_000).map(f64::from).collect();
+        let l = cdf_line("b".into(), &many, COLORS[0]);
+        assert_eq!(l.x.len(), 2 * CDF_STEPS);
+        assert_eq!((l.x[0], l.x[l.x.len() - 1], l.y[l.y.len() - 1]), (0.0, 99_999.0, 1.0));
     }
 }

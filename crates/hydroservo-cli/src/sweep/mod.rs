@@ -30,7 +30,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use anyhow::anyhow;
+use std::fs::{self, File};
+use std::io::BufWriter;
+
+use anyhow::{Context, anyhow};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
@@ -55,6 +58,10 @@ pub struct Options {
     /// No progress bar, no summary.
     pub quiet: bool,
 }
+
+/// Samples collected at a time: large enough that the threads rarely wait
+/// for the slowest sample of a block.
+const ROWS_PER_BLOCK: u64 = 4096;
 
 /// Runs samples `[first, end)` of `plan` on `jobs` threads, in sample order.
 pub fn run_samples(
@@ -82,22 +89,30 @@ pub fn run_samples(
     bar.set_prefix("sweep");
     bar.set_message("0 failed");
     let failed = AtomicU64::new(0);
-    let rows: anyhow::Result<Vec<Row>> = pool.install(|| {
-        (first..end)
-            .into_par_iter()
-            .map(|i| {
-                let row = run_sample(plan, i, keep, out)?;
-                if row.status.failed() {
-                    let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
-                    bar.set_message(format!("{n} failed"));
-                }
-                bar.inc(1);
-                Ok(row)
-            })
-            .collect()
-    });
+    let mut rows = Vec::with_capacity((end - first) as usize);
+    // In blocks, so that collecting never holds a second copy of all rows.
+    let mut block = first;
+    while block < end {
+        let block_end = end.min(block + ROWS_PER_BLOCK);
+        let part: anyhow::Result<Vec<Row>> = pool.install(|| {
+            (block..block_end)
+                .into_par_iter()
+                .map(|i| {
+                    let row = run_sample(plan, i, keep, out)?;
+                    if row.status.failed() {
+                        let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
+                        bar.set_message(format!("{n} failed"));
+                    }
+                    bar.inc(1);
+                    Ok(row)
+                })
+                .collect()
+        });
+        rows.extend(part.map_err(Failure::Run)?);
+        block = block_end;
+    }
     bar.finish_and_clear();
-    rows.map_err(Failure::Run)
+    Ok(rows)
 }
 
 /// Writes a sweep directory: `sweep.json`, `samples.csv`, `summary.json`,
@@ -119,10 +134,22 @@ pub fn write_outputs(out: &Path, meta: &Meta, rows: &[Row]) -> anyhow::Result<Su
         staged.write(&out.join("sweep.html"), report::render(meta, &summary, rows, &figs).as_bytes())?;
     }
     staged.write(&out.join("sweep.json"), meta.json()?.as_bytes())?;
-    staged.write(&out.join("samples.csv"), &results::csv_bytes(meta, rows)?)?;
     staged.write(&out.join("summary.json"), summary.json()?.as_bytes())?;
-    staged.commit()?;
-    Ok(summary)
+    // Streamed to its temporary name rather than built in memory: at
+    // 100,000 samples it is the largest thing a sweep holds.
+    let csv = out.join("samples.csv");
+    let tmp = out.join(format!(".samples.csv.partial-{}", std::process::id()));
+    let written = File::create(&tmp)
+        .with_context(|| format!("cannot create {}", tmp.display()))
+        .and_then(|f| results::write_csv(meta, rows, BufWriter::new(f)))
+        .and_then(|()| staged.commit())
+        .and_then(|()| {
+            fs::rename(&tmp, &csv).with_context(|| format!("cannot move {} to {}", tmp.display(), csv.display()))
+        });
+    if written.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    written.map(|()| summary)
 }
 
 /// `hydroservo sweep`.

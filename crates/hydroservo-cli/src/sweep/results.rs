@@ -120,9 +120,9 @@ pub fn header(meta: &Meta) -> Vec<String> {
     h
 }
 
-/// `samples.csv`.
-pub fn csv_bytes(meta: &Meta, rows: &[Row]) -> Result<Vec<u8>> {
-    let mut w = csv::WriterBuilder::new().from_writer(Vec::with_capacity(rows.len() * 256 + 256));
+/// Writes `samples.csv` to `out`, row by row.
+pub fn write_csv<W: std::io::Write>(meta: &Meta, rows: &[Row], out: W) -> Result<()> {
+    let mut w = csv::WriterBuilder::new().from_writer(out);
     w.write_record(header(meta))?;
     let mut buf = ryu::Buffer::new();
     for r in rows {
@@ -134,7 +134,7 @@ pub fn csv_bytes(meta: &Meta, rows: &[Row]) -> Result<Vec<u8>> {
         w.write_field(r.status.detail())?;
         w.write_record(None::<&[u8]>)?;
     }
-    w.into_inner().map_err(|e| anyhow!("writing samples.csv: {}", e.error()))
+    w.flush().context("writing samples.csv")
 }
 
 /// Reads `samples.csv` back; its header must be the one `meta` gives.
