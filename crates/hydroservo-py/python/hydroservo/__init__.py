@@ -1,0 +1,50 @@
+"""hydroservo from Python: run electro-hydraulic servo scenarios, sweeps and
+the reproduction of "Feedback linearisation applied on a hydraulic servo
+system", and get numpy arrays and dicts instead of files.
+
+>>> import hydroservo
+>>> r = hydroservo.run(preset="fig7-aflsc-lab")
+>>> r.trajectory["e1"]          # the tracking error of HSS 1 [m], float64
+>>> r.metrics["windows"][0]     # as in metrics.json
+
+The functions mirror the command line: ``run`` (``hydroservo run``),
+``presets`` (``list``), ``show``, ``reproduce`` and ``sweep``.
+"""
+
+# numpy first: the arrays need it, and importing it here keeps its one-off
+# cost out of the first run.
+import numpy as _numpy  # noqa: F401
+
+from ._errors import (
+    ClaimsFailed,
+    HydroservoError,
+    InternalError,
+    ScenarioError,
+    SimulationDiverged,
+)
+from ._hydroservo import (
+    RunResult,
+    SweepResult,
+    __version__,
+    presets,
+    reproduce,
+    run,
+    show,
+    sweep,
+)
+
+__all__ = [
+    "ClaimsFailed",
+    "HydroservoError",
+    "InternalError",
+    "RunResult",
+    "ScenarioError",
+    "SimulationDiverged",
+    "SweepResult",
+    "__version__",
+    "presets",
+    "reproduce",
+    "run",
+    "show",
+    "sweep",
+]

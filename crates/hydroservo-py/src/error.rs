@@ -1,0 +1,117 @@
+//! What can go wrong, as a value that crosses the released GIL, and its
+//! Python exception (the classes of `hydroservo._errors`).
+
+use std::any::Any;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
+
+use hydroservo::error::SimError;
+use hydroservo_cli::failure::Failure;
+use hydroservo_cli::scenario::InputError;
+
+/// A failed call, before it becomes a Python exception.
+#[derive(Debug)]
+pub enum Error {
+    /// Bad input, as the command line reports it with exit code 2.
+    Input(InputError),
+    /// Bad input that the command line reports in other words (a wrong
+    /// argument, an output path that is not a directory).
+    Message(String),
+    /// An argument of the wrong Python type.
+    Type(String),
+    /// A run of scenario `name` that failed.
+    Sim { name: String, error: SimError },
+    /// A command that failed for another reason (writing its files).
+    Failed(String),
+    /// A panic, caught at the boundary.
+    Panic(String),
+}
+
+impl From<InputError> for Error {
+    fn from(e: InputError) -> Self {
+        Error::Input(e)
+    }
+}
+
+impl From<Failure> for Error {
+    fn from(f: Failure) -> Self {
+        match f {
+            Failure::Input(e) => match e.downcast::<InputError>() {
+                Ok(input) => Error::Input(input),
+                Err(e) => Error::Message(format!("{e:#}")),
+            },
+            Failure::Run(e) => Error::Failed(format!("{e:#}")),
+        }
+    }
+}
+
+impl Error {
+    /// A run of `name` that returned `error`.
+    pub fn sim(name: &str, error: SimError) -> Self {
+        Error::Sim { name: name.to_string(), error }
+    }
+
+    /// The exception: `ScenarioError`, `SimulationDiverged`,
+    /// `HydroservoError`, `InternalError` or `TypeError`.
+    pub fn into_py(self, py: Python<'_>) -> PyErr {
+        match self.exception(py) {
+            Ok(e) => e,
+            Err(e) => e,
+        }
+    }
+
+    fn exception(self, py: Python<'_>) -> PyResult<PyErr> {
+        let instance = match self {
+            Error::Input(e) => {
+                let (key, value, allowed) =
+                    e.parameter().map_or((None, None, None), |(k, v, a)| (Some(k), Some(v), Some(a)));
+                class(py, "ScenarioError")?.call1((e.to_string(), key, value, allowed))?
+            }
+            Error::Message(m) => class(py, "ScenarioError")?.call1((m,))?,
+            Error::Type(m) => return Ok(pyo3::exceptions::PyTypeError::new_err(m)),
+            Error::Sim { name, error } => {
+                let message = format!("scenario {name}: {error}");
+                match error {
+                    SimError::InvalidParameter { key, value, allowed } => {
+                        class(py, "ScenarioError")?.call1((message, key, value, allowed))?
+                    }
+                    SimError::NonFinite { t_s, variable, .. } => {
+                        class(py, "SimulationDiverged")?.call1((message, t_s, variable))?
+                    }
+                    SimError::Integrator { t_s, .. } => {
+                        class(py, "SimulationDiverged")?.call1((message, t_s, None::<&str>))?
+                    }
+                }
+            }
+            Error::Failed(m) => class(py, "HydroservoError")?.call1((m,))?,
+            Error::Panic(m) => class(py, "InternalError")?.call1((format!("hydroservo panicked: {m}"),))?,
+        };
+        Ok(PyErr::from_value(instance))
+    }
+}
+
+/// An exception class of `hydroservo._errors`.
+pub fn class<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyType>> {
+    static MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
+    let module = MODULE.get_or_try_init(py, || py.import("hydroservo._errors").map(Bound::unbind))?;
+    module.bind(py).getattr(name)?.cast_into::<PyType>().map_err(PyErr::from)
+}
+
+/// `f()`, with a panic turned into [`Error::Panic`]: no panic unwinds into
+/// the interpreter.
+pub fn guarded<T>(f: impl FnOnce() -> Result<T, Error>) -> Result<T, Error> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| Err(Error::Panic(panic_message(payload.as_ref()))))
+}
+
+fn panic_message(payload: &(dyn Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "a panic without a message".to_string()
+    }
+}

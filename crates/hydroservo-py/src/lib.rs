@@ -1,0 +1,409 @@
+//! `import hydroservo`: the command line's `run`, `list`, `show`,
+//! `reproduce` and `sweep` as Python functions that return numpy arrays and
+//! dicts instead of files.
+//!
+//! Every call goes through the command line crate's own functions
+//! (`scenario::from_text`, `run::run`, `claims::evaluate`, the sweep
+//! module), so a scenario gives the same numbers here as in
+//! `hydroservo run`. The simulation runs with the GIL released, so Python
+//! threads run scenarios in parallel; a panic is caught at the boundary
+//! and raised as `hydroservo.InternalError`.
+
+mod convert;
+mod error;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+use rayon::prelude::*;
+
+use hydroservo_cli::claims::{self, ClaimsFile};
+use hydroservo_cli::output::prepare_out_dir;
+use hydroservo_cli::paper::SCENARIOS;
+use hydroservo_cli::run::{self as cli_run, RunOutput};
+use hydroservo_cli::scenario::{self, InputError, to_toml};
+use hydroservo_cli::sweep::results::{self, Meta, Shard};
+use hydroservo_cli::sweep::sample::{Keep, Row};
+use hydroservo_cli::sweep::{self as cli_sweep, plan};
+use hydroservo_cli::{presets as cli_presets, reproduce as cli_reproduce};
+
+use error::{Error, guarded};
+
+/// Where a scenario (or a sweep) comes from.
+enum Source {
+    /// Text with its origin for messages (a dict becomes text).
+    Text { text: String, origin: String },
+    /// A file.
+    File(PathBuf),
+    /// A built-in one.
+    Preset(String),
+}
+
+impl Source {
+    /// `what` (a dict, a path or TOML text) or `preset`, exactly one.
+    fn from_python(what: &str, value: Option<&Bound<'_, PyAny>>, preset: Option<String>) -> Result<Source, Error> {
+        match (value, preset) {
+            (None, Some(name)) => Ok(Source::Preset(name)),
+            (Some(v), None) => {
+                if let Ok(d) = v.cast::<pyo3::types::PyDict>() {
+                    let table = convert::toml_table(d, "").map_err(|e| Error::Message(format!("{what} dict: {e}")))?;
+                    let text = toml::to_string(&table).map_err(|e| Error::Message(format!("{what} dict: {e}")))?;
+                    Ok(Source::Text { text, origin: format!("{what} dict") })
+                } else if let Ok(s) = v.cast::<PyString>() {
+                    let s = s.to_str().map_err(|e| Error::Message(format!("{what}: {e}")))?;
+                    Ok(if s.contains('\n') {
+                        Source::Text { text: s.to_string(), origin: format!("{what} text") }
+                    } else {
+                        Source::File(PathBuf::from(s))
+                    })
+                } else if let Ok(path) = v.extract::<PathBuf>() {
+                    Ok(Source::File(path))
+                } else {
+                    Err(Error::Type(format!("{what}: expected a dict, a path or TOML text, not {}", v.get_type())))
+                }
+            }
+            (None, None) => Err(Error::Message(format!("give a {what} (a dict, a path or TOML text) or preset=NAME"))),
+            (Some(_), Some(_)) => Err(Error::Message(format!("give a {what} or preset=NAME, not both"))),
+        }
+    }
+
+    /// The validated scenario. Text has the name `scenario` unless it gives
+    /// one; its relative paths start at the working directory.
+    fn scenario(&self) -> Result<scenario::Scenario, Error> {
+        Ok(match self {
+            Source::Text { text, origin } => scenario::from_text(text, origin, "scenario", Path::new("."))?,
+            Source::File(path) => scenario::load_file(path)?,
+            Source::Preset(name) => scenario::load_preset(name)?,
+        })
+    }
+}
+
+/// Runs `f` with the GIL released and panics caught; errors become
+/// exceptions once the GIL is back.
+fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
+    py.detach(|| guarded(f)).map_err(|e| e.into_py(py))
+}
+
+/// The result of [`run`]: the command line's three files as Python values.
+#[pyclass(module = "hydroservo", name = "RunResult", frozen)]
+struct RunResult {
+    /// The scenario's name.
+    #[pyo3(get)]
+    name: String,
+    /// `trajectory.csv`: column name → 1-D float64 array, in the CSV's order.
+    #[pyo3(get)]
+    trajectory: Py<PyDict>,
+    /// `metrics.json` as dicts and lists.
+    #[pyo3(get)]
+    metrics: Py<PyAny>,
+    /// `scenario.toml`: the scenario with every default written out, which
+    /// `run` accepts as is.
+    #[pyo3(get)]
+    scenario: String,
+    /// Time the simulation took [s] (what `hydroservo run` prints as
+    /// "simulated in").
+    #[pyo3(get)]
+    elapsed: f64,
+}
+
+#[pymethods]
+impl RunResult {
+    /// The trajectory as a `pandas.DataFrame`, one column per array (needs pandas).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        dataframe(py, self.trajectory.bind(py).as_any())
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let t = self.trajectory.bind(py);
+        let rows = t.values().get_item(0).ok().and_then(|a| a.len().ok()).unwrap_or(0);
+        format!("<RunResult {}: {} columns x {} rows>", self.name, t.len(), rows)
+    }
+}
+
+fn dataframe<'py>(py: Python<'py>, columns: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let pandas = py.import("pandas").map_err(|e| {
+        pyo3::exceptions::PyImportError::new_err(format!("to_pandas() needs pandas (pip install pandas): {e}"))
+    })?;
+    pandas.getattr("DataFrame")?.call1((columns,))
+}
+
+/// The trajectory's columns as arrays: each column's values move into its
+/// array, without a copy.
+fn trajectory(py: Python<'_>, out: RunOutput) -> PyResult<Py<PyDict>> {
+    let dict = PyDict::new(py);
+    for c in out.table.columns {
+        dict.set_item(c.name, c.values.into_pyarray(py))?;
+    }
+    Ok(dict.unbind())
+}
+
+fn json(value: &impl serde::Serialize) -> Result<String, Error> {
+    serde_json::to_string(value).map_err(|e| Error::Failed(format!("serialising: {e}")))
+}
+
+/// Runs one scenario, as `hydroservo run FILE` or `hydroservo run --preset NAME`.
+///
+/// `scenario` is a dict (the keys of a scenario file, tables as nested
+/// dicts, arrays of tables as lists of dicts), a `pathlib.Path` or a `str`
+/// path to a scenario file, or TOML text (a `str` with a newline). Or give
+/// `preset`, a name from `presets()`. Returns a `RunResult`.
+///
+/// Raises `ScenarioError` for bad input and `SimulationDiverged` when the
+/// run stops. The simulation runs with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scenario=None, *, preset=None))]
+fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<String>) -> PyResult<RunResult> {
+    let source = Source::from_python("scenario", scenario, preset).map_err(|e| e.into_py(py))?;
+    let (name, resolved, out) = detached(py, move || {
+        let s = source.scenario()?;
+        let out = cli_run::run(&s).map_err(|e| Error::sim(&s.name, e))?;
+        let metrics = json(&out.metrics)?;
+        Ok((s.name.clone(), to_toml(&s.resolved), (out, metrics)))
+    })?;
+    let (out, metrics) = out;
+    let elapsed = out.elapsed.as_secs_f64();
+    Ok(RunResult {
+        name,
+        trajectory: trajectory(py, out)?,
+        metrics: convert::json_to_py(py, &metrics)?.unbind(),
+        scenario: resolved,
+        elapsed,
+    })
+}
+
+/// The built-in scenarios, as `hydroservo list`: name → description, in
+/// the command line's order.
+#[pyfunction]
+fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let dict = PyDict::new(py);
+    for (name, text) in cli_presets::PRESETS {
+        let description = scenario::description(text, name).map_err(|e| Error::Input(e).into_py(py))?;
+        dict.set_item(*name, description)?;
+    }
+    Ok(dict)
+}
+
+fn no_preset(name: &str) -> Error {
+    Error::Input(InputError::Message(format!("no preset named {name:?} (presets: {})", cli_presets::names())))
+}
+
+/// A built-in scenario's TOML text, as `hydroservo show NAME`: a starting
+/// point for your own (`tomllib.loads` gives the dict `run` accepts).
+#[pyfunction]
+fn show(py: Python<'_>, name: &str) -> PyResult<&'static str> {
+    cli_presets::get(name).ok_or_else(|| no_preset(name).into_py(py))
+}
+
+/// The paper's scenarios, run in parallel on `jobs` threads (one per core by default).
+fn paper_runs(jobs: Option<usize>) -> Result<BTreeMap<String, RunOutput>, Error> {
+    let scenarios = SCENARIOS.iter().map(|p| scenario::load_preset(p.id)).collect::<Result<Vec<_>, _>>()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Failed(format!("cannot start the worker threads: {e}")))?;
+    pool.install(|| {
+        scenarios
+            .par_iter()
+            .map(|s| cli_run::run(s).map(|r| (s.name.clone(), r)).map_err(|e| Error::sim(&s.name, e)))
+            .collect()
+    })
+}
+
+/// Reruns the paper's scenarios and evaluates its claims, as
+/// `hydroservo reproduce`. Returns the claims (the entries of
+/// `claims.json`) as a list of dicts.
+///
+/// With `out` (a directory, created if missing) it writes everything
+/// `hydroservo reproduce --out` writes: per-scenario outputs, figures,
+/// `claims.json` and `report.html`. Without it, it runs the scenarios and
+/// evaluates the claims only. With `check`, a claim that fails raises
+/// `ClaimsFailed`. `jobs` worker threads, one per core by default.
+#[pyfunction]
+#[pyo3(signature = (out=None, check=false, jobs=None))]
+fn reproduce<'py>(
+    py: Python<'py>,
+    out: Option<PathBuf>,
+    check: bool,
+    jobs: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    if jobs == Some(0) {
+        return Err(Error::Message("jobs: must be at least 1".into()).into_py(py));
+    }
+    let text = detached(py, move || match out {
+        Some(dir) => {
+            let opts = cli_reproduce::Options { out: dir.clone(), check: false, jobs, quiet: true, single_file: false };
+            cli_reproduce::reproduce(&opts)?;
+            let path = dir.join("claims.json");
+            std::fs::read_to_string(&path).map_err(|e| Error::Failed(format!("cannot read {}: {e}", path.display())))
+        }
+        None => {
+            let runs = paper_runs(jobs)?;
+            let claims = claims::evaluate(&runs).map_err(|e| Error::Failed(format!("{e:#}")))?;
+            json(&ClaimsFile { claims })
+        }
+    })?;
+    let claims = convert::json_to_py(py, &text)?.get_item("claims")?;
+    if check {
+        let failed = claims
+            .try_iter()?
+            .map(|c| c.and_then(|c| c.get_item("pass")?.is_truthy()))
+            .collect::<PyResult<Vec<bool>>>()?
+            .iter()
+            .filter(|pass| !**pass)
+            .count();
+        if failed > 0 {
+            let e = error::class(py, "ClaimsFailed")?.call1((format!("{failed} claim(s) failed"), &claims))?;
+            return Err(PyErr::from_value(e));
+        }
+    }
+    Ok(claims)
+}
+
+/// The result of [`sweep`]: `samples.csv`, `summary.json` and `sweep.json`
+/// as Python values.
+#[pyclass(module = "hydroservo", name = "SweepResult", frozen)]
+struct SweepResult {
+    /// The sweep's name.
+    #[pyo3(get)]
+    name: String,
+    /// `samples.csv` by column: `sample` (int64), `status` and `detail`
+    /// (lists of str), each varied key and each metric (float64, NaN where a
+    /// sample failed).
+    #[pyo3(get)]
+    samples: Py<PyDict>,
+    /// `summary.json`: percentiles of every metric and the limits' pass fractions.
+    #[pyo3(get)]
+    summary: Py<PyAny>,
+    /// `sweep.json`: what was run.
+    #[pyo3(get)]
+    meta: Py<PyAny>,
+}
+
+#[pymethods]
+impl SweepResult {
+    /// The samples as a `pandas.DataFrame`, one row per sample (needs pandas).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        dataframe(py, self.samples.bind(py).as_any())
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let n = self.samples.bind(py).get_item("sample").ok().flatten().and_then(|a| a.len().ok()).unwrap_or(0);
+        format!("<SweepResult {}: {n} samples>", self.name)
+    }
+}
+
+/// `samples.csv`'s columns, named by its header.
+fn sample_columns<'py>(py: Python<'py>, meta: &Meta, rows: Vec<Row>) -> PyResult<Bound<'py, PyDict>> {
+    let header = results::header(meta);
+    let dict = PyDict::new(py);
+    dict.set_item(&header[0], rows.iter().map(|r| r.sample as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    dict.set_item(&header[1], PyList::new(py, rows.iter().map(|r| r.status.name()))?)?;
+    let values = meta.vary.len();
+    for (k, name) in header[2..header.len() - 1].iter().enumerate() {
+        let column: Vec<f64> =
+            rows.iter().map(|r| if k < values { r.values[k] } else { r.metrics[k - values] }).collect();
+        dict.set_item(name, column.into_pyarray(py))?;
+    }
+    dict.set_item(&header[header.len() - 1], PyList::new(py, rows.iter().map(|r| r.status.detail()))?)?;
+    Ok(dict)
+}
+
+fn keep(name: &str) -> Result<Keep, Error> {
+    match name {
+        "none" => Ok(Keep::None),
+        "failed" => Ok(Keep::Failed),
+        "all" => Ok(Keep::All),
+        other => Err(Error::Message(format!("keep_trajectories = {other:?}: must be \"none\", \"failed\" or \"all\""))),
+    }
+}
+
+/// A Monte-Carlo or grid study of a scenario, as `hydroservo sweep`.
+///
+/// `sweep` is a sweep file's content as a dict, a path to a sweep file, or
+/// its TOML text; or give `preset` (`"fig7-robustness"`). With `out` it
+/// writes what `hydroservo sweep --out` writes (`samples.csv`,
+/// `summary.json`, `sweep.json`, figures and `sweep.html`); without it,
+/// nothing. `jobs` worker threads (one per core by default), `shard` "I/N"
+/// for part I of N, `keep_trajectories` "none", "failed" or "all" (needs
+/// `out`). Returns a `SweepResult`.
+#[pyfunction]
+#[pyo3(signature = (sweep=None, *, preset=None, out=None, jobs=None, shard="0/1", keep_trajectories="none"))]
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    py: Python<'_>,
+    sweep: Option<&Bound<'_, PyAny>>,
+    preset: Option<String>,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    shard: &str,
+    keep_trajectories: &str,
+) -> PyResult<SweepResult> {
+    let prepared = (|| {
+        if jobs == Some(0) {
+            return Err(Error::Message("jobs: must be at least 1".into()));
+        }
+        let shard = Shard::parse(shard).map_err(|e| Error::Message(e.replace("--shard", "shard")))?;
+        let keep = keep(keep_trajectories)?;
+        if keep != Keep::None && out.is_none() {
+            return Err(Error::Message("keep_trajectories needs out, the directory to keep them in".into()));
+        }
+        let source = Source::from_python("sweep", sweep, preset)?;
+        Ok((shard, keep, source))
+    })();
+    let (shard, keep, source) = prepared.map_err(|e| e.into_py(py))?;
+    let (meta, rows, summary) = detached(py, move || {
+        let (text, origin, name, dir) = match source {
+            Source::Text { text, origin } => (text, origin, "sweep".to_string(), PathBuf::from(".")),
+            Source::File(path) => plan::load_text(Some(&path), None)?,
+            Source::Preset(name) => plan::load_text(None, Some(&name))?,
+        };
+        let plan = plan::prepare(&text, &origin, &name, &dir)?;
+        let meta = Meta::new(&plan, shard);
+        let (rows, summary) = match &out {
+            Some(dir) => {
+                prepare_out_dir(dir)?;
+                let rows = cli_sweep::run_samples(&plan, meta.first, meta.end, jobs, keep, dir, true)?;
+                let summary =
+                    cli_sweep::write_outputs(dir, &meta, &rows).map_err(|e| Error::Failed(format!("{e:#}")))?;
+                (rows, summary)
+            }
+            None => {
+                let rows = cli_sweep::run_samples(&plan, meta.first, meta.end, jobs, keep, Path::new("."), true)?;
+                let summary = results::summarise(&meta, &rows);
+                (rows, summary)
+            }
+        };
+        Ok((meta.clone(), rows, (json(&summary)?, json(&meta)?)))
+    })?;
+    Ok(SweepResult {
+        name: meta.name.clone(),
+        samples: sample_columns(py, &meta, rows)?.unbind(),
+        summary: convert::json_to_py(py, &summary.0)?.unbind(),
+        meta: convert::json_to_py(py, &summary.1)?.unbind(),
+    })
+}
+
+/// Panics in Rust, inside the same guard as every other call: lets the
+/// tests check that a panic arrives as `InternalError`.
+#[pyfunction]
+fn _panic(py: Python<'_>, message: String) -> PyResult<()> {
+    detached(py, move || -> Result<(), Error> { panic!("{message}") })
+}
+
+/// The extension module `hydroservo._hydroservo`; `hydroservo` re-exports it.
+#[pymodule]
+fn _hydroservo(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(show, m)?)?;
+    m.add_function(wrap_pyfunction!(reproduce, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic, m)?)?;
+    m.add_class::<RunResult>()?;
+    m.add_class::<SweepResult>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
