@@ -40,6 +40,8 @@ pub struct Claim {
     pub unit: String,
     /// Whether the claim holds.
     pub pass: bool,
+    /// A claim of hydroservo's own, beyond what the paper shows.
+    pub beyond_the_paper: bool,
 }
 
 /// `claims.json`.
@@ -85,6 +87,7 @@ pub fn evaluate(runs: &BTreeMap<String, RunOutput>) -> anyhow::Result<Vec<Claim>
                 threshold_from,
                 unit: "mm".into(),
                 pass: if le { measured <= threshold } else { measured >= threshold },
+                beyond_the_paper: false,
             });
         };
         let s = window_text(SETTLED);
@@ -191,6 +194,6 @@ pub fn table(claims: &[Claim]) -> String {
         ));
     }
     let passed = claims.iter().filter(|c| c.pass).count();
-    s.push_str(&format!("{passed} of {} claims hold (values in mm)\n", claims.len()));
+    s.push_str(&format!("{passed} of {} claims hold (values in mm unless a ratio)\n", claims.len()));
     s
 }

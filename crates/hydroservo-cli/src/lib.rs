@@ -3,6 +3,7 @@
 //! crate reads files and arguments and writes results.
 
 pub mod analyze;
+pub mod beyond;
 pub mod claims;
 pub mod cli;
 pub mod evidence;

@@ -5,7 +5,9 @@
 //! the report (with a phone-sized variant and an SVG), or embedded in it
 //! with `--single-file`.
 
+pub mod beyond;
 pub mod format;
+pub mod modes;
 pub mod paper_side;
 pub mod params;
 pub mod provenance;
@@ -123,6 +125,8 @@ pub struct Inputs<'a> {
     pub scenarios: &'a BTreeMap<String, Scenario>,
     pub runs: &'a BTreeMap<String, RunOutput>,
     pub claims: &'a [Claim],
+    /// hydroservo's own claims, beyond the paper.
+    pub beyond: &'a [Claim],
     /// Per scenario id, its figures.
     pub run_figures: &'a BTreeMap<String, Vec<FigureRef>>,
     /// Per claim id (`"4a"`), its zoom.
@@ -172,6 +176,8 @@ pub fn render(r: &Inputs) -> String {
         }
     }
     paper_section(&mut h, r);
+    beyond::section(&mut h, r);
+    modes::section(&mut h, r);
     h.push_str("<h2 id=\"compare\">All controllers</h2>\n");
     for f in r.comparisons {
         h.push_str(&r.links.figure(f));

@@ -17,6 +17,7 @@ use anyhow::{Context, anyhow};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
+use crate::beyond;
 use crate::claims::{self, Claim, ClaimsFile};
 use crate::evidence;
 use crate::failure::Failure;
@@ -108,14 +109,28 @@ struct Done {
     rows: usize,
 }
 
-/// Runs one scenario and writes its directory.
+/// Rows of `trajectory.csv` at most for a run beyond the paper, which has
+/// no figures of its own: the 60 s run would otherwise write 12,000.
+const BEYOND_ROWS: usize = 600;
+
+/// Runs one scenario and writes its directory; a run beyond the paper gets
+/// its files but no figures of its own (the report compares it instead).
 fn run_one(s: &Scenario, out: &Path) -> anyhow::Result<Done> {
     let result = run::run(s).map_err(|e| anyhow!("scenario {}: {e}", s.name))?;
     let dir = out.join(&s.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut staged = Staged::default();
-    let thin = RunOutput { table: decimate(&result.table, csv_stride(s.config.sample_rate)), ..result.clone() };
+    let beyond = beyond::SCENARIOS.contains(&s.name.as_str());
+    let mut stride = csv_stride(s.config.sample_rate);
+    if beyond {
+        stride = stride.max(result.table.rows().div_ceil(BEYOND_ROWS));
+    }
+    let thin = RunOutput { table: decimate(&result.table, stride), ..result.clone() };
     stage_run(&mut staged, &dir, s, &thin)?;
+    if beyond {
+        staged.commit()?;
+        return Ok(Done { rows: thin.table.rows(), run: result, figures: Vec::new() });
+    }
     let lab = result.table.axis(crate::table::Quantity::MeasuredPosition, 0).is_some();
     let specs: [(&str, String, Figure); 4] = [
         (
@@ -142,15 +157,15 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
     let start = Instant::now();
     prepare_out_dir(&opts.out)?;
     let mut scenarios = BTreeMap::new();
-    for p in SCENARIOS {
-        scenarios.insert(p.id.to_string(), load_preset(p.id)?);
+    for id in SCENARIOS.iter().map(|p| p.id).chain(beyond::SCENARIOS) {
+        scenarios.insert(id.to_string(), load_preset(id)?);
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.unwrap_or(0))
         .build()
         .map_err(|e| Failure::Run(anyhow!("cannot start the worker threads: {e}")))?;
 
-    let bar = ProgressBar::new(SCENARIOS.len() as u64 + 1);
+    let bar = ProgressBar::new(scenarios.len() as u64 + 1);
     if opts.quiet || !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
@@ -189,7 +204,13 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
     }
     bar.set_message("figures");
     let claims = claims::evaluate(&runs).map_err(Failure::Run)?;
-    let figures = comparison_and_claim_figures(&runs, &claims);
+    let beyond_claims = beyond::evaluate(&runs).map_err(Failure::Run)?;
+    let mut figures = comparison_and_claim_figures(&runs, &claims);
+    figures.push((
+        "beyond-kalman".into(),
+        "Beyond the paper: AFLSC in the laboratory with the paper's Butterworth chain and with a Kalman estimator (true error, log scale)".into(),
+        beyond::figure(&runs),
+    ));
     let rendered: Vec<anyhow::Result<Rendered>> =
         pool.install(|| figures.par_iter().map(|(_, _, f)| Rendered::of(f)).collect());
     bar.set_message("report");
@@ -209,7 +230,8 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
                 None => comparisons.push(f),
             }
         }
-        let json = serde_json::to_string_pretty(&ClaimsFile { claims: claims.clone() })?;
+        let all: Vec<Claim> = claims.iter().chain(&beyond_claims).cloned().collect();
+        let json = serde_json::to_string_pretty(&ClaimsFile { claims: all })?;
         staged.write(&opts.out.join("claims.json"), format!("{json}\n").as_bytes())?;
         let robot_svg = scenarios.get("fig3-flsc-sim").and_then(|s| s.plant.robot()).map(schematic::robot_svg);
         let links = if opts.single_file { Links::SingleFile(std::mem::take(&mut images)) } else { Links::Files };
@@ -217,6 +239,7 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
             scenarios: &scenarios,
             runs: &runs,
             claims: &claims,
+            beyond: &beyond_claims,
             run_figures: &run_figures,
             claim_figures: &claim_figures,
             comparisons: &comparisons,
@@ -236,14 +259,16 @@ pub fn reproduce(opts: &Options) -> Result<(), Failure> {
 
     if !opts.quiet {
         print!("{}", claims::table(&claims));
+        print!("{}", claims::table(&beyond_claims).replace("claims hold", "claims beyond the paper hold"));
         println!(
             "wrote {}/report.html, claims.json and one directory per scenario in {:.2} s",
             opts.out.display(),
             start.elapsed().as_secs_f64()
         );
     }
-    if opts.check && claims.iter().any(|c| !c.pass) {
-        return Err(Failure::Run(anyhow!("{} claim(s) failed", claims.iter().filter(|c| !c.pass).count())));
+    let failed = claims.iter().chain(&beyond_claims).filter(|c| !c.pass).count();
+    if opts.check && failed > 0 {
+        return Err(Failure::Run(anyhow!("{failed} claim(s) failed")));
     }
     Ok(())
 }
