@@ -110,3 +110,13 @@ def test_claims_failed_carries_the_claims():
     claims = [{"id": "a", "pass": True}, {"id": "b", "pass": False}]
     e = hydroservo.ClaimsFailed("1 claim(s) failed", claims)
     assert e.failed == [claims[1]] and e.claims == claims
+
+
+def test_an_out_path_that_is_a_file(tmp_path):
+    taken = tmp_path / "taken"
+    taken.write_text("x")
+    with pytest.raises(hydroservo.ScenarioError, match="exists and is not a directory"):
+        hydroservo.reproduce(out=taken)
+    with pytest.raises(hydroservo.ScenarioError, match="exists and is not a directory"):
+        hydroservo.sweep(preset="fig7-robustness", out=taken)
+    assert taken.read_text() == "x"
