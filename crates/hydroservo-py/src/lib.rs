@@ -48,7 +48,7 @@ impl Source {
         match (value, preset) {
             (None, Some(name)) => Ok(Source::Preset(name)),
             (Some(v), None) => {
-                if let Ok(d) = v.cast::<pyo3::types::PyDict>() {
+                if let Ok(d) = v.cast::<PyDict>() {
                     let table = convert::toml_table(d, "").map_err(|e| Error::Message(format!("{what} dict: {e}")))?;
                     let text = toml::to_string(&table).map_err(|e| Error::Message(format!("{what} dict: {e}")))?;
                     Ok(Source::Text { text, origin: format!("{what} dict") })
@@ -157,13 +157,12 @@ fn json(value: &impl serde::Serialize) -> Result<String, Error> {
 #[pyo3(signature = (scenario=None, *, preset=None))]
 fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<String>) -> PyResult<RunResult> {
     let source = Source::from_python("scenario", scenario, preset).map_err(|e| e.into_py(py))?;
-    let (name, resolved, out) = detached(py, move || {
+    let (name, resolved, out, metrics) = detached(py, move || {
         let s = source.scenario()?;
         let out = cli_run::run(&s).map_err(|e| Error::sim(&s.name, e))?;
         let metrics = json(&out.metrics)?;
-        Ok((s.name.clone(), to_toml(&s.resolved), (out, metrics)))
+        Ok((s.name.clone(), to_toml(&s.resolved), out, metrics))
     })?;
-    let (out, metrics) = out;
     let elapsed = out.elapsed.as_secs_f64();
     Ok(RunResult {
         name,
@@ -354,7 +353,7 @@ fn sweep(
         Ok((shard, keep, source))
     })();
     let (shard, keep, source) = prepared.map_err(|e| e.into_py(py))?;
-    let (meta, rows, summary) = detached(py, move || {
+    let (meta, rows, summary_json, meta_json) = detached(py, move || {
         let (text, origin, name, dir) = match source {
             Source::Text { text, origin } => (text, origin, "sweep".to_string(), PathBuf::from(".")),
             Source::File(path) => plan::load_text(Some(&path), None)?,
@@ -376,13 +375,14 @@ fn sweep(
                 (rows, summary)
             }
         };
-        Ok((meta.clone(), rows, (json(&summary)?, json(&meta)?)))
+        let (summary_json, meta_json) = (json(&summary)?, json(&meta)?);
+        Ok((meta, rows, summary_json, meta_json))
     })?;
     Ok(SweepResult {
         name: meta.name.clone(),
         samples: sample_columns(py, &meta, rows)?.unbind(),
-        summary: convert::json_to_py(py, &summary.0)?.unbind(),
-        meta: convert::json_to_py(py, &summary.1)?.unbind(),
+        summary: convert::json_to_py(py, &summary_json)?.unbind(),
+        meta: convert::json_to_py(py, &meta_json)?.unbind(),
     })
 }
 

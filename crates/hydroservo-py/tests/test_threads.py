@@ -53,10 +53,11 @@ def test_four_threads_match_a_serial_loop_in_less_time():
     if cores >= 2:
         assert overlap > 1.5, overlap
     # Speed: the best of each, over rounds of a loop and threads back to back,
-    # until the threads win or five rounds have run (other work on the machine
-    # slows either at times).
+    # until the threads win or eight rounds have run (other work on the
+    # machine slows either at times). This needs the cores free, as in CI:
+    # while other processes keep both busy, threads cannot win.
     rounds = []
-    while len(rounds) < 5:
+    while len(rounds) < 8:
         rounds.append((serial(scenarios)[1], threaded(scenarios)[1]))
         serial_s = min(r[0] for r in rounds)
         threaded_s = min(r[1] for r in rounds)
