@@ -64,7 +64,7 @@ impl Status {
 /// Which samples keep their files under `samples/`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Keep {
-    /// None: only the rows of `samples.csv`.
+    /// Only the rows of `samples.csv`.
     None,
     /// Diverged and invalid samples.
     Failed,
