@@ -4,7 +4,8 @@ protocol on a pipe (--remote-debugging-pipe: commands on fd 3, replies on
 fd 4, NUL-terminated JSON), at each given viewport width, and prints one
 JSON line of what it finds: layout width, scroll width, images and whether
 each has loaded, console errors, requests that left the machine. Saves a
-screenshot of the top of the page and of its first figure per width.
+screenshot of the top of the page, its first figure and the paper's Fig. 7
+beside our rerun, per width.
 
 Standard library only. Exit status 0 when the page was measured (the
 caller judges the numbers), 2 when Chromium could not be driven.
@@ -147,7 +148,12 @@ def measure(pipe, session, url, width, mobile, shots, name):
     result["width"] = width
     result["mobile"] = mobile
     os.makedirs(shots, exist_ok=True)
-    for tag, scroll in (("top", "window.scrollTo(0, 0)"), ("figure", "document.querySelector('figure').scrollIntoView()")):
+    views = (
+        ("top", "window.scrollTo(0, 0)"),
+        ("figure", "document.querySelector('figure').scrollIntoView()"),
+        ("paper", "(document.getElementById('paper-Fig7') || document.body).scrollIntoView()"),
+    )
+    for tag, scroll in views:
         pipe.call("Runtime.evaluate", {"expression": scroll}, session)
         shot = pipe.call("Page.captureScreenshot", {"format": "png"}, session)
         path = os.path.join(shots, f"{name}-{width}-{tag}.png")

@@ -376,8 +376,14 @@ fn paper_section(h: &mut String, r: &Inputs) {
 /// Our side of one figure: the run's statistics, true and measured.
 fn ours(h: &mut String, r: &Inputs, id: &str, run: &RunOutput) {
     let desc = r.scenarios.get(id).map_or(String::new(), |s| s.description.clone());
-    let _ = write!(h, "<p><b>Ours:</b> {} ({}).</p><ul>", esc(&desc), r.links.file(&format!("{id}/metrics.json"), id));
+    let _ = write!(
+        h,
+        "<p><b>Ours:</b> {} ({}).</p><ul>",
+        esc(&typeset(&desc)),
+        r.links.file(&format!("{id}/metrics.json"), id)
+    );
     let t = run.table.time();
+    let lab = measured_error_mm(&run.table, 0).is_some();
     for i in 0..run.metrics.axes.len() {
         for w in [SETTLED, LAST_PERIOD] {
             let Some((rms, max)) = stats_mm(run, i, w) else { continue };
@@ -389,6 +395,11 @@ fn ours(h: &mut String, r: &Inputs, id: &str, run: &RunOutput) {
         }
     }
     h.push_str("</ul>");
+    if lab {
+        h.push_str(
+            "<p>A laboratory plot can show only the measured error (the filtered sensor signal against the reference):              the paper's numbers compare with our measured values; the claims use the true error.</p>",
+        );
+    }
 }
 
 fn metrics_section(h: &mut String, r: &Inputs) {

@@ -113,7 +113,7 @@ mod tests {
         assert_eq!(sig(1.0e-8, 4), "10 × 10⁻⁹");
         assert_eq!(sig(1.0e9, 4), "1 × 10⁹");
         assert_eq!(sig(0.0034127, 3), "0.00341");
-        assert_eq!(sig(-2.5e7, 3), "−25 × 10⁶".replace('−', "-"));
+        assert_eq!(sig(-2.5e7, 3), "-25 × 10⁶");
         assert_eq!(sig(999_999_999.0, 3), "1 × 10⁹");
         assert_eq!(quantity("K_p", 4.2123, "1/m"), "4.212&nbsp;1/m");
         assert_eq!(quantity("gain margin", 2.0, ""), "2 (6.0 dB)");
