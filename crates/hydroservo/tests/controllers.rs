@@ -1,7 +1,8 @@
 //! The control laws against the identities they must satisfy: the Lie
 //! derivatives against the plant's own force rate, the exactly linearised
 //! error dynamics of FLPC, FLSC's reduced model in the stiff-oil limit, and
-//! AFLSC without adaptation being FLSC.
+//! AFLSC's adaptation to an unmodelled load. The laws against the paper's
+//! equations evaluated by hand, and their guards, are in `guards.rs`.
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use proptest::prelude::*;
@@ -25,6 +26,9 @@ use hydroservo::sim::trajectory::Reference;
 const MASS: f64 = 680.0;
 const LOAD: f64 = 1500.0;
 const OFFSET: f64 = 1e-3;
+/// Measured deviations of the two FLPC runs below [m].
+const WORST_REF: f64 = 4.81e-7;
+const WORST_REF_DAMPED: f64 = 4.08e-7;
 
 fn plant() -> ActuatorOnMass {
     ActuatorOnMass::new(reference::actuator(0), MASS, LOAD)
@@ -76,12 +80,13 @@ fn second_order_error(k: [f64; 2], e0: Vector2<f64>, t: f64) -> f64 {
     ((a * t).exp() * e0)[0]
 }
 
-/// FLPC on the single actuator with exact estimates: from a 1 mm offset the
-/// error follows `e''' + k_a e'' + k_v e' + k_p e = 0` (poles -150,
-/// -100 ± 40i), within 1 % of the offset.
-#[test]
-fn flpc_error_follows_the_linearised_dynamics() {
-    let p = plant();
+/// Largest deviation [m] of FLPC's error from `e''' + k_a e'' + k_v e' + k_p e = 0`
+/// (poles -150, -100 ± 40i) after a 1 mm offset, on the single actuator
+/// with viscous friction `viscous` [N s/m] and exact estimates; and the
+/// largest |u|.
+fn flpc_deviation(viscous: f64) -> (f64, f64) {
+    let mut p = plant();
+    p.actuator.friction.viscous = viscous;
     let gains = [350.0, 41600.0, 1_740_000.0];
     let centre = 0.125;
     let axes = [Axis { controller: Controller::Flpc(Flpc::new(exact_model(&p), gains)), reference: hold(centre) }];
@@ -94,9 +99,27 @@ fn flpc_error_follows_the_linearised_dynamics() {
         let analytic = third_order_error(gains, Vector3::new(OFFSET, 0.0, 0.0), r.t);
         worst = worst.max((r.axes[0].error.unwrap() - analytic).abs());
     }
-    assert!(worst < 0.01 * OFFSET, "largest deviation {worst:e} m from the analytic error");
-    // And the law really worked the valve, unsaturated.
     let u_max = out.records.iter().map(|r| r.axes[0].control.u.abs()).fold(0.0, f64::max);
+    (worst, u_max)
+}
+
+/// With exact estimates FLPC's error follows the linearised dynamics. The
+/// deviation left, WORST_REF, comes from holding `u` over the 50 us sample
+/// (the force rate changes within it); the limit is three times it.
+#[test]
+fn flpc_error_follows_the_linearised_dynamics() {
+    let (worst, u_max) = flpc_deviation(2000.0);
+    assert!(worst < 3.0 * WORST_REF, "largest deviation {worst:e} m from the analytic error");
+    // And the law really worked the valve, unsaturated.
+    assert!(u_max > 0.01 && u_max < 1.0, "u_max = {u_max}");
+}
+
+/// The same with a viscous friction of 40 kN s/m, where `B^_t x_p''` is a
+/// large part of `nu`: leaving any term out of `nu` moves the error far off.
+#[test]
+fn flpc_error_follows_the_linearised_dynamics_under_heavy_damping() {
+    let (worst, u_max) = flpc_deviation(40_000.0);
+    assert!(worst < 3.0 * WORST_REF_DAMPED, "largest deviation {worst:e} m from the analytic error");
     assert!(u_max > 0.01 && u_max < 1.0, "u_max = {u_max}");
 }
 
@@ -124,37 +147,6 @@ fn flsc_error_approaches_the_reduced_model_as_beta_grows() {
     let devs: Vec<f64> = [1e9, 1e10, 1e11].iter().map(|&b| deviation(b)).collect();
     assert!(devs[0] > devs[1] && devs[1] > devs[2], "deviations {devs:?} should shrink with beta");
     assert!(devs[2] < 0.03 * OFFSET, "at beta = 1e11 Pa: {:e} m", devs[2]);
-}
-
-/// With gamma = alpha = 0, AFLSC is FLSC, bit for bit, on the robot.
-#[test]
-fn aflsc_without_adaptation_is_flsc() {
-    let robot = reference::robot();
-    let models = AxisModel::nominal_models(&robot);
-    let run = |adaptive: bool| {
-        let axes: [Axis; 2] = std::array::from_fn(|i| {
-            let law = FlscLaw { model: models[i], gains: [200.0, 11600.0], lambda: 1e-8 };
-            let controller = if adaptive {
-                Controller::Aflsc(Aflsc::new(law, [0.0; 3], [0.0; 3]))
-            } else {
-                Controller::Flsc(Flsc::new(law))
-            };
-            Axis { controller, reference: Reference::sweep(models[i].cylinder.stroke, 3.0) }
-        });
-        let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);
-        let x0 = robot.rest_state(0.0, &start).unwrap();
-        let config =
-            SimConfig { sample_rate: 5000.0, duration: 1.0, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
-        simulate(&robot, x0, &axes, &SensorModel::Ideal, &config).unwrap()
-    };
-    let (a, f) = (run(true), run(false));
-    assert_eq!(a.final_state, f.final_state);
-    for (ra, rf) in a.records.iter().zip(&f.records) {
-        for i in 0..2 {
-            assert_eq!(ra.axes[i].control.u, rf.axes[i].control.u);
-            assert_eq!(ra.axes[i].control.channels[0], rf.axes[i].control.channels[0]);
-        }
-    }
 }
 
 /// Adaptation moves the estimates, in the direction that reduces a

@@ -106,15 +106,32 @@ mod tests {
 
     #[test]
     fn chirp_frequency_sweeps() {
-        let s = Signal::Chirp { amplitude: 1.0, f0: 1.0, f1: 11.0, duration: 10.0, offset: 0.0 };
-        // Instantaneous frequency f0 + (f1 - f0) t / T, from the phase's slope.
-        let phase = |t: f64| TAU * (1.0 * t + 10.0 * t * t / 20.0);
-        let f = |t: f64| (phase(t + 1e-6) - phase(t - 1e-6)) / (2e-6 * TAU);
-        assert!((f(5.0) - 6.0).abs() < 1e-6);
-        assert!((s.value(0.3) - phase(0.3).sin()).abs() < 1e-12);
-        // After the sweep the frequency stays at f1 and the phase is continuous.
-        let (a, b) = (s.value(10.0 - 1e-9), s.value(10.0 + 1e-9));
-        assert!((a - b).abs() < 1e-6);
+        // f(t) = 1 + t Hz over 10 s: the phase advances by 2 pi (f0 T + (f1 - f0) T / 2)
+        // = 2 pi * 60, so sin crosses zero 120 times; within [4.9, 5.1] s the phase
+        // / pi = 2 t + t^2 goes from 33.81 to 36.21 (3 crossings); after the sweep
+        // 2 f1 = 22 times per second.
+        let s = Signal::Chirp { amplitude: 2.0, f0: 1.0, f1: 11.0, duration: 10.0, offset: 0.5 };
+        let crossings = |from: f64, to: f64| {
+            let dt = 1e-5;
+            let n = ((to - from) / dt).round() as usize;
+            (0..n)
+                .filter(|&k| {
+                    let (a, b) = (s.value(from + k as f64 * dt) - 0.5, s.value(from + (k + 1) as f64 * dt) - 0.5);
+                    a * b < 0.0
+                })
+                .count()
+        };
+        // Starts at the offset (phase 0) and rises at 2 pi f0 A.
+        assert_eq!(s.value(0.0), 0.5);
+        assert!(((s.value(1e-6) - 0.5) / 1e-6 - TAU * 2.0).abs() < 1e-3);
+        // The k-th crossing where t + t^2 / 2 = k / 2: k = 1 at t = sqrt(2) - 1,
+        // k = 120 at t = 10; the next at 10 + 1 / 22 s.
+        assert_eq!(crossings(1e-3, 10.02), 120);
+        assert_eq!(crossings(0.001, 0.4142), 0);
+        assert_eq!(crossings(0.001, 0.4143), 1);
+        assert_eq!(crossings(4.9, 5.1), 3);
+        assert_eq!(crossings(10.0 + 1e-3, 11.0 + 1e-3), 22);
+        assert!((s.value(10.0 - 1e-9) - s.value(10.0 + 1e-9)).abs() < 1e-6);
     }
 
     #[test]

@@ -69,4 +69,52 @@ mod tests {
         assert_eq!((edge.samples, edge.max_abs), (1, 2.0));
         assert!(window_stats([(0.0, 1.0)], Window { start: 2.0, end: 3.0 }).is_none());
     }
+
+    #[test]
+    fn rms_and_max_of_small_arrays_by_hand() {
+        let all = Window { start: 0.0, end: 10.0 };
+        // sqrt((1 + 0) / 2) = 1/sqrt(2): the mean is over n, not n - 1.
+        let s = window_stats([(0.0, 1.0), (1.0, 0.0)], all).unwrap();
+        assert!((s.rms - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15, "{}", s.rms);
+        assert_eq!((s.max_abs, s.samples), (1.0, 2));
+        // sqrt((9 + 16 + 0 + 144) / 4) = sqrt(42.25) = 6.5; max |e| of a negative error.
+        let s = window_stats([(0.0, 3.0), (1.0, -4.0), (2.0, 0.0), (3.0, -12.0)], all).unwrap();
+        assert_eq!((s.rms, s.max_abs, s.samples), (6.5, 12.0, 4));
+        // One sample: its own magnitude.
+        let s = window_stats([(5.0, -0.25)], all).unwrap();
+        assert_eq!((s.rms, s.max_abs, s.samples), (0.25, 0.25, 1));
+    }
+
+    #[test]
+    fn error_stats_read_one_axis_of_the_records() {
+        use crate::sim::closed_loop::AxisRecord;
+        let rec = |t: f64, e: Option<f64>| Record {
+            t,
+            axes: [
+                AxisRecord { error: Some(10.0), ..Default::default() },
+                AxisRecord { error: e, ..Default::default() },
+            ],
+        };
+        let records = [rec(0.0, Some(1.0)), rec(0.5, Some(-1.0)), rec(1.0, Some(7.0))];
+        let s = error_stats(&records, 1, Window { start: 0.0, end: 0.6 }).unwrap();
+        assert_eq!((s.rms, s.max_abs, s.samples), (1.0, 1.0, 2));
+        assert_eq!(error_stats(&records, 0, Window { start: 0.0, end: 1.0 }).unwrap().rms, 10.0);
+        // An axis without a reference has no statistics.
+        assert!(error_stats(&[rec(0.0, None), rec(1.0, None)], 1, Window { start: 0.0, end: 1.0 }).is_none());
+    }
+
+    #[test]
+    fn window_edges_are_closed_up_to_rounding() {
+        // [1, 2] holds t = 1 and t = 2, not 0.9 or 2.1; its rms is sqrt((4 + 9 + 16) / 3).
+        let samples = [(0.9, 100.0), (1.0, 2.0), (1.5, 3.0), (2.0, 4.0), (2.1, 100.0)];
+        let s = window_stats(samples, Window { start: 1.0, end: 2.0 }).unwrap();
+        assert_eq!((s.samples, s.max_abs), (3, 4.0));
+        assert!((s.rms - (29.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        // A time computed as k dt lands a rounding error off the edge and still counts
+        // (0.1 * 3 = 0.30000000000000004), but 1e-6 s past the edge does not.
+        let s = window_stats([(0.1 * 3.0, 1.0), (0.3 + 1e-6, 7.0)], Window { start: 0.0, end: 0.3 }).unwrap();
+        assert_eq!((s.samples, s.max_abs), (1, 1.0));
+        let s = window_stats([(0.3 - 1e-6, 7.0), (0.1 + 0.2, 1.0)], Window { start: 0.30000000000000004, end: 1.0 });
+        assert_eq!(s.map(|s| (s.samples, s.max_abs)), Some((1, 1.0)));
+    }
 }
