@@ -150,9 +150,17 @@ impl Valve {
             return (u * g.into_a, u * g.out_of_b);
         }
         let (extend, retract) = ((u - lap).max(0.0), (-u - lap).max(0.0));
-        let (s_pa, s_bt) = self.edge_roots(true, p_a, p_b, supply);
-        let (s_at, s_pb) = self.edge_roots(false, p_a, p_b, supply);
-        (self.k_v * (extend * s_pa - retract * s_at), self.k_v * (extend * s_bt - retract * s_pb))
+        // Only the open edges' roots: both pairs only inside an underlap.
+        let (mut q_a, mut q_b) = (0.0, 0.0);
+        if extend > 0.0 {
+            let (s_pa, s_bt) = self.edge_roots(true, p_a, p_b, supply);
+            (q_a, q_b) = (extend * s_pa, extend * s_bt);
+        }
+        if retract > 0.0 {
+            let (s_at, s_pb) = self.edge_roots(false, p_a, p_b, supply);
+            (q_a, q_b) = (q_a - retract * s_at, q_b - retract * s_pb);
+        }
+        (self.k_v * q_a, self.k_v * q_b)
     }
 
     /// The spool command that opens the metering edges by `opening` (the
