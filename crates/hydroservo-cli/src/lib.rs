@@ -12,6 +12,7 @@ pub mod figures;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod plot_legend;
 pub mod plot_style;
 pub mod presets;
 pub mod report;
