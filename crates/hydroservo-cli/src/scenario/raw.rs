@@ -10,7 +10,7 @@
 //! from the resolved kind struct.
 //!
 //! Key groups that appear in several tables (the cylinder, the valve's flow
-//! law, the supply) are declared once, by [`raw_table!`].
+//! law, the supply) are declared once, by the `raw_table!` macro.
 
 use serde::Serialize;
 

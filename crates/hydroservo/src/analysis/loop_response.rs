@@ -13,7 +13,7 @@
 //! The law's part is `C(z)`: `K_p` for the linear baseline (its velocity
 //! feed-forward acts on the reference only and does not change the loop),
 //! and for PID `K_p + K_i T / (1 - z^-1) + K_d (1 - z^-1) / (T_f + T - T_f z^-1)`,
-//! the discretisation [`Pid`](crate::control::pid::Pid) runs. The open loop is
+//! the discretisation [`Pid`] runs. The open loop is
 //! `L(z) = C(z) G(z)` up to the Nyquist frequency `pi / T`; the margins are
 //! read where `|L| = 1` (gain crossover, phase margin) and where the phase
 //! of `L` passes -180 deg (phase crossover, gain margin); the bandwidth is
