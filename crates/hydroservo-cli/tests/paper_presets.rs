@@ -23,6 +23,22 @@ fn run_preset(name: &str, dir: &std::path::Path) -> serde_json::Value {
     metrics(&out)
 }
 
+/// Settled-window RMS [mm] per axis of the presets as they run now. Every
+/// run is deterministic (ideal sensors, or the lab's noise from a fixed
+/// seed), so a band of +-25 % around these only moves with a change of the
+/// physics, the law or the sensors, not with the solver's rounding: a lost
+/// term in a model or a controller changes the error by far more (FLPC's is
+/// set by holding `u` over the sample, FLSC's by the neglected pressure
+/// dynamics, the lab's by the noise through the filters).
+const SETTLED_RMS_MM: [(&str, [f64; 2]); 6] = [
+    ("fig2-flpc-sim", [0.00408, 0.00660]),
+    ("fig3-flsc-sim", [0.04626, 0.10383]),
+    ("fig4-flsc-lab", [5.13466, 5.40396]),
+    ("fig6-aflsc-sim", [0.00638, 0.01559]),
+    ("fig7-aflsc-lab", [0.35990, 0.29467]),
+    ("linear-sim", [2.67329, 1.23958]),
+];
+
 #[test]
 fn paper_presets_run_with_errors_of_the_stated_size() {
     let dir = tempfile::tempdir().unwrap();
@@ -33,6 +49,7 @@ fn paper_presets_run_with_errors_of_the_stated_size() {
     let fig7 = run_preset("fig7-aflsc-lab", dir.path());
     let lin = run_preset("linear-sim", dir.path());
     for axis in 0..2 {
+        // The claims of model.md section 7, with the paper's thresholds.
         assert!(stats(&fig2, "settled", axis).0 <= 0.01, "fig2 rms {:?}", stats(&fig2, "settled", axis));
         assert!(stats(&fig2, "after mass step", axis).1 <= 0.1);
         let fig3_rms = stats(&fig3, "settled", axis).0;
@@ -43,6 +60,25 @@ fn paper_presets_run_with_errors_of_the_stated_size() {
         assert!(stats(&fig7, "settled", axis).0 <= fig4_rms / 3.0);
         assert!(stats(&fig6, "settled", axis).0 <= fig3_rms);
         assert!(stats(&lin, "settled", axis).0 >= 5.0 * fig3_rms);
+    }
+    // The sizes themselves, well inside the claims' thresholds.
+    let runs = [&fig2, &fig3, &fig4, &fig6, &fig7, &lin];
+    for ((name, expected), m) in SETTLED_RMS_MM.iter().zip(runs) {
+        for axis in 0..2 {
+            let rms = stats(m, "settled", axis).0;
+            assert!(
+                (rms / expected[axis] - 1.0).abs() < 0.25,
+                "{name} axis {}: rms {rms} mm, was {} mm",
+                axis + 1,
+                expected[axis]
+            );
+        }
+    }
+    // After the 50 kg step FLPC's largest error is 0.062 and 0.076 mm now,
+    // against the claim's 0.1 mm; the same +-25 % band.
+    for (axis, was) in [0.06193, 0.07572].into_iter().enumerate() {
+        let max = stats(&fig2, "after mass step", axis).1;
+        assert!((max / was - 1.0).abs() < 0.25, "fig2 axis {}: max {max} mm after the step, was {was} mm", axis + 1);
     }
     // The lab runs log what the controller saw and the adaptive estimates.
     let (header, _) = read_csv(&dir.path().join("fig7-aflsc-lab/trajectory.csv"));

@@ -83,7 +83,10 @@ fn closed_loop_run_reports_errors_per_window() {
     let settled = &m["windows"][1];
     assert_eq!(settled["name"], "settled");
     let rms = settled["axes"][0]["rms_m"].as_f64().unwrap();
-    assert!(rms > 0.0 && rms < 0.01, "{rms}");
+    // Linear P with velocity feed-forward on the 3 s sweep, ideal sensors:
+    // 2.673 mm now, deterministic; +-25 % catches a lost term in the law or
+    // the plant (a factor of 2 in the gain halves or doubles it).
+    assert!((rms / 2.673e-3 - 1.0).abs() < 0.25, "{rms}");
     assert_eq!(m["axes"][0]["derived"][0]["name"], "K_p");
 }
 

@@ -128,17 +128,18 @@ fn flsc_and_unadapted_aflsc_are_the_papers_law() {
         );
     }
     let aflsc = Aflsc::new(law, [0.0; 3], [0.0; 3]);
+    // (x, x', x_d, x_d', x_d'', p_A, p_B)
     let cases = [
-        (0.1251, 0.0, 0.0, 60.0 * BAR, 55.0 * BAR),
-        (0.1249, 0.02, 0.5, 80.0 * BAR, 30.0 * BAR),
-        (0.13, -0.05, -2.0, 40.0 * BAR, 75.0 * BAR),
-        (0.12, 0.01, 1.0, 100.0 * BAR, 10.0 * BAR),
+        (0.1251, 0.0, 0.125, 0.0, 0.0, 60.0 * BAR, 55.0 * BAR),
+        (0.1249, 0.02, 0.125, 0.03, 0.5, 80.0 * BAR, 30.0 * BAR),
+        (0.13, -0.05, 0.131, -0.04, -2.0, 40.0 * BAR, 75.0 * BAR),
+        (0.12, 0.01, 0.119, 0.02, 1.0, 100.0 * BAR, 10.0 * BAR),
     ];
     let mut branches = (false, false);
-    for (x, v, xd_acc, pa, pb) in cases {
-        let r = RefSample { position: 0.125, velocity: 0.0, acceleration: xd_acc, jerk: 0.0 };
-        let e = x - 0.125;
-        let w = [xd_acc - 200.0 * v - 11600.0 * e, v, 1.0];
+    for (x, v, xd, vd, xd_acc, pa, pb) in cases {
+        let r = RefSample { position: xd, velocity: vd, acceleration: xd_acc, jerk: 0.0 };
+        let e = x - xd;
+        let w = [xd_acc - 200.0 * (v - vd) - 11600.0 * e, v, 1.0];
         let expected = eq31(a_hat, w, pa, pb);
         assert!(expected.abs() < 1.0, "a case inside the valve's range: {expected}");
         branches = (branches.0 || expected > 0.0, branches.1 || expected < 0.0);
@@ -192,4 +193,99 @@ fn aflsc_three_adaptation_steps_by_hand() {
             assert!((a_hat[j] - a0[j]).abs() > 1e-5 * a0[j].abs(), "a^{} did not move", j + 1);
         }
     }
+}
+
+/// What a report lists of each law: its gains, its estimates and what it
+/// needs, with the values it was designed with.
+#[test]
+fn laws_report_their_design_and_needs() {
+    let m = model();
+    let law = FlscLaw { model: m, gains: [200.0, 11600.0], lambda: 1e-8 };
+    let a0 = eq27(&m);
+    let table = |p: Vec<hydroservo::control::Parameter>| {
+        p.into_iter().map(|p| (p.name, p.value, p.unit)).collect::<Vec<(String, f64, &str)>>()
+    };
+    let flsc = table(Flsc::new(law).parameters());
+    let names: Vec<&str> = flsc.iter().map(|p| p.0.as_str()).collect();
+    assert_eq!(names, ["k_v", "k_p", "lambda", "a^1(0)", "a^2(0)", "a^3(0)"]);
+    assert_eq!((flsc[0].1, flsc[1].1, flsc[2].1), (200.0, 11600.0, 1e-8));
+    assert_eq!((flsc[0].2, flsc[1].2, flsc[2].2), ("1/s", "1/s^2", "m/(s Pa)"));
+    for j in 0..3 {
+        assert!((flsc[3 + j].1 - a0[j]).abs() <= 1e-12 * a0[j].abs());
+    }
+    let aflsc = Aflsc::new(law, [1.0, 2.0, 3.0], [4.0, 5.0, 6.0]);
+    let p = table(aflsc.parameters());
+    let tail: Vec<(&str, f64)> = p[6..].iter().map(|p| (p.0.as_str(), p.1)).collect();
+    assert_eq!(
+        tail,
+        [("gamma_1", 1.0), ("gamma_2", 2.0), ("gamma_3", 3.0), ("alpha_1", 4.0), ("alpha_2", 5.0), ("alpha_3", 6.0)]
+    );
+    let bounded = aflsc.bounded("c", [0.1, 0.2, 0.3], Some(([0.0, 0.0, -1.0], [1.0, 2.0, 1.0]))).unwrap();
+    let p = table(bounded.parameters());
+    assert_eq!(p.len(), 6 + 6 + 3 + 6);
+    assert_eq!((p[12].0.as_str(), p[12].1, p[14].1), ("sigma_1", 0.1, 0.3));
+    assert_eq!((p[15].0.as_str(), p[15].1, p[20].0.as_str(), p[20].1), ("a^1_min", 0.0, "a^3_max", 1.0));
+    let flpc = Flpc::new(m, [350.0, 41600.0, 1.74e6]);
+    let p = table(flpc.parameters());
+    let got: Vec<(&str, f64)> = p.iter().map(|p| (p.0.as_str(), p.1)).collect();
+    assert_eq!(
+        got,
+        [("k_a", 350.0), ("k_v", 41600.0), ("k_p", 1.74e6), ("M^_eq", m.mass), ("B^_t", 2000.0), ("beta^", 1.0e9)]
+    );
+    // What each law needs from the sensors, and what it is called.
+    assert!(flpc.needs().signals.acceleration && flpc.needs().signals.pressures && flpc.needs().reference);
+    let f = Flsc::new(law);
+    assert!(!f.needs().signals.acceleration && f.needs().signals.pressures && f.needs().reference);
+    assert!(!aflsc.needs().signals.acceleration && aflsc.needs().signals.pressures && aflsc.needs().reference);
+    assert_eq!((flpc.name(), f.name(), aflsc.name()), ("FLPC", "FLSC", "AFLSC"));
+    let channels = |c: &[hydroservo::control::Channel]| c.iter().map(|c| c.name).collect::<Vec<_>>();
+    assert_eq!(channels(flpc.channels()), ["nu"]);
+    assert_eq!(channels(f.channels()), ["nu"]);
+    assert_eq!(channels(aflsc.channels()), ["nu", "a1", "a2", "a3"]);
+}
+
+/// FLPC at two states against Eq. 22 written out here for the double-rod
+/// cylinder of axis 1 (A_p = 2e-3 m^2, stroke 0.25 m, dead volumes 5e-5 m^3,
+/// beta 1e9 Pa, C_L 1e-13 m^3/(s Pa)):
+/// `V_A = V_0 + A x`, `V_B = V_0 + A (S - x)`,
+/// `L_f h = -beta A (1/V_A + 1/V_B) (A x' + C_L p_L)`,
+/// `L_g h = beta A K_v (sqrt(p_S - p_A) / V_A + sqrt(p_B - p_T) / V_B)` extending
+/// (`sqrt(p_A - p_T)`, `sqrt(p_S - p_B)` retracting),
+/// `nu = M (x_d''' - k_a e'' - k_v e' - k_p e) + B x''`, `u = (nu - L_f h) / L_g h`.
+#[test]
+fn flpc_is_eq_22_by_hand() {
+    let m = model();
+    let gains = [350.0, 41600.0, 1.74e6];
+    let flpc = Flpc::new(m, gains);
+    let (area, beta, leak, v0, stroke, viscous) = (2.0e-3, 1.0e9, 1e-13, 5.0e-5, 0.25, 2000.0);
+    let k_v = 40.0 / 60_000.0 / (35.0 * BAR).sqrt();
+    let mut branches = (false, false);
+    // (x, x', x'', x_d, x_d', x_d'', x_d''', p_A, p_B)
+    for (x, v, a, xd, vd, ad, jd, pa, pb) in [
+        (0.1, 0.05, 0.3, 0.10001, 0.052, 0.25, 1.0, 70.0 * BAR, 45.0 * BAR),
+        (0.2, -0.03, -0.2, 0.19999, -0.035, -0.1, -2.0, 50.0 * BAR, 65.0 * BAR),
+    ] {
+        let (va, vb) = (v0 + area * x, v0 + area * (stroke - x));
+        let p_l = pa - pb;
+        let lf = -beta * area * (1.0 / va + 1.0 / vb) * (area * v + leak * p_l);
+        let nu = m.mass * (jd - gains[0] * (a - ad) - gains[1] * (v - vd) - gains[2] * (x - xd)) + viscous * a;
+        let extending = nu - lf >= 0.0;
+        let lg = if extending {
+            beta * area * k_v * ((PS - pa).sqrt() / va + (pb - PT).sqrt() / vb)
+        } else {
+            beta * area * k_v * ((pa - PT).sqrt() / va + (PS - pb).sqrt() / vb)
+        };
+        let u = (nu - lf) / lg;
+        assert!(u.abs() < 1.0, "a case inside the valve's range: {u}");
+        branches = (branches.0 || extending, branches.1 || !extending);
+        let r = RefSample { position: xd, velocity: vd, acceleration: ad, jerk: jd };
+        let measured = Measurement { position: x, velocity: v, acceleration: Some(a), pressure_a: pa, pressure_b: pb };
+        let (got, got_nu) = flpc.command(&measured, &r);
+        assert!((got_nu - nu).abs() < 1e-9 * nu.abs(), "nu {got_nu} vs {nu}");
+        assert!((got - u).abs() < 1e-9 * u.abs(), "u {got} vs {u}");
+        let input = ControlInput { t: 0.0, dt: 5e-5, reference: Some(r), measured };
+        let (_, out) = flpc.step(&(), &input);
+        assert_eq!((out.u, out.channels[0]), (got, got_nu));
+    }
+    assert!(branches.0 && branches.1, "both branches tried");
 }

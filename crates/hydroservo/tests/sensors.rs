@@ -182,3 +182,26 @@ fn filters_above_nyquist_are_refused() {
     let model = SensorModel::Laboratory(LabSensors { pressure_filter_cutoff: 500.0, ..quiet() });
     assert!(model.initial_state(&[truth(0.1, 0.0)], 0, FS).is_err());
 }
+
+/// The Kalman estimator propagates a constant acceleration exactly: on
+/// `x = x0 + v0 t + a t^2 / 2` it settles on the true position, velocity and
+/// acceleration, without the Butterworth's lag. The measurement noise is
+/// 1 nm, so the estimates scatter by far less than the tolerances.
+#[test]
+fn the_kalman_estimator_tracks_a_parabola_without_lag() {
+    let lab = LabSensors { position_noise: 1e-9, estimator: Estimator::Kalman { process_noise: 1.0 }, ..quiet() };
+    let model = SensorModel::Laboratory(lab);
+    let (x0, v0, a) = (0.05, 0.2, 2.0);
+    let mut st = start(&model, truth(x0, v0), 3);
+    for k in 0..1000 {
+        let t = k as f64 * DT;
+        let s = truth(x0 + v0 * t + 0.5 * a * t * t, v0 + a * t);
+        let [m] = model.measure(&mut st, &[s], DT);
+        if k >= 500 {
+            assert!((m.position - s.position).abs() < 1e-7, "t = {t}: x error {}", m.position - s.position);
+            assert!((m.velocity - s.velocity).abs() < 1e-4, "t = {t}: v error {}", m.velocity - s.velocity);
+            let acc = m.acceleration.expect("the Kalman filter estimates the acceleration");
+            assert!((acc - a).abs() < 0.05, "t = {t}: acceleration {acc}");
+        }
+    }
+}

@@ -116,5 +116,9 @@ mod tests {
         assert_eq!((s.samples, s.max_abs), (1, 1.0));
         let s = window_stats([(0.3 - 1e-6, 7.0), (0.1 + 0.2, 1.0)], Window { start: 0.30000000000000004, end: 1.0 });
         assert_eq!(s.map(|s| (s.samples, s.max_abs)), Some((1, 1.0)));
+        // The slack is relative to the end time: 1e-9 of 1000 s is 1 us.
+        let late = Window { start: 0.0, end: 1000.0 };
+        let s = window_stats([(1000.0 + 0.5e-6, 1.0), (1000.0 + 2e-6, 7.0)], late).unwrap();
+        assert_eq!((s.samples, s.max_abs), (1, 1.0));
     }
 }
