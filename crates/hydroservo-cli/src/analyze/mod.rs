@@ -18,9 +18,9 @@ use hydroservo::analysis::loop_response::{LoopLaw, SampledAxis};
 use hydroservo::analysis::operating_point::operating_point;
 use hydroservo::analysis::sine_dwell::{DwellSettings, velocity_response};
 use hydroservo::control::linearised::LinearisedAxis;
+use hydroservo::control::poles::roots;
 use hydroservo::control::{AxisModel, Controller};
 use hydroservo::error::SimError;
-use hydroservo::nalgebra::DMatrix;
 use hydroservo::plant::{Plant, PlantVisitor};
 
 use crate::scenario::Scenario;
@@ -297,21 +297,6 @@ fn unwrap_deg(z: &[hydroservo::nalgebra::Complex<f64>]) -> Vec<f64> {
     out
 }
 
-/// The roots of `s^n + c[0] s^(n-1) + ... + c[n-1]`.
-fn roots(c: &[f64]) -> Vec<[f64; 2]> {
-    let n = c.len();
-    let companion = DMatrix::from_fn(n, n, |r, k| {
-        if r == 0 {
-            -c[k]
-        } else if k + 1 == r {
-            1.0
-        } else {
-            0.0
-        }
-    });
-    companion.complex_eigenvalues().iter().map(|z| [z.re, z.im]).collect()
-}
-
 fn design_check(s: &Scenario, i: usize, slowest: f64) -> Option<DesignCheck> {
     let controller = &s.axes[i].axis.controller;
     let (name, gains): (&str, Vec<f64>) = match controller {
@@ -320,7 +305,7 @@ fn design_check(s: &Scenario, i: usize, slowest: f64) -> Option<DesignCheck> {
         Controller::Aflsc(f) => ("AFLSC", f.law.gains.to_vec()),
         _ => return None,
     };
-    let poles = roots(&gains);
+    let poles: Vec<[f64; 2]> = roots(&gains).iter().map(|z| [z.re, z.im]).collect();
     let fastest = poles.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
     let tenth = TAU * s.config.sample_rate / 10.0;
     let mut warnings = Vec::new();

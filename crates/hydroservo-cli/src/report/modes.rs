@@ -9,27 +9,13 @@ use std::fmt::Write;
 use hydroservo::analysis::linear_model::linearise;
 use hydroservo::analysis::operating_point::operating_point;
 use hydroservo::control::linearised::LinearisedAxis;
+use hydroservo::control::poles::roots;
 use hydroservo::control::{AxisModel, Controller};
 use hydroservo::plant::Plant;
 
 use crate::paper::SCENARIOS;
 use crate::report::format::{esc, sig};
 use crate::report::{Inputs, table_head};
-
-/// `|p|` of the roots of `s^2 + k_v s + k_p` or `s^3 + k_a s^2 + k_v s + k_p` [rad/s].
-fn pole_magnitudes(c: &[f64]) -> Vec<f64> {
-    let n = c.len();
-    let companion = hydroservo::nalgebra::DMatrix::from_fn(n, n, |r, k| {
-        if r == 0 {
-            -c[k]
-        } else if k + 1 == r {
-            1.0
-        } else {
-            0.0
-        }
-    });
-    companion.complex_eigenvalues().iter().map(|z| z.norm()).collect()
-}
 
 /// Writes the section; nothing when the reference robot is not among the runs.
 pub fn section(h: &mut String, r: &Inputs) {
@@ -68,7 +54,7 @@ pub fn section(h: &mut String, r: &Inputs) {
             Controller::Aflsc(f) => f.law.gains.to_vec(),
             _ => continue,
         };
-        let fastest = pole_magnitudes(&gains).into_iter().fold(0.0, f64::max);
+        let fastest = roots(&gains).iter().map(|z| z.norm()).fold(0.0, f64::max);
         let law = hydroservo::control::ControlLaw::name(&s.axes[0].axis.controller);
         let _ = writeln!(
             h,

@@ -78,6 +78,23 @@ pub fn format_pole(p: Complex<f64>) -> String {
     }
 }
 
+/// The roots of `s^n + c[0] s^(n-1) + ... + c[n-1]`, the poles that gains
+/// `c` give (the eigenvalues of the companion matrix): the inverse of
+/// [`characteristic_coefficients`].
+pub fn roots(c: &[f64]) -> Vec<Complex<f64>> {
+    let n = c.len();
+    let companion = nalgebra::DMatrix::from_fn(n, n, |r, k| {
+        if r == 0 {
+            -c[k]
+        } else if k + 1 == r {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    companion.complex_eigenvalues().iter().copied().collect()
+}
+
 /// Parses `-150`, `-100+40i`, `-100-40i`, `-100 - 40i` or `-20-20j`
 /// (`num_complex`'s syntax); `None` unless both parts are finite.
 pub fn parse_pole(text: &str) -> Option<Complex<f64>> {
@@ -105,6 +122,15 @@ mod tests {
 
     fn c(re: f64, im: f64) -> Complex<f64> {
         Complex::new(re, im)
+    }
+
+    #[test]
+    fn roots_invert_the_coefficients() {
+        let mut r = roots(&[350.0, 41600.0, 1_740_000.0]);
+        r.sort_by(|a, b| a.im.total_cmp(&b.im));
+        for (got, want) in r.iter().zip([c(-100.0, -40.0), c(-150.0, 0.0), c(-100.0, 40.0)]) {
+            assert!((got - want).norm() < 1e-9, "{got} vs {want}");
+        }
     }
 
     #[test]
