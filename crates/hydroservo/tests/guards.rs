@@ -289,3 +289,33 @@ fn flpc_is_eq_22_by_hand() {
     }
     assert!(branches.0 && branches.1, "both branches tried");
 }
+
+/// The floors' values, where a small demand meets them: FLSC's radicand at
+/// 1e-3 (p_S - p_T) = 1.19e4 Pa, FLPC's `L_g h` at 1e-3 of its value at mid
+/// stroke (`V_A = V_B = 5e-5 + 2e-3 * 0.125 = 3e-4 m^3`) with both chambers at
+/// 60.5 bar: `beta A K_v 2 sqrt(59.5 bar) / 3e-4`.
+#[test]
+fn a_small_demand_at_the_rails_divides_by_the_floor() {
+    let k_v = 40.0 / 60_000.0 / (35.0 * BAR).sqrt();
+    let m = model();
+    // FLSC: nu = 0.124 m/s against lambda p_L = 1e-8 * 119 bar = 0.119 m/s.
+    let law = FlscLaw { model: m, gains: [200.0, 11600.0], lambda: 1e-8 };
+    let (u, nu) = law.command(&[0.0, 0.0, 0.124], &[0.0, 0.0, 1.0], &meas(0.125, 0.0, PS, PT));
+    assert_eq!(nu, 0.124);
+    let expected = 2.0f64.sqrt() * 2.0e-3 * (0.124 - 0.119) / (k_v * (1e-3 * (PS - PT)).sqrt());
+    assert!(expected > 0.1 && expected < 1.0);
+    assert!((u - expected).abs() < 1e-9 * expected, "u {u} vs {expected}");
+    // FLPC: at rest on target, nu = M^ x_d''' and L_f h = -beta A (2 / V) C_L p_L
+    // (leakage only); x_d''' is chosen so that the demand nu - L_f h is 5000 N/s.
+    let volume = 5e-5 + 2e-3 * 0.125;
+    let lf = -1e9 * 2e-3 * (2.0 / volume) * 1e-13 * (PS - PT);
+    let demand = 5000.0;
+    let jerk = (demand + lf) / m.mass;
+    let flpc = Flpc::new(m, [350.0, 41600.0, 1.74e6]);
+    let (u, nu) = flpc.command(&meas(0.125, 0.0, PS, PT), &RefSample { position: 0.125, jerk, ..Default::default() });
+    assert!((nu - m.mass * jerk).abs() < 1e-9 * nu.abs());
+    let floor = 1e-3 * 1e9 * 2e-3 * k_v * 2.0 * (PS - 0.5 * (PS + PT)).sqrt() / volume;
+    let expected = demand / floor;
+    assert!(expected > 1e-4 && expected < 1.0);
+    assert!((u - expected).abs() < 1e-9 * expected, "u {u} vs {expected}");
+}
