@@ -286,6 +286,10 @@ fn flpc_is_eq_22_by_hand() {
         let input = ControlInput { t: 0.0, dt: 5e-5, reference: Some(r), measured };
         let (_, out) = flpc.step(&(), &input);
         assert_eq!((out.u, out.channels[0]), (got, got_nu));
+        // A disturbance estimate K^ adds to nu.
+        let mut with_k = flpc;
+        with_k.k_hat = 250.0;
+        assert!((with_k.command(&measured, &r).1 - (nu + 250.0)).abs() < 1e-9 * nu.abs());
     }
     assert!(branches.0 && branches.1, "both branches tried");
 }
