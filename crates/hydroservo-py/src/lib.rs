@@ -196,9 +196,12 @@ fn show(py: Python<'_>, name: &str) -> PyResult<&'static str> {
     cli_presets::get(name).ok_or_else(|| no_preset(name).into_py(py))
 }
 
-/// The paper's scenarios, run in parallel on `jobs` threads (one per core by default).
+/// The scenarios of the claims (the paper's and those beyond it), run in
+/// parallel on `jobs` threads (one per core by default).
 fn paper_runs(jobs: Option<usize>) -> Result<BTreeMap<String, RunOutput>, Error> {
-    let scenarios = SCENARIOS.iter().map(|p| scenario::load_preset(p.id)).collect::<Result<Vec<_>, _>>()?;
+    // The paper's scenarios and those of hydroservo's own claims beyond it.
+    let ids = SCENARIOS.iter().map(|p| p.id).chain(hydroservo_cli::beyond::SCENARIOS);
+    let scenarios = ids.map(scenario::load_preset).collect::<Result<Vec<_>, _>>()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.unwrap_or(0))
         .build()
@@ -240,7 +243,8 @@ fn reproduce<'py>(
         }
         None => {
             let runs = paper_runs(jobs)?;
-            let claims = claims::evaluate(&runs).map_err(|e| Error::Failed(format!("{e:#}")))?;
+            let mut claims = claims::evaluate(&runs).map_err(|e| Error::Failed(format!("{e:#}")))?;
+            claims.extend(hydroservo_cli::beyond::evaluate(&runs).map_err(|e| Error::Failed(format!("{e:#}")))?);
             json(&ClaimsFile { claims })
         }
     })?;
