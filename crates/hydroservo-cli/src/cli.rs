@@ -163,7 +163,7 @@ fn dispatch(args: Args) -> Result<(), Failure> {
         Command::Analyze { file, preset, positions, at, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             let points = match at {
-                Some(x) => analyze::Points::At(check_positions(&scenario, &x)?),
+                Some(x) => analyze::Points::At(analyze::check_positions(&scenario, &x)?),
                 None => analyze::Points::Across(positions as usize),
             };
             let analysis = analyze::analyze(&scenario, &points).map_err(|e| match e {
@@ -224,20 +224,4 @@ fn print_summary(s: &Scenario, r: &RunOutput, out: &Path) {
         }
     }
     println!("wrote {}/trajectory.csv, metrics.json, scenario.toml", out.display());
-}
-
-/// `--at` positions: one per axis, each inside its stroke.
-fn check_positions(s: &Scenario, x: &[f64]) -> Result<Vec<f64>, InputError> {
-    if x.len() != s.axes.len() {
-        return Err(InputError::Message(format!(
-            "--at {}: give one position per cylinder ({} for this plant)",
-            x.iter().map(f64::to_string).collect::<Vec<_>>().join(","),
-            s.axes.len()
-        )));
-    }
-    for (i, &xi) in x.iter().enumerate() {
-        let stroke = s.plant.actuator(i).cylinder.stroke;
-        hydroservo::error::require_in(&format!("--at ({})", s.axes[i].name), xi, 0.0, stroke, "m (the stroke)")?;
-    }
-    Ok(x.to_vec())
 }

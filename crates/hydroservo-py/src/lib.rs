@@ -196,6 +196,36 @@ fn show(py: Python<'_>, name: &str) -> PyResult<&'static str> {
     cli_presets::get(name).ok_or_else(|| no_preset(name).into_py(py))
 }
 
+/// Linearises the scenario's plant at rest, as `hydroservo analyze`: at mid
+/// stroke and `positions` points across the stroke, or at `at` (one
+/// position per cylinder, m). Returns a dict shaped like `analysis.json`:
+/// the operating points with their coupled modes and per-axis frequencies
+/// and margins, the FL design checks and the sine-dwell cross-check.
+#[pyfunction]
+#[pyo3(signature = (scenario=None, *, preset=None, positions=9, at=None))]
+fn analyze<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    preset: Option<String>,
+    positions: usize,
+    at: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let source = Source::from_python("scenario", scenario, preset).map_err(|e| e.into_py(py))?;
+    if positions == 0 {
+        return Err(Error::Input(InputError::Message("positions: must be at least 1".into())).into_py(py));
+    }
+    let text = detached(py, move || {
+        let s = source.scenario()?;
+        let points = match at {
+            Some(x) => hydroservo_cli::analyze::Points::At(hydroservo_cli::analyze::check_positions(&s, &x)?),
+            None => hydroservo_cli::analyze::Points::Across(positions),
+        };
+        let a = hydroservo_cli::analyze::analyze(&s, &points).map_err(|e| Error::sim(&s.name, e))?;
+        json(&a)
+    })?;
+    convert::json_to_py(py, &text)
+}
+
 /// The scenarios of the claims (the paper's and those beyond it), run in
 /// parallel on `jobs` threads (one per core by default).
 fn paper_runs(jobs: Option<usize>) -> Result<BTreeMap<String, RunOutput>, Error> {
@@ -405,6 +435,7 @@ fn _hydroservo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(show, m)?)?;
     m.add_function(wrap_pyfunction!(reproduce, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add_class::<RunResult>()?;
     m.add_class::<SweepResult>()?;

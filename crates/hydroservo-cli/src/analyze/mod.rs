@@ -332,3 +332,19 @@ fn design_check(s: &Scenario, i: usize, slowest: f64) -> Option<DesignCheck> {
         warnings,
     })
 }
+
+/// `--at` positions: one per axis, each inside its stroke.
+pub fn check_positions(s: &Scenario, x: &[f64]) -> Result<Vec<f64>, crate::scenario::InputError> {
+    if x.len() != s.axes.len() {
+        return Err(crate::scenario::InputError::Message(format!(
+            "--at {}: give one position per cylinder ({} for this plant)",
+            x.iter().map(f64::to_string).collect::<Vec<_>>().join(","),
+            s.axes.len()
+        )));
+    }
+    for (i, &xi) in x.iter().enumerate() {
+        let stroke = s.plant.actuator(i).cylinder.stroke;
+        hydroservo::error::require_in(&format!("--at ({})", s.axes[i].name), xi, 0.0, stroke, "m (the stroke)")?;
+    }
+    Ok(x.to_vec())
+}

@@ -8,7 +8,7 @@ system", and get numpy arrays and dicts instead of files.
 >>> r.metrics["windows"][0]     # as in metrics.json
 
 The functions mirror the command line: ``run`` (``hydroservo run``),
-``presets`` (``list``), ``show``, ``reproduce`` and ``sweep``.
+``presets`` (``list``), ``show``, ``reproduce``, ``sweep`` and ``analyze``.
 """
 
 # numpy first: the arrays need it, and importing it here keeps its one-off
@@ -26,6 +26,7 @@ from ._hydroservo import (
     RunResult,
     SweepResult,
     __version__,
+    analyze,
     presets,
     reproduce,
     run,
@@ -42,6 +43,7 @@ __all__ = [
     "SimulationDiverged",
     "SweepResult",
     "__version__",
+    "analyze",
     "presets",
     "reproduce",
     "run",

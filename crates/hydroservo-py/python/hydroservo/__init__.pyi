@@ -113,6 +113,15 @@ def sweep(
 ) -> SweepResult:
     """A Monte-Carlo or grid study (``hydroservo sweep``); with ``out`` it writes the sweep's files there."""
 
+def analyze(
+    scenario: Scenario | None = None,
+    *,
+    preset: str | None = None,
+    positions: int = 9,
+    at: list[float] | None = None,
+) -> dict[str, Any]:
+    """The plant linearised at rest (``hydroservo analyze``): modes, margins, design checks, a sine-dwell; shaped like analysis.json."""
+
 __all__ = [
     "ClaimsFailed",
     "HydroservoError",
@@ -122,6 +131,7 @@ __all__ = [
     "SimulationDiverged",
     "SweepResult",
     "__version__",
+    "analyze",
     "presets",
     "reproduce",
     "run",
