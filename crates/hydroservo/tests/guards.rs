@@ -323,3 +323,67 @@ fn a_small_demand_at_the_rails_divides_by_the_floor() {
     assert!(expected > 1e-4 && expected < 1.0);
     assert!((u - expected).abs() < 1e-9 * expected, "u {u} vs {expected}");
 }
+
+/// AFLSC's bounds must be finite and hold the initial estimates, each
+/// condition on its own; gains must be finite and non-negative.
+#[test]
+fn aflsc_refuses_bounds_that_do_not_hold_the_start() {
+    let law = FlscLaw { model: model(), gains: [200.0, 11600.0], lambda: 1e-8 };
+    let a = Aflsc::new(law, [1.0; 3], [0.0; 3]);
+    let a0 = a.a_hat0;
+    let lo = a0.map(|v| v - 1.0);
+    let hi = a0.map(|v| v + 1.0);
+    assert!(a.bounded("c", [0.0; 3], Some((lo, hi))).is_ok());
+    let with = |j: usize, v: f64, upper: bool| {
+        let (mut l, mut h) = (lo, hi);
+        if upper {
+            h[j] = v
+        } else {
+            l[j] = v
+        }
+        a.bounded("c", [0.0; 3], Some((l, h))).is_err()
+    };
+    for j in 0..3 {
+        assert!(with(j, f64::NEG_INFINITY, false) && with(j, f64::NAN, false), "a^{} lower bound", j + 1);
+        assert!(with(j, f64::INFINITY, true) && with(j, f64::NAN, true), "a^{} upper bound", j + 1);
+        assert!(with(j, a0[j] + 0.5, false) && with(j, a0[j] - 0.5, true), "a^{} outside", j + 1);
+    }
+    assert!(a.bounded("c", [0.0, -0.1, 0.0], None).is_err());
+    assert!(Aflsc::design("c", law, [1.0, -1.0, 0.0], [0.0; 3]).is_err());
+    assert!(Aflsc::design("c", law, [0.0; 3], [0.0, 0.0, f64::NAN]).is_err());
+    assert_eq!(Aflsc::design("c", law, [1.0, 2.0, 3.0], [0.0; 3]).unwrap().gamma, [1.0, 2.0, 3.0]);
+}
+
+/// The projection onto the bounds: inside them it changes nothing (the
+/// estimate is `a^(0) - gamma I` by hand), a persistent positive error
+/// drives `a^3 = a^3(0) - gamma_3 int e dt` down onto its lower bound, and an
+/// estimate without adaptation (gamma 0) keeps its initial value.
+#[test]
+fn aflsc_projection_by_hand() {
+    let law = FlscLaw { model: model(), gains: [200.0, 11600.0], lambda: 1e-8 };
+    let gamma = [0.0, 1000.0, 1000.0];
+    let a0 = Aflsc::new(law, gamma, [0.0; 3]).a_hat0;
+    let (lo, hi) = (a0.map(|v| v - 0.01), a0.map(|v| v + 0.01));
+    let a = Aflsc::new(law, gamma, [0.0; 3]).bounded("c", [0.0; 3], Some((lo, hi))).unwrap();
+    // e = 1 mm, x' = 0.1 m/s: w = [-200 * 0.1 - 11600 * 1e-3, 0.1, 1].
+    let (e, dt) = (1e-3, 1e-3);
+    let w = [-200.0 * 0.1 - 11600.0 * e, 0.1, 1.0];
+    let input =
+        ControlInput { t: 0.0, dt, reference: Some(at(0.125)), measured: meas(0.125 + e, 0.1, 60.0 * BAR, 55.0 * BAR) };
+    let i0 = [0.0, 1e-6, 2e-6];
+    let (next, out) = a.step(&i0, &input);
+    for j in 0..3 {
+        assert!((next[j] - (i0[j] + e * w[j] * dt)).abs() < 1e-18, "integral {j}");
+        let by_hand = a0[j] - gamma[j] * (i0[j] + e * w[j] * dt);
+        assert!((out.channels[j + 1] - by_hand).abs() < 1e-15, "a^{}: {} vs {by_hand}", j + 1, out.channels[j + 1]);
+    }
+    assert_eq!(out.channels[1], a0[0]);
+    // 1 mm for 20 s: gamma_3 int e dt = 20 >> 0.01, so a^3 sits on its lower bound.
+    let mut s = [0.0; 3];
+    let mut last = out;
+    for _ in 0..20_000 {
+        (s, last) = a.step(&s, &input);
+    }
+    assert!((last.channels[3] - lo[2]).abs() < 1e-15, "a^3 = {}", last.channels[3]);
+    assert!(s.iter().all(|v| v.is_finite()) && last.channels[1] == a0[0]);
+}
