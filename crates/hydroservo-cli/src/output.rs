@@ -151,7 +151,14 @@ pub fn prepare_out_dir(dir: &Path) -> Result<(), Failure> {
     }
     fs::create_dir_all(dir)
         .with_context(|| format!("--out {}: cannot create the directory", dir.display()))
-        .map_err(Failure::Input)
+        .map_err(Failure::Input)?;
+    // Find an unwritable directory now, not after the simulation.
+    let probe = dir.join(format!(".hydroservo-probe-{}", std::process::id()));
+    fs::write(&probe, b"")
+        .with_context(|| format!("--out {}: cannot write there", dir.display()))
+        .map_err(Failure::Input)?;
+    let _ = fs::remove_file(&probe);
+    Ok(())
 }
 
 /// Stages the three files of a run (renamed into place on commit).

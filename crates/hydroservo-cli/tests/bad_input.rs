@@ -109,3 +109,39 @@ fn a_diverging_run_exits_1_naming_time_and_variable() {
     assert!(err.contains("non-finite at t = "), "{err}");
     assert!(["[m]", "[Pa]", "[rad/s]"].iter().any(|unit| err.contains(unit)), "names the variable: {err}");
 }
+
+#[test]
+fn a_duration_between_two_samples_is_refused_with_the_nearest_ones() {
+    let (code, err) = run_text("duration = 1.0005\nsample_rate = 1000.0\n");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("duration = 1.0005") && err.contains("1 s or 1.001 s"), "{err}");
+}
+
+#[test]
+fn an_unwritable_out_is_refused_before_the_simulation() {
+    // Root writes anywhere: a path under a regular file cannot be a directory
+    // for anyone, and a read-only directory is tried where it bites.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("plain");
+    std::fs::write(&file, "x").unwrap();
+    let o = hydroservo(&["run", "--preset", "open-loop-sine", "--out", file.join("sub").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--out"), "{}", stderr(&o));
+    let ro = dir.path().join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    let mut perms = std::fs::metadata(&ro).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o555);
+    std::fs::set_permissions(&ro, perms).unwrap();
+    let writable_anyway = std::fs::write(ro.join("t"), "x").is_ok();
+    let o = hydroservo(&["run", "--preset", "open-loop-sine", "--out", ro.to_str().unwrap()]);
+    if writable_anyway {
+        // Running as root: the directory is writable after all.
+        assert!(o.status.success(), "{}", stderr(&o));
+    } else {
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("cannot write there"), "{}", stderr(&o));
+    }
+    // The probe leaves nothing behind.
+    let left: Vec<_> = std::fs::read_dir(&ro).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
+    assert!(left.iter().all(|n| !n.to_string_lossy().starts_with(".hydroservo-probe")), "{left:?}");
+}

@@ -114,6 +114,16 @@ file = "u.csv"
     assert!((rows[250][5] - 0.15).abs() < 1e-12);
     assert!((rows[750][5] - 0.0).abs() < 1e-12);
     assert!((rows[1000][5] + 0.3).abs() < 1e-12);
+    // The resolved scenario names the signal absolutely: saved elsewhere, it
+    // reruns to the same trajectory.
+    let elsewhere = tempfile::tempdir().unwrap();
+    std::fs::copy(dir.path().join("out/scenario.toml"), elsewhere.path().join("again.toml")).unwrap();
+    let o = hydroservo_in(elsewhere.path(), &["run", "again.toml", "--out", "out", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(dir.path().join("out/trajectory.csv")).unwrap(),
+        std::fs::read(elsewhere.path().join("out/trajectory.csv")).unwrap()
+    );
 }
 
 #[test]

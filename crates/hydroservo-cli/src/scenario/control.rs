@@ -455,7 +455,13 @@ impl SignalTable for RawCsvSignal {
             .file
             .clone()
             .ok_or_else(|| InputError::Message(format!("{key} is missing: the CSV file of (t, u) rows")))?;
-        let (t, u) = read_signal_csv(&ctx.base_dir.join(&file), &key)?;
+        let path = ctx.base_dir.join(&file);
+        let (t, u) = read_signal_csv(&path, &key)?;
+        // The resolved scenario names the file absolutely, so that it reruns
+        // from wherever it is saved.
+        if let Ok(absolute) = std::fs::canonicalize(&path) {
+            self.file = Some(absolute.to_string_lossy().into_owned());
+        }
         Ok(Signal::Table { t, u })
     }
 }

@@ -224,6 +224,15 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
     if !(1.0..=1.0e8).contains(&intervals) {
         return Err(bad("duration * sample_rate", intervals, "between 1 and 1e8 samples"));
     }
+    // The run ends on a sample: a duration between two would end on the next.
+    if (intervals - intervals.round()).abs() > 1e-9 * intervals {
+        let (below, above) = (intervals.floor() / sample_rate, intervals.ceil() / sample_rate);
+        return Err(bad(
+            "duration",
+            duration,
+            format!("a whole number of samples at sample_rate = {sample_rate} Hz (e.g. {below} s or {above} s)"),
+        ));
+    }
     let seed = take(&mut raw.seed, 0);
     if seed < 0 {
         return Err(bad("seed", seed, ">= 0"));
