@@ -2,16 +2,17 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use anyhow::anyhow;
 use clap::{Parser, Subcommand};
 
 use crate::analyze;
 use crate::failure::Failure;
-use crate::output::{prepare_out_dir, write_run};
+use crate::output::{clean_up_on_signals, prepare_out_dir, run_into};
 use crate::presets;
 use crate::reproduce;
-use crate::run::{self, RunOutput};
+use crate::run::Metrics;
 use crate::scenario::{self, InputError, Scenario};
 use crate::sweep;
 
@@ -126,6 +127,7 @@ pub enum Command {
 
 /// Parses the arguments, runs the command, maps failures to exit codes.
 pub fn main() -> ExitCode {
+    clean_up_on_signals();
     match dispatch(Args::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => failure.report(),
@@ -185,10 +187,10 @@ fn dispatch(args: Args) -> Result<(), Failure> {
         Command::Run { file, preset, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             prepare_out_dir(&out)?;
-            let result = run::run(&scenario).map_err(|e| Failure::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
-            write_run(&out, &scenario, &result).map_err(Failure::Run)?;
+            let (metrics, elapsed) =
+                run_into(&out, &scenario).map_err(|e| Failure::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
             if !quiet {
-                print_summary(&scenario, &result, &out);
+                print_summary(&scenario, &metrics, elapsed, &out);
             }
             Ok(())
         }
@@ -199,24 +201,24 @@ fn fmt_mm(v: Option<f64>) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.4}"))
 }
 
-fn print_summary(s: &Scenario, r: &RunOutput, out: &Path) {
-    let secs = r.elapsed.as_secs_f64();
+fn print_summary(s: &Scenario, m: &Metrics, elapsed: Duration, out: &Path) {
+    let secs = elapsed.as_secs_f64();
     println!(
-        "{}: {} samples, {:.1} s simulated in {:.1} ms ({:.0}x real time), {} right-hand sides",
+        "{}: {} samples, {:.1} s simulated and written in {:.1} ms ({:.0}x real time), {} right-hand sides",
         s.name,
-        r.metrics.samples,
+        m.samples,
         s.config.duration,
         secs * 1e3,
         s.config.duration / secs.max(1e-12),
-        r.metrics.rhs_evaluations
+        m.rhs_evaluations
     );
     println!("{:<6} {:<12} {:<14} {:>12} {:>14}", "axis", "controller", "window", "RMS e [mm]", "max |e| [mm]");
-    for w in &r.metrics.windows {
+    for w in &m.windows {
         for (i, a) in w.axes.iter().enumerate() {
             println!(
                 "{:<6} {:<12} {:<14} {:>12} {:>14}",
                 a.axis,
-                r.metrics.axes[i].controller,
+                m.axes[i].controller,
                 w.name,
                 fmt_mm(a.rms_mm),
                 fmt_mm(a.max_abs_mm)

@@ -101,6 +101,9 @@ pub struct Scenario {
     pub sensors: SensorModel,
     /// Timing and numerics.
     pub config: SimConfig,
+    /// `trajectory.csv` gets a row every this many samples, and the last;
+    /// the metrics see every sample.
+    pub record_every: usize,
     /// Windows for the error metrics, `whole run` first.
     pub windows: Vec<(String, Window)>,
     /// The scenario with every default written out.

@@ -148,6 +148,8 @@ raw_table!(
         pub duration: Option<f64>,
         /// [Hz]
         pub sample_rate: Option<f64>,
+        /// Every how many samples `trajectory.csv` gets a row (and the last).
+        pub record_every: Option<i64>,
         pub seed: Option<i64>,
         pub integrator: Option<toml::Table>,
         pub plant: Option<toml::Table>,

@@ -233,6 +233,15 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
             format!("a whole number of samples at sample_rate = {sample_rate} Hz (e.g. {below} s or {above} s)"),
         ));
     }
+    let samples = intervals.round() as i64;
+    let record_every = take(&mut raw.record_every, 1);
+    if !(1..=samples).contains(&record_every) {
+        return Err(bad(
+            "record_every",
+            record_every,
+            format!("a whole number of samples in [1, {samples}] (the run)"),
+        ));
+    }
     let seed = take(&mut raw.seed, 0);
     if seed < 0 {
         return Err(bad("seed", seed, ">= 0"));
@@ -329,7 +338,17 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
     let mut axes_raw = axes_raw.into_iter();
     raw.hss1 = axes_raw.next();
     raw.hss2 = axes_raw.next();
-    Ok(Scenario { name, description, plant, axes, sensors, config, windows, resolved: raw })
+    Ok(Scenario {
+        name,
+        description,
+        plant,
+        axes,
+        sensors,
+        config,
+        record_every: record_every as usize,
+        windows,
+        resolved: raw,
+    })
 }
 
 /// The controllers' nominal models of every axis.
@@ -612,6 +631,18 @@ fn resolve_windows(m: &mut RawMetrics, duration: f64) -> Res<Vec<(String, Window
             return Err(bad(&k.key("end"), end, format!("> {key}.start = {start} s")));
         }
         let name = take(&mut w.name, format!("[{start}, {end}] s"));
+        if let Some((_, other)) = out.iter().find(|(n, _)| *n == name) {
+            let what = if name == out[0].0 {
+                "the built-in window of the whole run".to_string()
+            } else {
+                format!("another window, [{}, {}] s", other.start, other.end)
+            };
+            return Err(bad(
+                &k.key("name"),
+                format!("{name:?}"),
+                format!("a name not already taken ({what} is called so)"),
+            ));
+        }
         out.push((name, Window { start, end }));
     }
     Ok(out)

@@ -7,14 +7,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use hydroservo::error::SimError;
-use hydroservo::plant::{Plant, PlantVisitor};
-use hydroservo::sim::closed_loop::{Axis, simulate};
-use hydroservo::sim::metrics::error_stats;
 
 use super::draw::draw;
 use super::plan::{Plan, Stat};
-use crate::output::{Staged, csv_bytes, write_run};
-use crate::run::{self, RunOutput};
+use crate::output::{Staged, csv_bytes, run_into};
+use crate::run::{self, Metrics, RunError};
 use crate::scenario::{self, Scenario, to_toml};
 
 /// How a sample ended.
@@ -89,12 +86,11 @@ pub fn sample_dir(out: &Path, i: u64) -> PathBuf {
 }
 
 /// The metric columns from a run's `metrics.json`.
-fn metric_values(plan: &Plan, r: &RunOutput) -> Vec<f64> {
+fn metric_values(plan: &Plan, run: &Metrics) -> Vec<f64> {
     plan.metrics
         .iter()
         .map(|m| {
-            let stats =
-                r.metrics.windows.iter().find(|w| w.name == m.window)?.axes.iter().find(|a| a.axis == m.axis)?;
+            let stats = run.windows.iter().find(|w| w.name == m.window)?.axes.iter().find(|a| a.axis == m.axis)?;
             match m.stat {
                 Stat::RmsMm => stats.rms_mm,
                 Stat::MaxAbsMm => stats.max_abs_mm,
@@ -104,36 +100,10 @@ fn metric_values(plan: &Plan, r: &RunOutput) -> Vec<f64> {
         .collect()
 }
 
-/// Runs a scenario for its metric columns only: the simulation of
-/// `run::run` without building the trajectory's columns. The values are
-/// computed as `run` computes `metrics.json`'s.
-struct MetricsOnly<'a>(&'a Plan, &'a Scenario);
-
-impl PlantVisitor for MetricsOnly<'_> {
-    type Output = Result<Vec<f64>, SimError>;
-
-    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
-        let (plan, s) = (self.0, self.1);
-        let axes: [Axis; A] = std::array::from_fn(|i| s.axes[i].axis.clone());
-        let start: [f64; A] = std::array::from_fn(|i| s.axes[i].initial_position);
-        let x0 = plant.rest_state(0.0, &start)?;
-        let out = simulate(plant, x0, &axes, &s.sensors, &s.config)?;
-        let value = |m: &super::plan::Metric| {
-            let (_, window) = s.windows.iter().find(|(name, _)| *name == m.window)?;
-            let axis = s.axes.iter().position(|a| a.name == m.axis)?;
-            let st = error_stats(&out.records, axis, *window)?;
-            Some(match m.stat {
-                Stat::RmsMm => st.rms * 1e3,
-                Stat::MaxAbsMm => st.max_abs * 1e3,
-            })
-        };
-        Ok(plan.metrics.iter().map(|m| value(m).unwrap_or(f64::NAN)).collect())
-    }
-}
-
-/// The metric columns of a run of `s`, without its trajectory.
+/// The metric columns of a run of `s`, without its trajectory: the same
+/// running metrics as `metrics.json`'s, with no rows kept.
 pub fn run_metrics(plan: &Plan, s: &Scenario) -> Result<Vec<f64>, SimError> {
-    s.plant.visit(MetricsOnly(plan, s))
+    run::run_metrics(s).map(|m| metric_values(plan, &m))
 }
 
 /// Runs sample `i`; errors are only those of writing kept files.
@@ -156,19 +126,18 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
         }
     };
     let result = if keep == Keep::All {
-        run::run(&s).map(|r| (metric_values(plan, &r), Some(r)))
+        let dir = sample_dir(out, i);
+        fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        match run_into(&dir, &s) {
+            Ok((m, _)) => Ok(metric_values(plan, &m)),
+            Err(RunError::Sim(e)) => Err(e),
+            Err(RunError::Write(e)) => return Err(e),
+        }
     } else {
-        run_metrics(plan, &s).map(|m| (m, None))
+        run_metrics(plan, &s)
     };
     let (status, metrics) = match result {
-        Ok((metrics, run)) => {
-            if let Some(r) = run {
-                let dir = sample_dir(out, i);
-                fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-                write_run(&dir, &s, &r)?;
-            }
-            (Status::Ok, metrics)
-        }
+        Ok(metrics) => (Status::Ok, metrics),
         Err(e) => {
             let status = match &e {
                 SimError::InvalidParameter { .. } => Status::Invalid(format!("{origin}: {e}")),

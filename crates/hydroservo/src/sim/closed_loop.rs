@@ -8,8 +8,10 @@
 //!    integrator advances the plant;
 //! 4. a non-finite state stops the run with the time and the variable.
 //!
-//! One [`Record`] is logged per sample, into a buffer reserved up front: the
-//! loop itself allocates nothing.
+//! One [`Record`] per sample goes to a [`RecordSink`]: [`simulate`] keeps
+//! them all in a buffer reserved up front, [`simulate_into`] hands each to
+//! the caller's sink as it is made (a file writer, running metrics), so that
+//! memory need not grow with the duration. The loop itself allocates nothing.
 
 use crate::control::{ControlInput, ControlLaw, ControlOutput, Controller, check_pairing};
 use crate::error::SimError;
@@ -78,6 +80,38 @@ pub struct SimOutput<const N: usize, const A: usize> {
     pub evaluations: usize,
 }
 
+/// Where [`simulate_into`] puts each record, as it is made.
+pub trait RecordSink<const A: usize> {
+    /// What can stop the run besides the simulation itself (a failed write).
+    type Error: From<SimError>;
+
+    /// Takes the record of one sample, `t = 0` first; an error stops the run.
+    fn record(&mut self, record: &Record<A>) -> Result<(), Self::Error>;
+}
+
+/// Keeps every record; reserve the capacity before the run to keep the loop
+/// free of allocation.
+impl<const A: usize> RecordSink<A> for Vec<Record<A>> {
+    type Error = SimError;
+
+    #[inline]
+    fn record(&mut self, record: &Record<A>) -> Result<(), SimError> {
+        self.push(*record);
+        Ok(())
+    }
+}
+
+/// What a streamed run leaves besides its records.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunEnd<const N: usize> {
+    /// Plant state at the last sample.
+    pub final_state: StateVec<N>,
+    /// Right-hand-side evaluations spent.
+    pub evaluations: usize,
+    /// Records handed to the sink.
+    pub samples: usize,
+}
+
 impl SimConfig {
     /// Number of sample intervals.
     pub fn intervals(&self) -> usize {
@@ -109,9 +143,28 @@ where
     P: Plant<N, A>,
     C: ControlLaw,
 {
+    let mut records = Vec::with_capacity(config.intervals() + 1);
+    let end = simulate_into(plant, x0, axes, sensors, config, &mut records)?;
+    Ok(SimOutput { records, final_state: end.final_state, evaluations: end.evaluations })
+}
+
+/// Runs the closed loop from `x0`, handing each record to `sink` as it is
+/// made; fails as [`simulate`] does, or with the sink's error.
+pub fn simulate_into<P, C, S, const N: usize, const A: usize>(
+    plant: &P,
+    x0: StateVec<N>,
+    axes: &[Axis<C>; A],
+    sensors: &SensorModel,
+    config: &SimConfig,
+    sink: &mut S,
+) -> Result<RunEnd<N>, S::Error>
+where
+    P: Plant<N, A>,
+    C: ControlLaw,
+    S: RecordSink<A>,
+{
     let dt = 1.0 / config.sample_rate;
     let n = config.intervals();
-    let mut records = Vec::with_capacity(n + 1);
     let mut stepper = Stepper::new(config.integrator, plant.state_scales());
     let mut ctrl_state: [C::State; A] = std::array::from_fn(|i| axes[i].controller.initial_state());
     let mut x = x0;
@@ -145,14 +198,14 @@ where
                 control: out,
             };
         }
-        records.push(Record { t, axes: axis_records });
+        sink.record(&Record { t, axes: axis_records })?;
         if k == n {
             break;
         }
         x = stepper.advance(plant, t, t + dt, &x, &u)?;
         check_finite(plant, t + dt, &x)?;
     }
-    Ok(SimOutput { records, final_state: x, evaluations: stepper.evaluations })
+    Ok(RunEnd { final_state: x, evaluations: stepper.evaluations, samples: n + 1 })
 }
 
 fn check_finite<P, const N: usize, const A: usize>(plant: &P, t: f64, x: &StateVec<N>) -> Result<(), SimError>

@@ -1,4 +1,11 @@
 //! Tracking-error metrics: RMS and max |e| over time windows.
+//!
+//! ```text
+//! RMS = sqrt( (1/n) sum e_k^2 ),   max |e| = max_k |e_k|,   over the n samples with t_k in [start, end]
+//! ```
+//!
+//! [`WindowAccumulator`] takes the samples one at a time, so a streamed run
+//! gets its metrics from every sample without keeping them.
 
 use crate::sim::closed_loop::Record;
 
@@ -22,22 +29,53 @@ pub struct ErrorStats {
     pub samples: usize,
 }
 
+/// Running sums of one window: feed it every `(t, e)` sample in any order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowAccumulator {
+    /// `[start - slack, end + slack]`: a sample on an edge belongs to the
+    /// window up to rounding of `t`.
+    lo: f64,
+    hi: f64,
+    sum2: f64,
+    max_abs: f64,
+    n: usize,
+}
+
+impl WindowAccumulator {
+    /// An empty accumulator for `window`.
+    pub fn new(window: Window) -> Self {
+        let slack = 1e-9 * window.end.abs().max(1.0);
+        WindowAccumulator { lo: window.start - slack, hi: window.end + slack, sum2: 0.0, max_abs: 0.0, n: 0 }
+    }
+
+    /// Adds the sample `e` at time `t` [s] when `t` lies in the window.
+    #[inline]
+    pub fn push(&mut self, t: f64, e: f64) {
+        if t >= self.lo && t <= self.hi {
+            self.sum2 += e * e;
+            self.max_abs = self.max_abs.max(e.abs());
+            self.n += 1;
+        }
+    }
+
+    /// The statistics so far, `None` while the window holds no sample.
+    pub fn stats(&self) -> Option<ErrorStats> {
+        (self.n > 0).then(|| ErrorStats {
+            rms: (self.sum2 / self.n as f64).sqrt(),
+            max_abs: self.max_abs,
+            samples: self.n,
+        })
+    }
+}
+
 /// Error statistics of `(t, e)` samples over `window`, `None` when the
 /// window holds no sample.
 pub fn window_stats(samples: impl IntoIterator<Item = (f64, f64)>, window: Window) -> Option<ErrorStats> {
-    let mut sum2 = 0.0;
-    let mut max_abs: f64 = 0.0;
-    let mut n = 0;
-    // A sample exactly on a window edge belongs to it, up to rounding of t.
-    let slack = 1e-9 * window.end.abs().max(1.0);
+    let mut acc = WindowAccumulator::new(window);
     for (t, e) in samples {
-        if t >= window.start - slack && t <= window.end + slack {
-            sum2 += e * e;
-            max_abs = max_abs.max(e.abs());
-            n += 1;
-        }
+        acc.push(t, e);
     }
-    (n > 0).then(|| ErrorStats { rms: (sum2 / n as f64).sqrt(), max_abs, samples: n })
+    acc.stats()
 }
 
 /// Error statistics of axis `axis` over `window`, `None` when the axis has
