@@ -12,7 +12,7 @@ use crate::failure::Failure;
 use crate::output::{clean_up_on_signals, prepare_out_dir, run_into};
 use crate::presets;
 use crate::reproduce;
-use crate::run::Metrics;
+use crate::run::{self, Metrics};
 use crate::scenario::{self, InputError, Scenario};
 use crate::sweep;
 
@@ -187,8 +187,14 @@ fn dispatch(args: Args) -> Result<(), Failure> {
         Command::Run { file, preset, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             prepare_out_dir(&out)?;
+            for w in &scenario.warnings {
+                eprintln!("warning: {w}");
+            }
             let (metrics, elapsed) =
                 run_into(&out, &scenario).map_err(|e| Failure::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
+            for w in run::warnings(&scenario, &metrics) {
+                eprintln!("warning: {w}");
+            }
             if !quiet {
                 print_summary(&scenario, &metrics, elapsed, &out);
             }

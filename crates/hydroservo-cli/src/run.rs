@@ -66,6 +66,8 @@ pub struct AxisInfo {
     pub controller: String,
     pub derived: Vec<Derived>,
     pub channels: Vec<ChannelInfo>,
+    /// Fraction of the samples at which the valve command was saturated (|u| = 1).
+    pub valve_saturated_fraction: f64,
 }
 
 /// `metrics.json`.
@@ -125,6 +127,25 @@ impl std::fmt::Display for RunError {
             RunError::Write(e) => write!(f, "{e:#}"),
         }
     }
+}
+
+/// Warnings on a finished run: a closed loop's valve saturated for more
+/// than 10 % of it.
+pub fn warnings(s: &Scenario, m: &Metrics) -> Vec<String> {
+    m.axes
+        .iter()
+        .zip(&s.axes)
+        .filter(|(a, spec)| spec.axis.reference != Reference::None && a.valve_saturated_fraction > 0.1)
+        .map(|(a, _)| a)
+        .map(|a| {
+            format!(
+                "{}: the valve command was saturated for {:.0} % of the run: the loop then runs open, \
+                 and the tracking error says more about the valve's size than about the controller",
+                a.axis,
+                100.0 * a.valve_saturated_fraction
+            )
+        })
+        .collect()
 }
 
 /// Runs `s` to the end, or to the first failure, keeping its rows (every
@@ -209,7 +230,7 @@ impl<const A: usize> LayoutColumn<A> {
 }
 
 /// Records handed to the CSV writer at a time.
-const CHUNK: usize = 1024;
+const CHUNK: usize = 256;
 
 /// Where the recorded rows go.
 enum Rows<'a, const A: usize> {
@@ -250,6 +271,8 @@ impl<const A: usize> Rows<'_, A> {
 struct Recorder<'a, const A: usize> {
     /// Per metrics window, one accumulator per axis with a reference.
     windows: Vec<[Option<WindowAccumulator>; A]>,
+    /// Samples with a saturated command, per axis.
+    saturated: [usize; A],
     every: usize,
     last: usize,
     k: usize,
@@ -265,7 +288,7 @@ impl<'a, const A: usize> Recorder<'a, A> {
                 std::array::from_fn(|i| (axes[i].reference != Reference::None).then(|| WindowAccumulator::new(*w)))
             })
             .collect();
-        Recorder { windows, every: s.record_every, last: samples - 1, k: 0, rows }
+        Recorder { windows, saturated: [0; A], every: s.record_every, last: samples - 1, k: 0, rows }
     }
 
     fn metrics(&self, s: &Scenario, samples: usize, evaluations: usize) -> Metrics {
@@ -303,7 +326,15 @@ impl<'a, const A: usize> Recorder<'a, A> {
             sample_rate_hz: s.config.sample_rate,
             duration_s: s.config.duration,
             rhs_evaluations: evaluations,
-            axes: s.axes.iter().enumerate().map(|(i, a)| axis_info(&a.name, i, &a.axis.controller)).collect(),
+            axes: s
+                .axes
+                .iter()
+                .enumerate()
+                .map(|(i, a)| AxisInfo {
+                    valve_saturated_fraction: self.saturated[i] as f64 / samples as f64,
+                    ..axis_info(&a.name, i, &a.axis.controller)
+                })
+                .collect(),
             windows,
         }
     }
@@ -320,6 +351,9 @@ impl<const A: usize> RecordSink<A> for Recorder<'_, A> {
                     acc.push(r.t, e);
                 }
             }
+        }
+        for (n, axis) in self.saturated.iter_mut().zip(&r.axes) {
+            *n += usize::from(axis.control.u.abs() >= 1.0);
         }
         if self.k.is_multiple_of(self.every) || self.k == self.last {
             self.rows.push(r)?;
@@ -472,6 +506,7 @@ fn axis_info(name: &str, axis: usize, controller: &Controller) -> AxisInfo {
                 description: ch.description.to_string(),
             })
             .collect(),
+        valve_saturated_fraction: 0.0,
     }
 }
 

@@ -103,11 +103,20 @@ fn out_that_is_a_file_is_bad_input() {
 
 #[test]
 fn a_diverging_run_exits_1_naming_time_and_variable() {
-    // RK4 with one 0.1 s step per sample on a plant ringing at 200 rad/s blows up.
-    let (code, err) = run_text("duration = 2.0\nsample_rate = 10.0\n[integrator]\nsubsteps = 1\n");
+    // An end stop of 1e15 N/m rings at 1.2e6 rad/s, far beyond RK4's reach
+    // at h = 0.1 ms: the run blows up when the piston hits it at 0.3 s. (A
+    // step too long for the hydraulic mode itself is refused up front.)
+    let (code, err) = run_text(
+        "duration = 5.0\n[plant]\nkind = \"actuator\"\n[hss1.cylinder]\nend_stop_stiffness = 1e15\n\
+         [hss1.reference]\nkind = \"none\"\n[hss1.control]\nkind = \"open-loop\"\nsignal = \"step\"\nfinal = 1.0\n",
+    );
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("non-finite at t = "), "{err}");
     assert!(["[m]", "[Pa]", "[rad/s]"].iter().any(|unit| err.contains(unit)), "names the variable: {err}");
+    // The same step on the step the mode needs is refused before running.
+    let (code, err) = run_text("duration = 2.0\nsample_rate = 10.0\n[integrator]\nsubsteps = 1\n");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("integrator.substeps = 1: must be at least 8 for hss1's fastest mode"), "{err}");
 }
 
 #[test]
@@ -144,4 +153,108 @@ fn an_unwritable_out_is_refused_before_the_simulation() {
     // The probe leaves nothing behind.
     let left: Vec<_> = std::fs::read_dir(&ro).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
     assert!(left.iter().all(|n| !n.to_string_lossy().starts_with(".hydroservo-probe")), "{left:?}");
+}
+
+/// Designs that cannot work are refused with what caused them and what to
+/// set instead, not run with a gain of 0, inf or NaN.
+#[test]
+fn impossible_designs_are_refused_naming_their_inputs() {
+    // The gain-margin design on an undamped model: no gain leaves a margin.
+    assert_bad(
+        "[plant]\nkind = \"actuator\"\n[hss1.cylinder]\nviscous_friction = 0.0\nleakage = 0.0\ncoulomb_friction = 0.0\n",
+        &["hss1.control.gain_margin = 2", "undamped", "set hss1.control.k_p instead", "viscous_friction"],
+    );
+    // A pole no sampled law can place.
+    assert_bad(
+        "[hss1.control]\nkind = \"flpc\"\npoles = [\"-1e200\", \"-100+40i\", \"-100-40i\"]\n",
+        &["hss1.control.poles = \"-1e200\"", "Nyquist frequency pi f_s = 3141.592653589793 rad/s", "|p| = 1e200 rad/s"],
+    );
+    // An inertia that overflows the design: the gains' inputs are named.
+    assert_bad(
+        "[plant.arm]\ni1 = 1e300\n",
+        &[
+            "hss1.control.kind = \"linear\": the design gives",
+            "not a finite number",
+            "hss1.control.gain_margin = 2.0",
+            "mass = ",
+        ],
+    );
+    // The key the user set, not the default it overflowed.
+    assert_bad(
+        "[plant.arm]\nl1 = 1e300\n",
+        &["plant.arm.l1 = 1e300", "default i1 = m1 l1^2 / 12", "give plant.arm.i1"],
+    );
+    // A mode too fast for the RK4 step diverged at 4 ms; now the step is named.
+    assert_bad(
+        "[plant]\nkind = \"actuator\"\nmass = 1e-3\n",
+        &["integrator.substeps = 10: must be at least 795", "RK4 needs |lambda| h < 2.5", "dopri5"],
+    );
+}
+
+#[test]
+fn implausible_choices_are_refused() {
+    assert_bad("[hss1.reference]\nperiod = 0.002\n", &["hss1.reference.period = 0.002", "Nyquist"]);
+    assert_bad(
+        "[plant]\nkind = \"actuator\"\n[hss1.reference]\nkind = \"none\"\n[hss1.control]\nkind = \"open-loop\"\nsignal = \"sine\"\nfrequency = 600.0\n",
+        &["hss1.control.frequency = 600: must be < 500 Hz", "Nyquist"],
+    );
+    assert_bad(
+        "[plant]\nkind = \"actuator\"\n[hss1.reference]\nkind = \"none\"\n[hss1.control]\nkind = \"open-loop\"\nsignal = \"chirp\"\nf1 = 500.0\n",
+        &["hss1.control.f1 = 500: must be < 500 Hz"],
+    );
+    assert_bad(
+        "[measurement]\nkind = \"laboratory\"\nposition_noise_um = 300000.0\n",
+        &["measurement.position_noise_um = 300000: must be < the shortest stroke, 120000 um"],
+    );
+    assert_bad(
+        "[[metrics.windows]]\nname = \"whole run\"\nstart = 1.0\n",
+        &["metrics.windows[0].name = \"whole run\"", "the built-in window"],
+    );
+    assert_bad(
+        "[[metrics.windows]]\nname = \"late\"\nstart = 1.0\n[[metrics.windows]]\nname = \"late\"\nstart = 2.0\n",
+        &["metrics.windows[1].name = \"late\"", "another window, [1, 12] s"],
+    );
+    assert_bad(
+        "[measurement]\nkind = \"laboratory\"\nfilter_cutoff_hz = 500.0\n",
+        &["measurement.filter_cutoff_hz", "Nyquist"],
+    );
+}
+
+/// Legal but suspicious: run, exit 0, a warning on stderr.
+#[test]
+fn suspicious_choices_run_with_a_warning() {
+    let (code, err) =
+        run_text("duration = 2.0\n[hss1.control]\nkind = \"flpc\"\npoles = [\"-900\", \"-100+40i\", \"-100-40i\"]\n");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(
+            "warning: hss1.control.poles: a pole at |p| = 900 rad/s is faster than a tenth of the sample rate"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("faster than the slowest hydraulic mode of the model (w_h = 198 rad/s"), "{err}");
+    assert!(err.contains("warning: hss1: the valve command was saturated for"), "{err}");
+    // The paper's own choices raise none.
+    let o = hydroservo(&[
+        "run",
+        "--preset",
+        "fig2-flpc-sim",
+        "--out",
+        tempfile::tempdir().unwrap().path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success() && !stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
+/// Numbers in short form, no trailing space after a unitless key.
+#[test]
+fn messages_are_short_and_clean() {
+    let (code, err) = run_text("[plant]\nkind = \"actuator\"\nmass = -1e-300\n");
+    assert_eq!(code, 2);
+    assert!(err.contains("plant.mass = -1e-300: must be finite and > 0 kg"), "{err}");
+    let (code, err) = run_text("[hss1.valve]\nspool_dynamics = true\nspool_damping = -1e300\n");
+    assert_eq!(code, 2);
+    assert!(err.contains("hss1.valve.spool_damping = -1e300"), "{err}");
+    for line in err.lines() {
+        assert_eq!(line, line.trim_end(), "trailing space in {line:?}");
+    }
 }

@@ -65,6 +65,27 @@ fn resolved_scenario_reruns_to_the_same_trajectory() {
     assert_eq!(resolved, std::fs::read_to_string(b.join("scenario.toml")).unwrap());
 }
 
+/// Defaults given in SI are written in the file's unit in their shortest
+/// form that converts back bit for bit: `position_noise_um = 5.0`, not
+/// `5.000000000000001`; and the rerun is the same run.
+#[test]
+fn resolved_defaults_are_short_and_rerun_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("lab.toml"), "duration = 1.0\n[measurement]\nkind = \"laboratory\"\n").unwrap();
+    let o = hydroservo_in(dir.path(), &["run", "lab.toml", "--out", "a", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let resolved = std::fs::read_to_string(dir.path().join("a/scenario.toml")).unwrap();
+    for line in
+        ["position_noise_um = 5.0", "pressure_noise_bar = 0.3", "rated_flow_lpm = 40.0", "supply_pressure_bar = 120.0"]
+    {
+        assert!(resolved.lines().any(|l| l == line), "{line:?} not in\n{resolved}");
+    }
+    let o = hydroservo_in(dir.path(), &["run", "a/scenario.toml", "--out", "b", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = |d: &str| std::fs::read(dir.path().join(d).join("trajectory.csv")).unwrap();
+    assert!(csv("a") == csv("b"), "the rerun differs");
+}
+
 #[test]
 fn closed_loop_run_reports_errors_per_window() {
     let dir = tempfile::tempdir().unwrap();

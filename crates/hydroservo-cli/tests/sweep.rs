@@ -160,7 +160,7 @@ fn kept_samples_rerun_to_the_same_metrics() {
     let t = tempfile::tempdir().unwrap();
     write_base(t.path());
     let body = "samples = 3\nseed = 9\n\
-        [[sweep.vary]]\nkey = \"hss1.cylinder.bulk_modulus\"\ndistribution = \"grid\"\nvalues = [0.8e9, 1e14]\n\
+        [[sweep.vary]]\nkey = \"hss1.cylinder.bulk_modulus\"\ndistribution = \"grid\"\nvalues = [0.8e9, 5e12]\n\
         [[sweep.vary]]\nkey = \"plant.arm.payload\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 40.0\n";
     sweep_file(t.path(), "keep.toml", body);
     ok(&hydroservo_in(t.path(), &["sweep", "keep.toml", "--out", "none", "--quiet"]));

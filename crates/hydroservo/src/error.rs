@@ -37,9 +37,29 @@ pub enum SimError {
 
 impl SimError {
     /// Shorthand for [`SimError::InvalidParameter`].
+    ///
+    /// A number the value's `Display` spells out in more than 17 characters
+    /// (`1e-300` has 300 digits in positional form) is written in exponent
+    /// form; trailing spaces of the range (a unitless key) are trimmed.
     pub fn invalid(key: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
-        SimError::InvalidParameter { key: key.into(), value: value.to_string(), allowed: allowed.into() }
+        let mut value = value.to_string();
+        if value.len() > 17
+            && let Ok(v) = value.parse::<f64>()
+        {
+            value = short(v);
+        }
+        let allowed = allowed.into().trim_end().to_string();
+        SimError::InvalidParameter { key: key.into(), value, allowed }
     }
+}
+
+/// `v` in short form: its shortest round-trip digits, in exponent form
+/// outside [1e-4, 1e15) (`1e-300`, `2.5e20`), positional inside (`0.002`).
+pub fn short(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !v.is_finite() || (1e-4..1e15).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
 }
 
 /// `value` if it is finite and > 0; `unit` completes the allowed range in the error.
@@ -71,5 +91,29 @@ pub fn require_in(key: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result
         Ok(value)
     } else {
         Err(SimError::invalid(key, value, format!("in [{lo}, {hi}] {unit}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(short(1e-300), "1e-300");
+        assert_eq!(short(1e300), "1e300");
+        assert_eq!(short(-2.5e20), "-2.5e20");
+        assert_eq!(short(0.002), "0.002");
+        assert_eq!(short(350.0), "350");
+        assert_eq!((short(0.0), short(-0.0)), ("0".to_string(), "0".to_string()));
+        assert_eq!(short(f64::NEG_INFINITY), "-inf");
+        let e = require_positive("plant.mass", -1e-300, "kg").unwrap_err().to_string();
+        assert_eq!(e, "plant.mass = -1e-300: must be finite and > 0 kg");
+        // A unitless key: no trailing space.
+        let e = require_in("hss1.valve.spool_damping", 1e300, 0.0, 10.0, "").unwrap_err().to_string();
+        assert_eq!(e, "hss1.valve.spool_damping = 1e300: must be in [0, 10]");
+        // Text that is not a number is left as it is.
+        let e = SimError::invalid("kind", "\"a very long kind name here\"", "one of \"x\"").to_string();
+        assert_eq!(e, "kind = \"a very long kind name here\": must be one of \"x\"");
     }
 }

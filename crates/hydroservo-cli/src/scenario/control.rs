@@ -6,6 +6,7 @@
 //! Adding a kind: its raw table with [`ControlTable`], one line in
 //! [`CONTROL_KINDS`].
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -15,12 +16,13 @@ use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
 use hydroservo::control::linear::{Linear, ProportionalGain};
+use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::control::open_loop::OpenLoop;
 use hydroservo::control::pid::Pid;
 use hydroservo::control::poles::{Complex, parse_pole};
 use hydroservo::control::signal::Signal;
-use hydroservo::control::{AxisModel, Controller};
-use hydroservo::error::{require_finite, require_in};
+use hydroservo::control::{AxisModel, ControlLaw, Controller};
+use hydroservo::error::{require_finite, require_in, short};
 use hydroservo::plant::valve::Valve;
 
 use super::document::Document;
@@ -40,6 +42,10 @@ pub struct AxisContext<'a> {
     pub base_dir: &'a Path,
     /// Duration of the run [s].
     pub duration: f64,
+    /// Control sample rate [Hz].
+    pub sample_rate: f64,
+    /// Legal but suspicious choices, for stderr.
+    pub warnings: &'a RefCell<Vec<String>>,
 }
 
 /// A control kind's raw table.
@@ -76,10 +82,40 @@ pub const CONTROL_KINDS: &[ControlKind] = &[
 fn resolve_table<T: ControlTable>(doc: &Document, ctx: &AxisContext) -> Res<(Controller, toml::Table)> {
     let mut raw: T = doc.table(&ctx.key, &format!("control kind {:?}", T::KIND))?;
     let controller = raw.design(ctx)?;
+    check_design(ctx, T::KIND, &raw, &controller)?;
     let mut table = toml::Table::new();
     table.insert("kind".into(), T::KIND.into());
     table.extend(to_table(&raw));
     Ok((controller, table))
+}
+
+/// Every designed quantity must be a finite number: an input far outside
+/// what a drive has (poles of -1e200, an inertia of 1e300) can pass its own
+/// range check and still overflow a gain. The message names the quantity
+/// and the inputs it comes from.
+fn check_design<T: ControlTable>(ctx: &AxisContext, kind: &str, raw: &T, controller: &Controller) -> Res<()> {
+    let Some(p) = controller.parameters().into_iter().find(|p| !p.value.is_finite()) else {
+        return Ok(());
+    };
+    let given: Vec<String> = to_table(raw)
+        .iter()
+        .filter(|(k, _)| *k != "kind" && *k != "model")
+        .map(|(k, v)| format!("{}.{k} = {}", ctx.key, v.to_string().trim()))
+        .collect();
+    let m = &ctx.model;
+    Err(InputError::Message(format!(
+        "{}.kind = {kind:?}: the design gives {} = {}, not a finite number; it comes from {}the controller's model \
+         (mass = {} kg, piston area A = {} m², bulk modulus = {} Pa, valve coefficient = {} m³/(s √Pa)): \
+         bring them to the size of a real drive",
+        ctx.key,
+        p.name,
+        p.value,
+        if given.is_empty() { String::new() } else { format!("{} and ", given.join(", ")) },
+        short(m.mass),
+        short(m.cylinder.area_a),
+        short(m.cylinder.bulk_modulus),
+        short(m.valve.k_v()),
+    )))
 }
 
 /// The controller of one axis and its resolved table.
@@ -105,16 +141,64 @@ const LAMBDA: f64 = 1e-8;
 /// Default adaptation gains (model.md section 6's starting point).
 const GAMMA: [f64; 3] = [10.0, 1000.0, 1000.0];
 
-/// Parses the poles at `key`, `default` when absent.
-fn poles(key: &str, slot: &mut Option<Vec<String>>, default: &[&str]) -> Res<Vec<Complex<f64>>> {
+/// Parses the poles at `key`, `default` when absent. A sampled law cannot
+/// place a pole above the Nyquist frequency `pi f_s` [rad/s]: such a pole
+/// is refused. Poles faster than a tenth of the sample rate, or than the
+/// slowest hydraulic mode of the model (where the law must cancel the
+/// resonance exactly), get a warning.
+fn poles(key: &str, slot: &mut Option<Vec<String>>, default: &[&str], ctx: &AxisContext) -> Res<Vec<Complex<f64>>> {
     let texts = take(slot, default.iter().map(|p| p.to_string()).collect());
-    texts
+    let sample_rate = ctx.sample_rate;
+    let nyquist = std::f64::consts::PI * sample_rate;
+    let poles: Vec<Complex<f64>> = texts
         .iter()
         .map(|p| {
-            parse_pole(p)
-                .ok_or_else(|| bad(key, format!("{p:?}"), "a pole written like \"-150\", \"-100+40i\" or \"-100-40i\""))
+            let pole = parse_pole(p).ok_or_else(|| {
+                bad(key, format!("{p:?}"), "a pole written like \"-150\", \"-100+40i\" or \"-100-40i\"")
+            })?;
+            if pole.norm() >= nyquist {
+                return Err(bad(
+                    key,
+                    format!("{p:?}"),
+                    format!(
+                        "poles slower than the Nyquist frequency pi f_s = {} rad/s of sample_rate = {sample_rate} Hz \
+                         (|p| = {} rad/s)",
+                        short(nyquist),
+                        short(pole.norm())
+                    ),
+                ));
+            }
+            Ok(pole)
         })
-        .collect()
+        .collect::<Res<_>>()?;
+    let fastest = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let tenth = 0.2 * std::f64::consts::PI * sample_rate;
+    let mut warnings = ctx.warnings.borrow_mut();
+    if fastest > tenth {
+        warnings.push(format!(
+            "{key}: a pole at |p| = {} rad/s is faster than a tenth of the sample rate (2 pi f_s / 10 = {} rad/s): \
+             the sampled law lags the continuous design it was placed for",
+            short(fastest),
+            short(tenth.round())
+        ));
+    }
+    let c = &ctx.model.cylinder;
+    let (slowest, at) = (1..20)
+        .map(|k| {
+            let x = c.stroke * k as f64 / 20.0;
+            (LinearisedAxis::at(&ctx.model, x).natural_frequency(), x)
+        })
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+    if fastest > slowest {
+        warnings.push(format!(
+            "{key}: a pole at |p| = {} rad/s is faster than the slowest hydraulic mode of the model \
+             (w_h = {} rad/s at x_p = {} m): the law must then cancel the resonance exactly, which a model error spoils",
+            short(fastest),
+            short(slowest.round()),
+            short(at)
+        ));
+    }
+    Ok(poles)
 }
 
 /// Three gains, one per estimate.
@@ -185,7 +269,7 @@ impl ControlTable for RawFlpc {
     const KIND: &'static str = "flpc";
     fn design(&mut self, ctx: &AxisContext) -> Res<Controller> {
         let key = format!("{}.poles", ctx.key);
-        let poles = poles(&key, &mut self.poles, &FLPC_POLES)?;
+        let poles = poles(&key, &mut self.poles, &FLPC_POLES, ctx)?;
         let model = resolve_model(&format!("{}.model", ctx.key), &mut self.model, &ctx.model)?;
         Ok(Flpc::design(&key, model, &poles)?.into())
     }
@@ -209,7 +293,7 @@ fn flsc_law(
     lambda: &mut Option<f64>,
     model: &mut Option<RawModel>,
 ) -> Res<FlscLaw> {
-    let poles = poles(&format!("{}.poles", ctx.key), poles_slot, &FLSC_POLES)?;
+    let poles = poles(&format!("{}.poles", ctx.key), poles_slot, &FLSC_POLES, ctx)?;
     let lambda = take(lambda, LAMBDA);
     let model = resolve_model(&format!("{}.model", ctx.key), model, &ctx.model)?;
     Ok(FlscLaw::design(&ctx.key, model, &poles, lambda)?)
@@ -400,11 +484,33 @@ impl SignalTable for RawSine {
         let k = Keys(&ctx.key);
         Ok(Signal::Sine {
             amplitude: command(&k, "amplitude", &mut self.amplitude, 0.1)?,
-            frequency: k.non_negative("frequency", &mut self.frequency, 1.0, si("Hz"))?,
+            frequency: below_nyquist(
+                &k,
+                "frequency",
+                k.non_negative("frequency", &mut self.frequency, 1.0, si("Hz"))?,
+                ctx,
+            )?,
             phase: k.finite("phase_deg", &mut self.phase_deg, 0.0, si("deg"))?.to_radians(),
             offset: command(&k, "offset", &mut self.offset, 0.0)?,
         })
     }
+}
+
+/// `f` [Hz] if it lies below the Nyquist frequency of the sample rate: a
+/// signal above it is sampled as a slower one.
+fn below_nyquist(k: &Keys, name: &str, f: f64, ctx: &AxisContext) -> Res<f64> {
+    let nyquist = 0.5 * ctx.sample_rate;
+    if f >= nyquist {
+        return Err(bad(
+            &k.key(name),
+            f,
+            format!(
+                "< {nyquist} Hz, the Nyquist frequency of sample_rate = {} Hz (a faster signal aliases)",
+                ctx.sample_rate
+            ),
+        ));
+    }
+    Ok(f)
 }
 
 raw_table!(
@@ -429,8 +535,8 @@ impl SignalTable for RawChirp {
         let k = Keys(&ctx.key);
         Ok(Signal::Chirp {
             amplitude: command(&k, "amplitude", &mut self.amplitude, 0.1)?,
-            f0: k.non_negative("f0", &mut self.f0, 0.1, si("Hz"))?,
-            f1: k.non_negative("f1", &mut self.f1, 10.0, si("Hz"))?,
+            f0: below_nyquist(&k, "f0", k.non_negative("f0", &mut self.f0, 0.1, si("Hz"))?, ctx)?,
+            f1: below_nyquist(&k, "f1", k.non_negative("f1", &mut self.f1, 10.0, si("Hz"))?, ctx)?,
             duration: k.positive("sweep_time", &mut self.sweep_time, ctx.duration, si("s"))?,
             offset: command(&k, "offset", &mut self.offset, 0.0)?,
         })

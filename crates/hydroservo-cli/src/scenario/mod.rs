@@ -108,6 +108,8 @@ pub struct Scenario {
     pub windows: Vec<(String, Window)>,
     /// The scenario with every default written out.
     pub resolved: RawScenario,
+    /// Legal but suspicious choices, printed on stderr by `run`.
+    pub warnings: Vec<String>,
 }
 
 /// Parses and validates scenario `text`; `origin` names it in messages,

@@ -5,8 +5,9 @@
 use std::f64::consts::TAU;
 use std::path::Path;
 
+use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::control::{AxisModel, ControlLaw};
-use hydroservo::error::{SimError, require_finite, require_in, require_non_negative, require_positive};
+use hydroservo::error::{SimError, require_finite, require_in, require_non_negative, require_positive, short};
 use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
 use hydroservo::plant::actuator::{Actuator, ActuatorOnMass};
 use hydroservo::plant::arm::ArmParams;
@@ -58,8 +59,23 @@ pub const IN_UM: Unit = Unit("um", UM);
 /// the 100-1000 that suits the laboratory's 5 um noise at 1 kHz.
 const KALMAN_PROCESS_NOISE: f64 = 300.0;
 
+/// `si` [SI] in `unit`, as the shortest decimal that converts back to `si`
+/// exactly: the resolved scenario reads `position_noise_um = 5.0`, not
+/// `5.000000000000001`, and a rerun gets the same SI value bit for bit.
+pub fn in_unit(si: f64, unit: Unit) -> f64 {
+    let plain = si / unit.1;
+    if unit.1 == 1.0 || !plain.is_finite() {
+        return plain;
+    }
+    (1..=17)
+        .filter_map(|digits| format!("{plain:.*e}", digits - 1).parse::<f64>().ok())
+        .find(|&x| x * unit.1 == si)
+        .unwrap_or(plain)
+}
+
 /// The keys of one table, `prefix.name`: each takes its value from the file
-/// or its default (given in SI), checks it in the file's unit, returns SI.
+/// or its default (given in SI, written in the file's unit by [`in_unit`]),
+/// checks it in the file's unit, returns SI.
 pub struct Keys<'a>(pub &'a str);
 
 impl Keys<'_> {
@@ -70,22 +86,22 @@ impl Keys<'_> {
 
     /// A value > 0.
     pub fn positive(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
-        Ok(require_positive(&self.key(name), take(slot, default / unit.1), unit.0)? * unit.1)
+        Ok(require_positive(&self.key(name), take(slot, in_unit(default, unit)), unit.0)? * unit.1)
     }
 
     /// A value >= 0.
     pub fn non_negative(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
-        Ok(require_non_negative(&self.key(name), take(slot, default / unit.1), unit.0)? * unit.1)
+        Ok(require_non_negative(&self.key(name), take(slot, in_unit(default, unit)), unit.0)? * unit.1)
     }
 
     /// A finite value.
     pub fn finite(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
-        Ok(require_finite(&self.key(name), take(slot, default / unit.1), unit.0)? * unit.1)
+        Ok(require_finite(&self.key(name), take(slot, in_unit(default, unit)), unit.0)? * unit.1)
     }
 
     /// A value in `[lo, hi]` (in the file's unit).
     pub fn within(&self, name: &str, slot: &mut Option<f64>, default: f64, lo: f64, hi: f64, unit: Unit) -> Res<f64> {
-        Ok(require_in(&self.key(name), take(slot, default / unit.1), lo, hi, unit.0)? * unit.1)
+        Ok(require_in(&self.key(name), take(slot, in_unit(default, unit)), lo, hi, unit.0)? * unit.1)
     }
 
     /// Supply and tank pressures (`supply_pressure_bar`, `tank_pressure_bar`).
@@ -301,18 +317,40 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
 
     let nominal = plant.visit(NominalModels);
     let sensors = resolve_measurement(doc, &mut raw.measurement, sample_rate)?;
+    if let SensorModel::Laboratory(lab) = &sensors {
+        let stroke = (0..n_axes).map(|i| plant.actuator(i).cylinder.stroke).fold(f64::INFINITY, f64::min);
+        for (key, v) in [("position_noise_um", lab.position_noise), ("position_resolution_um", lab.position_resolution)]
+        {
+            if v >= stroke {
+                return Err(bad(
+                    &format!("measurement.{key}"),
+                    short(v / UM),
+                    format!(
+                        "< the shortest stroke, {} um: the sensor would not see the piston move",
+                        short(stroke / UM)
+                    ),
+                ));
+            }
+        }
+    }
 
+    let warnings = std::cell::RefCell::new(Vec::new());
+    if let Integrator::Rk4 { substeps } = config.integrator {
+        check_rk4_step(&nominal, sample_rate, substeps)?;
+    }
     let mut axes = Vec::new();
     for (i, a) in axes_raw.iter_mut().enumerate() {
         let key = format!("hss{}", i + 1);
         let stroke = plant.actuator(i).cylinder.stroke;
-        let reference = resolve_reference(doc, &format!("{key}.reference"), &mut a.reference, stroke)?;
+        let reference = resolve_reference(doc, &format!("{key}.reference"), &mut a.reference, stroke, sample_rate)?;
         let ctx = AxisContext {
             key: format!("{key}.control"),
             model: nominal[i],
             has_reference: reference != Reference::None,
             base_dir,
             duration,
+            sample_rate,
+            warnings: &warnings,
         };
         let (controller, resolved) = control::resolve(doc, &ctx)?;
         a.control = Some(resolved);
@@ -347,8 +385,43 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
         config,
         record_every: record_every as usize,
         windows,
+        warnings: warnings.into_inner(),
         resolved: raw,
     })
+}
+
+/// RK4 is stable on a mode `lambda` for `|lambda| h` up to 2.8 (2 sqrt(2)
+/// on the imaginary axis, 2.79 on the real one): a mode too fast for the
+/// step diverges in the first samples. Checked at mid stroke on the nominal
+/// models, with a little margin.
+fn check_rk4_step(nominal: &[AxisModel], sample_rate: f64, substeps: usize) -> Res<()> {
+    const STABLE: f64 = 2.5;
+    for (i, model) in nominal.iter().enumerate() {
+        let lin = LinearisedAxis::at(model, 0.5 * model.cylinder.stroke);
+        let rate = lin.fastest_rate();
+        let h = 1.0 / (sample_rate * substeps as f64);
+        if rate.is_nan() || rate * h >= STABLE {
+            let needed = (rate / (STABLE * sample_rate)).ceil();
+            return Err(bad(
+                "integrator.substeps",
+                substeps,
+                format!(
+                    "at least {} for hss{}'s fastest mode at mid stroke, {} 1/s ({}, equivalent mass {} kg): \
+                     RK4 needs |lambda| h < {STABLE} with h = 1 / (sample_rate substeps); \
+                     or use method \"dopri5\"",
+                    short(needed),
+                    i + 1,
+                    short(rate.round()),
+                    match lin.natural_frequency() {
+                        0.0 => "real modes: friction over mass".to_string(),
+                        w_h => format!("w_h = {} rad/s", short(w_h.round())),
+                    },
+                    short(model.mass)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The controllers' nominal models of every axis.
@@ -451,6 +524,20 @@ fn resolve_arm(p: &mut RawRobotPlant, duration: f64) -> Res<(ArmParams, Payload)
     let l2 = k.positive("l2", &mut a.l2, d.l2, si("m"))?;
     let m1 = k.positive("m1", &mut a.m1, d.m1, si("kg"))?;
     let m2 = k.positive("m2", &mut a.m2, d.m2, si("kg"))?;
+    // The default inertias are those of slender rods, m l^2 / 12: when one
+    // overflows, the keys to change are the length and the mass.
+    for (i, (l, m), slot) in [(1, (l1, m1), &a.i1), (2, (l2, m2), &a.i2)] {
+        if slot.is_none() && !(m * l * l / 12.0).is_finite() {
+            return Err(bad(
+                &k.key(&format!("l{i}")),
+                l,
+                format!(
+                    "small enough that the default i{i} = m{i} l{i}^2 / 12 is finite (m{i} = {} kg); or give plant.arm.i{i}",
+                    hydroservo::error::short(m)
+                ),
+            ));
+        }
+    }
     let arm = ArmParams {
         l1,
         l2,
@@ -559,7 +646,13 @@ fn resolve_measurement(doc: &Document, slot: &mut Option<toml::Table>, sample_ra
     Ok(SensorModel::Laboratory(sensors))
 }
 
-fn resolve_reference(doc: &Document, path: &str, slot: &mut Option<toml::Table>, stroke: f64) -> Res<Reference> {
+fn resolve_reference(
+    doc: &Document,
+    path: &str,
+    slot: &mut Option<toml::Table>,
+    stroke: f64,
+    sample_rate: f64,
+) -> Res<Reference> {
     let kind = kind_of(doc, path, "kind", "sweep", &["sweep", "step", "smooth-step", "none"])?;
     let k = Keys(path);
     let in_stroke =
@@ -604,6 +697,17 @@ fn resolve_reference(doc: &Document, path: &str, slot: &mut Option<toml::Table>,
             let centre = k.within("centre", &mut r.centre, centre, 0.0, stroke, si("m"))?;
             let amplitude = k.non_negative("amplitude", &mut r.amplitude, amplitude, si("m"))?;
             let period = k.positive("period", &mut r.period, period, si("s"))?;
+            if period <= 2.0 / sample_rate {
+                return Err(bad(
+                    &k.key("period"),
+                    period,
+                    format!(
+                        "> 2 / sample_rate = {} s: a cosine at or above the Nyquist frequency of sample_rate = \
+                         {sample_rate} Hz is not seen by the sampled loop",
+                        short(2.0 / sample_rate)
+                    ),
+                ));
+            }
             if centre - amplitude < 0.0 || centre + amplitude > stroke {
                 return Err(bad(
                     &k.key("amplitude"),

@@ -61,7 +61,35 @@ impl Linear {
                 if !(gm.is_finite() && gm > 1.0) {
                     return Err(SimError::invalid(format!("{key}.gain_margin"), gm, "> 1 (a factor; 2 is 6 dB)"));
                 }
-                plant.gain_for_margin(gm)
+                let k_p = plant.gain_for_margin(gm);
+                // Without damping the resonance is infinitely high, so no
+                // gain leaves a margin (K_p = 0); without a phase crossover
+                // any gain does (K_p = inf). Neither is a design.
+                if !(k_p.is_finite() && k_p > 0.0) {
+                    let (w_h, zeta) = (plant.natural_frequency(), plant.damping_ratio());
+                    let why = if zeta.abs() < 1e-9 {
+                        "its hydraulic mode is undamped (no viscous friction, leakage or valve flow-pressure \
+                         slope), so no gain leaves a margin"
+                            .to_string()
+                    } else {
+                        format!(
+                            "its hydraulic mode is at {} rad/s with damping ratio {} (mass {} kg): not a drive's",
+                            crate::error::short(w_h),
+                            crate::error::short(zeta),
+                            crate::error::short(model.mass)
+                        )
+                    };
+                    return Err(SimError::invalid(
+                        format!("{key}.gain_margin"),
+                        gm,
+                        format!(
+                            "a margin the model at mid stroke can give, but {why}: the design gives K_p = {k_p}; \
+                             set {key}.k_p instead, or give the model damping ({key}.model.viscous_friction or \
+                             leakage > 0)"
+                        ),
+                    ));
+                }
+                k_p
             }
         };
         let k_ff = if velocity_feedforward { plant.feedforward_gain() } else { 0.0 };

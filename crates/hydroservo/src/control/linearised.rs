@@ -126,16 +126,29 @@ impl LinearisedAxis {
         (a, Vector4::new(0.0, b3[0], b3[1] / scale, b3[2] / scale))
     }
 
-    /// The oscillatory eigenvalue pair's `(natural frequency [rad/s], damping [-])`.
-    fn hydraulic_mode(&self) -> (f64, f64) {
+    /// The eigenvalues of the velocity-pressure dynamics (the position's
+    /// integrator aside), balanced first (a similarity, same eigenvalues).
+    fn eigenvalues(&self) -> nalgebra::Vector3<Complex<f64>> {
         let (mut a, _) = self.system();
-        // Balance the velocity and pressure scales (a similarity, same eigenvalues).
         let scale = self.pressure_scale();
         for j in 1..3 {
             a[(0, j)] *= scale;
             a[(j, 0)] /= scale;
         }
-        let eig = a.complex_eigenvalues();
+        a.complex_eigenvalues()
+    }
+
+    /// The fastest rate of the linearised dynamics, `max |lambda|` [1/s]: an
+    /// explicit integrator's step must stay well below its inverse. With
+    /// little mass and much friction the modes are real, and this is `B / M`
+    /// rather than `w_h`.
+    pub fn fastest_rate(&self) -> f64 {
+        self.eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max)
+    }
+
+    /// The oscillatory eigenvalue pair's `(natural frequency [rad/s], damping [-])`.
+    fn hydraulic_mode(&self) -> (f64, f64) {
+        let eig = self.eigenvalues();
         let pair = eig.iter().copied().max_by(|x, y| x.im.abs().total_cmp(&y.im.abs())).unwrap_or_default();
         let w = pair.norm();
         (w, if w > 0.0 { -pair.re / w } else { 0.0 })

@@ -64,10 +64,11 @@ pub enum Estimator {
 }
 
 impl LabSensors {
-    /// The values of model.md section 5.
+    /// The values of model.md section 5. The noise is `5 UM`, as a scenario
+    /// file's `position_noise_um = 5` gives it (one bit above `5e-6`).
     pub fn paper() -> Self {
         LabSensors {
-            position_noise: 5e-6,
+            position_noise: 5.0 * crate::math::UM,
             position_resolution: 1e-6,
             pressure_noise: 0.3e5,
             filter_cutoff: 100.0,
