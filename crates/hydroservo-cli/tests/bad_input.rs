@@ -169,14 +169,18 @@ fn impossible_designs_are_refused_naming_their_inputs() {
         "[hss1.control]\nkind = \"flpc\"\npoles = [\"-1e200\", \"-100+40i\", \"-100-40i\"]\n",
         &["hss1.control.poles = \"-1e200\"", "Nyquist frequency pi f_s = 3141.592653589793 rad/s", "|p| = 1e200 rad/s"],
     );
-    // An inertia that overflows the design: the gains' inputs are named.
+    // An inertia that overflows the plant's model: the inputs of the mass are named.
     assert_bad(
         "[plant.arm]\ni1 = 1e300\n",
+        &["hss1: the plant linearised at mid stroke is not finite", "equivalent mass 2.515767221649575e301 kg", "i1"],
+    );
+    // A law whose gains overflow: the design's inputs are named.
+    assert_bad(
+        "[hss1.control]\nkind = \"aflsc\"\n[hss1.control.model]\npiston_area = 1e-300\n",
         &[
-            "hss1.control.kind = \"linear\": the design gives",
-            "not a finite number",
-            "hss1.control.gain_margin = 2.0",
-            "mass = ",
+            "hss1.control.kind = \"aflsc\": the design gives a^3(0) = inf",
+            "hss1.control.model (mass = 679.1268298073403",
+            "piston_area = 1e-300",
         ],
     );
     // The key the user set, not the default it overflowed.

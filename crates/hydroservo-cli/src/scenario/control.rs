@@ -22,7 +22,7 @@ use hydroservo::control::pid::Pid;
 use hydroservo::control::poles::{Complex, parse_pole};
 use hydroservo::control::signal::Signal;
 use hydroservo::control::{AxisModel, ControlLaw, Controller};
-use hydroservo::error::{require_finite, require_in, short};
+use hydroservo::error::{SimError, require_finite, require_in, short};
 use hydroservo::plant::valve::Valve;
 
 use super::document::Document;
@@ -97,25 +97,47 @@ fn check_design<T: ControlTable>(ctx: &AxisContext, kind: &str, raw: &T, control
     let Some(p) = controller.parameters().into_iter().find(|p| !p.value.is_finite()) else {
         return Ok(());
     };
-    let given: Vec<String> = to_table(raw)
+    let table = to_table(raw);
+    let given: Vec<String> = table
         .iter()
         .filter(|(k, _)| *k != "kind" && *k != "model")
         .map(|(k, v)| format!("{}.{k} = {}", ctx.key, v.to_string().trim()))
         .collect();
-    let m = &ctx.model;
+    // The model as resolved: the nominal plant with the user's overrides.
+    let model = match table.get("model").and_then(|m| m.as_table()) {
+        Some(m) => format!(
+            "the controller's model {}.model ({})",
+            ctx.key,
+            m.iter().map(|(k, v)| format!("{k} = {}", v.to_string().trim())).collect::<Vec<_>>().join(", ")
+        ),
+        None => model_inputs(&ctx.key, &ctx.model),
+    };
     Err(InputError::Message(format!(
-        "{}.kind = {kind:?}: the design gives {} = {}, not a finite number; it comes from {}the controller's model \
-         (mass = {} kg, piston area A = {} m², bulk modulus = {} Pa, valve coefficient = {} m³/(s √Pa)): \
+        "{}.kind = {kind:?}: the design gives {} = {}, not a finite number; it comes from {}{}: \
          bring them to the size of a real drive",
         ctx.key,
         p.name,
         p.value,
         if given.is_empty() { String::new() } else { format!("{} and ", given.join(", ")) },
-        short(m.mass),
-        short(m.cylinder.area_a),
-        short(m.cylinder.bulk_modulus),
-        short(m.valve.k_v()),
+        model,
     )))
+}
+
+/// The controller's model, with the keys that set each of its values.
+fn model_inputs(key: &str, m: &AxisModel) -> String {
+    let c = &m.cylinder;
+    format!(
+        "the controller's model {key}.model (area_a = {} m², area_b = {} m², bulk_modulus = {} Pa, \
+         leakage = {} m³/(s Pa), viscous_friction = {} N s/m, mass = {} kg, the valve's k_v = {} m³/(s √Pa) \
+         from rated_flow_lpm and rated_drop_bar)",
+        short(c.area_a),
+        short(c.area_b),
+        short(c.bulk_modulus),
+        short(c.leakage),
+        short(m.viscous),
+        short(m.mass),
+        short(m.valve.k_v()),
+    )
 }
 
 /// The controller of one axis and its resolved table.
@@ -252,7 +274,15 @@ impl ControlTable for RawLinear {
             (None, gm) => ProportionalGain::GainMargin(take(&mut self.gain_margin, gm.unwrap_or(2.0))),
         };
         let ff = take(&mut self.velocity_feedforward, true);
-        Ok(Linear::design(key, &model, gain, ff)?.into())
+        let linear = Linear::design(key, &model, gain, ff).map_err(|e| match e {
+            SimError::InvalidParameter { key: k, value, allowed } => SimError::InvalidParameter {
+                key: k,
+                value,
+                allowed: format!("{allowed}; {}", model_inputs(key, &model)),
+            },
+            other => other,
+        })?;
+        Ok(linear.into())
     }
 }
 

@@ -62,6 +62,24 @@ impl InputError {
         InputError::In { context: context.to_string(), inner: Box::new(self) }
     }
 
+    /// The same error with every number that is spelled out in more than
+    /// 17 characters (a TOML parser's `1e300` as 301 digits) in short form.
+    pub fn shortened(self) -> Self {
+        match self {
+            InputError::Invalid(SimError::InvalidParameter { key, value, allowed }) => {
+                InputError::Invalid(SimError::InvalidParameter {
+                    key: shorten_numbers(&key),
+                    value: shorten_numbers(&value),
+                    allowed: shorten_numbers(&allowed),
+                })
+            }
+            InputError::Invalid(other) => InputError::Invalid(other),
+            InputError::Syntax(s) => InputError::Syntax(shorten_numbers(&s)),
+            InputError::Message(s) => InputError::Message(shorten_numbers(&s)),
+            InputError::In { context, inner } => InputError::In { context, inner: Box::new(inner.shortened()) },
+        }
+    }
+
     /// Key, value and allowed range when a value was out of range.
     pub fn parameter(&self) -> Option<(&str, &str, &str)> {
         match self {
@@ -70,6 +88,30 @@ impl InputError {
             _ => None,
         }
     }
+}
+
+/// `text` with each number longer than 17 characters (`1000...0`,
+/// `0.000...01`, 300 digits) written in short form (`1e300`, `1e-300`).
+pub fn shorten_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        out.push_str(&rest[..start]);
+        let tail = &rest[start..];
+        let mut len = tail.find(|c: char| !(c.is_ascii_digit() || c == '.')).unwrap_or(tail.len());
+        // A sentence's full stop is not part of the number.
+        if tail[..len].ends_with('.') && tail[..len].matches('.').count() > 1 {
+            len -= 1;
+        }
+        let token = &tail[..len];
+        match token.parse::<f64>() {
+            Ok(v) if token.len() > 17 => out.push_str(&hydroservo::error::short(v)),
+            _ => out.push_str(token),
+        }
+        rest = &tail[len..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Result of reading input.
@@ -116,11 +158,12 @@ pub struct Scenario {
 /// `default_name` is its name when the text gives none, `base_dir` anchors
 /// relative paths (CSV signals).
 pub fn from_text(text: &str, origin: &str, default_name: &str, base_dir: &Path) -> Res<Scenario> {
-    let raw: RawScenario = toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")))?;
-    let doc = document::Document::parse(text, origin)?;
+    let raw: RawScenario =
+        toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")).shortened())?;
+    let doc = document::Document::parse(text, origin).map_err(InputError::shortened)?;
     resolve::resolve(raw, &doc, default_name, base_dir).map_err(|e| match e {
-        InputError::Syntax(_) => e,
-        other => other.within(origin),
+        InputError::Syntax(_) => e.shortened(),
+        other => other.within(origin).shortened(),
     })
 }
 

@@ -336,7 +336,7 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
 
     let warnings = std::cell::RefCell::new(Vec::new());
     if let Integrator::Rk4 { substeps } = config.integrator {
-        check_rk4_step(&nominal, sample_rate, substeps)?;
+        check_rk4_step(&nominal, n_axes == 2, sample_rate, substeps)?;
     }
     let mut axes = Vec::new();
     for (i, a) in axes_raw.iter_mut().enumerate() {
@@ -394,21 +394,27 @@ pub fn resolve(mut raw: RawScenario, doc: &Document, name: &str, base_dir: &Path
 /// on the imaginary axis, 2.79 on the real one): a mode too fast for the
 /// step diverges in the first samples. Checked at mid stroke on the nominal
 /// models, with a little margin.
-fn check_rk4_step(nominal: &[AxisModel], sample_rate: f64, substeps: usize) -> Res<()> {
+fn check_rk4_step(nominal: &[AxisModel], robot: bool, sample_rate: f64, substeps: usize) -> Res<()> {
     const STABLE: f64 = 2.5;
     for (i, model) in nominal.iter().enumerate() {
         let lin = LinearisedAxis::at(model, 0.5 * model.cylinder.stroke);
         let rate = lin.fastest_rate();
         let h = 1.0 / (sample_rate * substeps as f64);
-        if rate.is_nan() || rate * h >= STABLE {
+        if !rate.is_finite() {
+            return Err(InputError::Message(format!(
+                "hss{}: the plant linearised at mid stroke is not finite: {}; an input is far outside a drive's range",
+                i + 1,
+                model_inputs(i, model, robot)
+            )));
+        }
+        if rate * h >= STABLE {
             let needed = (rate / (STABLE * sample_rate)).ceil();
             return Err(bad(
                 "integrator.substeps",
                 substeps,
                 format!(
-                    "at least {} for hss{}'s fastest mode at mid stroke, {} 1/s ({}, equivalent mass {} kg): \
-                     RK4 needs |lambda| h < {STABLE} with h = 1 / (sample_rate substeps); \
-                     or use method \"dopri5\"",
+                    "at least {} for hss{}'s fastest mode at mid stroke, {} 1/s ({}; {}): \
+                     RK4 needs |lambda| h < {STABLE} with h = 1 / (sample_rate substeps); or use method \"dopri5\"",
                     short(needed),
                     i + 1,
                     short(rate.round()),
@@ -416,12 +422,33 @@ fn check_rk4_step(nominal: &[AxisModel], sample_rate: f64, substeps: usize) -> R
                         0.0 => "real modes: friction over mass".to_string(),
                         w_h => format!("w_h = {} rad/s", short(w_h.round())),
                     },
-                    short(model.mass)
+                    model_inputs(i, model, robot)
                 ),
             ));
         }
     }
     Ok(())
+}
+
+/// The inputs a mode of axis `i` comes from, with the keys that set them.
+fn model_inputs(i: usize, m: &AxisModel, robot: bool) -> String {
+    let c = &m.cylinder;
+    let key = format!("hss{}.cylinder", i + 1);
+    let mass_from = if robot {
+        "plant.arm: l1, l2, lc1, lc2, m1, m2, i1, i2, payload, and the mounts".to_string()
+    } else {
+        "plant.mass".to_string()
+    };
+    format!(
+        "{key}: area_a = {} m², area_b = {} m², bulk_modulus = {} Pa, viscous_friction = {} N s/m, \
+         leakage = {} m³/(s Pa); equivalent mass {} kg (from {mass_from})",
+        short(c.area_a),
+        short(c.area_b),
+        short(c.bulk_modulus),
+        short(m.viscous),
+        short(c.leakage),
+        short(m.mass)
+    )
 }
 
 /// The controllers' nominal models of every axis.
@@ -543,8 +570,8 @@ fn resolve_arm(p: &mut RawRobotPlant, duration: f64) -> Res<(ArmParams, Payload)
         l2,
         m1,
         m2,
-        lc1: k.within("lc1", &mut a.lc1, d.lc1, 0.0, l1, si("m (along link 1)"))?,
-        lc2: k.within("lc2", &mut a.lc2, d.lc2, 0.0, l2, si("m (along link 2)"))?,
+        lc1: k.within("lc1", &mut a.lc1, d.lc1, 0.0, l1, si("m (along link 1: 0 to plant.arm.l1)"))?,
+        lc2: k.within("lc2", &mut a.lc2, d.lc2, 0.0, l2, si("m (along link 2: 0 to plant.arm.l2)"))?,
         i1: k.non_negative("i1", &mut a.i1, m1 * l1 * l1 / 12.0, si("kg m^2"))?,
         i2: k.non_negative("i2", &mut a.i2, m2 * l2 * l2 / 12.0, si("kg m^2"))?,
         gravity: k.non_negative("gravity", &mut a.gravity, d.gravity, si("m/s^2"))?,
@@ -694,7 +721,8 @@ fn resolve_reference(
             else {
                 unreachable!("a sweep is a cosine")
             };
-            let centre = k.within("centre", &mut r.centre, centre, 0.0, stroke, si("m"))?;
+            let centre =
+                k.within("centre", &mut r.centre, centre, 0.0, stroke, si("m (0 to the cylinder's stroke)"))?;
             let amplitude = k.non_negative("amplitude", &mut r.amplitude, amplitude, si("m"))?;
             let period = k.positive("period", &mut r.period, period, si("s"))?;
             if period <= 2.0 / sample_rate {
@@ -713,8 +741,10 @@ fn resolve_reference(
                     &k.key("amplitude"),
                     amplitude,
                     format!(
-                        "<= {} m, so that the reference stays in the stroke [0, {stroke}] m",
-                        centre.min(stroke - centre)
+                        "<= {} m, so that the reference about {} = {} m stays in the stroke [0, {stroke}] m",
+                        centre.min(stroke - centre),
+                        k.key("centre"),
+                        short(centre)
                     ),
                 ));
             }

@@ -99,7 +99,7 @@ pub fn linearise<P: Plant<N, A>, const N: usize, const A: usize>(plant: &P, op: 
 impl LinearModel {
     /// The oscillatory modes, slowest first.
     pub fn modes(&self) -> Vec<Mode> {
-        let eig = self.a.complex_eigenvalues();
+        let eig = crate::math::eigenvalues(self.a.clone());
         let mut modes: Vec<Mode> = eig
             .iter()
             .filter(|l| l.im > 1e-9 * l.norm())

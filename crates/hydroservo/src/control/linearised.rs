@@ -128,14 +128,14 @@ impl LinearisedAxis {
 
     /// The eigenvalues of the velocity-pressure dynamics (the position's
     /// integrator aside), balanced first (a similarity, same eigenvalues).
-    fn eigenvalues(&self) -> nalgebra::Vector3<Complex<f64>> {
+    fn eigenvalues(&self) -> Vec<Complex<f64>> {
         let (mut a, _) = self.system();
         let scale = self.pressure_scale();
         for j in 1..3 {
             a[(0, j)] *= scale;
             a[(j, 0)] /= scale;
         }
-        a.complex_eigenvalues()
+        crate::math::eigenvalues(nalgebra::DMatrix::from_iterator(3, 3, a.iter().copied()))
     }
 
     /// The fastest rate of the linearised dynamics, `max |lambda|` [1/s]: an
@@ -143,7 +143,11 @@ impl LinearisedAxis {
     /// little mass and much friction the modes are real, and this is `B / M`
     /// rather than `w_h`.
     pub fn fastest_rate(&self) -> f64 {
-        self.eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max)
+        // NaN (a non-finite model) stays NaN rather than being skipped by max.
+        self.eigenvalues()
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, |a, b| if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) })
     }
 
     /// The oscillatory eigenvalue pair's `(natural frequency [rad/s], damping [-])`.

@@ -92,7 +92,7 @@ pub fn roots(c: &[f64]) -> Vec<Complex<f64>> {
             0.0
         }
     });
-    companion.complex_eigenvalues().iter().copied().collect()
+    crate::math::eigenvalues(companion)
 }
 
 /// Parses `-150`, `-100+40i`, `-100-40i`, `-100 - 40i` or `-20-20j`

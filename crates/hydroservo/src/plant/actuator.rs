@@ -68,9 +68,13 @@ impl Actuator {
             let c = &self.cylinder;
             let (lo, hi) = (c.hydraulic_force(pt, ps), c.hydraulic_force(ps, pt));
             let allowed = if c.area_a == c.area_b {
-                format!("within ±{hi} N, the force A_p (p_S - p_T) the supply can hold")
+                format!(
+                    "within ±{hi} N, the force A_p (p_S - p_T) the supply can hold on the piston area A_p (area_a, area_b)"
+                )
             } else {
-                format!("in [{lo}, {hi}] N, the forces A_A p_A - A_B p_B the supply can hold")
+                format!(
+                    "in [{lo}, {hi}] N, the forces A_A p_A - A_B p_B the supply can hold on the piston areas (area_a, area_b)"
+                )
             };
             return Err(SimError::invalid(key, format!("{force} N"), allowed));
         }
@@ -153,7 +157,7 @@ impl Plant<6, 1> for ActuatorOnMass {
         let key = if self.spring_stiffness == 0.0 && self.spring_preload == 0.0 {
             "plant.load_force".to_string()
         } else {
-            format!("plant.load_force + spring at x = {} m", positions[0])
+            format!("plant.load_force + spring (spring_stiffness, spring_preload) at x = {} m", positions[0])
         };
         let (p_a, p_b) = self.actuator.balanced_pressures(&key, force)?;
         Ok(StateVec::<6>::from([positions[0], 0.0, p_a, p_b, 0.0, 0.0]))

@@ -210,7 +210,11 @@ impl Plant<ROBOT_STATES, 2> for Robot {
         let force = self.static_forces(self.payload.mass(t), *positions);
         let mut x = StateVec::<ROBOT_STATES>::zeros();
         for i in 0..2 {
-            let key = format!("hss{} static load at x = {} m", i + 1, positions[i]);
+            let key = format!(
+                "hss{} static load at x = {} m (from plant.arm: m1, m2, payload, gravity)",
+                i + 1,
+                crate::error::short(positions[i])
+            );
             let (p_a, p_b) = self.joints[i].actuator.balanced_pressures(&key, force[i])?;
             x[i] = positions[i];
             x[4 + 2 * i] = p_a;
