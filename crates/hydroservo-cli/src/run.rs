@@ -232,6 +232,10 @@ impl<const A: usize> LayoutColumn<A> {
 /// Records handed to the CSV writer at a time.
 const CHUNK: usize = 256;
 
+/// Chunks in flight to the writer: enough that the simulation does not wait
+/// while the writer thread starts, still a constant few megabytes.
+const CHANNEL_CHUNKS: usize = 8;
+
 /// Where the recorded rows go.
 enum Rows<'a, const A: usize> {
     /// Into columns in memory.
@@ -371,7 +375,7 @@ fn stream_csv<'l, const A: usize>(
     name: &str,
     sim: impl FnOnce(Rows<'l, A>) -> Result<(Metrics, Rows<'l, A>), RunError>,
 ) -> Result<(Metrics, Option<Table>), RunError> {
-    let (full_tx, full_rx) = sync_channel::<Vec<Record<A>>>(2);
+    let (full_tx, full_rx) = sync_channel::<Vec<Record<A>>>(CHANNEL_CHUNKS);
     let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<Record<A>>>();
     std::thread::scope(|scope| {
         let writer = scope.spawn(move || -> std::io::Result<()> {
