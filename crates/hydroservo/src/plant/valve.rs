@@ -302,6 +302,38 @@ mod tests {
     }
 
     #[test]
+    fn only_an_overlap_shifts_the_command() {
+        // Zero lap and underlap: the law's opening is the spool command itself.
+        let (v, _) = valve();
+        for lap in [0.0, -0.05] {
+            let mut w = v;
+            w.params.lap = lap;
+            for o in [0.3, -0.3, 0.0] {
+                assert_eq!(w.command_for_opening(o), o, "lap {lap}, opening {o}");
+            }
+        }
+        // Overlap 0.1: 0.3 -> 0.4, -0.3 -> -0.4; no opening asked, the spool stays at null.
+        let mut w = v;
+        w.params.lap = 0.1;
+        assert!((w.command_for_opening(0.3) - 0.4).abs() < 1e-15);
+        assert!((w.command_for_opening(-0.3) + 0.4).abs() < 1e-15);
+        assert_eq!(w.command_for_opening(0.0), 0.0);
+    }
+
+    #[test]
+    fn spool_rates_by_hand() {
+        // w_v = 2 pi 100 Hz = 628.3185 rad/s, zeta_v = 0.7; at u = 0.2, u' = 10 1/s, u_c = 0.5:
+        // u'' = w^2 (u_c - u) - 2 zeta w u' = 394784.176 * 0.3 - 2 * 0.7 * 628.3185 * 10
+        //     = 118435.253 - 8796.459 = 109638.793 1/s^2.
+        let sp = SpoolParams { natural_frequency: std::f64::consts::TAU * 100.0, damping: 0.7 };
+        let (du, ddu) = sp.derivatives(0.2, 10.0, 0.5);
+        assert_eq!(du, 10.0);
+        assert!((ddu - 109_638.793).abs() < 1e-3, "u'' = {ddu} 1/s^2");
+        // At the command and at rest nothing moves.
+        assert_eq!(sp.derivatives(0.5, 0.0, 0.5), (0.0, 0.0));
+    }
+
+    #[test]
     fn spool_is_clamped() {
         let (v, s) = valve();
         assert_eq!(v.flows(3.0, 50.0 * BAR, 50.0 * BAR, &s), v.flows(1.0, 50.0 * BAR, 50.0 * BAR, &s));
