@@ -171,3 +171,108 @@ impl Plant<6, 1> for ActuatorOnMass {
         [AxisLoad { mass: self.mass, force: self.external_force(positions[0]) }]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::valve::ValveParams;
+    use crate::reference;
+    use crate::sim::integrator::rk4_step;
+
+    /// HSS 1 on 680 kg with the laboratory's spool (100 Hz, damping 0.7).
+    fn with_spool() -> ActuatorOnMass {
+        let mut a = reference::actuator(0);
+        a.valve = Valve::new(ValveParams { spool: Some(reference::lab_spool()), ..a.valve.params });
+        ActuatorOnMass::new(a, 680.0, 0.0)
+    }
+
+    #[test]
+    fn piston_force_by_hand() {
+        // HSS 1 (A_p = 2e-3 m^2, B_t = 2000 N s/m) with F_c0 = 200 N over v_s = 1 mm/s,
+        // 0.1 mm into the low stop at v = 10 mm/s, p_A = 60 bar, p_B = 40 bar:
+        // F_p = 2e-3 * 20e5 - 2000 * 0.01 - 200 tanh(10) + (1e8 * 1e-4 - 2e5 * 0.01)
+        //     = 4000 - 20 - 199.9999992 + 8000 = 11780.0000008 N.
+        let mut a = reference::actuator(0);
+        a.friction.coulomb = 200.0;
+        let f = a.piston_force(-1e-4, 0.01, 60e5, 40e5);
+        assert!((f - 11_780.000_000_8).abs() < 1e-6, "F_p = {f} N");
+    }
+
+    #[test]
+    fn the_supply_holds_a_load_up_to_its_pressure_limits() {
+        // Equal areas: A_p (p_S - p_T) = 2e-3 m^2 * 119 bar = 23800 N either way.
+        let a = reference::actuator(0);
+        for f in [23_700.0, -23_700.0] {
+            let (pa, pb) = a.balanced_pressures("load", f).unwrap();
+            assert!((1e5..=120e5).contains(&pa) && (1e5..=120e5).contains(&pb), "{f} N: {pa} {pb}");
+        }
+        for f in [23_900.0, -23_900.0] {
+            let e = a.balanced_pressures("load", f).unwrap_err().to_string();
+            assert!(e.contains("load") && e.contains("within ±23800 N"), "{e}");
+        }
+        // Single rod (bore 63 mm, rod 36 mm, alpha^2 = 0.453561): p_A reaches p_T at
+        // F = A_A p_T - A_B (p_T + alpha^2 (p_S - p_T)) = 311.72 - 2.09937e-3 * 54.974e5 = -11229.3 N,
+        // while p_B = 54.97 bar is still inside the supply: only p_A >= p_T refuses.
+        let mut s = a;
+        let (d, r) = (0.063f64, 0.036f64);
+        s.cylinder.area_a = std::f64::consts::PI * d * d / 4.0;
+        s.cylinder.area_b = std::f64::consts::PI * (d * d - r * r) / 4.0;
+        let (pa, _) = s.balanced_pressures("load", -11_200.0).unwrap();
+        assert!(pa > 1e5 && pa < 1.1e5, "p_A = {pa} Pa");
+        let e = s.balanced_pressures("load", -11_300.0).unwrap_err().to_string();
+        assert!(e.contains("the forces A_A p_A - A_B p_B"), "{e}");
+    }
+
+    #[test]
+    fn an_unholdable_rest_names_the_load_and_the_spring() {
+        let mut p = ActuatorOnMass::new(reference::actuator(0), 680.0, 30_000.0);
+        let e = p.rest_state(0.0, &[0.1]).unwrap_err().to_string();
+        assert!(e.contains("plant.load_force") && !e.contains("spring"), "{e}");
+        // 1000 N of load and 1e5 N/m at 0.25 m: 26000 N, beyond the 23800 N the supply holds.
+        (p.load_force, p.spring_stiffness) = (1000.0, 1e5);
+        let e = p.rest_state(0.0, &[0.25]).unwrap_err().to_string();
+        assert!(e.contains("plant.load_force + spring at x = 0.25 m"), "{e}");
+        (p.spring_stiffness, p.spring_preload) = (0.0, 25_000.0);
+        let e = p.rest_state(0.0, &[0.25]).unwrap_err().to_string();
+        assert!(e.contains("spring"), "{e}");
+    }
+
+    #[test]
+    fn spool_follows_the_second_order_step_response() {
+        // From rest under a 0.4 command:
+        // u(t) = 0.4 [1 - e^(-zeta w t) (cos w_d t + zeta / sqrt(1 - zeta^2) sin w_d t)],
+        // w = 2 pi 100 = 628.32 rad/s, w_d = w sqrt(1 - 0.49) = 448.71 rad/s:
+        // u(2 ms) = 0.169321, u(5 ms) = 0.393635.
+        let p = with_spool();
+        let mut x = p.rest_state(0.0, &[0.125]).unwrap();
+        let (h, mut t) = (1e-5, 0.0);
+        for (steps, want) in [(200, 0.169_320_85), (300, 0.393_635_00)] {
+            for _ in 0..steps {
+                x = rk4_step(&p, t, &x, &[0.4], h);
+                t += h;
+            }
+            assert!((x[4] - want).abs() < 1e-6, "u({t} s) = {}, want {want}", x[4]);
+        }
+        // The flow law sees the spool, not the command: it is still short of 0.4.
+        assert!((p.signals(t, &x, &[0.4])[0].spool - x[4]).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_flow_law_sees_the_spool_clamped_at_its_stops() {
+        let p = with_spool();
+        let at = |s: f64| StateVec::<6>::from([0.125, 0.0, 70e5, 50e5, s, 0.0]);
+        for (s, seen) in [(0.3, 0.3), (-0.3, -0.3), (1.3, 1.0), (-1.3, -1.0)] {
+            assert_eq!(p.signals(0.0, &at(s), &[s])[0].spool, seen, "spool state {s}");
+            // At its command and at rest the spool does not move.
+            let dx = p.derivatives(0.0, &at(s), &[s]);
+            assert_eq!((dx[4], dx[5]), (0.0, 0.0));
+        }
+        // Past the stop the chambers fill as at full opening: p_A' = beta K_v sqrt(50 bar) / V_A.
+        let dx = p.derivatives(0.0, &at(1.3), &[1.3]);
+        let k_v = 40.0 / 60_000.0 / (35e5f64).sqrt();
+        let v_a = 5e-5 + 2e-3 * 0.125;
+        let leak = 1e-13 * 20e5;
+        let want = 1e9 * (k_v * (50e5f64).sqrt() - leak) / v_a;
+        assert!((dx[2] - want).abs() < 1e-9 * want, "p_A' = {} Pa/s, want {want}", dx[2]);
+    }
+}

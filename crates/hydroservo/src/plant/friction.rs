@@ -82,4 +82,16 @@ mod tests {
         assert_eq!(s.force(-1e-6, 10.0, 0.25), 0.0);
         assert_eq!(s.force(0.25 + 1e-6, -10.0, 0.25), 0.0);
     }
+
+    #[test]
+    fn contact_needs_a_penetration() {
+        // Only a penetration d > 0 makes contact: on the stop faces themselves, even
+        // moving into the stop at 0.1 m/s, no force (c d' alone would be 2e4 N).
+        let s = EndStopParams { stiffness: 1e8, damping: 2e5 };
+        assert_eq!(s.force(0.0, -0.1, 0.25), 0.0);
+        assert_eq!(s.force(0.25, 0.1, 0.25), 0.0);
+        // 1 um in at 0.1 m/s: k d + c d' = 100 + 2e4 N.
+        assert!((s.force(-1e-6, -0.1, 0.25) - 20_100.0).abs() < 1e-6);
+        assert!((s.force(0.25 + 1e-6, 0.1, 0.25) + 20_100.0).abs() < 1e-6);
+    }
 }
