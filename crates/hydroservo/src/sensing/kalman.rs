@@ -95,6 +95,19 @@ mod tests {
     }
 
     #[test]
+    fn the_settled_state_starts_a_ramp_without_a_transient() {
+        // At rest on x = 0.1 m + 0.2 m/s t the prediction F s is the next sample exactly,
+        // the innovation is zero, and every estimate is the ramp from the first sample on.
+        let k = KinematicKalman::steady_state(300.0, 25e-12, 1e-3).unwrap();
+        let mut s = KinematicKalman::settled(0.1, 0.2);
+        for i in 1..=5 {
+            k.step(&mut s, 0.1 + 0.2 * i as f64 * 1e-3);
+            assert!((s[0] - (0.1 + 0.2 * i as f64 * 1e-3)).abs() < 1e-15, "x at sample {i}: {}", s[0]);
+            assert!((s[1] - 0.2).abs() < 1e-12 && s[2].abs() < 1e-9, "v, a at sample {i}: {} {}", s[1], s[2]);
+        }
+    }
+
+    #[test]
     fn no_lag_on_a_quadratic_trajectory() {
         let k = KinematicKalman::steady_state(300.0, 25e-12, 1e-3).unwrap();
         let (c0, c1, c2) = (0.1, 0.2, -0.7);
