@@ -217,6 +217,9 @@ mod tests {
         // By hand: alpha = 0.673469, alpha^2 = 0.453561, p_A = 50.2404 bar, p_B = 50.7827 bar.
         assert!((pa - 50.2404e5).abs() < 0.001e5, "p_A = {} bar", pa / 1e5);
         assert!((pb - 50.7827e5).abs() < 0.001e5, "p_B = {} bar", pb / 1e5);
+        // The load pressure at rest is their difference, -0.5423 bar, not F / A_A = 16.04 bar.
+        let p_l = c.rest_load_pressure(f, ps, pt);
+        assert!((p_l + 0.5423e5).abs() < 0.001e5, "p_L = {} bar", p_l / 1e5);
         // The general form reduces to the double-rod balance at alpha = 1.
         let e = cylinder();
         let (qa, qb) = e.balanced_pressures(f, ps, pt);
