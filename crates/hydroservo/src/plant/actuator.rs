@@ -238,6 +238,27 @@ mod tests {
     }
 
     #[test]
+    fn a_non_finite_state_is_named_with_its_unit() {
+        // State [x_p, x_p', p_A, p_B, u, u']: an infinite fourth entry is chamber B's pressure.
+        use crate::control::{Controller, open_loop::OpenLoop, signal::Signal};
+        use crate::sensing::SensorModel;
+        use crate::sim::closed_loop::{Axis, SimConfig, simulate};
+        use crate::sim::integrator::Integrator;
+        use crate::sim::trajectory::Reference;
+        let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+        let mut x0 = p.rest_state(0.0, &[0.1]).unwrap();
+        x0[3] = f64::INFINITY;
+        let axes = [Axis {
+            controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
+            reference: Reference::None,
+        }];
+        let config =
+            SimConfig { sample_rate: 1000.0, duration: 0.01, integrator: Integrator::Rk4 { substeps: 1 }, seed: 0 };
+        let e = simulate(&p, x0, &axes, &SensorModel::Ideal, &config).unwrap_err().to_string();
+        assert!(e.contains("pB1 [Pa] = inf"), "{e}");
+    }
+
+    #[test]
     fn spool_follows_the_second_order_step_response() {
         // From rest under a 0.4 command:
         // u(t) = 0.4 [1 - e^(-zeta w t) (cos w_d t + zeta / sqrt(1 - zeta^2) sin w_d t)],
