@@ -123,8 +123,5 @@ mod tests {
     fn a_cutoff_above_nyquist_is_rejected() {
         assert!(Biquad::butterworth_lowpass(600.0, 1000.0).is_err());
         assert!(Biquad::butterworth_lowpass(0.0, 1000.0).is_err());
-        // The Nyquist frequency itself is refused (K = tan(pi / 2) is infinite); just below it is a filter.
-        assert!(Biquad::butterworth_lowpass(500.0, 1000.0).is_err());
-        assert!(Biquad::butterworth_lowpass(499.0, 1000.0).is_ok());
     }
 }

@@ -108,6 +108,15 @@ mod tests {
     }
 
     #[test]
+    fn without_process_noise_the_gain_never_settles() {
+        // q = 0 trusts the model for ever: the filter is a growing least-squares fit of a
+        // parabola, its position gain about 3 / k after k samples. The relative step 1 / k
+        // is still 1e-6 after the recursion's 1e6 iterations, far from settling: refused.
+        let e = KinematicKalman::steady_state(0.0, 25e-12, 1e-3).unwrap_err().to_string();
+        assert!(e.contains("measurement.process_noise"), "{e}");
+    }
+
+    #[test]
     fn no_lag_on_a_quadratic_trajectory() {
         let k = KinematicKalman::steady_state(300.0, 25e-12, 1e-3).unwrap();
         let (c0, c1, c2) = (0.1, 0.2, -0.7);
