@@ -83,10 +83,12 @@ mod tests {
     #[test]
     fn gain_of_the_laboratory_filter() {
         // q = 300 m^2/s^5, sigma = 5 um, Delta = 1 um, T = 1 ms; the numbers
-        // of an independent Riccati iteration.
+        // of an independent Riccati iteration, which agrees to 2e-14. Checked to
+        // 1e-12: the gain hardly depends on Q's velocity-acceleration entry
+        // q T^2 / 2 (making it q / 2 moves K by 4e-12 to 1.4e-11 only).
         let k = KinematicKalman::steady_state(300.0, 25e-12 + 1e-12 / 12.0, 1e-3).unwrap();
         for (got, want) in k.gain.iter().zip([0.615_737_271_947_283_8, 288.937_417_078_276_4, 67_792.575_495_586_88]) {
-            assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
+            assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
         }
         // And the study's rounded values.
         assert!(
