@@ -83,15 +83,39 @@ mod tests {
     #[test]
     fn gain_of_the_laboratory_filter() {
         // q = 300 m^2/s^5, sigma = 5 um, Delta = 1 um, T = 1 ms; the numbers
-        // of an independent Riccati iteration.
+        // of an independent Riccati iteration, which agrees to 2e-14. Checked to
+        // 1e-12: the gain hardly depends on Q's velocity-acceleration entry
+        // q T^2 / 2 (making it q / 2 moves K by 4e-12 to 1.4e-11 only).
         let k = KinematicKalman::steady_state(300.0, 25e-12 + 1e-12 / 12.0, 1e-3).unwrap();
         for (got, want) in k.gain.iter().zip([0.615_737_271_947_283_8, 288.937_417_078_276_4, 67_792.575_495_586_88]) {
-            assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
+            assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
         }
         // And the study's rounded values.
         assert!(
             (k.gain[0] - 0.6157).abs() < 1e-4 && (k.gain[1] - 288.9).abs() < 0.1 && (k.gain[2] - 6.779e4).abs() < 10.0
         );
+    }
+
+    #[test]
+    fn the_settled_state_starts_a_ramp_without_a_transient() {
+        // At rest on x = 0.1 m + 0.2 m/s t the prediction F s is the next sample exactly,
+        // the innovation is zero, and every estimate is the ramp from the first sample on.
+        let k = KinematicKalman::steady_state(300.0, 25e-12, 1e-3).unwrap();
+        let mut s = KinematicKalman::settled(0.1, 0.2);
+        for i in 1..=5 {
+            k.step(&mut s, 0.1 + 0.2 * i as f64 * 1e-3);
+            assert!((s[0] - (0.1 + 0.2 * i as f64 * 1e-3)).abs() < 1e-15, "x at sample {i}: {}", s[0]);
+            assert!((s[1] - 0.2).abs() < 1e-12 && s[2].abs() < 1e-9, "v, a at sample {i}: {} {}", s[1], s[2]);
+        }
+    }
+
+    #[test]
+    fn without_process_noise_the_gain_never_settles() {
+        // q = 0 trusts the model for ever: the filter is a growing least-squares fit of a
+        // parabola, its position gain about 3 / k after k samples. The relative step 1 / k
+        // is still 1e-6 after the recursion's 1e6 iterations, far from settling: refused.
+        let e = KinematicKalman::steady_state(0.0, 25e-12, 1e-3).unwrap_err().to_string();
+        assert!(e.contains("measurement.process_noise"), "{e}");
     }
 
     #[test]
