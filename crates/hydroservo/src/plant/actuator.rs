@@ -235,7 +235,7 @@ mod tests {
         // 1000 N of load and 1e5 N/m at 0.25 m: 26000 N, beyond the 23800 N the supply holds.
         (p.load_force, p.spring_stiffness) = (1000.0, 1e5);
         let e = p.rest_state(0.0, &[0.25]).unwrap_err().to_string();
-        assert!(e.contains("plant.load_force + spring at x = 0.25 m"), "{e}");
+        assert!(e.contains("plant.load_force + spring (spring_stiffness, spring_preload) at x = 0.25 m"), "{e}");
         (p.spring_stiffness, p.spring_preload) = (0.0, 25_000.0);
         let e = p.rest_state(0.0, &[0.25]).unwrap_err().to_string();
         assert!(e.contains("spring"), "{e}");
