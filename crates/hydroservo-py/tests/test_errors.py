@@ -9,7 +9,13 @@ import pytest
 import hydroservo
 from conftest import run_cli
 
-DIVERGING = "duration = 2.0\nsample_rate = 10.0\n[integrator]\nsubsteps = 1\n"
+# An end stop of 1e15 N/m rings far beyond RK4's reach at h = 0.1 ms: the run
+# blows up when the piston hits it, at 0.3 s. (A step too long for the
+# hydraulic mode itself is refused before running.)
+DIVERGING = (
+    "duration = 2.0\n[plant]\nkind = \"actuator\"\n[hss1.cylinder]\nend_stop_stiffness = 1e15\n"
+    "[hss1.reference]\nkind = \"none\"\n[hss1.control]\nkind = \"open-loop\"\nsignal = \"step\"\nfinal = 1.0\n"
+)
 
 
 def test_a_value_out_of_range_names_key_value_and_range(cli, tmp_path):
