@@ -176,6 +176,19 @@ mod tests {
     }
 
     #[test]
+    fn a_tilted_mount_recovers_the_joint_angle() {
+        // phi = 1 rad instead of pi/2 (sin phi = 1 would hide a factor sin phi):
+        // q = psi - phi must come back as cos q, sin q and atan2 of the two.
+        let m = Mount::new(MountParams { phi: 1.0, ..params() });
+        for q in [0.0, 0.3, 0.6, 1.0] {
+            let x = m.piston_position(q);
+            let p = m.pose_from_piston(x);
+            assert!((p.cos_q - q.cos()).abs() < 1e-12 && (p.sin_q - q.sin()).abs() < 1e-12, "q = {q}");
+            assert!((m.joint_angle(x) - q).abs() < 1e-12, "q = {q}: {}", m.joint_angle(x));
+        }
+    }
+
+    #[test]
     fn unreachable_geometry_is_rejected() {
         let mut m = params();
         assert!(m.validate("hss1.mount", 0.25).is_ok());
