@@ -107,3 +107,62 @@ impl LinearGains {
         (self.k_p * (reference_position - position) + self.k_ff * reference_velocity).clamp(-1.0, 1.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::actuator::ActuatorOnMass;
+    use crate::reference;
+
+    #[test]
+    fn the_design_linearises_at_mid_stroke() {
+        // HSS 1 on 680 kg at x_p = S / 2 = 0.125 m: V_A = V_B = 5e-5 + 2e-3 * 0.125 = 3e-4 m^3,
+        // w_h = sqrt(beta A^2 (1 / V_A + 1 / V_B) / M) = sqrt(1e9 * 4e-6 * 6666.7 / 680) = 198.030 rad/s.
+        let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+        let model = AxisModel::nominal_models(&p)[0];
+        let l = Linear::design("linear", &model, ProportionalGain::Fixed(10.0), false).unwrap();
+        let w = l.plant.textbook_frequency();
+        assert!((w - 198.030).abs() < 1e-3, "w_h = {w} rad/s");
+    }
+
+    #[test]
+    fn command_by_hand() {
+        // u = K_p e + K_ff x_d' = 20 * 0.01 + 5 * 0.05 = 0.45; e = 0.1 m saturates (2.25 -> 1).
+        let g = LinearGains { k_p: 20.0, k_ff: 5.0 };
+        assert!((g.command(0.10, 0.11, 0.05) - 0.45).abs() < 1e-15);
+        assert_eq!(g.command(0.0, 0.1, 0.05), 1.0);
+        assert_eq!(g.command(0.1, 0.0, -0.05), -1.0);
+    }
+
+    #[test]
+    fn the_report_lists_the_design() {
+        // K_ff = A_A / K_qA, K_qA = K_v sqrt((p_S - p_T) / 2) for equal areas:
+        // K_v = (40 L/min) / sqrt(35 bar) = 3.56348e-7, K_qA = 3.56348e-7 * sqrt(59.5e5) = 8.69227e-4 m^3/s,
+        // K_ff = 2e-3 / 8.69227e-4 = 2.30089 s/m.
+        let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+        let model = AxisModel::nominal_models(&p)[0];
+        let l = Linear::design("linear", &model, ProportionalGain::GainMargin(2.0), true).unwrap();
+        assert!((l.gains.k_ff - 2.30089).abs() < 1e-5, "K_ff = {}", l.gains.k_ff);
+        let listed = |name: &str| l.parameters().iter().find(|q| q.name == name).map(|q| q.value);
+        assert_eq!(listed("K_p"), Some(l.gains.k_p));
+        assert_eq!(listed("K_ff"), Some(l.gains.k_ff));
+        assert!((listed("gain margin").unwrap() - 2.0).abs() < 1e-9);
+        assert!((listed("w_h formula").unwrap() - 198.030).abs() < 1e-3); // the mid-stroke value above
+        // A position loop: it needs the reference and no pressure or acceleration signal.
+        let needs = l.needs();
+        assert!(needs.reference && !needs.signals.pressures && !needs.signals.acceleration);
+        assert_eq!(l.name(), "linear P");
+    }
+
+    #[test]
+    fn a_gain_margin_is_a_finite_factor_above_one() {
+        // A margin of 1 is the stability limit itself; below it, or not finite, is no margin.
+        let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+        let model = AxisModel::nominal_models(&p)[0];
+        for gm in [1.0, 0.5, f64::INFINITY, f64::NAN] {
+            let e = Linear::design("linear", &model, ProportionalGain::GainMargin(gm), false).unwrap_err().to_string();
+            assert!(e.contains("linear.gain_margin"), "{gm}: {e}");
+        }
+        assert!(Linear::design("linear", &model, ProportionalGain::GainMargin(2.0), false).is_ok());
+    }
+}

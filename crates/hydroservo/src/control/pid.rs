@@ -155,6 +155,26 @@ mod tests {
     }
 
     #[test]
+    fn the_report_lists_the_gains_channels_and_needs() {
+        let pid = Pid { k_p: 10.0, k_i: 50.0, k_d: 0.2, derivative_filter: 4e-3, anti_windup: true };
+        assert_eq!(pid.name(), "PID");
+        let needs = pid.needs();
+        assert!(needs.reference && !needs.signals.pressures && !needs.signals.acceleration);
+        let listed: Vec<(String, f64)> = pid.parameters().into_iter().map(|q| (q.name, q.value)).collect();
+        let want = [("K_p", 10.0), ("K_i", 50.0), ("K_d", 0.2), ("T_f", 4e-3), ("anti-windup", 1.0)];
+        assert_eq!(listed, want.map(|(n, v)| (n.to_string(), v)));
+        let free = Pid { anti_windup: false, ..pid };
+        assert_eq!(free.parameters()[4].value, 0.0);
+        // The channels are I and D, in that order: the hand-computed second sample's
+        // I = 9e-4 and D = -0.08 (see hand_computed_samples).
+        let names: Vec<&str> = pid.channels().iter().map(|c| c.name).collect();
+        assert_eq!(names, ["i_term", "d_term"]);
+        let (s1, _) = pid.step(&pid.initial_state(), &input(0.10, 0.11));
+        let (_, o2) = pid.step(&s1, &input(0.102, 0.11));
+        assert!((o2.channels[0] - 9e-4).abs() < 1e-15 && (o2.channels[1] + 0.08).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_integral_holds_while_saturated_in_the_error_direction() {
         let pid = Pid { k_p: 100.0, k_i: 50.0, k_d: 0.0, derivative_filter: 0.0, anti_windup: true };
         let (s, o) = pid.step(&pid.initial_state(), &input(0.0, 0.05));
