@@ -155,6 +155,29 @@ mod tests {
     }
 
     #[test]
+    fn a_derivative_kick_into_saturation_holds_the_integral() {
+        // K_p = 10, K_i = 50, K_d = 0.2, T_f = 0, T = 1 ms; e goes 0.05 -> 0.06 m:
+        // P = 0.6, D = 0.2 * 0.01 / 1e-3 = 2, I would be 50 * 0.06 * 1e-3 = 3e-3:
+        // u = 2.603 > 1 with e > 0, so I stays 0 and u = 2.6.
+        let pid = Pid { k_p: 10.0, k_i: 50.0, k_d: 0.2, derivative_filter: 0.0, anti_windup: true };
+        let before = PidState { last_error: 0.05, started: true, ..Default::default() };
+        let (s, o) = pid.step(&before, &input(0.0, 0.06));
+        assert_eq!(s.integral, 0.0);
+        assert!((o.u - 2.6).abs() < 1e-12, "u = {}", o.u);
+    }
+
+    #[test]
+    fn a_command_of_exactly_one_is_not_beyond_saturation() {
+        // Binary-exact numbers: K_p = 4, e = 0.125 m, K_i = 8, T = 1/16 s, I = 0.4375:
+        // P = 0.5, I + K_i e T = 0.4375 + 0.0625 = 0.5, u = 1 exactly: the valve is at its
+        // stop, not past it, and the integral integrates.
+        let pid = Pid { k_p: 4.0, k_i: 8.0, k_d: 0.0, derivative_filter: 0.0, anti_windup: true };
+        let before = PidState { integral: 0.4375, last_error: 0.125, started: true, ..Default::default() };
+        let (s, o) = pid.step(&before, &ControlInput { dt: 0.0625, ..input(0.0, 0.125) });
+        assert_eq!((s.integral, o.u), (0.5, 1.0));
+    }
+
+    #[test]
     fn the_report_lists_the_gains_channels_and_needs() {
         let pid = Pid { k_p: 10.0, k_i: 50.0, k_d: 0.2, derivative_filter: 4e-3, anti_windup: true };
         assert_eq!(pid.name(), "PID");

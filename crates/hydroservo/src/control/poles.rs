@@ -127,6 +127,7 @@ mod tests {
     #[test]
     fn roots_invert_the_coefficients() {
         let mut r = roots(&[350.0, 41600.0, 1_740_000.0]);
+        assert_eq!(r.len(), 3);
         r.sort_by(|a, b| a.im.total_cmp(&b.im));
         for (got, want) in r.iter().zip([c(-100.0, -40.0), c(-150.0, 0.0), c(-100.0, 40.0)]) {
             assert!((got - want).norm() < 1e-9, "{got} vs {want}");
@@ -156,6 +157,31 @@ mod tests {
         assert!(e.contains("conjugate"), "{e}");
         assert!(characteristic_coefficients("p", &[c(0.0, 1.0), c(0.0, -1.0)]).is_err());
         assert!(characteristic_coefficients("p", &[]).is_err());
+        // A non-finite imaginary part is no pole, even with a negative real part and its "conjugate".
+        for bad in [[c(-1.0, f64::INFINITY), c(-1.0, f64::NEG_INFINITY)], [c(-1.0, f64::NAN), c(-1.0, f64::NAN)]] {
+            let e = characteristic_coefficients("p", &bad).unwrap_err().to_string();
+            assert!(e.contains("negative real part"), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_gains_of_an_error_equation_of_its_order() {
+        // (s + 150)(s^2 + 200 s + 11600): k_a, k_v, k_p of FLPC's third-order error equation.
+        let poles = [c(-150.0, 0.0), c(-100.0, 40.0), c(-100.0, -40.0)];
+        assert_eq!(gains_from_poles::<3>("poles", &poles).unwrap(), [350.0, 41600.0, 1_740_000.0]);
+        let e = gains_from_poles::<2>("flsc.poles", &poles).unwrap_err().to_string();
+        assert!(e.contains("flsc.poles") && e.contains("a list of 2 poles"), "{e}");
+    }
+
+    #[test]
+    fn realness_and_pairing_tolerances() {
+        // |im| = 1e-11 on |p| = 150 is within 1e-12 |p| = 1.5e-10: a real pole, s + 150.
+        assert_eq!(characteristic_coefficients("p", &[c(-150.0, 1e-11)]).unwrap(), vec![150.0]);
+        // Conjugates 1e-8 apart on |p| = 107.7 pair (1e-9 |p| = 1.08e-7) ...
+        assert!(characteristic_coefficients("p", &[c(-100.0, 40.0), c(-100.0, -40.0 - 1e-8)]).is_ok());
+        // ... and two poles 10 apart do not, whatever their sizes.
+        let e = characteristic_coefficients("p", &[c(-100.0, 40.0), c(-100.0, -30.0)]).unwrap_err().to_string();
+        assert!(e.contains("conjugate"), "{e}");
     }
 
     #[test]
