@@ -63,3 +63,90 @@ fn rk4_and_dopri5_agree_on_open_loop_sine() {
         }
     }
 }
+
+/// A plant whose one state obeys `x' = 4 t^3` (or `x' = x` with `growth`):
+/// time enters the right-hand side, which no hydraulic plant does between
+/// payload steps, so a wrong time inside a step shows.
+struct Clock {
+    actuator: hydroservo::plant::actuator::Actuator,
+    growth: bool,
+}
+
+impl Plant<1, 1> for Clock {
+    fn derivatives(&self, t: f64, x: &StateVec<1>, _u: &[f64; 1]) -> StateVec<1> {
+        StateVec::<1>::new(if self.growth { x[0] } else { 4.0 * t * t * t })
+    }
+    fn signals(&self, _t: f64, x: &StateVec<1>, _u: &[f64; 1]) -> [hydroservo::signals::CylinderSignals; 1] {
+        [hydroservo::signals::CylinderSignals { position: x[0], ..Default::default() }]
+    }
+    fn state_names(&self) -> &'static [&'static str; 1] {
+        &["x [m]"]
+    }
+    fn state_scales(&self) -> [f64; 1] {
+        [1.0]
+    }
+    fn rest_state(&self, _t: f64, _positions: &[f64; 1]) -> Result<StateVec<1>, hydroservo::error::SimError> {
+        Ok(StateVec::<1>::zeros())
+    }
+    fn axis_states(&self, _axis: usize) -> hydroservo::plant::AxisStates {
+        hydroservo::plant::AxisStates { position: 0, rate: 0, pressure_a: 0, pressure_b: 0, spool: 0 }
+    }
+    fn actuator(&self, _axis: usize) -> &hydroservo::plant::actuator::Actuator {
+        &self.actuator
+    }
+    fn axis_loads(&self, _t: f64, _positions: &[f64; 1]) -> [hydroservo::plant::AxisLoad; 1] {
+        [hydroservo::plant::AxisLoad { mass: 1.0, force: 0.0 }]
+    }
+}
+
+/// RK4 weighs `f` at `t`, `t + h/2` (twice) and `t + h` as Simpson's rule
+/// does, which is exact for a cubic: `x' = 4 t^3` from 0.3 s to 0.7 s in
+/// any number of substeps lands on `0.7^4 - 0.3^4` to rounding, four
+/// evaluations per substep. A time off by half a step misses by O(h).
+#[test]
+fn rk4_is_exact_for_a_cubic_in_time_and_counts_its_evaluations() {
+    use hydroservo::sim::integrator::Stepper;
+    let clock = Clock { actuator: reference::actuator(0), growth: false };
+    for substeps in [1, 3, 10] {
+        let mut stepper = Stepper::new(Integrator::Rk4 { substeps }, clock.state_scales());
+        let x = stepper.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
+        let exact = 0.7f64.powi(4) - 0.3f64.powi(4);
+        assert!((x[0] - exact).abs() < 1e-15, "{substeps} substeps: {} against {exact}", x[0]);
+        assert_eq!(stepper.evaluations, 4 * substeps);
+    }
+    // The adaptive method spends evaluations too, and lands on the same number.
+    let mut dopri = Stepper::new(Integrator::Dopri5 { rtol: 1e-10 }, clock.state_scales());
+    let x = dopri.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
+    assert!((x[0] - (0.7f64.powi(4) - 0.3f64.powi(4))).abs() < 1e-12, "{}", x[0]);
+    assert!(dopri.evaluations > 6, "{}", dopri.evaluations);
+    let before = dopri.evaluations;
+    dopri.advance(&clock, 0.7, 0.9, &x, &[0.0]).unwrap();
+    assert!(dopri.evaluations > before, "a second interval adds evaluations");
+}
+
+/// A streamed run hands over every sample and says how many; a run that
+/// diverges names the time of the sample it could not reach.
+#[test]
+fn a_streamed_run_counts_its_samples_and_dates_its_divergence() {
+    use hydroservo::sim::closed_loop::simulate_into;
+    let clock = Clock { actuator: reference::actuator(0), growth: false };
+    let axes = [Axis {
+        controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
+        reference: Reference::None,
+    }];
+    let config = SimConfig { sample_rate: 10.0, duration: 1.0, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
+    let mut records = Vec::new();
+    let end = simulate_into(&clock, StateVec::<1>::zeros(), &axes, &SensorModel::Ideal, &config, &mut records).unwrap();
+    assert_eq!((end.samples, records.len()), (11, 11));
+    assert_eq!(end.evaluations, 10 * 2 * 4);
+    assert!((end.final_state[0] - 1.0).abs() < 1e-15, "x(1) = 1^4 = {}", end.final_state[0]);
+    // x' = x from 1e300 overflows in the first interval: the error is at t = 0.1 s.
+    let growth = Clock { actuator: reference::actuator(0), growth: true };
+    let err = simulate(&growth, StateVec::<1>::new(1e308), &axes, &SensorModel::Ideal, &config).unwrap_err();
+    match err {
+        hydroservo::error::SimError::NonFinite { t_s, variable, .. } => {
+            assert_eq!((t_s, variable), (0.1, "x [m]"));
+        }
+        other => panic!("{other}"),
+    }
+}
