@@ -70,10 +70,17 @@ fn rk4_and_dopri5_agree_on_open_loop_sine() {
 struct Clock {
     actuator: hydroservo::plant::actuator::Actuator,
     growth: bool,
+    /// Right-hand sides evaluated, counted by the plant itself.
+    calls: std::cell::Cell<usize>,
+}
+
+fn clock(growth: bool) -> Clock {
+    Clock { actuator: reference::actuator(0), growth, calls: std::cell::Cell::new(0) }
 }
 
 impl Plant<1, 1> for Clock {
     fn derivatives(&self, t: f64, x: &StateVec<1>, _u: &[f64; 1]) -> StateVec<1> {
+        self.calls.set(self.calls.get() + 1);
         StateVec::<1>::new(if self.growth { x[0] } else { 4.0 * t * t * t })
     }
     fn signals(&self, _t: f64, x: &StateVec<1>, _u: &[f64; 1]) -> [hydroservo::signals::CylinderSignals; 1] {
@@ -106,7 +113,7 @@ impl Plant<1, 1> for Clock {
 #[test]
 fn rk4_is_exact_for_a_cubic_in_time_and_counts_its_evaluations() {
     use hydroservo::sim::integrator::Stepper;
-    let clock = Clock { actuator: reference::actuator(0), growth: false };
+    let clock = clock(false);
     for substeps in [1, 3, 10] {
         let mut stepper = Stepper::new(Integrator::Rk4 { substeps }, clock.state_scales());
         let x = stepper.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
@@ -118,10 +125,17 @@ fn rk4_is_exact_for_a_cubic_in_time_and_counts_its_evaluations() {
     let mut dopri = Stepper::new(Integrator::Dopri5 { rtol: 1e-10 }, clock.state_scales());
     let x = dopri.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
     assert!((x[0] - (0.7f64.powi(4) - 0.3f64.powi(4))).abs() < 1e-12, "{}", x[0]);
-    assert!(dopri.evaluations > 6, "{}", dopri.evaluations);
-    let before = dopri.evaluations;
+    // Its count is the plant's own count of calls, init included.
+    clock.calls.set(0);
+    let mut dopri = Stepper::new(Integrator::Dopri5 { rtol: 1e-10 }, clock.state_scales());
+    dopri.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
     dopri.advance(&clock, 0.7, 0.9, &x, &[0.0]).unwrap();
-    assert!(dopri.evaluations > before, "a second interval adds evaluations");
+    assert!(
+        dopri.evaluations > 6 && dopri.evaluations == clock.calls.get(),
+        "{} against {}",
+        dopri.evaluations,
+        clock.calls.get()
+    );
 }
 
 /// A streamed run hands over every sample and says how many; a run that
@@ -129,7 +143,7 @@ fn rk4_is_exact_for_a_cubic_in_time_and_counts_its_evaluations() {
 #[test]
 fn a_streamed_run_counts_its_samples_and_dates_its_divergence() {
     use hydroservo::sim::closed_loop::simulate_into;
-    let clock = Clock { actuator: reference::actuator(0), growth: false };
+    let clock = clock(false);
     let axes = [Axis {
         controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
         reference: Reference::None,
@@ -141,7 +155,7 @@ fn a_streamed_run_counts_its_samples_and_dates_its_divergence() {
     assert_eq!(end.evaluations, 10 * 2 * 4);
     assert!((end.final_state[0] - 1.0).abs() < 1e-15, "x(1) = 1^4 = {}", end.final_state[0]);
     // x' = x from 1e300 overflows in the first interval: the error is at t = 0.1 s.
-    let growth = Clock { actuator: reference::actuator(0), growth: true };
+    let growth = self::clock(true);
     let err = simulate(&growth, StateVec::<1>::new(1e308), &axes, &SensorModel::Ideal, &config).unwrap_err();
     match err {
         hydroservo::error::SimError::NonFinite { t_s, variable, .. } => {
