@@ -14,7 +14,8 @@ cd "$(dirname "$0")/.."
 
 files=${MUTANTS_FILES:-"control/flpc.rs control/flsc.rs control/aflsc.rs control/linear.rs control/pid.rs control/poles.rs
     plant/valve.rs plant/cylinder.rs plant/actuator.rs plant/friction.rs plant/arm.rs plant/mount.rs
-    sensing/mod.rs sensing/filter.rs sensing/kalman.rs sim/metrics.rs"}
+    sensing/mod.rs sensing/filter.rs sensing/kalman.rs sim/metrics.rs
+    sim/trajectory.rs sim/closed_loop.rs sim/integrator.rs"}
 args=()
 for f in $files; do
     args+=(--file "crates/hydroservo/src/$f")
