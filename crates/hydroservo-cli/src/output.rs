@@ -68,15 +68,21 @@ fn csv_rows(columns: &[&[f64]], start: usize, end: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity((end - start) * columns.len() * 20);
     let mut buf = zmij::Buffer::new();
     for r in start..end {
-        for (k, c) in columns.iter().enumerate() {
-            if k > 0 {
-                out.push(b',');
-            }
-            csv_number(&mut out, &mut buf, c[r]);
-        }
-        out.push(b'\n');
+        csv_row(&mut out, &mut buf, columns.iter().map(|c| c[r]));
     }
     out
+}
+
+/// Appends one row: the values separated by commas, then a newline.
+#[inline]
+pub fn csv_row(out: &mut Vec<u8>, buf: &mut zmij::Buffer, values: impl Iterator<Item = f64>) {
+    for (k, v) in values.enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        csv_number(out, buf, v);
+    }
+    out.push(b'\n');
 }
 
 /// Appends `v` in shortest round-trip form, or `NaN`, `inf`, `-inf`.

@@ -18,7 +18,7 @@ use hydroservo::sim::closed_loop::{Axis, AxisRecord, Record, RecordSink, simulat
 use hydroservo::sim::metrics::WindowAccumulator;
 use hydroservo::sim::trajectory::Reference;
 
-use crate::output::{csv_header, csv_number};
+use crate::output::{csv_header, csv_row};
 use crate::scenario::Scenario;
 use crate::table::{Quantity, Table};
 
@@ -280,6 +280,8 @@ struct Recorder<'a, const A: usize> {
     every: usize,
     last: usize,
     k: usize,
+    /// Rows handed on so far.
+    written: usize,
     rows: Rows<'a, A>,
 }
 
@@ -292,7 +294,7 @@ impl<'a, const A: usize> Recorder<'a, A> {
                 std::array::from_fn(|i| (axes[i].reference != Reference::None).then(|| WindowAccumulator::new(*w)))
             })
             .collect();
-        Recorder { windows, saturated: [0; A], every: s.record_every, last: samples - 1, k: 0, rows }
+        Recorder { windows, saturated: [0; A], every: s.record_every, last: samples - 1, k: 0, written: 0, rows }
     }
 
     fn metrics(&self, s: &Scenario, samples: usize, evaluations: usize) -> Metrics {
@@ -325,7 +327,7 @@ impl<'a, const A: usize> Recorder<'a, A> {
         Metrics {
             scenario: s.name.clone(),
             samples,
-            rows: samples.div_ceil(s.record_every) + usize::from(!(samples - 1).is_multiple_of(s.record_every)),
+            rows: self.written,
             record_every: s.record_every,
             sample_rate_hz: s.config.sample_rate,
             duration_s: s.config.duration,
@@ -361,6 +363,7 @@ impl<const A: usize> RecordSink<A> for Recorder<'_, A> {
         }
         if self.k.is_multiple_of(self.every) || self.k == self.last {
             self.rows.push(r)?;
+            self.written += 1;
         }
         self.k += 1;
         Ok(())
@@ -385,15 +388,7 @@ fn stream_csv<'l, const A: usize>(
             let mut number = zmij::Buffer::new();
             for mut chunk in full_rx {
                 for r in &chunk {
-                    let mut first = true;
-                    for c in layout {
-                        if !first {
-                            bytes.push(b',');
-                        }
-                        first = false;
-                        csv_number(&mut bytes, &mut number, (c.value)(r));
-                    }
-                    bytes.push(b'\n');
+                    csv_row(&mut bytes, &mut number, layout.iter().map(|c| (c.value)(r)));
                 }
                 out.write_all(&bytes)?;
                 bytes.clear();
