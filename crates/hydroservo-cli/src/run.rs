@@ -229,11 +229,16 @@ impl<const A: usize> LayoutColumn<A> {
     }
 }
 
-/// Records handed to the CSV writer at a time.
+/// Rows handed to the CSV writer at a time. Each hand-over wakes the writer,
+/// which costs the simulation thread a few microseconds on a virtual machine.
 const CHUNK: usize = 256;
 
+/// Rows a chunk holds once fewer than [`CHUNK`] are left: what the writer
+/// has to format after the last sample is then at most this many.
+const TAIL_CHUNK: usize = 32;
+
 /// Chunks in flight to the writer: enough that the simulation does not wait
-/// while the writer thread starts, still a constant few megabytes.
+/// while the writer thread starts, still a constant few hundred kilobytes.
 const CHANNEL_CHUNKS: usize = 8;
 
 /// Where the recorded rows go.
@@ -242,12 +247,14 @@ enum Rows<'a, const A: usize> {
     Table(&'a [LayoutColumn<A>], Vec<Vec<f64>>),
     /// Nowhere: metrics only.
     None,
-    /// In chunks to the CSV writer thread, which sends the emptied chunks back.
-    Csv { chunk: Vec<Record<A>>, full: SyncSender<Vec<Record<A>>>, empty: Receiver<Vec<Record<A>>> },
+    /// In chunks of rows (the columns' values, one row after another) to the
+    /// CSV writer thread, which sends the emptied chunks back.
+    Csv { layout: &'a [LayoutColumn<A>], chunk: Vec<f64>, full: SyncSender<Vec<f64>>, empty: Receiver<Vec<f64>> },
 }
 
 impl<const A: usize> Rows<'_, A> {
-    fn push(&mut self, r: &Record<A>) -> Result<(), RunError> {
+    /// Takes one row; `rows_left` more are to come.
+    fn push(&mut self, r: &Record<A>, rows_left: usize) -> Result<(), RunError> {
         match self {
             Rows::Table(layout, cols) => {
                 for (c, values) in layout.iter().zip(cols.iter_mut()) {
@@ -255,10 +262,13 @@ impl<const A: usize> Rows<'_, A> {
                 }
             }
             Rows::None => {}
-            Rows::Csv { chunk, full, empty } => {
-                chunk.push(*r);
-                if chunk.len() == CHUNK {
-                    let next = empty.try_recv().unwrap_or_else(|_| Vec::with_capacity(CHUNK));
+            Rows::Csv { layout, chunk, full, empty } => {
+                chunk.extend(layout.iter().map(|c| (c.value)(r)));
+                // Near the end the chunks shrink, so that the writer has
+                // little left to format once the simulation is done.
+                let size = if rows_left < CHUNK { TAIL_CHUNK } else { CHUNK };
+                if chunk.len() >= size * layout.len() && rows_left > 0 {
+                    let next = empty.try_recv().unwrap_or_else(|_| Vec::with_capacity(CHUNK * layout.len()));
                     // A closed channel means the writer stopped on an error,
                     // which `stream_csv` reports.
                     full.send(std::mem::replace(chunk, next))
@@ -362,7 +372,7 @@ impl<const A: usize> RecordSink<A> for Recorder<'_, A> {
             *n += usize::from(axis.control.u.abs() >= 1.0);
         }
         if self.k.is_multiple_of(self.every) || self.k == self.last {
-            self.rows.push(r)?;
+            self.rows.push(r, (self.last - self.k).div_ceil(self.every))?;
             self.written += 1;
         }
         self.k += 1;
@@ -378,8 +388,8 @@ fn stream_csv<'l, const A: usize>(
     name: &str,
     sim: impl FnOnce(Rows<'l, A>) -> Result<(Metrics, Rows<'l, A>), RunError>,
 ) -> Result<(Metrics, Option<Table>), RunError> {
-    let (full_tx, full_rx) = sync_channel::<Vec<Record<A>>>(CHANNEL_CHUNKS);
-    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<Record<A>>>();
+    let (full_tx, full_rx) = sync_channel::<Vec<f64>>(CHANNEL_CHUNKS);
+    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<f64>>();
     std::thread::scope(|scope| {
         let writer = scope.spawn(move || -> std::io::Result<()> {
             let mut bytes = Vec::with_capacity(CHUNK * layout.len() * 24 + 256);
@@ -387,8 +397,8 @@ fn stream_csv<'l, const A: usize>(
             csv_header(&mut bytes, names.iter().map(String::as_str));
             let mut number = zmij::Buffer::new();
             for mut chunk in full_rx {
-                for r in &chunk {
-                    csv_row(&mut bytes, &mut number, layout.iter().map(|c| (c.value)(r)));
+                for row in chunk.chunks_exact(layout.len()) {
+                    csv_row(&mut bytes, &mut number, row.iter().copied());
                 }
                 out.write_all(&bytes)?;
                 bytes.clear();
@@ -398,7 +408,8 @@ fn stream_csv<'l, const A: usize>(
             out.write_all(&bytes)?;
             out.flush()
         });
-        let rows = Rows::Csv { chunk: Vec::with_capacity(CHUNK), full: full_tx, empty: empty_rx };
+        let rows =
+            Rows::Csv { layout, chunk: Vec::with_capacity(CHUNK * layout.len()), full: full_tx, empty: empty_rx };
         let result = sim(rows).and_then(|(metrics, rows)| match rows {
             Rows::Csv { chunk, full, .. } => {
                 let sent = if chunk.is_empty() { Ok(()) } else { full.send(chunk) };
