@@ -145,3 +145,29 @@ impl AnyPlant {
         self.robot().map_or(&[], |r| r.payload.steps.as_slice())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference;
+
+    #[test]
+    fn a_robot_has_two_axes_and_its_payload_steps() {
+        let mut robot = reference::robot();
+        robot.payload.steps = vec![(6.0, 50.0)];
+        let plant = AnyPlant::Robot(Box::new(robot));
+        assert_eq!(plant.axes(), 2);
+        assert_eq!(plant.payload_steps(), &[(6.0, 50.0)]);
+        assert_eq!(plant.robot().map(|r| r.payload.initial_mass), Some(reference::PAYLOAD));
+        assert_eq!(plant.actuator(1).cylinder.stroke, 0.12);
+    }
+
+    #[test]
+    fn a_single_actuator_has_one_axis_and_no_payload() {
+        let plant = AnyPlant::Actuator(Box::new(ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0)));
+        assert_eq!(plant.axes(), 1);
+        assert!(plant.payload_steps().is_empty());
+        assert!(plant.robot().is_none());
+        assert_eq!(plant.actuator(0).cylinder.stroke, 0.25);
+    }
+}

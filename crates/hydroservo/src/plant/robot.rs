@@ -244,3 +244,130 @@ impl Plant<ROBOT_STATES, 2> for Robot {
         [0, 1].map(|i| AxisLoad { mass: mass[i], force: force[i] })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::valve::{Valve, ValveParams};
+    use crate::reference;
+
+    /// The reference robot with the laboratory's 100 Hz spool on both valves.
+    fn robot_with_spools() -> Robot {
+        let mut r = reference::robot();
+        for j in &mut r.joints {
+            j.actuator.valve =
+                Valve::new(ValveParams { spool: Some(reference::lab_spool()), ..j.actuator.valve.params });
+        }
+        r
+    }
+
+    /// A moving state with different numbers on every axis: pistons off
+    /// centre, joints turning, pressures off balance, spools on their way.
+    fn moving_state(r: &Robot) -> StateVec<ROBOT_STATES> {
+        let mut x = r.rest_state(0.0, &[0.07, 0.09]).unwrap();
+        x[2] = 0.3;
+        x[3] = -0.5;
+        x[4] += 4.0e5;
+        x[7] -= 2.5e5;
+        x[8] = 0.2;
+        x[9] = -3.0;
+        x[10] = -0.1;
+        x[11] = 5.0;
+        x
+    }
+
+    #[test]
+    fn a_payload_step_adds_its_mass_from_its_time_on() {
+        let p = Payload { initial_mass: 10.0, steps: vec![(1.0, 5.0), (2.0, -3.0)] };
+        for (t, m) in [(0.0, 10.0), (0.999, 10.0), (1.0, 15.0), (1.5, 15.0), (2.0, 12.0), (9.0, 12.0)] {
+            assert_eq!(p.mass(t), m, "t = {t}");
+        }
+    }
+
+    /// Each axis's spool states follow `s'' = w^2 (u_c - s) - 2 zeta w s'`
+    /// from its own command, by hand: w = 2 pi 100 rad/s, zeta = 0.7.
+    #[test]
+    fn each_axis_spool_follows_its_own_command() {
+        let r = robot_with_spools();
+        let x = moving_state(&r);
+        let u_cmd = [0.5, -0.3];
+        let dx = r.derivatives(0.0, &x, &u_cmd);
+        let w = std::f64::consts::TAU * 100.0;
+        for i in 0..2 {
+            let (s, s_dot) = (x[8 + 2 * i], x[9 + 2 * i]);
+            let dds = w * w * (u_cmd[i] - s) - 2.0 * 0.7 * w * s_dot;
+            assert_eq!(dx[8 + 2 * i], s_dot, "axis {i}: s' is the spool rate state");
+            assert!((dx[9 + 2 * i] - dds).abs() < 1e-9 * dds.abs(), "axis {i}: s'' = {} against {dds}", dx[9 + 2 * i]);
+            // The flow sees the spool, not the command.
+            assert_eq!(r.signals(0.0, &x, &u_cmd)[i].spool, s, "axis {i}");
+        }
+        // The chambers' rates follow each axis's own spool opening: the
+        // same state with the spools swapped moves them differently.
+        let mut swapped = x;
+        swapped.swap_rows(8, 10);
+        let dx_swapped = r.derivatives(0.0, &swapped, &u_cmd);
+        assert!((dx_swapped[4] - dx[4]).abs() > 1e-3 * dx[4].abs());
+    }
+
+    /// `x_p'' = r q'' + r' q'^2` is the rate of the reported piston velocity
+    /// `r q'` along the motion: a central difference of the velocity over
+    /// +-1 us of the state's own flow.
+    #[test]
+    fn the_piston_acceleration_is_the_rate_of_its_velocity() {
+        for r in [reference::robot(), robot_with_spools()] {
+            let x = moving_state(&r);
+            let u = [0.4, -0.2];
+            let dx = r.derivatives(0.0, &x, &u);
+            let h = 1e-6;
+            let ahead = r.signals(0.0, &(x + dx * h), &u);
+            let behind = r.signals(0.0, &(x - dx * h), &u);
+            let now = r.signals(0.0, &x, &u);
+            for i in 0..2 {
+                let rate = (ahead[i].velocity - behind[i].velocity) / (2.0 * h);
+                let a = now[i].acceleration;
+                assert!((rate - a).abs() < 1e-6 * a.abs().max(1.0), "axis {i}: dv/dt = {rate}, x_p'' = {a} m/s^2");
+                assert!(a.abs() > 0.1, "axis {i} accelerates: {a} m/s^2");
+            }
+        }
+    }
+
+    /// The joint angle from the law of cosines, by hand: `L = l_min + x_p`,
+    /// `cos psi = (a^2 + b^2 - L^2) / (2 a b)`, `q = psi - phi`.
+    #[test]
+    fn joint_angles_follow_the_law_of_cosines() {
+        let r = reference::robot();
+        let x = moving_state(&r);
+        let q = r.joint_angles(&x);
+        for i in 0..2 {
+            let m = reference::mount(i);
+            let l = m.l_min + x[i];
+            let psi = ((m.a * m.a + m.b * m.b - l * l) / (2.0 * m.a * m.b)).acos();
+            assert!((q[i] - (psi - m.phi)).abs() < 1e-12, "axis {i}: q = {} against {}", q[i], psi - m.phi);
+        }
+        assert!(q[0] != q[1]);
+    }
+
+    #[test]
+    fn state_names_units_and_axis_indices_agree() {
+        let r = reference::robot();
+        let names = r.state_names();
+        for axis in 0..2 {
+            let s = r.axis_states(axis);
+            let n = axis + 1;
+            assert_eq!(names[s.position], format!("x{n} [m]"));
+            assert_eq!(names[s.rate], format!("q{n}_rate [rad/s]"));
+            assert_eq!(names[s.pressure_a], format!("pA{n} [Pa]"));
+            assert_eq!(names[s.pressure_b], format!("pB{n} [Pa]"));
+            assert_eq!(names[s.spool], format!("spool{n} [-]"));
+            assert_eq!(names[s.spool + 1], format!("spool_rate{n} [1/s]"));
+        }
+    }
+
+    /// Positions scale with the stroke (0.25 and 0.12 m), pressures with the
+    /// supply (120 bar), joint rates and spool states with 1.
+    #[test]
+    fn state_scales_are_the_strokes_the_supply_and_ones() {
+        let p = 120.0e5;
+        assert_eq!(reference::robot().state_scales(), [0.25, 0.12, 1.0, 1.0, p, p, p, p, 1.0, 1.0, 1.0, 1.0]);
+    }
+}
