@@ -296,4 +296,75 @@ mod tests {
         assert!((w / hand - 1.0).abs() < 0.05, "{w} vs {hand}");
         assert!(lin.gain_margin(1.0).is_finite());
     }
+
+    /// At null a zero-lapped valve's flow gain is `K_v sqrt((p_S - p_T) / 2)`
+    /// (equal areas); an underlapped one has both edges of each port open
+    /// at the mid pressure, `2 K_v sqrt((p_S - p_T) / 2)`; an overlapped one
+    /// is taken at its zero-lap slope.
+    #[test]
+    fn an_underlap_doubles_the_flow_gain_at_null_and_an_overlap_keeps_it() {
+        let k_v = (40.0 / 60_000.0) / 35.0e5f64.sqrt();
+        let zero_lap = k_v * (0.5 * 119.0e5f64).sqrt();
+        let mut model = AxisModel::nominal_models(&reference::robot())[0];
+        for (lap, gain) in [(0.0, zero_lap), (-0.02, 2.0 * zero_lap), (0.02, zero_lap)] {
+            model.valve =
+                crate::plant::valve::Valve::new(crate::plant::valve::ValveParams { lap, ..model.valve.params });
+            let lin = LinearisedAxis::at(&model, 0.1);
+            assert!(
+                (lin.flow_gain_a - gain).abs() < 1e-12 * gain,
+                "lap {lap}: K_qA {} against {gain}",
+                lin.flow_gain_a
+            );
+            assert!(
+                (lin.flow_gain_b - gain).abs() < 1e-12 * gain,
+                "lap {lap}: K_qB {} against {gain}",
+                lin.flow_gain_b
+            );
+        }
+    }
+
+    /// The pressure unit balances the model: with equal chambers the
+    /// velocity-to-pressure and pressure-to-velocity couplings of the scaled
+    /// state space are equal in size, `A s / M = k_A A / s` at `s^2 = k_A M`.
+    #[test]
+    fn the_pressure_unit_balances_the_couplings() {
+        let lin = hss1();
+        let (a, b) = lin.state_space();
+        let (forward, back) = (a[(1, 2)], a[(2, 1)]);
+        assert!((forward + back).abs() < 1e-12 * forward.abs(), "A s / M = {forward}, -k_A A / s = {back}");
+        // The input enters the pressures in the same unit: k_A K_qA / s.
+        let s = (lin.stiffness_a * lin.mass).sqrt();
+        assert!((b[2] - lin.stiffness_a * lin.flow_gain_a / s).abs() < 1e-12 * b[2].abs());
+    }
+
+    /// Without friction and leakage the modes are 0 and `+-j omega_h`, the
+    /// textbook frequency; with a great deal of friction on a small mass the
+    /// fastest mode is real, at about `B / M`; a non-finite model has no rate.
+    #[test]
+    fn the_fastest_rate_is_the_largest_mode() {
+        let mut lossless = hss1();
+        (lossless.viscous, lossless.leakage) = (0.0, 0.0);
+        let w0 = lossless.textbook_frequency();
+        assert!((lossless.fastest_rate() - w0).abs() < 1e-9 * w0, "{} against {w0}", lossless.fastest_rate());
+        assert!((lossless.natural_frequency() - w0).abs() < 1e-9 * w0);
+        assert!(lossless.damping_ratio().abs() < 1e-9);
+        let mut sticky = hss1();
+        (sticky.mass, sticky.viscous) = (1.0, 1.0e7);
+        let rate = sticky.fastest_rate();
+        assert!((rate / 1.0e7 - 1.0).abs() < 0.01, "{rate} 1/s");
+        let mut broken = hss1();
+        broken.mass = f64::NAN;
+        assert!(broken.fastest_rate().is_nan());
+    }
+
+    /// A piston without area, no friction and no leakage: the oil springs
+    /// nothing, every mode is at 0, there is no resonance, and its damping
+    /// is reported as 0, not 0 / 0.
+    #[test]
+    fn without_a_hydraulic_spring_there_is_no_resonance() {
+        let mut bare = hss1();
+        (bare.area_a, bare.area_b, bare.viscous, bare.leakage) = (0.0, 0.0, 0.0, 0.0);
+        assert_eq!(bare.natural_frequency(), 0.0);
+        assert_eq!(bare.damping_ratio(), 0.0);
+    }
 }
