@@ -141,3 +141,102 @@ fn a_sine_dwell_on_the_nonlinear_robot_agrees_with_the_linearisation() {
         }
     }
 }
+
+/// `C(z)` of the PID is the z-transform of the command sequence the law
+/// itself produces after an error impulse: `sum_k u_k z^-k / e_0`, summed
+/// where it converges (`|z| > 1`, the integral's steps never decay) over
+/// 4000 samples, `|z|^-4000 = 1e-85`. The law has started (one sample at
+/// zero error) so the impulse sees no start-up without a derivative kick.
+#[test]
+fn the_pid_loop_law_is_the_z_transform_of_the_pid_it_runs() {
+    use hydroservo::control::pid::Pid;
+    use hydroservo::control::{ControlInput, ControlLaw, Controller};
+    use hydroservo::signals::{Measurement, RefSample};
+    use nalgebra::Complex;
+
+    let pid = Pid { k_p: 10.0, k_i: 50.0, k_d: 0.2, derivative_filter: 4e-3, anti_windup: true };
+    let t = 1e-3;
+    let error = 1e-4;
+    let input = |e: f64| ControlInput {
+        t: 0.0,
+        dt: t,
+        reference: Some(RefSample { position: e, ..Default::default() }),
+        measured: Measurement { position: 0.0, ..Default::default() },
+    };
+    let (mut state, _) = pid.step(&pid.initial_state(), &input(0.0));
+    let mut commands = Vec::new();
+    for k in 0..4000 {
+        let (next, out) = pid.step(&state, &input(if k == 0 { error } else { 0.0 }));
+        assert!(out.u.abs() < 0.5, "no saturation: u = {}", out.u);
+        commands.push(out.u / error);
+        state = next;
+    }
+    let law = LoopLaw::of(&Controller::Pid(pid)).expect("a PID is a linear law");
+    assert_eq!(law.name(), "PID");
+    for z in [Complex::from_polar(1.05, 0.3), Complex::from_polar(1.2, 2.0), Complex::new(1.01, 0.0)] {
+        let series: Complex<f64> = commands.iter().rev().fold(Complex::new(0.0, 0.0), |acc, &h| acc * z.inv() + h);
+        let formula = law.response(z, t);
+        assert!((formula - series).norm() < 1e-9 * series.norm(), "z = {z}: C(z) = {formula}, series {series}");
+    }
+}
+
+/// The linear baseline's loop part is its proportional gain; the laws that
+/// are not linear have none.
+#[test]
+fn the_linear_baselines_loop_law_is_its_gain() {
+    use hydroservo::control::linear::{Linear, ProportionalGain};
+    use hydroservo::control::open_loop::OpenLoop;
+    use hydroservo::control::signal::Signal;
+    use hydroservo::control::{AxisModel, Controller};
+    use nalgebra::Complex;
+
+    let model = AxisModel::nominal(&reference::actuator(0), actuator().axis_loads(0.0, &[0.125])[0]);
+    let linear = Linear::design("hss1", &model, ProportionalGain::Fixed(3.5), true).unwrap();
+    let law = LoopLaw::of(&Controller::Linear(linear)).expect("the baseline is linear");
+    assert_eq!(law, LoopLaw::Proportional(3.5));
+    assert_eq!(law.name(), "linear P");
+    assert_eq!(law.response(Complex::from_polar(1.0, 0.7), 1e-3), Complex::new(3.5, 0.0));
+    assert_eq!(LoopLaw::of(&Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } })), None);
+}
+
+/// Equal areas, at mid stroke without load: the linearised model's
+/// `x_p / u` is the textbook
+/// `A k K_q / (s (M s^2 + (B + M k C_L) s + k (A^2 + B C_L)))`
+/// with `k = 2 beta / V` and `K_q = K_v sqrt((p_S - p_T) / 2)`, here within
+/// the central differences' 1e-6.
+#[test]
+fn the_linear_models_response_is_the_textbook_transfer_function() {
+    let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    let op = operating_point(&p, &[0.125]).unwrap();
+    let model = linearise(&p, &op);
+    let c = &p.actuator.cylinder;
+    let (v, _) = c.volumes(0.125);
+    let (a, k, m, b, c_l) = (c.area_a, 2.0 * c.bulk_modulus / v, p.mass, p.actuator.friction.viscous, c.leakage);
+    let k_q = p.actuator.valve.k_v() * (0.5 * (120.0e5 - 1.0e5f64)).sqrt();
+    for w in [20.0, 150.0, 900.0] {
+        let s = nalgebra::Complex::new(0.0, w);
+        let textbook = a * k * k_q / (s * (s * s * m + s * (b + m * k * c_l) + k * (a * a + b * c_l)));
+        let ours = model.response(0, 0, w);
+        assert!((ours - textbook).norm() < 1e-5 * textbook.norm(), "w = {w}: {ours} against {textbook} m");
+    }
+}
+
+/// A valve with spool dynamics adds the spool's own pair to the model: the
+/// spool is driven by the command alone, so its mode is exactly the
+/// laboratory spool's 100 Hz at damping 0.7, beside the hydraulic one.
+#[test]
+fn a_spool_adds_its_own_mode() {
+    use hydroservo::plant::valve::{Valve, ValveParams};
+    let mut p = actuator();
+    p.actuator.valve = Valve::new(ValveParams { spool: Some(reference::lab_spool()), ..p.actuator.valve.params });
+    let op = operating_point(&p, &[0.125]).unwrap();
+    let model = linearise(&p, &op);
+    assert_eq!(model.states.len(), 6);
+    let modes = model.modes();
+    let w = std::f64::consts::TAU * 100.0;
+    assert!(
+        modes.iter().any(|m| (m.natural_frequency - w).abs() < 1e-6 * w && (m.damping - 0.7).abs() < 1e-6),
+        "{modes:?}"
+    );
+    assert_eq!(modes.len(), 2);
+}
