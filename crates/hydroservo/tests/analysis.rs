@@ -240,3 +240,41 @@ fn a_spool_adds_its_own_mode() {
     );
     assert_eq!(modes.len(), 2);
 }
+
+/// The sampled PID loop behaves as `L(z) = C(z) G(z)` says: the discrete
+/// closed loop, run sample by sample (`x_{k+1} = Phi x_k + Gamma u_k`, the
+/// PID's recursion on `e_k = r_k - x_k`), settles on a 5 Hz cosine reference
+/// to the amplitude and phase of `L / (1 + L)` at that frequency.
+#[test]
+fn the_sampled_pid_loop_follows_its_closed_loop_response() {
+    use hydroservo::control::pid::Pid;
+    use nalgebra::{Complex, Vector4};
+
+    let model = AxisModel::nominal_models(&reference::robot())[0];
+    let lin = LinearisedAxis::at(&model, 0.125);
+    let k_p = lin.gain_for_margin(3.0);
+    let pid = Pid { k_p, k_i: 5.0 * k_p, k_d: 0.002, derivative_filter: 2e-3, anti_windup: false };
+    let law = LoopLaw::Pid(pid);
+    let axis = SampledAxis::new(&lin, 1e3);
+    assert!(axis.margins(&law, 0.1).gain_margin > 1.5, "a stable loop");
+    let w = std::f64::consts::TAU * 5.0;
+    let t = axis.period;
+    let (mut x, mut integral, mut derivative, mut last) = (Vector4::zeros(), 0.0, 0.0, 0.0);
+    let mut correlation = Complex::new(0.0, 0.0);
+    let (samples, settled) = (30_000, 28_000);
+    for k in 0..samples {
+        let phase = w * k as f64 * t;
+        if k >= settled {
+            correlation += Complex::from_polar(2.0 * x[0] / (samples - settled) as f64, -phase);
+        }
+        let e = phase.cos() - x[0];
+        integral += pid.k_i * e * t;
+        derivative = (pid.derivative_filter * derivative + pid.k_d * (e - last)) / (pid.derivative_filter + t);
+        last = e;
+        x = axis.phi * x + axis.gamma * (pid.k_p * e + integral + derivative);
+    }
+    let l = axis.open_loop(&law, w);
+    let closed = l / (l + 1.0);
+    assert!((correlation - closed).norm() < 1e-6 * closed.norm(), "run {correlation}, L / (1 + L) = {closed}");
+    assert!((closed.norm() - 1.0).abs() > 1e-3, "the loop is not transparent at 5 Hz: {}", closed.norm());
+}
