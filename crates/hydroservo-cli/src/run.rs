@@ -4,7 +4,7 @@
 //! simulated.
 
 use std::io::Write;
-use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
@@ -237,6 +237,12 @@ const CHUNK: usize = 256;
 /// has to format after the last sample is then at most this many.
 const TAIL_CHUNK: usize = 32;
 
+/// How often the idle writer looks for a chunk. Waking it at each chunk
+/// instead would cost the simulation thread an interrupt to the other
+/// processor per chunk, tens of microseconds each on a virtual machine; in
+/// this time the simulation makes about 300 rows, well inside the channel.
+const WRITER_POLL: Duration = Duration::from_micros(500);
+
 /// Chunks in flight to the writer: enough that the simulation does not wait
 /// while the writer thread starts, still a constant few hundred kilobytes.
 const CHANNEL_CHUNKS: usize = 8;
@@ -396,7 +402,16 @@ fn stream_csv<'l, const A: usize>(
             let names: Vec<String> = layout.iter().map(LayoutColumn::name).collect();
             csv_header(&mut bytes, names.iter().map(String::as_str));
             let mut number = zmij::Buffer::new();
-            for mut chunk in full_rx {
+            loop {
+                let mut chunk = match full_rx.try_recv() {
+                    Ok(chunk) => chunk,
+                    // Polled, not woken by each send: see `WRITER_POLL`.
+                    Err(TryRecvError::Empty) => {
+                        std::thread::park_timeout(WRITER_POLL);
+                        continue;
+                    }
+                    Err(TryRecvError::Disconnected) => break,
+                };
                 for row in chunk.chunks_exact(layout.len()) {
                     csv_row(&mut bytes, &mut number, row.iter().copied());
                 }
@@ -418,7 +433,9 @@ fn stream_csv<'l, const A: usize>(
             }
             _ => unreachable!("the CSV target keeps its channel"),
         });
-        // The simulation's sender is gone either way, so the writer ends.
+        // The simulation's sender is gone either way, so the writer ends;
+        // woken now, it need not wait for its next poll.
+        writer.thread().unpark();
         let written = writer.join().unwrap_or_else(|_| Err(std::io::Error::other("the CSV writer panicked")));
         match (result, written) {
             (_, Err(e)) => Err(RunError::Write(anyhow::Error::new(e).context(format!("cannot write {name}")))),
