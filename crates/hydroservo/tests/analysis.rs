@@ -241,31 +241,38 @@ fn a_spool_adds_its_own_mode() {
     assert_eq!(modes.len(), 2);
 }
 
-/// The sampled PID loop behaves as `L(z) = C(z) G(z)` says: the discrete
-/// closed loop, run sample by sample (`x_{k+1} = Phi x_k + Gamma u_k`, the
-/// PID's recursion on `e_k = r_k - x_k`), settles on a 5 Hz cosine reference
-/// to the amplitude and phase of `L / (1 + L)` at that frequency.
-#[test]
-fn the_sampled_pid_loop_follows_its_closed_loop_response() {
-    use hydroservo::control::pid::Pid;
-    use nalgebra::{Complex, Vector4};
-
+/// The PID loop of the sampled HSS 1 at 1 kHz: `K_p` for a gain margin of
+/// 3 on the continuous model, `K_i = 5 K_p`, a little derivative action.
+fn sampled_pid_loop() -> (SampledAxis, hydroservo::control::pid::Pid) {
     let model = AxisModel::nominal_models(&reference::robot())[0];
     let lin = LinearisedAxis::at(&model, 0.125);
     let k_p = lin.gain_for_margin(3.0);
-    let pid = Pid { k_p, k_i: 5.0 * k_p, k_d: 0.002, derivative_filter: 2e-3, anti_windup: false };
-    let law = LoopLaw::Pid(pid);
-    let axis = SampledAxis::new(&lin, 1e3);
-    assert!(axis.margins(&law, 0.1).gain_margin > 1.5, "a stable loop");
-    let w = std::f64::consts::TAU * 5.0;
+    let pid =
+        hydroservo::control::pid::Pid { k_p, k_i: 5.0 * k_p, k_d: 0.002, derivative_filter: 2e-3, anti_windup: false };
+    (SampledAxis::new(&lin, 1e3), pid)
+}
+
+/// The discrete closed loop run sample by sample, `x_{k+1} = Phi x_k +
+/// Gamma u_k` with the PID's recursion on `e_k = r_k - x_k`, for a cosine
+/// reference at about `w` [rad/s], its period rounded to whole samples: the
+/// frequency run and the settled position's complex amplitude against the
+/// reference's, over whole periods (at least 2000 samples) after 30 s.
+fn closed_loop_amplitude(
+    axis: &SampledAxis,
+    pid: &hydroservo::control::pid::Pid,
+    w: f64,
+) -> (f64, nalgebra::Complex<f64>) {
     let t = axis.period;
-    let (mut x, mut integral, mut derivative, mut last) = (Vector4::zeros(), 0.0, 0.0, 0.0);
-    let mut correlation = Complex::new(0.0, 0.0);
-    let (samples, settled) = (30_000, 28_000);
-    for k in 0..samples {
+    let period = (std::f64::consts::TAU / (w * t)).round() as usize;
+    let w = std::f64::consts::TAU / (period as f64 * t);
+    let window = period * 2000usize.div_ceil(period);
+    let settled = 30_000;
+    let (mut x, mut integral, mut derivative, mut last) = (nalgebra::Vector4::zeros(), 0.0, 0.0, 0.0);
+    let mut correlation = nalgebra::Complex::new(0.0, 0.0);
+    for k in 0..settled + window {
         let phase = w * k as f64 * t;
         if k >= settled {
-            correlation += Complex::from_polar(2.0 * x[0] / (samples - settled) as f64, -phase);
+            correlation += nalgebra::Complex::from_polar(2.0 * x[0] / window as f64, -phase);
         }
         let e = phase.cos() - x[0];
         integral += pid.k_i * e * t;
@@ -273,8 +280,114 @@ fn the_sampled_pid_loop_follows_its_closed_loop_response() {
         last = e;
         x = axis.phi * x + axis.gamma * (pid.k_p * e + integral + derivative);
     }
+    (w, correlation)
+}
+
+/// The sampled PID loop behaves as `L(z) = C(z) G(z)` says: run sample by
+/// sample it settles on a 5 Hz cosine reference to the amplitude and phase
+/// of `L / (1 + L)` at that frequency.
+#[test]
+fn the_sampled_pid_loop_follows_its_closed_loop_response() {
+    let (axis, pid) = sampled_pid_loop();
+    let law = LoopLaw::Pid(pid);
+    let w = std::f64::consts::TAU * 5.0;
+    let (w_run, run) = closed_loop_amplitude(&axis, &pid, w);
+    assert_eq!(w_run, w, "200 samples a period");
     let l = axis.open_loop(&law, w);
     let closed = l / (l + 1.0);
-    assert!((correlation - closed).norm() < 1e-6 * closed.norm(), "run {correlation}, L / (1 + L) = {closed}");
+    assert!((run - closed).norm() < 1e-6 * closed.norm(), "run {run}, L / (1 + L) = {closed}");
     assert!((closed.norm() - 1.0).abs() > 1e-3, "the loop is not transparent at 5 Hz: {}", closed.norm());
+}
+
+/// The PID loop's margins, each against what defines it, found another way:
+/// `|L| = 1` at the gain crossover and the phase margin `180 + arg L` there;
+/// the gain margin is the factor on all three gains at which a pole of the
+/// closed loop's own state-space matrix (plant, integral, filtered
+/// derivative, last error) reaches the unit circle; at the bandwidth the
+/// loop run sample by sample follows a sine at `1 / sqrt 2` of its
+/// amplitude. Its phase starts near -180 deg (two integrators) and rises
+/// before it falls through -180 deg at the resonance.
+#[test]
+fn the_sampled_pid_loops_margins_are_what_defines_them() {
+    let (axis, pid) = sampled_pid_loop();
+    let law = LoopLaw::Pid(pid);
+    let m = axis.margins(&law, 0.1);
+    let w_gc = m.gain_crossover.unwrap();
+    let l = axis.open_loop(&law, w_gc);
+    assert!((l.norm() - 1.0).abs() < 1e-9, "|L| = {} at the gain crossover", l.norm());
+    let pm = m.phase_margin_deg.unwrap();
+    assert!((pm - (180.0 + l.arg().to_degrees())).abs() < 1e-6 && pm > 10.0 && pm < 90.0, "phase margin {pm} deg");
+
+    let t = axis.period;
+    let poles = |g: f64| {
+        let (kp, ki, kd, tf) = (g * pid.k_p, g * pid.k_i, g * pid.k_d, pid.derivative_filter);
+        // s_k = [x_k (4), I_{k-1}, D_{k-1}, e_{k-1}], e_k = -x_k[0].
+        let mut a = nalgebra::DMatrix::<f64>::zeros(7, 7);
+        let e_row = |r: &mut nalgebra::DMatrix<f64>, row: usize, scale: f64| r[(row, 0)] += -scale;
+        // I_k = I_{k-1} + K_i T e_k
+        a[(4, 4)] = 1.0;
+        e_row(&mut a, 4, ki * t);
+        // D_k = (T_f D_{k-1} + K_d (e_k - e_{k-1})) / (T_f + T)
+        a[(5, 5)] = tf / (tf + t);
+        e_row(&mut a, 5, kd / (tf + t));
+        a[(5, 6)] = -kd / (tf + t);
+        // e_k
+        e_row(&mut a, 6, 1.0);
+        // u_k = K_p e_k + I_k + D_k, x_{k+1} = Phi x_k + Gamma u_k
+        let mut u = nalgebra::DVector::<f64>::zeros(7);
+        u[0] = -kp;
+        for k in 0..7 {
+            u[k] += a[(4, k)] + a[(5, k)];
+        }
+        for r in 0..4 {
+            for k in 0..7 {
+                a[(r, k)] = if k < 4 { axis.phi[(r, k)] } else { 0.0 } + axis.gamma[r] * u[k];
+            }
+        }
+        hydroservo::math::eigenvalues(a)
+    };
+    // The chambers' mean pressure is an integrator neither the valve nor the
+    // position reaches (equal areas, leakage across the piston only): a pole
+    // at z = 1 for every gain, left out.
+    let spectral_radius =
+        |g: f64| poles(g).iter().filter(|z| (*z - 1.0).norm() > 1e-7).map(|z| z.norm()).fold(0.0, f64::max);
+    assert_eq!(poles(1.0).iter().filter(|z| (*z - 1.0).norm() <= 1e-7).count(), 1);
+    let gm = m.gain_margin;
+    assert!(gm > 1.5 && gm < 10.0, "gain margin {gm}");
+    assert!((spectral_radius(gm) - 1.0).abs() < 1e-6, "at the margin: {}", spectral_radius(gm));
+    assert!(spectral_radius(0.99 * gm) < 1.0 && spectral_radius(1.01 * gm) > 1.0);
+    // The poles that reach the circle there turn at the phase crossover.
+    let w_pc = m.phase_crossover.unwrap();
+    assert!(
+        poles(gm).iter().any(|z| (z.norm() - 1.0).abs() < 1e-6 && (z.arg().abs() - w_pc * t).abs() < 1e-6 * w_pc * t)
+    );
+    let l = axis.open_loop(&law, m.phase_crossover.unwrap());
+    assert!(l.im.abs() < 1e-9 * l.norm() && l.re < 0.0, "L = {l} at the phase crossover");
+
+    let w_bw = m.bandwidth.unwrap();
+    let (w_run, amplitude) = closed_loop_amplitude(&axis, &pid, w_bw);
+    // The period rounded to whole samples moves the frequency by < 0.05 %.
+    assert!((w_run / w_bw - 1.0).abs() < 5e-4);
+    let amplitude = amplitude.norm();
+    assert!((amplitude - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-3, "{amplitude} at {w_run} rad/s");
+}
+
+/// The PID's step response: the loop's own recursion, sample by sample,
+/// and no error left at the end (the integral).
+#[test]
+fn the_sampled_pid_step_response_is_the_loop_run_sample_by_sample() {
+    let (axis, pid) = sampled_pid_loop();
+    let step = axis.step_response(&LoopLaw::Pid(pid), 30_000);
+    let t = axis.period;
+    let (mut x, mut integral, mut derivative, mut last) = (nalgebra::Vector4::<f64>::zeros(), 0.0, 0.0, 1.0);
+    for (k, &(t_k, x_k)) in step.iter().enumerate() {
+        assert_eq!(t_k, k as f64 * t);
+        assert!((x_k - x[0]).abs() < 1e-12, "sample {k}: {x_k} against {}", x[0]);
+        let e = 1.0 - x[0];
+        integral += pid.k_i * e * t;
+        derivative = (pid.derivative_filter * derivative + pid.k_d * (e - last)) / (pid.derivative_filter + t);
+        last = e;
+        x = axis.phi * x + axis.gamma * (pid.k_p * e + integral + derivative);
+    }
+    assert!((step.last().unwrap().1 - 1.0).abs() < 1e-4, "settled at {}", step.last().unwrap().1);
 }
