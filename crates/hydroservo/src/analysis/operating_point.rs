@@ -105,4 +105,35 @@ mod tests {
         }
         assert!(operating_point(&robot, &[0.3, 0.06]).is_err());
     }
+
+    /// A load that pulls the piston out puts the high pressure in chamber
+    /// B: the leakage then runs from B to A, and the holding command is
+    /// negative, on the valve's other branch.
+    #[test]
+    fn a_pulling_load_is_held_on_the_other_branch() {
+        use crate::plant::actuator::ActuatorOnMass;
+        let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, -5000.0);
+        let op = operating_point(&plant, &[0.1]).unwrap();
+        let c = plant.actuator.cylinder;
+        let p_l = op.state[2] - op.state[3];
+        assert!(p_l < 0.0 && (c.area_a * p_l + 5000.0).abs() < 1e-6, "p_L = {p_l} Pa");
+        let dx = plant.derivatives(0.0, &op.state, &op.commands);
+        let (v_a, v_b) = c.volumes(0.1);
+        let drift = c.bulk_modulus * c.area_a * c.leakage * p_l * (1.0 / v_a + 1.0 / v_b);
+        let rate = c.area_a * (dx[2] - dx[3]);
+        assert!(rate.abs() < 1e-9 * drift.abs(), "{rate} N/s left of {drift} N/s");
+        assert!(op.commands[0] < 0.0 && op.commands[0] > -1e-3, "u = {}", op.commands[0]);
+    }
+
+    /// A leakage the valve cannot make up at full opening is refused, and
+    /// the holding command is named.
+    #[test]
+    fn a_leakage_beyond_the_valve_is_refused() {
+        use crate::plant::actuator::ActuatorOnMass;
+        let mut actuator = reference::actuator(0);
+        actuator.cylinder.leakage = 1e-8;
+        let plant = ActuatorOnMass::new(actuator, 680.0, 20_000.0);
+        let e = operating_point(&plant, &[0.1]).unwrap_err().to_string();
+        assert!(e.contains("hss1 holding command") && e.contains("cannot make up the leakage"), "{e}");
+    }
 }
