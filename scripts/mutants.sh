@@ -3,7 +3,7 @@
 # chosen source files is built and the library's own tests (unit and
 # integration, `-p hydroservo`) are run against it. Too long for every CI run.
 #
-#   scripts/mutants.sh                 the files of docs/testing.md, one job
+#   scripts/mutants.sh                 every file of crates/hydroservo/src, one job
 #   scripts/mutants.sh --list          only list the mutants
 #   MUTANTS_FILES="sim/metrics.rs" scripts/mutants.sh
 #
@@ -12,14 +12,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-files=${MUTANTS_FILES:-"control/flpc.rs control/flsc.rs control/aflsc.rs control/linear.rs control/pid.rs control/poles.rs
-    plant/valve.rs plant/cylinder.rs plant/actuator.rs plant/friction.rs plant/arm.rs plant/mount.rs
-    sensing/mod.rs sensing/filter.rs sensing/kalman.rs sim/metrics.rs
-    sim/trajectory.rs sim/closed_loop.rs sim/integrator.rs"}
-args=()
-for f in $files; do
-    args+=(--file "crates/hydroservo/src/$f")
-done
+# MUTANTS_FILES: paths under crates/hydroservo/src; unset, the whole crate.
+args=(--file 'crates/hydroservo/src/**/*.rs')
+if [ -n "${MUTANTS_FILES:-}" ]; then
+    args=()
+    for f in $MUTANTS_FILES; do
+        args+=(--file "crates/hydroservo/src/$f")
+    done
+fi
 
 exec cargo mutants \
     --package hydroservo --test-package hydroservo \
