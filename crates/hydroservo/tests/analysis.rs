@@ -391,3 +391,25 @@ fn the_sampled_pid_step_response_is_the_loop_run_sample_by_sample() {
     }
     assert!((step.last().unwrap().1 - 1.0).abs() < 1e-4, "settled at {}", step.last().unwrap().1);
 }
+
+/// A small sine dwell on the single actuator (0.2 % of full command)
+/// measures the linearisation's `x_p' / u`: here within 0.001 dB, and with a
+/// lag of 0.004, 0.016 and 0.039 deg at 10, 40 and 100 rad/s, the same at
+/// 5 and 20 kHz (so not the sampling: the plant's own small nonlinearity).
+/// The half-sample lag of the held command, which the dwell takes out,
+/// would be 0.29 deg at 100 rad/s; a dwell measured over part of a period,
+/// or from the start-up transient, misses by more.
+#[test]
+fn a_small_sine_dwell_measures_the_linear_response() {
+    let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    let op = operating_point(&p, &[0.125]).unwrap();
+    let model = linearise(&p, &op);
+    let settings = DwellSettings { amplitude: 0.002, ..DwellSettings::default() };
+    for w in [10.0, 40.0, 100.0] {
+        let sim = velocity_response(&p, &op, 0, w, &settings).unwrap();
+        let lin = model.response(1, 0, w);
+        let db = 20.0 * (sim.norm() / lin.norm()).log10();
+        let deg = (sim / lin).arg().to_degrees();
+        assert!(db.abs() < 0.01 && deg.abs() < 0.1, "at {w} rad/s: {db:.4} dB, {deg:.4} deg");
+    }
+}
