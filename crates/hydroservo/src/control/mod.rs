@@ -251,3 +251,18 @@ register_controllers! {
     Aflsc(aflsc::Aflsc),
     Pid(pid::Pid),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Without a reference an axis holds where it is measured, at rest.
+    #[test]
+    fn an_axis_without_a_reference_holds_its_measured_position() {
+        let measured = Measurement { position: 0.0731, velocity: 0.2, ..Default::default() };
+        let input = ControlInput { t: 1.0, dt: 1e-3, reference: None, measured };
+        assert_eq!(input.reference_or_hold(), RefSample { position: 0.0731, ..Default::default() });
+        let tracking = RefSample { position: 0.1, velocity: -0.3, ..Default::default() };
+        assert_eq!(ControlInput { reference: Some(tracking), ..input }.reference_or_hold(), tracking);
+    }
+}
