@@ -134,6 +134,15 @@ mod tests {
         assert!((s.value(10.0 - 1e-9) - s.value(10.0 + 1e-9)).abs() < 1e-6);
     }
 
+    /// `offset + amplitude sin(2 pi f t + phase)`: at t = 0.125 s, 1 Hz and a
+    /// phase of pi / 4 the argument is pi / 2.
+    #[test]
+    fn a_sine_with_phase_and_offset() {
+        let s = Signal::Sine { amplitude: 0.2, frequency: 1.0, phase: std::f64::consts::FRAC_PI_4, offset: 0.1 };
+        assert!((s.value(0.125) - 0.3).abs() < 1e-15);
+        assert!((s.value(0.0) - (0.1 + 0.2 * std::f64::consts::FRAC_1_SQRT_2)).abs() < 1e-15);
+    }
+
     #[test]
     fn sine_and_step() {
         let s = Signal::Sine { amplitude: 0.2, frequency: 0.5, phase: 0.0, offset: 0.0 };
