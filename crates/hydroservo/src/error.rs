@@ -112,6 +112,11 @@ mod tests {
         // A unitless key: no trailing space.
         let e = require_in("hss1.valve.spool_damping", 1e300, 0.0, 10.0, "").unwrap_err().to_string();
         assert_eq!(e, "hss1.valve.spool_damping = 1e300: must be in [0, 10]");
+        // Seventeen characters are still written out; eighteen are not.
+        let e = SimError::invalid("k", 12345678901234568.0, "in [0, 1]").to_string();
+        assert_eq!(e, "k = 12345678901234568: must be in [0, 1]");
+        let e = SimError::invalid("k", 123456789012345680.0, "in [0, 1]").to_string();
+        assert_eq!(e, "k = 1.2345678901234568e17: must be in [0, 1]");
         // Text that is not a number is left as it is.
         let e = SimError::invalid("kind", "\"a very long kind name here\"", "one of \"x\"").to_string();
         assert_eq!(e, "kind = \"a very long kind name here\": must be one of \"x\"");

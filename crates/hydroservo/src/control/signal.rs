@@ -102,6 +102,10 @@ mod tests {
         assert_eq!(s.value(1.0), 0.5);
         assert_eq!(s.value(1.5), 0.0);
         assert_eq!(s.value(5.0), -0.5);
+        // Unequal intervals: the weight is the fraction of each.
+        let s = Signal::Table { t: vec![0.0, 0.5, 2.0], u: vec![0.0, 1.0, -2.0] };
+        assert_eq!(s.value(0.25), 0.5);
+        assert_eq!(s.value(1.25), -0.5);
     }
 
     #[test]
