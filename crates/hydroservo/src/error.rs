@@ -112,6 +112,11 @@ mod tests {
         // A unitless key: no trailing space.
         let e = require_in("hss1.valve.spool_damping", 1e300, 0.0, 10.0, "").unwrap_err().to_string();
         assert_eq!(e, "hss1.valve.spool_damping = 1e300: must be in [0, 10]");
+        // Zero is not positive, but it is not negative either.
+        assert!(require_positive("plant.mass", 0.0, "kg").is_err());
+        assert_eq!(require_positive("plant.mass", 5e-324, "kg"), Ok(5e-324));
+        assert_eq!(require_non_negative("plant.leakage", 0.0, ""), Ok(0.0));
+        assert!(require_non_negative("plant.leakage", -5e-324, "").is_err());
         // Seventeen characters are still written out; eighteen are not.
         let e = SimError::invalid("k", 12345678901234568.0, "in [0, 1]").to_string();
         assert_eq!(e, "k = 12345678901234568: must be in [0, 1]");
