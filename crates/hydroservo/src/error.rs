@@ -112,6 +112,9 @@ mod tests {
         // A unitless key: no trailing space.
         let e = require_in("hss1.valve.spool_damping", 1e300, 0.0, 10.0, "").unwrap_err().to_string();
         assert_eq!(e, "hss1.valve.spool_damping = 1e300: must be in [0, 10]");
+        assert_eq!(require_finite("plant.load", -2.5, "N"), Ok(-2.5));
+        let e = require_finite("plant.load", f64::NAN, "N").unwrap_err().to_string();
+        assert_eq!(e, "plant.load = NaN: must be a finite number N");
         // Zero is not positive, but it is not negative either.
         assert!(require_positive("plant.mass", 0.0, "kg").is_err());
         assert_eq!(require_positive("plant.mass", 5e-324, "kg"), Ok(5e-324));
