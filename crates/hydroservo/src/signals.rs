@@ -70,3 +70,14 @@ pub struct SignalSet {
     /// The chamber pressures p_A, p_B.
     pub pressures: bool,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_load_pressure_is_a_minus_b() {
+        let m = Measurement { pressure_a: 80.0e5, pressure_b: 30.0e5, ..Default::default() };
+        assert_eq!(m.load_pressure(), 50.0e5);
+    }
+}
