@@ -413,3 +413,30 @@ fn a_small_sine_dwell_measures_the_linear_response() {
         assert!(db.abs() < 0.01 && deg.abs() < 0.1, "at {w} rad/s: {db:.4} dB, {deg:.4} deg");
     }
 }
+
+/// Sampled slowly (50 Hz, Nyquist 157 rad/s below the 198 rad/s resonance),
+/// the P loop's phase reaches -180 deg only at Nyquist, where `z = -1` and
+/// the loop is real and negative: the loop crosses the negative real axis
+/// there, and the gain that puts a closed-loop pole at `z = -1` (`Phi -
+/// Gamma g K_p C`) is the gain margin, not infinity.
+#[test]
+fn a_loop_sampled_below_its_resonance_has_its_phase_crossover_at_nyquist() {
+    let model = AxisModel::nominal_models(&reference::robot())[0];
+    let lin = LinearisedAxis::at(&model, 0.125);
+    let k_p = lin.gain_for_margin(2.0);
+    let axis = SampledAxis::new(&lin, 50.0);
+    let law = LoopLaw::Proportional(k_p);
+    let m = axis.margins(&law, 0.1);
+    assert_eq!(m.phase_crossover, Some(axis.nyquist()));
+    let l = axis.open_loop(&law, axis.nyquist());
+    assert!(l.re < 0.0 && (m.gain_margin - 1.0 / l.norm()).abs() < 1e-12 * m.gain_margin, "{m:?}");
+    let closed = |g: f64| {
+        let a = axis.phi - axis.gamma * (g * k_p) * nalgebra::RowVector4::new(1.0, 0.0, 0.0, 0.0);
+        hydroservo::math::eigenvalues(nalgebra::DMatrix::from_iterator(4, 4, a.iter().copied()))
+    };
+    let gm = m.gain_margin;
+    assert!(gm > 20.0 && gm < 30.0, "{gm}");
+    assert!(closed(gm).iter().any(|z| (z - nalgebra::Complex::new(-1.0, 0.0)).norm() < 1e-9), "{:?}", closed(gm));
+    assert!(closed(1.01 * gm).iter().any(|z| z.norm() > 1.0));
+    assert!(closed(0.99 * gm).iter().filter(|z| (*z - 1.0).norm() > 1e-7).all(|z| z.norm() < 1.0));
+}

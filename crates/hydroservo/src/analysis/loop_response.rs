@@ -16,8 +16,10 @@
 //! the discretisation [`Pid`] runs. The open loop is
 //! `L(z) = C(z) G(z)` up to the Nyquist frequency `pi / T`; the margins are
 //! read where `|L| = 1` (gain crossover, phase margin) and where the phase
-//! of `L` passes -180 deg (phase crossover, gain margin); the bandwidth is
-//! where the closed loop `L / (1 + L)` falls to -3 dB.
+//! of `L` passes -180 deg (phase crossover, gain margin), or reaches it at
+//! Nyquist itself, where `z = -1` and `L` is real (an axis sampled below its
+//! resonance); the bandwidth is where the closed loop `L / (1 + L)` falls
+//! to -3 dB.
 
 use nalgebra::{Complex, Matrix4, Matrix5, Vector4};
 
@@ -82,7 +84,7 @@ impl LoopLaw {
 /// Margins and bandwidth of one loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Margins {
-    /// Gain margin [-] (a factor), infinite without a phase crossover below Nyquist.
+    /// Gain margin [-] (a factor), infinite without a phase crossover up to Nyquist.
     pub gain_margin: f64,
     /// Phase margin [deg], `None` without a gain crossover.
     pub phase_margin_deg: Option<f64>,
@@ -173,10 +175,18 @@ impl SampledAxis {
             p + std::f64::consts::TAU * ((near - p) / std::f64::consts::TAU).round()
         };
         let pi = std::f64::consts::PI;
-        let phase_crossover = crossing(&|k| phase[k] + pi).map(|k| {
-            let near = phase[k];
-            refine(grid[k - 1], grid[k], &|w| phase_at(w, near) + pi)
-        });
+        let phase_crossover = crossing(&|k| phase[k] + pi)
+            .map(|k| {
+                let near = phase[k];
+                refine(grid[k - 1], grid[k], &|w| phase_at(w, near) + pi)
+            })
+            .or_else(|| {
+                // At Nyquist `z = -1` and the loop is real: a loop whose phase
+                // reaches -180 deg only there crosses the negative real axis
+                // at `z = -1` (an axis sampled below its resonance).
+                let l = self.open_loop(law, self.nyquist());
+                (l.re < 0.0).then(|| self.nyquist())
+            });
         let bandwidth = crossing(&|k| closed(grid[k]) - std::f64::consts::FRAC_1_SQRT_2)
             .map(|k| refine(grid[k - 1], grid[k], &|w| closed(w) - std::f64::consts::FRAC_1_SQRT_2));
         let phase_margin_deg = gain_crossover.map(|w| {
