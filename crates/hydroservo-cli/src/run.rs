@@ -229,8 +229,7 @@ impl<const A: usize> LayoutColumn<A> {
     }
 }
 
-/// Rows handed to the CSV writer at a time. Each hand-over wakes the writer,
-/// which costs the simulation thread a few microseconds on a virtual machine.
+/// Rows handed to the CSV writer at a time.
 const CHUNK: usize = 256;
 
 /// Rows a chunk holds once fewer than [`CHUNK`] are left: what the writer

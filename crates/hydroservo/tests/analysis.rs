@@ -253,10 +253,34 @@ fn sampled_pid_loop() -> (SampledAxis, hydroservo::control::pid::Pid) {
 }
 
 /// The discrete closed loop run sample by sample, `x_{k+1} = Phi x_k +
-/// Gamma u_k` with the PID's recursion on `e_k = r_k - x_k`, for a cosine
-/// reference at about `w` [rad/s], its period rounded to whole samples: the
-/// frequency run and the settled position's complex amplitude against the
-/// reference's, over whole periods (at least 2000 samples) after 30 s.
+/// Gamma u_k` with the PID's recursion on `e_k = r_k - x_k`, the previous
+/// error starting at `last`: the position `x_k[0]` of each of `samples`
+/// samples for the reference `r(t_k)`.
+fn closed_loop_positions(
+    axis: &SampledAxis,
+    pid: &hydroservo::control::pid::Pid,
+    samples: usize,
+    mut last: f64,
+    reference: impl Fn(f64) -> f64,
+) -> Vec<f64> {
+    let t = axis.period;
+    let (mut x, mut integral, mut derivative) = (nalgebra::Vector4::<f64>::zeros(), 0.0, 0.0);
+    let mut positions = Vec::with_capacity(samples);
+    for k in 0..samples {
+        positions.push(x[0]);
+        let e = reference(k as f64 * t) - x[0];
+        integral += pid.k_i * e * t;
+        derivative = (pid.derivative_filter * derivative + pid.k_d * (e - last)) / (pid.derivative_filter + t);
+        last = e;
+        x = axis.phi * x + axis.gamma * (pid.k_p * e + integral + derivative);
+    }
+    positions
+}
+
+/// The closed loop of [`closed_loop_positions`] on a cosine reference at
+/// about `w` [rad/s], its period rounded to whole samples: the frequency run
+/// and the settled position's complex amplitude against the reference's,
+/// over whole periods (at least 2000 samples) after 30 s.
 fn closed_loop_amplitude(
     axis: &SampledAxis,
     pid: &hydroservo::control::pid::Pid,
@@ -267,19 +291,10 @@ fn closed_loop_amplitude(
     let w = std::f64::consts::TAU / (period as f64 * t);
     let window = period * 2000usize.div_ceil(period);
     let settled = 30_000;
-    let (mut x, mut integral, mut derivative, mut last) = (nalgebra::Vector4::zeros(), 0.0, 0.0, 0.0);
-    let mut correlation = nalgebra::Complex::new(0.0, 0.0);
-    for k in 0..settled + window {
-        let phase = w * k as f64 * t;
-        if k >= settled {
-            correlation += nalgebra::Complex::from_polar(2.0 * x[0] / window as f64, -phase);
-        }
-        let e = phase.cos() - x[0];
-        integral += pid.k_i * e * t;
-        derivative = (pid.derivative_filter * derivative + pid.k_d * (e - last)) / (pid.derivative_filter + t);
-        last = e;
-        x = axis.phi * x + axis.gamma * (pid.k_p * e + integral + derivative);
-    }
+    let positions = closed_loop_positions(axis, pid, settled + window, 0.0, |t| (w * t).cos());
+    let correlation = (settled..settled + window)
+        .map(|k| nalgebra::Complex::from_polar(2.0 * positions[k] / window as f64, -w * k as f64 * t))
+        .sum();
     (w, correlation)
 }
 
@@ -379,15 +394,11 @@ fn the_sampled_pid_step_response_is_the_loop_run_sample_by_sample() {
     let (axis, pid) = sampled_pid_loop();
     let step = axis.step_response(&LoopLaw::Pid(pid), 30_000);
     let t = axis.period;
-    let (mut x, mut integral, mut derivative, mut last) = (nalgebra::Vector4::<f64>::zeros(), 0.0, 0.0, 1.0);
-    for (k, &(t_k, x_k)) in step.iter().enumerate() {
+    // No derivative kick at the step: the previous error starts at 1.
+    let by_hand = closed_loop_positions(&axis, &pid, step.len(), 1.0, |_| 1.0);
+    for (k, (&(t_k, x_k), x)) in step.iter().zip(&by_hand).enumerate() {
         assert_eq!(t_k, k as f64 * t);
-        assert!((x_k - x[0]).abs() < 1e-12, "sample {k}: {x_k} against {}", x[0]);
-        let e = 1.0 - x[0];
-        integral += pid.k_i * e * t;
-        derivative = (pid.derivative_filter * derivative + pid.k_d * (e - last)) / (pid.derivative_filter + t);
-        last = e;
-        x = axis.phi * x + axis.gamma * (pid.k_p * e + integral + derivative);
+        assert!((x_k - x).abs() < 1e-12, "sample {k}: {x_k} against {x}");
     }
     assert!((step.last().unwrap().1 - 1.0).abs() < 1e-4, "settled at {}", step.last().unwrap().1);
 }
