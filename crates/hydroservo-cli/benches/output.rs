@@ -7,12 +7,29 @@
 //! it the same process writing two rows (`record_every = 4000`), which is
 //! what the process costs when writing costs nothing.
 
+use std::ffi::OsStr;
+use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group};
 use hydroservo_cli::run::{run_metrics, run_to_csv};
 use hydroservo_cli::scenario::load_preset;
+
+/// The scenario arguments of the preset run.
+const PRESET_ARGS: [&str; 2] = ["--preset", "open-loop-sine"];
+
+/// One whole `hydroservo run SCENARIO --quiet --out OUT` process, which must succeed.
+fn hydroservo_run(scenario: &[&OsStr], out: &Path) {
+    let status = Command::new(env!("CARGO_BIN_EXE_hydroservo"))
+        .arg("run")
+        .args(scenario)
+        .args(["--quiet", "--out"])
+        .arg(out)
+        .status()
+        .expect("the binary runs");
+    assert!(status.success());
+}
 
 fn open_loop_sine_output(c: &mut Criterion) {
     let s = load_preset("open-loop-sine").expect("the preset is valid");
@@ -28,14 +45,7 @@ fn open_loop_sine_output(c: &mut Criterion) {
         })
     });
     g.bench_function("whole process: hydroservo run --preset open-loop-sine", |b| {
-        b.iter(|| {
-            let status = Command::new(env!("CARGO_BIN_EXE_hydroservo"))
-                .args(["run", "--preset", "open-loop-sine", "--quiet", "--out"])
-                .arg(&out)
-                .status()
-                .expect("the binary runs");
-            assert!(status.success());
-        })
+        b.iter(|| hydroservo_run(&PRESET_ARGS.map(OsStr::new), &out))
     });
     g.finish();
     let _ = std::fs::remove_dir_all(&out);
@@ -53,16 +63,9 @@ fn whole_process_ratio() {
     assert_ne!(two_rows, preset, "the preset's sample rate line moved");
     let two_rows_file = dir.join("two-rows.toml");
     std::fs::write(&two_rows_file, two_rows).expect("the scenario is written");
-    let whole = |scenario: &[&std::ffi::OsStr], out: &str| {
+    let whole = |scenario: &[&OsStr], out: &str| {
         let t = Instant::now();
-        let status = Command::new(env!("CARGO_BIN_EXE_hydroservo"))
-            .arg("run")
-            .args(scenario)
-            .args(["--quiet", "--out"])
-            .arg(dir.join(out))
-            .status()
-            .expect("the binary runs");
-        assert!(status.success());
+        hydroservo_run(scenario, &dir.join(out));
         t.elapsed()
     };
     let rounds = 200;
@@ -71,7 +74,7 @@ fn whole_process_ratio() {
         let t = Instant::now();
         std::hint::black_box(run_metrics(&s).expect("runs"));
         sim.push(t.elapsed());
-        all_rows.push(whole(&["--preset".as_ref(), "open-loop-sine".as_ref()], "all"));
+        all_rows.push(whole(&PRESET_ARGS.map(OsStr::new), "all"));
         two.push(whole(&[two_rows_file.as_os_str()], "two"));
     }
     let lines =

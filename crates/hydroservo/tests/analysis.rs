@@ -19,6 +19,11 @@ fn actuator() -> ActuatorOnMass {
     ActuatorOnMass::new(reference::actuator(0), 680.0, 1500.0)
 }
 
+/// The same without load: the holding command is 0.
+fn unloaded_actuator() -> ActuatorOnMass {
+    ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0)
+}
+
 /// The central-difference Jacobian of the single actuator's right-hand side
 /// in `(v, p_A, p_B)` is the analytic matrix of `LinearisedAxis`. Without
 /// load the holding command is 0 and so is the valve's flow-pressure
@@ -26,7 +31,7 @@ fn actuator() -> ActuatorOnMass {
 /// `u* K_v / (2 sqrt(dp))`, 7 % of the leakage's here).
 #[test]
 fn the_jacobian_is_the_analytic_axis_model() {
-    let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    let p = unloaded_actuator();
     for x in [0.05, 0.125, 0.2] {
         let op = operating_point(&p, &[x]).unwrap();
         let model = linearise(&p, &op);
@@ -206,7 +211,7 @@ fn the_linear_baselines_loop_law_is_its_gain() {
 /// the central differences' 1e-6.
 #[test]
 fn the_linear_models_response_is_the_textbook_transfer_function() {
-    let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    let p = unloaded_actuator();
     let op = operating_point(&p, &[0.125]).unwrap();
     let model = linearise(&p, &op);
     let c = &p.actuator.cylinder;
@@ -376,7 +381,7 @@ fn the_sampled_pid_loops_margins_are_what_defines_them() {
     assert!(
         poles(gm).iter().any(|z| (z.norm() - 1.0).abs() < 1e-6 && (z.arg().abs() - w_pc * t).abs() < 1e-6 * w_pc * t)
     );
-    let l = axis.open_loop(&law, m.phase_crossover.unwrap());
+    let l = axis.open_loop(&law, w_pc);
     assert!(l.im.abs() < 1e-9 * l.norm() && l.re < 0.0, "L = {l} at the phase crossover");
 
     let w_bw = m.bandwidth.unwrap();
@@ -412,7 +417,7 @@ fn the_sampled_pid_step_response_is_the_loop_run_sample_by_sample() {
 /// or from the start-up transient, misses by more.
 #[test]
 fn a_small_sine_dwell_measures_the_linear_response() {
-    let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    let p = unloaded_actuator();
     let op = operating_point(&p, &[0.125]).unwrap();
     let model = linearise(&p, &op);
     let settings = DwellSettings { amplitude: 0.002, ..DwellSettings::default() };
