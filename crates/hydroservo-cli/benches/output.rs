@@ -13,8 +13,8 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group};
-use hydroservo_cli::run::{run_metrics, run_to_csv};
-use hydroservo_cli::scenario::load_preset;
+use hydroservo_study::run::{run_metrics, run_to_csv};
+use hydroservo_study::scenario::load_preset;
 
 /// The scenario arguments of the preset run.
 const PRESET_ARGS: [&str; 2] = ["--preset", "open-loop-sine"];
@@ -58,7 +58,7 @@ fn whole_process_ratio() {
     let dir = std::env::temp_dir().join(format!("hydroservo-bench-ratio-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary directory");
     // The same scenario, writing its first and last sample only.
-    let preset = hydroservo_cli::presets::get("open-loop-sine").expect("the preset exists");
+    let preset = hydroservo_study::presets::get("open-loop-sine").expect("the preset exists");
     let two_rows = preset.replacen("sample_rate = 1000.0\n", "sample_rate = 1000.0\nrecord_every = 4000\n", 1);
     assert_ne!(two_rows, preset, "the preset's sample rate line moved");
     let two_rows_file = dir.join("two-rows.toml");

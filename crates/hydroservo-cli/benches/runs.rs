@@ -3,8 +3,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo_cli::run::run;
-use hydroservo_cli::scenario::load_preset;
+use hydroservo_study::run::run;
+use hydroservo_study::scenario::load_preset;
 
 fn open_loop_sine_12s(c: &mut Criterion) {
     let mut s = load_preset("open-loop-sine").expect("the preset is valid");

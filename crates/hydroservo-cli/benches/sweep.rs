@@ -6,12 +6,12 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hydroservo_cli::run::run;
-use hydroservo_cli::scenario::from_text;
-use hydroservo_cli::sweep::draw::draw;
-use hydroservo_cli::sweep::plan::{Plan, prepare};
-use hydroservo_cli::sweep::run_samples;
-use hydroservo_cli::sweep::sample::{Keep, run_metrics};
+use hydroservo_study::run::run;
+use hydroservo_study::scenario::from_text;
+use hydroservo_study::sweep::draw::draw;
+use hydroservo_study::sweep::plan::{Plan, prepare};
+use hydroservo_study::sweep::run_samples;
+use hydroservo_study::sweep::sample::{Keep, run_metrics};
 
 const SWEEP: &str = r#"
 [sweep]
@@ -59,7 +59,11 @@ fn thousand_samples(c: &mut Criterion) {
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     g.bench_function("1000 samples of fig7-aflsc-lab, all cores", |b| {
-        b.iter(|| run_samples(&plan, 0, 1000, None, Keep::None, &out, true).map_err(|_| "failed").expect("runs"))
+        b.iter(|| {
+            run_samples(&plan, 0, 1000, None, Keep::None, &out, &hydroservo_study::progress::Silent)
+                .map_err(|_| "failed")
+                .expect("runs")
+        })
     });
     g.finish();
 }

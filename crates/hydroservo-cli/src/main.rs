@@ -1,5 +1,20 @@
-//! `hydroservo`: parse, run, write, exit code.
+//! `hydroservo`: parse the arguments, run the command, exit with its code.
+//! The work is done by `hydroservo-study` and `hydroservo-report`.
 
-fn main() -> std::process::ExitCode {
-    hydroservo_cli::cli::main()
+mod args;
+mod commands;
+mod exit;
+mod progress;
+mod signals;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    signals::install();
+    match commands::dispatch(args::Args::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => exit::report(e),
+    }
 }

@@ -9,7 +9,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 
 use hydroservo::control::ControlLaw;
-use hydroservo_cli::scenario::{self, InputError, Scenario, to_toml};
+use hydroservo_study::scenario::{self, InputError, Scenario, to_toml};
 
 const PRESETS: [&str; 6] =
     ["fig7-aflsc-lab", "fig2-flpc-sim", "fig7-aflsc-lab-kalman", "single-rod-pid-step", "open-loop-sine", "linear-sim"];

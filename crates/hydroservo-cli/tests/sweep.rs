@@ -10,7 +10,7 @@ use common::{hydroservo_in, stderr};
 
 /// fig7-aflsc-lab cut to 0.5 s, its windows moved inside.
 fn write_base(dir: &Path) {
-    let text = hydroservo_cli::presets::get("fig7-aflsc-lab").unwrap();
+    let text = hydroservo_study::presets::get("fig7-aflsc-lab").unwrap();
     let text = text
         .replace("duration = 12.0", "duration = 0.5")
         .replace("start = 1.0\nend = 12.0", "start = 0.1\nend = 0.5")
@@ -219,7 +219,7 @@ fn bad_sweep_files_exit_2_naming_the_key() {
 
 #[test]
 fn the_built_in_sweep_checks_out() {
-    use hydroservo_cli::sweep::plan;
+    use hydroservo_study::sweep::plan;
     let (text, origin, name, dir) = plan::load_text(None, Some("fig7-robustness")).unwrap();
     let p = plan::prepare(&text, &origin, &name, &dir).unwrap();
     assert_eq!((p.spec.total(), p.spec.vary.len(), p.base_name.as_str()), (200, 5, "fig7-aflsc-lab"));

@@ -9,8 +9,7 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
 
 use hydroservo::error::SimError;
-use hydroservo_cli::failure::Failure;
-use hydroservo_cli::scenario::InputError;
+use hydroservo_study::{Error as StudyError, InputError};
 
 /// A failed call, before it becomes a Python exception.
 #[derive(Debug)]
@@ -36,14 +35,14 @@ impl From<InputError> for Error {
     }
 }
 
-impl From<Failure> for Error {
-    fn from(f: Failure) -> Self {
+impl From<StudyError> for Error {
+    fn from(f: StudyError) -> Self {
         match f {
-            Failure::Input(e) => match e.downcast::<InputError>() {
+            StudyError::Input(e) => match e.downcast::<InputError>() {
                 Ok(input) => Error::Input(input),
                 Err(e) => Error::Message(format!("{e:#}")),
             },
-            Failure::Run(e) => Error::Failed(format!("{e:#}")),
+            StudyError::Run(e) => Error::Failed(format!("{e:#}")),
         }
     }
 }

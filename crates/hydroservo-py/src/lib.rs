@@ -2,33 +2,33 @@
 //! `reproduce` and `sweep` as Python functions that return numpy arrays and
 //! dicts instead of files.
 //!
-//! Every call goes through the command line crate's own functions
-//! (`scenario::from_text`, `run::run`, `claims::evaluate`, the sweep
-//! module), so a scenario gives the same numbers here as in
-//! `hydroservo run`. The simulation runs with the GIL released, so Python
+//! Every call goes through the functions the command line calls
+//! (`hydroservo-study`'s scenario, run, analyze, paper and sweep modules,
+//! `hydroservo-report`'s reproduction and sweep pages), so a scenario gives
+//! the same numbers here as in `hydroservo run`. The simulation runs with the GIL released, so Python
 //! threads run scenarios in parallel; a panic is caught at the boundary
 //! and raised as `hydroservo.InternalError`.
 
 mod convert;
 mod error;
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use hydroservo_report::reproduce as report_reproduce;
+use hydroservo_report::sweep::Pages;
+use hydroservo_study::analyze::{self as study_analyze, Points};
+use hydroservo_study::paper::ClaimsFile;
+use hydroservo_study::paper::runs::{claim_scenarios, evaluate_all, run_all};
+use hydroservo_study::presets as study_presets;
+use hydroservo_study::progress::Silent;
+use hydroservo_study::run::{self as study_run, RunOutput};
+use hydroservo_study::scenario::{self, InputError, to_toml};
+use hydroservo_study::sweep::results::{self, Meta, Shard};
+use hydroservo_study::sweep::sample::{Keep, Row};
+use hydroservo_study::sweep::{self as study_sweep};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use rayon::prelude::*;
-
-use hydroservo_cli::claims::{self, ClaimsFile};
-use hydroservo_cli::output::prepare_out_dir;
-use hydroservo_cli::paper::SCENARIOS;
-use hydroservo_cli::run::{self as cli_run, RunOutput};
-use hydroservo_cli::scenario::{self, InputError, to_toml};
-use hydroservo_cli::sweep::results::{self, Meta, Shard};
-use hydroservo_cli::sweep::sample::{Keep, Row};
-use hydroservo_cli::sweep::{self as cli_sweep, plan};
-use hydroservo_cli::{presets as cli_presets, reproduce as cli_reproduce};
 
 use error::{Error, guarded};
 
@@ -159,7 +159,7 @@ fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<Strin
     let source = Source::from_python("scenario", scenario, preset).map_err(|e| e.into_py(py))?;
     let (name, resolved, out, metrics) = detached(py, move || {
         let s = source.scenario()?;
-        let out = cli_run::run(&s).map_err(|e| Error::sim(&s.name, e))?;
+        let out = study_run::run(&s).map_err(|e| Error::sim(&s.name, e))?;
         let metrics = json(&out.metrics)?;
         Ok((s.name.clone(), to_toml(&s.resolved), out, metrics))
     })?;
@@ -178,7 +178,7 @@ fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<Strin
 #[pyfunction]
 fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let dict = PyDict::new(py);
-    for (name, text) in cli_presets::PRESETS {
+    for (name, text) in study_presets::PRESETS {
         let description = scenario::description(text, name).map_err(|e| Error::Input(e).into_py(py))?;
         dict.set_item(*name, description)?;
     }
@@ -186,14 +186,14 @@ fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 }
 
 fn no_preset(name: &str) -> Error {
-    Error::Input(InputError::Message(format!("no preset named {name:?} (presets: {})", cli_presets::names())))
+    Error::Input(InputError::Message(format!("no preset named {name:?} (presets: {})", study_presets::names())))
 }
 
 /// A built-in scenario's TOML text, as `hydroservo show NAME`: a starting
 /// point for your own (`tomllib.loads` gives the dict `run` accepts).
 #[pyfunction]
 fn show(py: Python<'_>, name: &str) -> PyResult<&'static str> {
-    cli_presets::get(name).ok_or_else(|| no_preset(name).into_py(py))
+    study_presets::get(name).ok_or_else(|| no_preset(name).into_py(py))
 }
 
 /// Linearises the scenario's plant at rest, as `hydroservo analyze`: at mid
@@ -217,31 +217,13 @@ fn analyze<'py>(
     let text = detached(py, move || {
         let s = source.scenario()?;
         let points = match at {
-            Some(x) => hydroservo_cli::analyze::Points::At(hydroservo_cli::analyze::check_positions(&s, &x)?),
-            None => hydroservo_cli::analyze::Points::Across(positions),
+            Some(x) => Points::At(study_analyze::check_positions(&s, &x)?),
+            None => Points::Across(positions),
         };
-        let a = hydroservo_cli::analyze::analyze(&s, &points).map_err(|e| Error::sim(&s.name, e))?;
+        let a = study_analyze::analyze(&s, &points).map_err(|e| Error::sim(&s.name, e))?;
         json(&a)
     })?;
     convert::json_to_py(py, &text)
-}
-
-/// The scenarios of the claims (the paper's and those beyond it), run in
-/// parallel on `jobs` threads (one per core by default).
-fn paper_runs(jobs: Option<usize>) -> Result<BTreeMap<String, RunOutput>, Error> {
-    // The paper's scenarios and those of hydroservo's own claims beyond it.
-    let ids = SCENARIOS.iter().map(|p| p.id).chain(hydroservo_cli::beyond::SCENARIOS);
-    let scenarios = ids.map(scenario::load_preset).collect::<Result<Vec<_>, _>>()?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::Failed(format!("cannot start the worker threads: {e}")))?;
-    pool.install(|| {
-        scenarios
-            .par_iter()
-            .map(|s| cli_run::run(s).map(|r| (s.name.clone(), r)).map_err(|e| Error::sim(&s.name, e)))
-            .collect()
-    })
 }
 
 /// Reruns the paper's scenarios and evaluates its claims, as
@@ -266,16 +248,12 @@ fn reproduce<'py>(
     }
     let text = detached(py, move || match out {
         Some(dir) => {
-            let opts = cli_reproduce::Options { out: dir.clone(), check: false, jobs, quiet: true, single_file: false };
-            cli_reproduce::reproduce(&opts)?;
-            let path = dir.join("claims.json");
-            std::fs::read_to_string(&path).map_err(|e| Error::Failed(format!("cannot read {}: {e}", path.display())))
+            let opts = report_reproduce::Options { out: dir, jobs, single_file: false };
+            json(&ClaimsFile { claims: report_reproduce::reproduce(&opts, &Silent)? })
         }
         None => {
-            let runs = paper_runs(jobs)?;
-            let mut claims = claims::evaluate(&runs).map_err(|e| Error::Failed(format!("{e:#}")))?;
-            claims.extend(hydroservo_cli::beyond::evaluate(&runs).map_err(|e| Error::Failed(format!("{e:#}")))?);
-            json(&ClaimsFile { claims })
+            let runs = run_all(&claim_scenarios()?, jobs, &Silent, |_, run| Ok(run))?;
+            json(&ClaimsFile { claims: evaluate_all(&runs).map_err(|e| Error::Failed(format!("{e:#}")))? })
         }
     })?;
     let claims = convert::json_to_py(py, &text)?.get_item("claims")?;
@@ -345,12 +323,8 @@ fn sample_columns<'py>(py: Python<'py>, meta: &Meta, rows: Vec<Row>) -> PyResult
 }
 
 fn keep(name: &str) -> Result<Keep, Error> {
-    match name {
-        "none" => Ok(Keep::None),
-        "failed" => Ok(Keep::Failed),
-        "all" => Ok(Keep::All),
-        other => Err(Error::Message(format!("keep_trajectories = {other:?}: must be \"none\", \"failed\" or \"all\""))),
-    }
+    Keep::parse(name)
+        .ok_or_else(|| Error::Message(format!("keep_trajectories = {name:?}: must be \"none\", \"failed\" or \"all\"")))
 }
 
 /// A Monte-Carlo or grid study of a scenario, as `hydroservo sweep`.
@@ -388,29 +362,15 @@ fn sweep(
     })();
     let (shard, keep, source) = prepared.map_err(|e| e.into_py(py))?;
     let (meta, rows, summary_json, meta_json) = detached(py, move || {
-        let (text, origin, name, dir) = match source {
-            Source::Text { text, origin } => (text, origin, "sweep".to_string(), PathBuf::from(".")),
-            Source::File(path) => plan::load_text(Some(&path), None)?,
-            Source::Preset(name) => plan::load_text(None, Some(&name))?,
+        let (file, preset, text) = match source {
+            Source::Text { text, origin } => (None, None, Some((text, origin))),
+            Source::File(path) => (Some(path), None, None),
+            Source::Preset(name) => (None, Some(name), None),
         };
-        let plan = plan::prepare(&text, &origin, &name, &dir)?;
-        let meta = Meta::new(&plan, shard);
-        let (rows, summary) = match &out {
-            Some(dir) => {
-                prepare_out_dir(dir)?;
-                let rows = cli_sweep::run_samples(&plan, meta.first, meta.end, jobs, keep, dir, true)?;
-                let summary =
-                    cli_sweep::write_outputs(dir, &meta, &rows).map_err(|e| Error::Failed(format!("{e:#}")))?;
-                (rows, summary)
-            }
-            None => {
-                let rows = cli_sweep::run_samples(&plan, meta.first, meta.end, jobs, keep, Path::new("."), true)?;
-                let summary = results::summarise(&meta, &rows);
-                (rows, summary)
-            }
-        };
-        let (summary_json, meta_json) = (json(&summary)?, json(&meta)?);
-        Ok((meta, rows, summary_json, meta_json))
+        let opts = study_sweep::Options { file, preset, text, out, jobs, shard, keep };
+        let done = study_sweep::sweep(&opts, &Silent, &Pages)?;
+        let (summary_json, meta_json) = (json(&done.summary)?, json(&done.meta)?);
+        Ok((done.meta, done.rows, summary_json, meta_json))
     })?;
     Ok(SweepResult {
         name: meta.name.clone(),

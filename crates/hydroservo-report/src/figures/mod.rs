@@ -1,0 +1,7 @@
+//! The reproduction's figures: each run's error, position, pressures and
+//! command, and the comparisons across runs ([`run`]); one zoom per claim
+//! ([`claims`]); the estimator comparison beyond the paper ([`beyond`]).
+
+pub mod beyond;
+pub mod claims;
+pub mod run;

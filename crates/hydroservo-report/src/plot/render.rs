@@ -1,0 +1,346 @@
+//! Figures: time series in stacked panels, drawn with plotters to PNG and
+//! SVG, at desktop width or at phone width with larger text. Text uses the
+//! DejaVu Sans font shipped in `assets/`, so nothing depends on the
+//! system's fonts.
+//!
+//! Each panel's legend sits in a strip above its plotting area, never on
+//! the data; event marks (a payload step) are drawn in a headroom above the
+//! data. Long series are reduced to the minimum and maximum of each pixel
+//! column before drawing: the plotted envelope is exactly the data's,
+//! chattering included, and an SVG stays small.
+
+use std::sync::Once;
+
+use anyhow::{Context, Result, anyhow};
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::figure::{Figure, Panel, Size, min_max_decimate};
+use super::legend::{Entry, draw_legend, legend_entries};
+use super::style::{Dash, FONT, GREY, Layout, tick_label};
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+/// Fraction of a linear panel's y range kept free above the data for marks.
+const HEADROOM: f64 = 0.14;
+
+fn register_font() -> Result<()> {
+    static ONCE: Once = Once::new();
+    let mut result = Ok(());
+    ONCE.call_once(|| {
+        result = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES)
+            .map_err(|_| anyhow!("the bundled font does not load"));
+    });
+    result
+}
+
+impl Figure {
+    /// The x range drawn: the figure's, else the data's.
+    fn x_span(&self) -> (f64, f64) {
+        let (lo, hi) = self.panels.iter().find_map(|p| p.x_range).unwrap_or_else(|| {
+            finite_range(self.panels.iter().flat_map(|p| p.lines.iter().flat_map(|l| l.x.iter().copied())))
+                .unwrap_or((0.0, 1.0))
+        });
+        if hi > lo { (lo, hi) } else { (lo, lo + 1.0) }
+    }
+
+    /// Only the samples inside the x range, each line reduced to its
+    /// per-pixel-column envelope.
+    fn decimated(&self, width: u32) -> Figure {
+        let (lo, hi) = self.x_span();
+        let mut f = self.clone();
+        for p in &mut f.panels {
+            for l in &mut p.lines {
+                let a = l.x.partition_point(|x| *x < lo).saturating_sub(1);
+                let b = (l.x.partition_point(|x| *x <= hi) + 1).min(l.x.len());
+                let (x, y) = min_max_decimate(&l.x[a..b], &l.y[a..b.min(l.y.len())], width as usize);
+                l.x = x;
+                l.y = y;
+            }
+        }
+        f
+    }
+
+    fn layout(&self, size: Size) -> Layout {
+        let mut layout = Layout::new(size == Size::Phone);
+        layout.legend_rows = self
+            .panels
+            .iter()
+            .map(|p| layout.legend_places(&legend_entries(p).iter().map(Entry::label).collect::<Vec<_>>()).1)
+            .collect();
+        layout
+    }
+
+    /// The figure as PNG bytes at desktop size.
+    pub fn png(&self) -> Result<Vec<u8>> {
+        self.png_at(Size::Desktop)
+    }
+
+    /// The figure as PNG bytes.
+    pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
+        register_font()?;
+        let layout = self.layout(size);
+        let fig = self.decimated(layout.width);
+        let (w, h) = (layout.width, layout.height(self.panels.len(), layout.title_lines(&self.title).len()));
+        let mut rgb = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+            root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+        }
+        encode_png(&rgb, w, h)
+    }
+
+    /// The figure as an SVG document (desktop layout; it scales with its box).
+    pub fn svg(&self) -> Result<String> {
+        register_font()?;
+        let layout = self.layout(Size::Desktop);
+        let fig = self.decimated(layout.width);
+        let mut text = String::new();
+        {
+            let dims = (layout.width, layout.height(self.panels.len(), layout.title_lines(&self.title).len()));
+            let root = SVGBackend::with_string(&mut text, dims).into_drawing_area();
+            draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+            root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+        }
+        Ok(text)
+    }
+}
+
+/// PNG bytes of an RGB image. Balanced compression: the best level took
+/// three quarters of `reproduce`'s time for a few per cent smaller files.
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Balanced);
+    let mut writer = enc.write_header().context("PNG header")?;
+    writer.write_image_data(rgb).context("PNG data")?;
+    writer.finish().context("PNG end")?;
+    Ok(out)
+}
+
+fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| Some(acc.map_or((v, v), |(lo, hi): (f64, f64)| (lo.min(v), hi.max(v)))))
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    layout: &Layout,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let title = layout.title_lines(&fig.title);
+    let (head, root) = root.split_vertically(layout.title_height(title.len()));
+    let style = (FONT, layout.font(24)).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
+    for (k, line) in title.iter().enumerate() {
+        let at = ((layout.width / 2) as i32, (layout.px(8) + k as u32 * layout.px(30)) as i32);
+        head.draw(&Text::new(line.clone(), at, style.clone()))?;
+    }
+    let (x0, x1) = fig.x_span();
+    let mut rest = root;
+    for (k, panel) in fig.panels.iter().enumerate() {
+        let last = k + 1 == fig.panels.len();
+        let (area, below) = rest.split_vertically(layout.panel_height(k, last));
+        rest = below;
+        let (strip, area) = area.split_vertically(layout.strip_height(k));
+        draw_legend(&strip, &legend_entries(panel), layout)?;
+        let ys = panel.lines.iter().flat_map(|l| {
+            let a = l.x.partition_point(|x| *x < x0);
+            let b = l.x.partition_point(|x| *x <= x1);
+            l.y[a.min(l.y.len())..b.min(l.y.len())].iter().copied()
+        });
+        let extra = panel.levels.iter().map(|l| l.y).chain(panel.bands.iter().flat_map(|b| [b.lo, b.hi]));
+        let mut builder = ChartBuilder::on(&area);
+        builder
+            .margin(layout.px(8))
+            .margin_right(layout.px(28))
+            .x_label_area_size(layout.px(if last { 48 } else { 26 }))
+            .y_label_area_size(layout.px(92));
+        if panel.log_y {
+            let floor = panel.log_floor.max(f64::MIN_POSITIVE);
+            let (lo, hi) = finite_range(ys.chain(extra).map(|v| v.max(floor))).unwrap_or((floor, 10.0 * floor));
+            // Headroom of a decade and a half for the marks.
+            let hi = if hi > lo { hi * 30.0 } else { lo * 100.0 };
+            let mut chart = builder.build_cartesian_2d(x0..x1, (lo.max(floor)..hi).log_scale())?;
+            decorate(&mut chart, fig, panel, layout, last, lo.max(floor), hi, true)?;
+        } else {
+            let (lo, hi) = finite_range(ys.chain(extra)).unwrap_or((-1.0, 1.0));
+            let span = (hi - lo).max(1e-12 * hi.abs().max(1.0));
+            let (lo, hi) = (lo - 0.06 * span, hi + (0.06 + HEADROOM) * span);
+            let mut chart = builder.build_cartesian_2d(x0..x1, lo..hi)?;
+            decorate(&mut chart, fig, panel, layout, last, lo, hi, false)?;
+        }
+    }
+    Ok(())
+}
+
+type Chart<'a, DB, Y> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>;
+
+/// Mesh, shading, bands, levels, lines and marks, back to front.
+#[allow(clippy::too_many_arguments)]
+fn decorate<'a, DB: DrawingBackend + 'a, Y>(
+    chart: &mut Chart<'a, DB, Y>,
+    fig: &Figure,
+    panel: &Panel,
+    layout: &Layout,
+    last: bool,
+    lo: f64,
+    hi: f64,
+    log: bool,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let (x0, x1) = fig.x_span();
+    // Top of the data region: marks live above it.
+    let top = if log { hi / 20.0 } else { hi - HEADROOM * (hi - lo) / (1.0 + HEADROOM) };
+    for s in &panel.spans {
+        let rect = [(s.start.max(x0), lo), (s.end.min(x1), top)];
+        chart.draw_series(std::iter::once(Rectangle::new(rect, GREY.mix(0.10).filled())))?;
+    }
+    for b in &panel.bands {
+        let rect = [(x0, b.lo.max(lo)), (x1, b.hi.min(hi))];
+        chart.draw_series(std::iter::once(Rectangle::new(rect, b.color.mix(0.16).filled())))?;
+    }
+    let x_step = tick_step(x1 - x0, layout.x_ticks());
+    let y_step = tick_step(hi - lo, 6);
+    let fx = move |v: &f64| tick_label(*v, x_step, false);
+    let fy = move |v: &f64| tick_label(*v, y_step, log);
+    let mut m = chart.configure_mesh();
+    m.y_desc(panel.y_label.as_str())
+        .label_style((FONT, layout.font(16)))
+        .axis_desc_style((FONT, layout.font(18)))
+        .x_labels(layout.x_ticks())
+        .y_labels(6)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215));
+    if last {
+        m.x_desc(fig.x_label.as_str());
+    }
+    m.draw()?;
+    for l in &panel.levels {
+        let style = l.color.stroke_width(layout.px(2));
+        draw_path(chart, vec![(x0, l.y), (x1, l.y)], l.dash, style, layout)?;
+    }
+    for (k, l) in panel.lines.iter().enumerate() {
+        let floor = if log { panel.log_floor.max(f64::MIN_POSITIVE) } else { f64::NEG_INFINITY };
+        let points: Vec<(f64, f64)> =
+            l.x.iter()
+                .zip(&l.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(|(x, y)| (*x, y.max(floor)))
+                .collect();
+        draw_path(chart, points, panel.dash(k), l.color.stroke_width(layout.px(l.width)), layout)?;
+    }
+    for (x, label) in &panel.marks {
+        let y_base = if log { top * 1.5 } else { top + 0.15 * (hi - top) };
+        let y_text = if log { hi / 1.6 } else { hi - 0.1 * (hi - top) };
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(*x, y_base), (*x, hi)],
+            BLACK.stroke_width(layout.px(2)),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!(" {label}"),
+            (*x, y_text),
+            (FONT, layout.font(16)).into_font().color(&BLACK),
+        )))?;
+    }
+    Ok(())
+}
+
+fn draw_path<'a, DB: DrawingBackend + 'a, Y>(
+    chart: &mut Chart<'a, DB, Y>,
+    points: Vec<(f64, f64)>,
+    dash: Dash,
+    style: ShapeStyle,
+    layout: &Layout,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    Y: Ranged<ValueType = f64>,
+{
+    match dash.pattern() {
+        None => chart.draw_series(LineSeries::new(points, style)).map(|_| ()),
+        Some((on, off)) => chart
+            .draw_series(DashedLineSeries::new(points, layout.px(on) as i32, layout.px(off) as i32, style))
+            .map(|_| ()),
+    }
+}
+
+/// A round tick step for `ticks` ticks over `range` (1, 2 or 5 times a power of ten).
+fn tick_step(range: f64, ticks: usize) -> f64 {
+    let raw = range.abs().max(f64::MIN_POSITIVE) / ticks.max(1) as f64;
+    let p = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= raw).unwrap_or(10.0 * p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::{Band, COLORS, Dash, Level, Line, Span};
+
+    #[test]
+    fn decimation_keeps_the_envelope() {
+        let x: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
+        let y: Vec<f64> = x.iter().map(|v| (v * 0.37).sin() * (1.0 + v / 1e5)).collect();
+        let (dx, dy) = min_max_decimate(&x, &y, 1000);
+        assert!(dx.len() <= 4000 && dx.len() >= 2000);
+        let max = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max);
+        let min = |v: &[f64]| v.iter().cloned().fold(f64::MAX, f64::min);
+        assert_eq!(max(&dy), max(&y));
+        assert_eq!(min(&dy), min(&y));
+        assert!(dx.windows(2).all(|w| w[0] < w[1]), "order kept");
+        assert_eq!((dx[0], *dx.last().unwrap()), (0.0, 99_999.0));
+    }
+
+    #[test]
+    fn tick_steps_are_round() {
+        assert_eq!(tick_step(12.0, 12), 1.0);
+        assert_eq!(tick_step(1.2, 6), 0.2);
+        assert!((tick_step(0.003, 6) - 0.0005).abs() < 1e-15);
+    }
+
+    #[test]
+    fn renders_png_and_svg_with_legends_levels_bands_and_spans() {
+        let x: Vec<f64> = (0..1000).map(|i| i as f64 * 0.01).collect();
+        let fig = Figure {
+            title: "test".into(),
+            x_label: "t [s]".into(),
+            panels: vec![
+                Panel {
+                    y_label: "e [mm]".into(),
+                    lines: vec![Line::new("a", x.clone(), x.iter().map(|v| v.sin()).collect(), COLORS[0], 1)],
+                    marks: vec![(6.0, "+50 kg".into())],
+                    levels: vec![Level { y: 1.2, label: "limit".into(), color: COLORS[1], dash: Dash::Dashed }],
+                    bands: vec![Band { lo: -0.5, hi: 0.5, label: "±0.5 mm".into(), color: COLORS[2] }],
+                    spans: vec![Span { start: 2.0, end: 4.0, label: "window".into() }],
+                    ..Default::default()
+                },
+                Panel {
+                    y_label: "|e| [mm]".into(),
+                    lines: vec![Line::new("b", x.clone(), x.iter().map(|v| v.sin().abs()).collect(), COLORS[1], 2)],
+                    dashes: vec![Dash::Dotted],
+                    log_y: true,
+                    log_floor: 1e-4,
+                    ..Default::default()
+                },
+            ],
+        };
+        for size in [Size::Desktop, Size::Phone] {
+            let png = fig.png_at(size).unwrap();
+            assert_eq!(&png[1..4], b"PNG");
+        }
+        let svg = fig.svg().unwrap();
+        for text in ["e [mm]", "+50 kg", "±0.5 mm", "window", "limit"] {
+            assert!(svg.contains(text), "{text} missing");
+        }
+        assert!(!svg.contains(">-0<") && !svg.contains(">-0.0<"), "no negative zero tick");
+    }
+}

@@ -1,0 +1,348 @@
+//! `hydroservo analyze`: the scenario's plant linearised at rest across the
+//! stroke, its hydraulic modes (coupled, and per axis with the other
+//! locked), the margins of its linear loops in discrete time, design checks
+//! for the feedback-linearising laws, and a sine-dwell on the nonlinear
+//! plant that checks the linearisation. The library's [`analysis`] does the
+//! work; this module picks the operating points and collects the results.
+//!
+//! [`analysis`]: hydroservo::analysis
+
+use std::f64::consts::TAU;
+
+use serde::Serialize;
+
+use hydroservo::analysis::linear_model::{LinearModel, OUTPUTS_PER_AXIS, linearise};
+use hydroservo::analysis::loop_response::{LoopLaw, SampledAxis};
+use hydroservo::analysis::operating_point::operating_point;
+use hydroservo::analysis::sine_dwell::{DwellSettings, velocity_response};
+use hydroservo::control::linearised::LinearisedAxis;
+use hydroservo::control::poles::roots;
+use hydroservo::control::{AxisModel, Controller};
+use hydroservo::error::SimError;
+use hydroservo::plant::{Plant, PlantVisitor};
+
+use crate::scenario::Scenario;
+
+/// One oscillatory mode.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ModeInfo {
+    pub natural_frequency_rad_s: f64,
+    pub natural_frequency_hz: f64,
+    pub damping: f64,
+}
+
+/// One axis at one operating point.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AxisInfo {
+    pub axis: String,
+    pub position_m: f64,
+    pub holding_command: f64,
+    pub equivalent_mass_kg: f64,
+    /// Decoupled: the other axes locked.
+    pub natural_frequency_rad_s: f64,
+    pub damping: f64,
+    /// `sqrt(beta (A_A^2 / V_A + A_B^2 / V_B) / M_eq)`.
+    pub formula_rad_s: f64,
+    pub controller: String,
+    /// With the zero-order hold of the sample rate; `None` for laws that are not linear.
+    pub gain_margin: Option<f64>,
+    pub gain_margin_db: Option<f64>,
+    pub phase_margin_deg: Option<f64>,
+    pub gain_crossover_rad_s: Option<f64>,
+    pub phase_crossover_rad_s: Option<f64>,
+    pub bandwidth_rad_s: Option<f64>,
+    /// The same loop in continuous time (no hold): what the linear baseline is designed on.
+    pub gain_margin_continuous: Option<f64>,
+}
+
+/// One operating point.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct OperatingPointInfo {
+    pub positions_m: Vec<f64>,
+    /// Coupled modes, slowest first.
+    pub modes: Vec<ModeInfo>,
+    pub axes: Vec<AxisInfo>,
+}
+
+/// The error poles of a feedback-linearising law next to the plant.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct DesignCheck {
+    pub axis: String,
+    pub controller: String,
+    /// `[re, im]` [rad/s].
+    pub poles: Vec<[f64; 2]>,
+    pub fastest_pole_rad_s: f64,
+    pub slowest_mode_rad_s: f64,
+    pub tenth_of_sample_rate_rad_s: f64,
+    pub warnings: Vec<String>,
+}
+
+/// One frequency of the sine-dwell.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct DwellPoint {
+    pub frequency_rad_s: f64,
+    pub simulated_db: f64,
+    pub linearised_db: f64,
+    pub simulated_deg: f64,
+    pub linearised_deg: f64,
+}
+
+/// The sine-dwell of one axis at mid stroke: `x_p' / u`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CrossCheck {
+    pub axis: String,
+    pub points: Vec<DwellPoint>,
+    pub max_error_db: f64,
+    pub max_error_deg: f64,
+}
+
+/// Bode data of one axis at mid stroke, for the figures.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Bode {
+    pub axis: String,
+    pub frequency_rad_s: Vec<f64>,
+    /// `x_p / u` of the decoupled axis, sampled [dB] and [deg].
+    pub plant_db: Vec<f64>,
+    pub plant_deg: Vec<f64>,
+    /// The open loop `C(z) G(z)`, where the law is linear.
+    pub loop_db: Vec<f64>,
+    pub loop_deg: Vec<f64>,
+    /// Closed-loop response to a unit step `(t, x_p)`.
+    pub step: Vec<(f64, f64)>,
+}
+
+/// `analysis.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Analysis {
+    pub scenario: String,
+    pub sample_rate_hz: f64,
+    /// The first is mid stroke.
+    pub operating_points: Vec<OperatingPointInfo>,
+    pub design_checks: Vec<DesignCheck>,
+    pub cross_check: Vec<CrossCheck>,
+    #[serde(skip)]
+    pub bode: Vec<Bode>,
+}
+
+/// Where to analyse: mid stroke, then `positions` points across the
+/// stroke (5 % to 95 %, all axes together), or the given positions.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Points {
+    /// Mid stroke and this many across the stroke.
+    Across(usize),
+    /// Mid stroke and these positions, one per axis [m].
+    At(Vec<f64>),
+}
+
+/// Runs the analysis of `s`.
+pub fn analyze(s: &Scenario, points: &Points) -> Result<Analysis, SimError> {
+    s.plant.visit(Analyzer { s, points })
+}
+
+struct Analyzer<'a> {
+    s: &'a Scenario,
+    points: &'a Points,
+}
+
+fn mode_info(w: f64, damping: f64) -> ModeInfo {
+    ModeInfo { natural_frequency_rad_s: w, natural_frequency_hz: w / TAU, damping }
+}
+
+fn db(x: f64) -> f64 {
+    20.0 * x.log10()
+}
+
+impl PlantVisitor for Analyzer<'_> {
+    type Output = Result<Analysis, SimError>;
+
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
+        let s = self.s;
+        let strokes = plant.strokes();
+        let mut sets: Vec<[f64; A]> = vec![plant.mid_stroke()];
+        match self.points {
+            Points::Across(n) => {
+                for k in 0..*n {
+                    let f = if *n == 1 { 0.5 } else { 0.05 + 0.9 * k as f64 / (*n - 1) as f64 };
+                    sets.push(strokes.map(|st| f * st));
+                }
+            }
+            Points::At(x) => sets.push(std::array::from_fn(|i| x[i])),
+        }
+        let mut operating_points = Vec::new();
+        let mut mid_model: Option<(LinearModel, [f64; A], _)> = None;
+        for positions in &sets {
+            let op = operating_point(plant, positions)?;
+            let model = linearise(plant, &op);
+            let modes: Vec<ModeInfo> =
+                model.modes().iter().map(|m| mode_info(m.natural_frequency, m.damping)).collect();
+            let loads = plant.axis_loads(0.0, positions);
+            let axes = (0..A)
+                .map(|i| {
+                    let lin = LinearisedAxis::at(&AxisModel::nominal(plant.actuator(i), loads[i]), positions[i]);
+                    let controller = &s.axes[i].axis.controller;
+                    let law = LoopLaw::of(controller);
+                    let sampled = SampledAxis::new(&lin, s.config.sample_rate);
+                    let margins = law.map(|l| sampled.margins(&l, 1e-3 * lin.textbook_frequency()));
+                    AxisInfo {
+                        axis: s.axes[i].name.clone(),
+                        position_m: positions[i],
+                        holding_command: op.commands[i],
+                        equivalent_mass_kg: loads[i].mass,
+                        natural_frequency_rad_s: lin.natural_frequency(),
+                        damping: lin.damping_ratio(),
+                        formula_rad_s: lin.textbook_frequency(),
+                        controller: hydroservo::control::ControlLaw::name(controller).to_string(),
+                        gain_margin: margins.map(|m| m.gain_margin),
+                        gain_margin_db: margins.map(|m| db(m.gain_margin)),
+                        phase_margin_deg: margins.and_then(|m| m.phase_margin_deg),
+                        gain_crossover_rad_s: margins.and_then(|m| m.gain_crossover),
+                        phase_crossover_rad_s: margins.and_then(|m| m.phase_crossover),
+                        bandwidth_rad_s: margins.and_then(|m| m.bandwidth),
+                        gain_margin_continuous: match law {
+                            Some(LoopLaw::Proportional(k_p)) => Some(lin.gain_margin(k_p)),
+                            _ => None,
+                        },
+                    }
+                })
+                .collect();
+            if mid_model.is_none() {
+                mid_model = Some((model, *positions, op));
+            }
+            operating_points.push(OperatingPointInfo { positions_m: positions.to_vec(), modes, axes });
+        }
+        let (model, mid, op) = mid_model.expect("mid stroke is analysed first");
+        let slowest = operating_points[0].modes.first().map_or(f64::INFINITY, |m| m.natural_frequency_rad_s);
+        let design_checks = (0..A).filter_map(|i| design_check(s, i, slowest)).collect();
+
+        // The sine-dwell: eight frequencies from a twentieth to half of the
+        // slowest mode at mid stroke.
+        let settings = DwellSettings::default();
+        let mut cross_check = Vec::new();
+        for i in 0..A {
+            let mut points = Vec::new();
+            for k in 0..8 {
+                let w = slowest / 20.0 * 10f64.powf(k as f64 / 7.0);
+                let sim = velocity_response(plant, &op, i, w, &settings)?;
+                let lin = model.response(OUTPUTS_PER_AXIS * i + 1, i, w);
+                points.push(DwellPoint {
+                    frequency_rad_s: w,
+                    simulated_db: db(sim.norm()),
+                    linearised_db: db(lin.norm()),
+                    simulated_deg: sim.arg().to_degrees(),
+                    linearised_deg: lin.arg().to_degrees(),
+                });
+            }
+            let max_error_db = points.iter().map(|p| (p.simulated_db - p.linearised_db).abs()).fold(0.0, f64::max);
+            let max_error_deg = points
+                .iter()
+                .map(|p| {
+                    let d = (p.simulated_deg - p.linearised_deg).rem_euclid(360.0);
+                    d.min(360.0 - d)
+                })
+                .fold(0.0, f64::max);
+            cross_check.push(CrossCheck { axis: s.axes[i].name.clone(), points, max_error_db, max_error_deg });
+        }
+
+        let loads = plant.axis_loads(0.0, &mid);
+        let bode = (0..A)
+            .map(|i| {
+                let lin = LinearisedAxis::at(&AxisModel::nominal(plant.actuator(i), loads[i]), mid[i]);
+                let sampled = SampledAxis::new(&lin, s.config.sample_rate);
+                let w0 = lin.textbook_frequency();
+                let top = (0.999 * sampled.nyquist()).min(100.0 * w0);
+                let grid: Vec<f64> =
+                    (0..=400).map(|k| 1e-3 * w0 * (top / (1e-3 * w0)).powf(k as f64 / 400.0)).collect();
+                let g: Vec<_> = grid.iter().map(|&w| sampled.response(w)).collect();
+                let law = LoopLaw::of(&s.axes[i].axis.controller);
+                let l: Vec<_> =
+                    law.map_or(Vec::new(), |law| grid.iter().map(|&w| sampled.open_loop(&law, w)).collect());
+                let step = law.map_or(Vec::new(), |law| {
+                    let samples = (0.5 * s.config.sample_rate) as usize;
+                    sampled.step_response(&law, samples)
+                });
+                Bode {
+                    axis: s.axes[i].name.clone(),
+                    frequency_rad_s: grid,
+                    plant_db: g.iter().map(|z| db(z.norm())).collect(),
+                    plant_deg: unwrap_deg(&g),
+                    loop_db: l.iter().map(|z| db(z.norm())).collect(),
+                    loop_deg: unwrap_deg(&l),
+                    step,
+                }
+            })
+            .collect();
+        Ok(Analysis {
+            scenario: s.name.clone(),
+            sample_rate_hz: s.config.sample_rate,
+            operating_points,
+            design_checks,
+            cross_check,
+            bode,
+        })
+    }
+}
+
+/// Phases in degrees, unwrapped along the list.
+fn unwrap_deg(z: &[hydroservo::nalgebra::Complex<f64>]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(z.len());
+    for c in z {
+        let mut p = c.arg().to_degrees();
+        if let Some(&last) = out.last() {
+            p += 360.0 * ((last - p) / 360.0).round();
+        }
+        out.push(p);
+    }
+    out
+}
+
+fn design_check(s: &Scenario, i: usize, slowest: f64) -> Option<DesignCheck> {
+    let controller = &s.axes[i].axis.controller;
+    let (name, gains): (&str, Vec<f64>) = match controller {
+        Controller::Flpc(f) => ("FLPC", f.gains.to_vec()),
+        Controller::Flsc(f) => ("FLSC", f.law.gains.to_vec()),
+        Controller::Aflsc(f) => ("AFLSC", f.law.gains.to_vec()),
+        _ => return None,
+    };
+    let poles: Vec<[f64; 2]> = roots(&gains).iter().map(|z| [z.re, z.im]).collect();
+    let fastest = poles.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+    let tenth = TAU * s.config.sample_rate / 10.0;
+    let mut warnings = Vec::new();
+    if fastest > slowest {
+        warnings.push(format!(
+            "{}: a {name} error pole at {fastest:.0} rad/s is faster than the slowest hydraulic mode, {slowest:.0} rad/s{}",
+            s.axes[i].name,
+            if name == "FLPC" { "" } else { " (the law neglects the pressure dynamics: keep its poles well below)" }
+        ));
+    }
+    if fastest > tenth {
+        warnings.push(format!(
+            "{}: a {name} error pole at {fastest:.0} rad/s is faster than a tenth of the sample rate, {tenth:.0} rad/s",
+            s.axes[i].name
+        ));
+    }
+    Some(DesignCheck {
+        axis: s.axes[i].name.clone(),
+        controller: name.to_string(),
+        poles,
+        fastest_pole_rad_s: fastest,
+        slowest_mode_rad_s: slowest,
+        tenth_of_sample_rate_rad_s: tenth,
+        warnings,
+    })
+}
+
+/// `--at` positions: one per axis, each inside its stroke.
+pub fn check_positions(s: &Scenario, x: &[f64]) -> Result<Vec<f64>, crate::error::InputError> {
+    if x.len() != s.axes.len() {
+        return Err(crate::error::InputError::Message(format!(
+            "--at {}: give one position per cylinder ({} for this plant)",
+            x.iter().map(f64::to_string).collect::<Vec<_>>().join(","),
+            s.axes.len()
+        )));
+    }
+    for (i, &xi) in x.iter().enumerate() {
+        let stroke = s.plant.actuator(i).cylinder.stroke;
+        hydroservo::error::require_in(&format!("--at ({})", s.axes[i].name), xi, 0.0, stroke, "m (the stroke)")?;
+    }
+    Ok(x.to_vec())
+}

@@ -1,0 +1,36 @@
+//! hydroservo's studies: everything between a scenario file and its
+//! results, for the command line and for Python alike.
+//!
+//! - [`scenario`]: scenario files read, defaults filled, ranges checked,
+//!   controllers designed; [`presets`] the built-in ones;
+//! - [`run`]: a scenario run into metrics and the trajectory's columns
+//!   ([`table`]), kept in memory or streamed to `trajectory.csv` ([`csv`]);
+//! - [`analyze`]: the plant linearised across the stroke, margins, design
+//!   checks, the sine-dwell;
+//! - [`paper`]: the paper's scenarios, their runs and the claims;
+//! - [`sweep`]: Monte-Carlo and grid studies, sharded and merged;
+//! - [`staging`]: output files written all or none;
+//! - [`error`], [`progress`], [`workers`]: what stops a study, how it
+//!   reports its progress, its worker threads.
+//!
+//! Nothing here knows about arguments, terminals or signals: the command
+//! line (`hydroservo-cli`) and the Python package (`hydroservo-py`) call
+//! the same functions. Pages and figures are `hydroservo-report`'s.
+//!
+//! Modules import one way: `error`, `progress`, `workers`, `table`, `csv`,
+//! `staging`, `presets` ← `scenario` ← `run` ← `analyze`, `paper`, `sweep`.
+
+pub mod analyze;
+pub mod csv;
+pub mod error;
+pub mod paper;
+pub mod presets;
+pub mod progress;
+pub mod run;
+pub mod scenario;
+pub mod staging;
+pub mod sweep;
+pub mod table;
+pub mod workers;
+
+pub use error::{Error, InputError};

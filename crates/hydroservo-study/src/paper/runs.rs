@@ -1,0 +1,124 @@
+//! The runs the claims are checked on: the paper's scenarios and those of
+//! hydroservo's own claims beyond it, in parallel, each handed as it
+//! finishes to the caller (which writes its files and draws its figures on
+//! the same worker), and every claim evaluated on them.
+//!
+//! A reproduction's `trajectory.csv` keeps every k-th sample (about
+//! [`CSV_RATE_HZ`]): metrics, claims and figures use every sample, in memory.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::anyhow;
+use rayon::prelude::*;
+
+use super::beyond;
+use super::claims::{self, Claim};
+use super::scenarios::SCENARIOS;
+use crate::error::{Error, Res};
+use crate::progress::Progress;
+use crate::run::{RunOutput, run, stage_run};
+use crate::scenario::{Scenario, load_preset};
+use crate::staging::Staged;
+use crate::table::{Column, Table};
+use crate::workers::pool;
+
+/// Rate of the rows a reproduction writes to each `trajectory.csv` [Hz]:
+/// above twice the 80 Hz laboratory limit cycle, and small enough that the
+/// whole output stays well under 20 MB.
+pub const CSV_RATE_HZ: f64 = 200.0;
+
+/// Rows of `trajectory.csv` at most for a run beyond the paper, which has
+/// no figures of its own: the 60 s run would otherwise write 12,000.
+pub const BEYOND_ROWS: usize = 600;
+
+/// The presets the claims are measured on: the paper's, then those beyond it.
+pub fn claim_presets() -> impl Iterator<Item = &'static str> {
+    SCENARIOS.iter().map(|p| p.id).chain(beyond::SCENARIOS)
+}
+
+/// The claim presets, validated, by name.
+pub fn claim_scenarios() -> Res<BTreeMap<String, Scenario>> {
+    claim_presets().map(|id| Ok((id.to_string(), load_preset(id)?))).collect()
+}
+
+/// Runs every scenario on `jobs` worker threads (one per core for `None`).
+/// `after` gets each finished run on the worker that ran it and returns
+/// what is kept of it; the first failure in name order is the one reported.
+pub fn run_all<T: Send>(
+    scenarios: &BTreeMap<String, Scenario>,
+    jobs: Option<usize>,
+    progress: &dyn Progress,
+    after: impl Fn(&Scenario, RunOutput) -> anyhow::Result<T> + Sync,
+) -> Result<BTreeMap<String, T>, Error> {
+    let pool = pool(jobs)?;
+    let results: Vec<(String, anyhow::Result<T>)> = pool.install(|| {
+        scenarios
+            .par_iter()
+            .map(|(id, s)| {
+                let done = run(s).map_err(|e| anyhow!("scenario {}: {e}", s.name)).and_then(|r| after(s, r));
+                progress.advance();
+                progress.message(id);
+                (id.clone(), done)
+            })
+            .collect()
+    });
+    results.into_iter().map(|(id, r)| r.map(|t| (id, t)).map_err(Error::Run)).collect()
+}
+
+/// Every claim, the paper's first, then those beyond it.
+pub fn evaluate_all(runs: &BTreeMap<String, RunOutput>) -> anyhow::Result<Vec<Claim>> {
+    let mut all = claims::evaluate(runs)?;
+    all.extend(beyond::evaluate(runs)?);
+    Ok(all)
+}
+
+/// Every `every`-th row of `table`, from the first.
+pub fn decimate(table: &Table, every: usize) -> Table {
+    let every = every.max(1);
+    Table {
+        columns: table
+            .columns
+            .iter()
+            .map(|c| Column { values: c.values.iter().copied().step_by(every).collect(), ..c.clone() })
+            .collect(),
+    }
+}
+
+/// Rows to skip for [`CSV_RATE_HZ`] at `sample_rate`.
+pub fn csv_stride(sample_rate: f64) -> usize {
+    (sample_rate / CSV_RATE_HZ).round().max(1.0) as usize
+}
+
+/// Stages a reproduction's files of run `result` of `s` in `dir`: its
+/// thinned `trajectory.csv`, `metrics.json` and `scenario.toml`. Returns
+/// the rows written.
+pub fn stage_run_files(staged: &mut Staged, dir: &Path, s: &Scenario, result: &RunOutput) -> anyhow::Result<usize> {
+    let mut stride = csv_stride(s.config.sample_rate);
+    if beyond::SCENARIOS.contains(&s.name.as_str()) {
+        stride = stride.max(result.table.rows().div_ceil(BEYOND_ROWS));
+    }
+    let thin = RunOutput { table: decimate(&result.table, stride), ..result.clone() };
+    stage_run(staged, dir, s, &thin)?;
+    Ok(thin.table.rows())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::Quantity;
+
+    #[test]
+    fn decimation_keeps_every_kth_row_from_the_first() {
+        let mut t = Table::default();
+        t.push(Quantity::Time, None, (0..=10).map(f64::from).collect());
+        t.push(Quantity::Error, Some(0), (0..=10).map(|k| f64::from(k) * 2.0).collect());
+        let d = decimate(&t, 5);
+        assert_eq!(d.time(), &[0.0, 5.0, 10.0]);
+        assert_eq!(d.axis(Quantity::Error, 0).unwrap(), &[0.0, 10.0, 20.0]);
+        assert_eq!(d.columns[1].name, "e1");
+        assert_eq!(csv_stride(5000.0), 25);
+        assert_eq!(csv_stride(1000.0), 5);
+        assert_eq!(csv_stride(100.0), 1);
+    }
+}

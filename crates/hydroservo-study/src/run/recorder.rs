@@ -1,0 +1,111 @@
+//! The sink of a run: running metrics of every sample, rows of every
+//! `record_every`-th sample and the last.
+
+use hydroservo::sim::closed_loop::{Axis, Record, RecordSink};
+use hydroservo::sim::metrics::WindowAccumulator;
+use hydroservo::sim::trajectory::Reference;
+
+use super::error::RunError;
+use super::metrics::{AxisInfo, AxisStats, Metrics, WindowStats, axis_info};
+use super::rows::Rows;
+use crate::scenario::Scenario;
+
+/// The sink of a run: running metrics of every sample, rows of every
+/// `record_every`-th and the last.
+pub(crate) struct Recorder<'a, const A: usize> {
+    /// Per metrics window, one accumulator per axis with a reference.
+    windows: Vec<[Option<WindowAccumulator>; A]>,
+    /// Samples with a saturated command, per axis.
+    saturated: [usize; A],
+    every: usize,
+    last: usize,
+    k: usize,
+    /// Rows handed on so far.
+    written: usize,
+    pub(crate) rows: Rows<'a, A>,
+}
+
+impl<'a, const A: usize> Recorder<'a, A> {
+    pub(crate) fn new(s: &Scenario, axes: &[Axis; A], samples: usize, rows: Rows<'a, A>) -> Self {
+        let windows = s
+            .windows
+            .iter()
+            .map(|(_, w)| {
+                std::array::from_fn(|i| (axes[i].reference != Reference::None).then(|| WindowAccumulator::new(*w)))
+            })
+            .collect();
+        Recorder { windows, saturated: [0; A], every: s.record_every, last: samples - 1, k: 0, written: 0, rows }
+    }
+
+    pub(crate) fn metrics(&self, s: &Scenario, samples: usize, evaluations: usize) -> Metrics {
+        let windows = s
+            .windows
+            .iter()
+            .zip(&self.windows)
+            .map(|((name, w), acc)| WindowStats {
+                name: name.clone(),
+                start_s: w.start,
+                end_s: w.end,
+                axes: s
+                    .axes
+                    .iter()
+                    .zip(acc)
+                    .map(|(a, acc)| {
+                        let st = acc.as_ref().and_then(WindowAccumulator::stats);
+                        AxisStats {
+                            axis: a.name.clone(),
+                            rms_m: st.map(|x| x.rms),
+                            max_abs_m: st.map(|x| x.max_abs),
+                            rms_mm: st.map(|x| x.rms * 1e3),
+                            max_abs_mm: st.map(|x| x.max_abs * 1e3),
+                            samples: st.map_or(0, |x| x.samples),
+                        }
+                    })
+                    .collect(),
+            })
+            .collect();
+        Metrics {
+            scenario: s.name.clone(),
+            samples,
+            rows: self.written,
+            record_every: s.record_every,
+            sample_rate_hz: s.config.sample_rate,
+            duration_s: s.config.duration,
+            rhs_evaluations: evaluations,
+            axes: s
+                .axes
+                .iter()
+                .enumerate()
+                .map(|(i, a)| AxisInfo {
+                    valve_saturated_fraction: self.saturated[i] as f64 / samples as f64,
+                    ..axis_info(&a.name, i, &a.axis.controller)
+                })
+                .collect(),
+            windows,
+        }
+    }
+}
+
+impl<const A: usize> RecordSink<A> for Recorder<'_, A> {
+    type Error = RunError;
+
+    #[inline]
+    fn record(&mut self, r: &Record<A>) -> Result<(), RunError> {
+        for acc in &mut self.windows {
+            for (acc, axis) in acc.iter_mut().zip(&r.axes) {
+                if let (Some(acc), Some(e)) = (acc, axis.error) {
+                    acc.push(r.t, e);
+                }
+            }
+        }
+        for (n, axis) in self.saturated.iter_mut().zip(&r.axes) {
+            *n += usize::from(axis.control.u.abs() >= 1.0);
+        }
+        if self.k.is_multiple_of(self.every) || self.k == self.last {
+            self.rows.push(r, (self.last - self.k).div_ceil(self.every))?;
+            self.written += 1;
+        }
+        self.k += 1;
+        Ok(())
+    }
+}

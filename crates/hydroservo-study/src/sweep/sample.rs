@@ -1,0 +1,210 @@
+//! One sample: draw, build its scenario through the scenario module (so
+//! every range check applies), run it, keep its metrics and, if asked, its
+//! files.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use hydroservo::error::SimError;
+
+use super::draw::draw;
+use super::plan::{Plan, Stat};
+use crate::csv::csv_bytes;
+use crate::run::{self, Metrics, RunError, run_into};
+use crate::scenario::{self, Scenario, to_toml};
+use crate::staging::Staged;
+
+/// How a sample ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// Ran to the end.
+    Ok,
+    /// The run stopped: the time and the variable, in words.
+    Diverged(String),
+    /// A drawn value outside its physical range: the message.
+    Invalid(String),
+}
+
+impl Status {
+    /// The `status` column.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Diverged(_) => "diverged",
+            Status::Invalid(_) => "invalid",
+        }
+    }
+
+    /// The `detail` column.
+    pub fn detail(&self) -> &str {
+        match self {
+            Status::Ok => "",
+            Status::Diverged(d) | Status::Invalid(d) => d,
+        }
+    }
+
+    /// Parses the two columns back.
+    pub fn parse(name: &str, detail: &str) -> Option<Status> {
+        match name {
+            "ok" => Some(Status::Ok),
+            "diverged" => Some(Status::Diverged(detail.to_string())),
+            "invalid" => Some(Status::Invalid(detail.to_string())),
+            _ => None,
+        }
+    }
+
+    pub fn failed(&self) -> bool {
+        *self != Status::Ok
+    }
+}
+
+/// Which samples keep their files under `samples/`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Keep {
+    /// Only the rows of `samples.csv`.
+    None,
+    /// Diverged and invalid samples.
+    Failed,
+    /// Every sample.
+    All,
+}
+
+impl Keep {
+    /// The names, in the order of the variants.
+    pub const NAMES: [&'static str; 3] = ["none", "failed", "all"];
+
+    /// `none`, `failed` or `all`.
+    pub fn parse(name: &str) -> Option<Keep> {
+        match name {
+            "none" => Some(Keep::None),
+            "failed" => Some(Keep::Failed),
+            "all" => Some(Keep::All),
+            _ => None,
+        }
+    }
+}
+
+/// One row of `samples.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub sample: u64,
+    pub status: Status,
+    /// One per varied key.
+    pub values: Vec<f64>,
+    /// One per metric column; NaN where there is none.
+    pub metrics: Vec<f64>,
+}
+
+/// The directory of a kept sample.
+pub fn sample_dir(out: &Path, i: u64) -> PathBuf {
+    out.join("samples").join(format!("{i:06}"))
+}
+
+/// The metric columns from a run's `metrics.json`.
+fn metric_values(plan: &Plan, run: &Metrics) -> Vec<f64> {
+    plan.metrics
+        .iter()
+        .map(|m| {
+            let stats = run.windows.iter().find(|w| w.name == m.window)?.axes.iter().find(|a| a.axis == m.axis)?;
+            match m.stat {
+                Stat::RmsMm => stats.rms_mm,
+                Stat::MaxAbsMm => stats.max_abs_mm,
+            }
+        })
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// The metric columns of a run of `s`, without its trajectory: the same
+/// running metrics as `metrics.json`'s, with no rows kept.
+pub fn run_metrics(plan: &Plan, s: &Scenario) -> Result<Vec<f64>, SimError> {
+    run::run_metrics(s).map(|m| metric_values(plan, &m))
+}
+
+/// Runs sample `i`; errors are only those of writing kept files.
+pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
+    let d = draw(&plan.spec, i);
+    let nan = || vec![f64::NAN; plan.metrics.len()];
+    let text = match plan.sample_text(&d) {
+        Ok(t) => t,
+        Err(e) => return Ok(Row { sample: i, status: Status::Invalid(e), values: d.values, metrics: nan() }),
+    };
+    let origin = format!("sample {i}");
+    let s = match scenario::from_text(&text, &origin, &plan.base_name, &plan.base_dir) {
+        Ok(s) => s,
+        Err(e) => {
+            let status = Status::Invalid(e.to_string());
+            if keep != Keep::None {
+                keep_failed(out, i, &text, &status, None)?;
+            }
+            return Ok(Row { sample: i, status, values: d.values, metrics: nan() });
+        }
+    };
+    let result = if keep == Keep::All {
+        let dir = sample_dir(out, i);
+        fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        match run_into(&dir, &s) {
+            Ok((m, _)) => Ok(metric_values(plan, &m)),
+            Err(RunError::Sim(e)) => Err(e),
+            Err(RunError::Write(e)) => return Err(e),
+        }
+    } else {
+        run_metrics(plan, &s)
+    };
+    let (status, metrics) = match result {
+        Ok(metrics) => (Status::Ok, metrics),
+        Err(e) => {
+            let status = match &e {
+                SimError::InvalidParameter { .. } => Status::Invalid(format!("{origin}: {e}")),
+                _ => Status::Diverged(e.to_string()),
+            };
+            if keep != Keep::None {
+                keep_failed(out, i, &to_toml(&s.resolved), &status, stop_time(&e).map(|t| (&s, t)))?;
+            }
+            (status, nan())
+        }
+    };
+    Ok(Row { sample: i, status, values: d.values, metrics })
+}
+
+fn stop_time(e: &SimError) -> Option<f64> {
+    match e {
+        SimError::NonFinite { t_s, .. } | SimError::Integrator { t_s, .. } => Some(*t_s),
+        SimError::InvalidParameter { .. } => None,
+    }
+}
+
+/// A failed sample's files: its scenario (which `hydroservo run` accepts
+/// and which fails the same way), `status.txt`, and for a run that
+/// stopped, the trajectory up to the last sample before the stop (the
+/// same run cut short: the noise and the states are the same up to there).
+fn keep_failed(
+    out: &Path,
+    i: u64,
+    scenario_text: &str,
+    status: &Status,
+    stopped: Option<(&Scenario, f64)>,
+) -> Result<()> {
+    let dir = sample_dir(out, i);
+    fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut staged = Staged::default();
+    staged.write(&dir.join("scenario.toml"), scenario_text.as_bytes())?;
+    staged.write(&dir.join("status.txt"), format!("{}: {}\n", status.name(), status.detail()).as_bytes())?;
+    if let Some((s, t_stop)) = stopped {
+        let dt = 1.0 / s.config.sample_rate;
+        let duration = ((t_stop / dt).round() - 1.0) * dt;
+        if duration >= dt {
+            let mut cut = s.clone();
+            cut.config.duration = duration;
+            for (_, w) in &mut cut.windows {
+                w.start = w.start.min(duration);
+                w.end = w.end.min(duration);
+            }
+            if let Ok(r) = run::run(&cut) {
+                staged.write(&dir.join("trajectory.csv"), &csv_bytes(&r.table)?)?;
+            }
+        }
+    }
+    staged.commit()
+}
