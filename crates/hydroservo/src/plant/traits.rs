@@ -1,0 +1,85 @@
+//! What the simulator needs of a plant ([`Plant`]), what one axis of it
+//! carries ([`AxisLoad`]) and where its states sit ([`AxisStates`]), and
+//! the static dispatch over plants of any state size ([`PlantVisitor`]).
+
+use super::actuator::Actuator;
+use crate::error::SimError;
+use crate::math::StateVec;
+use crate::signals::CylinderSignals;
+
+/// What one axis carries at an operating point: the mass it moves and the
+/// static force it holds, both seen at its piston.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisLoad {
+    /// Equivalent moving mass M_eq [kg].
+    pub mass: f64,
+    /// Static load F_L [N], positive opposing extension.
+    pub force: f64,
+}
+
+/// Where one axis's quantities sit in a plant's state vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisStates {
+    /// Piston position x_p.
+    pub position: usize,
+    /// The axis's rate state (the piston velocity, or the joint rate of a robot).
+    pub rate: usize,
+    /// Chamber A pressure.
+    pub pressure_a: usize,
+    /// Chamber B pressure.
+    pub pressure_b: usize,
+    /// Spool position (its rate follows); it only moves with spool dynamics.
+    pub spool: usize,
+}
+
+/// A plant with `N` states and `A` valve-controlled cylinders (axes).
+///
+/// `x' = f(t, x, u_c)` with `u_c` the valve commands, held constant by the
+/// simulator between control samples.
+pub trait Plant<const N: usize, const A: usize> {
+    /// State derivative `x' = f(t, x, u_c)`. Allocation-free.
+    fn derivatives(&self, t: f64, x: &StateVec<N>, u_cmd: &[f64; A]) -> StateVec<N>;
+
+    /// True signals of every cylinder at `(t, x)` under command `u_cmd`.
+    fn signals(&self, t: f64, x: &StateVec<N>, u_cmd: &[f64; A]) -> [CylinderSignals; A];
+
+    /// Names of the state variables with their units (for error messages).
+    fn state_names(&self) -> &'static [&'static str; N];
+
+    /// Typical magnitude of each state variable, for absolute tolerances.
+    fn state_scales(&self) -> [f64; N];
+
+    /// The state at rest at piston `positions` [m], pressures in static
+    /// balance (`A_p p_L` carries the load, `p_A + p_B = p_S + p_T`) and the
+    /// spool centred.
+    fn rest_state(&self, t: f64, positions: &[f64; A]) -> Result<StateVec<N>, SimError>;
+
+    /// Where axis `axis`'s quantities sit in the state vector.
+    fn axis_states(&self, axis: usize) -> AxisStates;
+
+    /// The valve-controlled cylinder of axis `axis` (0-based, `< A`).
+    fn actuator(&self, axis: usize) -> &Actuator;
+
+    /// Mass and static load each piston sees at rest at `positions` [m] at
+    /// time `t` (the payload in effect then).
+    fn axis_loads(&self, t: f64, positions: &[f64; A]) -> [AxisLoad; A];
+
+    /// Stroke of each cylinder [m].
+    fn strokes(&self) -> [f64; A] {
+        std::array::from_fn(|i| self.actuator(i).cylinder.stroke)
+    }
+
+    /// Mid-stroke positions [m], the operating point of nominal designs.
+    fn mid_stroke(&self) -> [f64; A] {
+        self.strokes().map(|s| 0.5 * s)
+    }
+}
+
+/// Something to do with a plant of any kind, generic over its state size:
+/// the static dispatch over [`AnyPlant`].
+pub trait PlantVisitor {
+    /// What the visit returns.
+    type Output;
+    /// Called with the concrete plant.
+    fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output;
+}
