@@ -1,31 +1,24 @@
-//! The key/unit toolkit of the scenario file: each key takes its value
-//! from the file or its default, is checked in the file's unit and returned
-//! in SI; kinds are chosen from a list.
+//! The scenario file's keys, declared once each: name, unit at the edge,
+//! allowed range, default and a one-line description. From these
+//! declarations come the parsing (unknown keys and wrong types with their
+//! line and column), the range checks and their messages, the resolved
+//! `scenario.toml`, the report's parameter tables and
+//! `docs/scenario-reference.md`.
+//!
+//! A table with a `kind` (the plant, the sensors, the integrator, each
+//! axis's reference and control) is a [`Kinds`] registry: each kind has
+//! its own keys, and a kind may choose a second kind of its own (an
+//! open-loop `signal`, a laboratory `estimator`). Every dispatch on a
+//! `kind` string goes through a registry; an unknown kind is refused with
+//! the list of known ones, never mapped to a default.
 
-use hydroservo::error::{SimError, require_finite, require_in, require_non_negative, require_positive};
 use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
-use hydroservo::plant::cylinder::CylinderParams;
-use hydroservo::plant::valve::{Supply, ValveParams};
-
-use super::document::Document;
-use super::raw::{CylinderSlots, ValveFlowSlots};
-use crate::error::{InputError, Res};
-
-/// A value outside its range, as an input error.
-pub fn bad(key: &str, value: impl std::fmt::Display, allowed: impl std::fmt::Display) -> InputError {
-    SimError::invalid(key, value, allowed.to_string()).into()
-}
-
-/// The value in `slot`, or `default` written into it.
-pub fn take<T: Clone>(slot: &mut Option<T>, default: T) -> T {
-    slot.get_or_insert(default).clone()
-}
 
 /// A unit at the edge of the scenario file: its name and its size in SI.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Unit(pub &'static str, pub f64);
 
-/// An SI unit, by name.
+/// An SI unit, by name (`""` for none).
 pub const fn si(name: &'static str) -> Unit {
     Unit(name, 1.0)
 }
@@ -36,6 +29,8 @@ pub const IN_BAR: Unit = Unit("bar", BAR);
 pub const IN_LPM: Unit = Unit("L/min", LITRE_PER_MINUTE);
 /// Length in micrometres.
 pub const IN_UM: Unit = Unit("um", UM);
+/// Frequency in hertz, for a value used in rad/s.
+pub const IN_HZ_AS_RAD: Unit = Unit("Hz", std::f64::consts::TAU);
 
 /// `si` [SI] in `unit`, as the shortest decimal that converts back to `si`
 /// exactly: the resolved scenario reads `position_noise_um = 5.0`, not
@@ -51,157 +46,238 @@ pub fn in_unit(si: f64, unit: Unit) -> f64 {
         .unwrap_or(plain)
 }
 
-/// The keys of one table, `prefix.name`: each takes its value from the file
-/// or its default (given in SI, written in the file's unit by [`in_unit`]),
-/// checks it in the file's unit, returns SI.
-pub struct Keys<'a>(pub &'a str);
+/// What a key holds.
+#[derive(Debug, Clone, Copy)]
+pub enum Type {
+    /// A number (an integer is read as one).
+    Number,
+    /// A whole number.
+    Integer,
+    /// `true` or `false`.
+    Bool,
+    /// A string.
+    Text,
+    /// A list of strings (poles).
+    Texts,
+    /// A list of numbers.
+    Numbers,
+    /// A table of its own keys.
+    Table(&'static TableSpec),
+    /// A table whose keys depend on its `kind`.
+    Kind(&'static dyn Registry),
+    /// An array of tables (`[[plant.payload_steps]]`), each with these keys.
+    Tables(&'static TableSpec),
+}
 
-impl Keys<'_> {
-    /// `prefix.name`.
-    pub fn key(&self, name: &str) -> String {
-        format!("{}.{name}", self.0)
+/// The values a key allows, checked in the file's unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Range {
+    /// Anything of the key's type.
+    Any,
+    /// Finite.
+    Finite,
+    /// Finite and > 0.
+    Positive,
+    /// Finite and >= 0.
+    NonNegative,
+    /// In `[lo, hi]`.
+    Closed(f64, f64),
+    /// A whole number in `[lo, hi]`.
+    Integers(i64, i64),
+    /// A range that depends on other keys, in words (`"in [0, S] m, the
+    /// stroke"`), checked where the key is resolved.
+    Depends(&'static str),
+}
+
+/// The value a key takes when the file does not give it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DefaultValue {
+    /// This value, in SI.
+    Si(f64),
+    /// This flag.
+    Flag(bool),
+    /// This string.
+    Text(&'static str),
+    /// A value that depends on other keys or on the plant, in words
+    /// (`"the reference robot's HSS i"`); the resolution computes it.
+    Computed(&'static str),
+    /// No default: the key must be given.
+    Required,
+    /// Left out unless given; the words say what its absence means.
+    Absent(&'static str),
+}
+
+/// One key of a table.
+#[derive(Debug, Clone, Copy)]
+pub struct Key {
+    /// Its name in the file.
+    pub name: &'static str,
+    /// What it holds.
+    pub kind: Type,
+    /// Its unit in the file and that unit's size in SI.
+    pub unit: Unit,
+    /// The values it allows.
+    pub range: Range,
+    /// Its value when absent.
+    pub default: DefaultValue,
+    /// What it is, in one line.
+    pub doc: &'static str,
+}
+
+impl Key {
+    /// A number in `unit`.
+    pub const fn number(name: &'static str, unit: Unit, range: Range, default: DefaultValue, doc: &'static str) -> Key {
+        Key { name, kind: Type::Number, unit, range, default, doc }
     }
 
-    /// A value > 0.
-    pub fn positive(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
-        Ok(require_positive(&self.key(name), take(slot, in_unit(default, unit)), unit.0)? * unit.1)
+    /// A whole number.
+    pub const fn integer(name: &'static str, range: Range, default: DefaultValue, doc: &'static str) -> Key {
+        Key { name, kind: Type::Integer, unit: si(""), range, default, doc }
     }
 
-    /// A value >= 0.
-    pub fn non_negative(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
-        Ok(require_non_negative(&self.key(name), take(slot, in_unit(default, unit)), unit.0)? * unit.1)
+    /// A flag.
+    pub const fn flag(name: &'static str, default: bool, doc: &'static str) -> Key {
+        Key { name, kind: Type::Bool, unit: si(""), range: Range::Any, default: DefaultValue::Flag(default), doc }
     }
 
-    /// A finite value.
-    pub fn finite(&self, name: &str, slot: &mut Option<f64>, default: f64, unit: Unit) -> Res<f64> {
-        Ok(require_finite(&self.key(name), take(slot, in_unit(default, unit)), unit.0)? * unit.1)
+    /// A string.
+    pub const fn text(name: &'static str, default: DefaultValue, doc: &'static str) -> Key {
+        Key { name, kind: Type::Text, unit: si(""), range: Range::Any, default, doc }
     }
 
-    /// A value in `[lo, hi]` (in the file's unit).
-    pub fn within(&self, name: &str, slot: &mut Option<f64>, default: f64, lo: f64, hi: f64, unit: Unit) -> Res<f64> {
-        Ok(require_in(&self.key(name), take(slot, in_unit(default, unit)), lo, hi, unit.0)? * unit.1)
+    /// A list of strings.
+    pub const fn texts(name: &'static str, default: DefaultValue, doc: &'static str) -> Key {
+        Key { name, kind: Type::Texts, unit: si(""), range: Range::Any, default, doc }
     }
 
-    /// Supply and tank pressures (`supply_pressure_bar`, `tank_pressure_bar`).
-    pub fn supply(&self, supply: &mut Option<f64>, tank: &mut Option<f64>, d: &Supply) -> Res<Supply> {
-        let ps = self.positive("supply_pressure_bar", supply, d.supply_pressure, IN_BAR)?;
-        let pt = self.non_negative("tank_pressure_bar", tank, d.tank_pressure, IN_BAR)?;
-        if ps <= pt {
-            return Err(bad(
-                &self.key("supply_pressure_bar"),
-                ps / BAR,
-                format!("> {} = {} bar", self.key("tank_pressure_bar"), pt / BAR),
-            ));
-        }
-        Ok(Supply { supply_pressure: ps, tank_pressure: pt })
+    /// A list of numbers in `unit`.
+    pub const fn numbers(name: &'static str, unit: Unit, default: DefaultValue, doc: &'static str) -> Key {
+        Key { name, kind: Type::Numbers, unit, range: Range::Any, default, doc }
     }
 
-    /// The cylinder keys shared by `[hssN.cylinder]` and `[hssN.control.model]`.
-    /// The areas take one of three forms: `piston_area` (double rod),
-    /// `area_a` and `area_b`, or `bore_diameter` and `rod_diameter`; with
-    /// none, the form of the default `d` is written out.
-    pub fn cylinder(&self, s: CylinderSlots, d: &CylinderParams) -> Res<CylinderParams> {
-        let forms = [
-            (s.piston_area.is_some(), "piston_area"),
-            (s.area_a.is_some() || s.area_b.is_some(), "area_a and area_b"),
-            (s.bore_diameter.is_some() || s.rod_diameter.is_some(), "bore_diameter and rod_diameter"),
-        ];
-        let given: Vec<&str> = forms.iter().filter(|f| f.0).map(|f| f.1).collect();
-        if given.len() > 1 {
-            return Err(InputError::Message(format!(
-                "{}: {} given together; the piston areas take one form: piston_area (double rod), \
-                 area_a and area_b, or bore_diameter and rod_diameter",
-                self.0,
-                given.iter().map(|g| self.key(g)).collect::<Vec<_>>().join(" and ")
-            )));
-        }
-        let m2 = si("m^2");
-        let (area_a, area_b) = if s.bore_diameter.is_some() || s.rod_diameter.is_some() {
-            let (Some(_), Some(_)) = (*s.bore_diameter, *s.rod_diameter) else {
-                return Err(InputError::Message(format!(
-                    "{}: give both bore_diameter and rod_diameter (m), or piston_area, or area_a and area_b",
-                    self.0
-                )));
-            };
-            let bore = self.positive("bore_diameter", s.bore_diameter, 0.0, si("m"))?;
-            let rod = self.non_negative("rod_diameter", s.rod_diameter, 0.0, si("m"))?;
-            if rod >= bore {
-                return Err(bad(&self.key("rod_diameter"), rod, format!("< {} = {bore} m", self.key("bore_diameter"))));
-            }
-            let quarter_pi = 0.25 * std::f64::consts::PI;
-            (quarter_pi * bore * bore, quarter_pi * (bore * bore - rod * rod))
-        } else if s.area_a.is_some() || s.area_b.is_some() || d.area_a != d.area_b {
-            let a = self.positive("area_a", s.area_a, d.area_a, m2)?;
-            let b = self.positive("area_b", s.area_b, d.area_b, m2)?;
-            if b > a {
-                return Err(bad(
-                    &self.key("area_b"),
-                    b,
-                    format!("<= {} = {a} m^2 (chamber A is the cap side, B the rod side)", self.key("area_a")),
-                ));
-            }
-            (a, b)
-        } else {
-            let a = self.positive("piston_area", s.piston_area, d.area_a, m2)?;
-            (a, a)
-        };
-        let mut c = CylinderParams::double_rod(
-            area_a,
-            self.positive("stroke", s.stroke, d.stroke, si("m"))?,
-            self.positive("dead_volume_a", s.dead_volume_a, d.dead_volume_a, si("m^3"))?,
-            self.positive("dead_volume_b", s.dead_volume_b, d.dead_volume_b, si("m^3"))?,
-            self.positive("bulk_modulus", s.bulk_modulus, d.bulk_modulus, si("Pa"))?,
-            self.non_negative("leakage", s.leakage, d.leakage, si("m^3/(s Pa)"))?,
-        );
-        c.area_b = area_b;
-        Ok(c)
+    /// A table of its own keys.
+    pub const fn table(name: &'static str, spec: &'static TableSpec, doc: &'static str) -> Key {
+        Key { name, kind: Type::Table(spec), unit: si(""), range: Range::Any, default: DefaultValue::Absent(""), doc }
     }
 
-    /// The valve keys shared by `[hssN.valve]` and `[hssN.control.model]`:
-    /// rated flow and drop, transition pressure, lap. No spool dynamics.
-    pub fn valve_flow(&self, s: ValveFlowSlots, d: &ValveParams, supply: &Supply) -> Res<ValveParams> {
-        let transition =
-            self.positive("transition_pressure_bar", s.transition_pressure_bar, d.transition_pressure, IN_BAR)?;
-        let span = supply.supply_pressure - supply.tank_pressure;
-        if transition >= span {
-            return Err(bad(
-                &self.key("transition_pressure_bar"),
-                transition / BAR,
-                format!("< p_S - p_T = {} bar (the laminar region is a small part of the pressure range)", span / BAR),
-            ));
-        }
-        let lap = take(s.lap, d.lap);
-        if !(lap.is_finite() && lap > -0.5 && lap < 0.5) {
-            return Err(bad(
-                &self.key("lap"),
-                lap,
-                "in (-0.5, 0.5) (a fraction of spool travel; > 0 overlap, < 0 underlap)",
-            ));
-        }
-        Ok(ValveParams {
-            rated_flow: self.positive("rated_flow_lpm", s.rated_flow_lpm, d.rated_flow, IN_LPM)?,
-            rated_drop: self.positive("rated_drop_bar", s.rated_drop_bar, d.rated_drop, IN_BAR)?,
-            transition_pressure: transition,
-            lap,
-            spool: None,
-        })
+    /// A table with a `kind`.
+    pub const fn kinds(name: &'static str, kinds: &'static dyn Registry, doc: &'static str) -> Key {
+        Key { name, kind: Type::Kind(kinds), unit: si(""), range: Range::Any, default: DefaultValue::Absent(""), doc }
+    }
+
+    /// An array of tables.
+    pub const fn tables(name: &'static str, spec: &'static TableSpec, doc: &'static str) -> Key {
+        Key { name, kind: Type::Tables(spec), unit: si(""), range: Range::Any, default: DefaultValue::Absent(""), doc }
+    }
+
+    /// Whether the key holds a table or tables (written after the values).
+    pub fn is_table(&self) -> bool {
+        matches!(self.kind, Type::Table(_) | Type::Kind(_) | Type::Tables(_))
     }
 }
 
-/// The kind of the table at `path` (its `kind`, or `key`), one of `options`,
-/// `default` when absent.
-pub fn kind_of(doc: &Document, path: &str, key: &str, default: &str, options: &[&str]) -> Res<String> {
-    let kind = doc.string(path, key)?.unwrap_or_else(|| default.to_string());
-    choice(&format!("{path}.{key}"), &kind, options).map(str::to_string)
+/// The keys of a table: its own, then those of shared groups (the
+/// cylinder's geometry in `[hssN.cylinder]` and `[hssN.control.model]`).
+#[derive(Debug, Clone, Copy)]
+pub struct TableSpec {
+    /// The table's path in the documentation (`hssN.cylinder`).
+    pub path: &'static str,
+    /// What it describes.
+    pub doc: &'static str,
+    /// Its keys, in the order the resolved scenario writes them.
+    pub groups: &'static [&'static [Key]],
 }
 
-/// `v` if it is one of `options`.
-pub fn choice<'a>(key: &str, v: &str, options: &[&'a str]) -> Res<&'a str> {
-    options.iter().find(|o| **o == v).copied().ok_or_else(|| {
-        bad(
-            key,
-            format!("{v:?}"),
-            format!("one of {}", options.iter().map(|o| format!("{o:?}")).collect::<Vec<_>>().join(", ")),
-        )
-    })
+impl TableSpec {
+    /// Every key, in order.
+    pub fn keys(&self) -> impl Iterator<Item = &'static Key> {
+        self.groups.iter().flat_map(|g| g.iter())
+    }
+
+    /// The key called `name`.
+    pub fn key(&self, name: &str) -> Option<&'static Key> {
+        self.keys().find(|k| k.name == name)
+    }
+}
+
+/// One kind of a table with a `kind`: its name, its keys (besides the
+/// `kind` itself), the second kind it may choose, and `resolve`, what
+/// turns its table into the library's object.
+#[derive(Debug, Clone, Copy)]
+pub struct KindSpec<R: 'static> {
+    /// The kind's name in the file.
+    pub name: &'static str,
+    /// Its keys.
+    pub spec: TableSpec,
+    /// A second kind chosen inside this one (`signal`, `estimator`).
+    pub sub: Option<&'static dyn Registry>,
+    /// Resolves a table of this kind.
+    pub resolve: R,
+}
+
+/// A registry of kinds: the key that chooses (`kind`, `method`, `signal`,
+/// declared as a string key with its default), and every kind in the order
+/// messages list them.
+#[derive(Debug, Clone, Copy)]
+pub struct Kinds<R: 'static> {
+    /// The key that chooses the kind.
+    pub choose: Key,
+    /// What the table is, in messages (`plant kind`, `signal`).
+    pub what: &'static str,
+    /// Every kind.
+    pub kinds: &'static [KindSpec<R>],
+}
+
+impl<R> Kinds<R> {
+    /// The kind called `name`.
+    pub fn get(&self, name: &str) -> Option<&'static KindSpec<R>> {
+        self.kinds.iter().find(|k| k.name == name)
+    }
+}
+
+/// What parsing and the documentation need of a registry, whatever its
+/// kinds resolve to.
+pub trait Registry: Sync + std::fmt::Debug {
+    /// The key that chooses the kind.
+    fn choose(&'static self) -> &'static Key;
+    /// What the table is, in messages.
+    fn what(&self) -> &'static str;
+    /// The kinds' names, in order.
+    fn names(&self) -> Vec<&'static str>;
+    /// The keys and the second registry of kind `name`.
+    fn kind(&'static self, name: &str) -> Option<(&'static TableSpec, Option<&'static dyn Registry>)>;
+
+    /// The names, quoted, for messages: `"robot", "actuator"`.
+    fn quoted(&self) -> String {
+        self.names().iter().map(|n| format!("{n:?}")).collect::<Vec<_>>().join(", ")
+    }
+}
+
+impl<R: Sync + std::fmt::Debug + 'static> Registry for Kinds<R> {
+    fn choose(&'static self) -> &'static Key {
+        &self.choose
+    }
+    fn what(&self) -> &'static str {
+        self.what
+    }
+    fn names(&self) -> Vec<&'static str> {
+        self.kinds.iter().map(|k| k.name).collect()
+    }
+    fn kind(&'static self, name: &str) -> Option<(&'static TableSpec, Option<&'static dyn Registry>)> {
+        self.get(name).map(|k| (&k.spec, k.sub))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_unit_converts_to_the_shortest_decimal_that_comes_back_exactly() {
+        assert_eq!(in_unit(5.0 * UM, IN_UM), 5.0);
+        assert_eq!(in_unit(120e5, IN_BAR), 120.0);
+        assert_eq!(in_unit(40.0 * LITRE_PER_MINUTE, IN_LPM), 40.0);
+        assert_eq!(in_unit(0.3, si("m")), 0.3);
+        assert!(in_unit(f64::INFINITY, IN_BAR).is_infinite());
+    }
 }

@@ -4,7 +4,6 @@ use std::fs;
 use std::path::Path;
 
 use super::document::Document;
-use super::raw::RawScenario;
 use super::resolve::resolve;
 use super::validated::Scenario;
 use crate::error::{InputError, Res};
@@ -14,10 +13,8 @@ use crate::presets;
 /// `default_name` is its name when the text gives none, `base_dir` anchors
 /// relative paths (CSV signals).
 pub fn from_text(text: &str, origin: &str, default_name: &str, base_dir: &Path) -> Res<Scenario> {
-    let raw: RawScenario =
-        toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")).shortened())?;
     let doc = Document::parse(text, origin).map_err(InputError::shortened)?;
-    resolve(raw, &doc, default_name, base_dir).map_err(|e| match e {
+    resolve(&doc, default_name, base_dir).map_err(|e| match e {
         InputError::Syntax(_) => e.shortened(),
         other => other.within(origin).shortened(),
     })
@@ -50,6 +47,12 @@ pub fn load(file: Option<&Path>, preset: Option<&str>) -> Res<Scenario> {
 
 /// The `description` of scenario text, without validating the rest.
 pub fn description(text: &str, origin: &str) -> Res<String> {
-    let raw: RawScenario = toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")))?;
-    Ok(raw.description.unwrap_or_default())
+    let raw: toml::Table = toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")))?;
+    Ok(raw.get("description").and_then(toml::Value::as_str).unwrap_or_default().to_string())
+}
+
+/// Writes the resolved scenario as TOML.
+pub fn to_toml(resolved: &toml::Table) -> String {
+    let body = toml::to_string(resolved).expect("a scenario of plain numbers, strings and tables serialises");
+    format!("# Resolved hydroservo scenario: every default written out.\n{body}")
 }

@@ -6,8 +6,6 @@ use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::metrics::Window;
 
-use super::raw::RawScenario;
-
 /// One controlled cylinder of a scenario.
 #[derive(Debug, Clone)]
 pub struct AxisSpec {
@@ -40,7 +38,7 @@ pub struct Scenario {
     /// Windows for the error metrics, `whole run` first.
     pub windows: Vec<(String, Window)>,
     /// The scenario with every default written out.
-    pub resolved: RawScenario,
+    pub resolved: toml::Table,
     /// Legal but suspicious choices, printed on stderr by `run`.
     pub warnings: Vec<String>,
 }

@@ -16,7 +16,6 @@ use super::draw::{get_key, set_key, toml_value};
 use super::spec::{self, Base, Distribution, SweepSpec};
 use crate::error::{InputError, Res};
 use crate::presets;
-use crate::scenario::raw::to_table;
 use crate::scenario::{self, Scenario};
 
 /// The statistic of a metric column.
@@ -136,7 +135,7 @@ pub fn prepare(text: &str, origin: &str, default_name: &str, dir: &Path) -> Res<
     let base = scenario::from_text(&base_text, &base_origin, &base_name, &base_dir)?;
     let base_table: toml::Table =
         toml::from_str(&base_text).map_err(|e| InputError::Syntax(format!("{base_origin}: {e}")))?;
-    let resolved = to_table(&base.resolved);
+    let resolved = base.resolved.clone();
     for v in &mut spec.vary {
         v.integer = matches!(get_key(&resolved, &v.key), Some(toml::Value::Integer(_)));
         check_key(&v.key, &v.distribution, v.integer, &base_table, &resolved, &base_name, &base_dir)
@@ -171,7 +170,7 @@ fn check_key(
     set_key(&mut table, key, toml_value(distribution.representative(), integer))?;
     let text = toml::to_string(&table).map_err(|e| e.to_string())?;
     let resolved = match scenario::from_text(&text, &format!("the base with {key} set"), base_name, base_dir) {
-        Ok(s) => to_table(&s.resolved),
+        Ok(s) => s.resolved,
         Err(e @ InputError::Syntax(_)) => return Err(format!("not accepted by the base scenario: {e}")),
         // A value out of range says nothing about the key: look in the base.
         Err(_) => base_resolved.clone(),
