@@ -109,6 +109,9 @@ pub enum Command {
     },
     /// List the built-in scenarios.
     List,
+    /// Print every scenario key (unit, allowed values, default) as Markdown:
+    /// docs/scenario-reference.md.
+    ScenarioReference,
     /// Print a built-in scenario's TOML (a starting point for your own).
     Show {
         /// Preset name (see `list`).

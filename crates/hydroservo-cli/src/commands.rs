@@ -30,6 +30,10 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             }
             Ok(())
         }
+        Command::ScenarioReference => {
+            print!("{}", scenario::reference_page::markdown());
+            Ok(())
+        }
         Command::Show { name } => {
             let text = presets::get(&name).ok_or_else(|| {
                 InputError::Message(format!("no preset named {name:?} (presets: {})", presets::names()))

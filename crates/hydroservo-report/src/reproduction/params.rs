@@ -8,7 +8,7 @@ use std::fmt::Write;
 
 use hydroservo::control::AxisModel;
 use hydroservo::control::linearised::LinearisedAxis;
-use hydroservo::math::{BAR, LITRE_PER_MINUTE};
+use hydroservo::math::BAR;
 use hydroservo::plant::{Plant, PlantVisitor};
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::integrator::Integrator;
@@ -16,6 +16,8 @@ use hydroservo::sim::integrator::Integrator;
 use hydroservo_study::paper::SCENARIOS;
 use hydroservo_study::run::RunOutput;
 use hydroservo_study::scenario::Scenario;
+use hydroservo_study::scenario::hydraulics::{CYLINDER, MOUNT, SUPPLY, VALVE};
+use hydroservo_study::scenario::keys::{Key, TableSpec};
 
 use crate::format::{esc, quantity, sig, symbol};
 use crate::html::{Links, table_head};
@@ -28,58 +30,57 @@ fn row(h: &mut String, name: &str, values: &[String]) {
     h.push_str("</tr>\n");
 }
 
-/// The reference robot's parameters (from a simulation scenario's plant).
+/// A resolved value of a declared key in the file's unit, typeset with it.
+fn value(v: &toml::Value, key: &Key) -> String {
+    match v {
+        toml::Value::Float(x) => quantity("", *x, key.unit.0),
+        toml::Value::Integer(n) => quantity("", *n as f64, key.unit.0),
+        other => esc(other.to_string().trim_matches('"')),
+    }
+}
+
+/// The rows of table `spec`, one per declared key the resolved scenario
+/// holds for either axis: the key's label and unit from its declaration,
+/// each axis's value from `tables`.
+fn declared_rows(h: &mut String, spec: &TableSpec, tables: &[Option<&toml::Table>]) {
+    for key in spec.keys().filter(|k| !k.is_table()) {
+        let values: Vec<Option<&toml::Value>> = tables.iter().map(|t| t.and_then(|t| t.get(key.name))).collect();
+        if values.iter().all(Option::is_none) {
+            continue;
+        }
+        let cells: Vec<String> = values.iter().map(|v| v.map_or("&ndash;".into(), |v| value(v, key))).collect();
+        row(h, &format!("{} <code>{}</code>", esc(key.label()), key.name), &cells);
+    }
+}
+
+/// The table at `path` (dotted) of the resolved scenario.
+fn resolved<'a>(s: &'a Scenario, path: &str) -> Option<&'a toml::Table> {
+    let mut parts = path.split('.');
+    let mut t = s.resolved.get(parts.next()?)?.as_table()?;
+    for p in parts {
+        t = t.get(p)?.as_table()?;
+    }
+    Some(t)
+}
+
+/// The reference robot's parameters (from a simulation scenario's plant):
+/// every key of the cylinder, valve, mount and supply tables, as the
+/// scenario reference declares them, then what follows from them.
 pub fn robot(h: &mut String, s: &Scenario) {
     let Some(r) = s.plant.robot() else { return };
     h.push_str("<h3 id=\"robot-parameters\">Reference robot</h3>\n<div class=\"scroll\"><table>");
     table_head(h, &["", "HSS 1", "HSS 2"]);
     h.push_str("<tbody>\n");
+    for (part, spec) in [("cylinder", &CYLINDER), ("valve", &VALVE), ("mount", &MOUNT)] {
+        let tables: Vec<_> = ["hss1", "hss2"].iter().map(|a| resolved(s, &format!("{a}.{part}"))).collect();
+        declared_rows(h, spec, &tables);
+    }
+    let plant = resolved(s, "plant");
+    let supply = TableSpec { path: "plant", defaults: None, doc: "", groups: &[SUPPLY] };
+    declared_rows(h, &supply, &[plant, plant]);
     let j = &r.joints;
     let per = |f: &dyn Fn(usize) -> String| [f(0), f(1)];
     let q = |v: f64, u: &str| quantity("", v, u);
-    row(h, "piston area A<sub>p</sub>", &per(&|i| q(j[i].actuator.cylinder.area_a, "m^2")));
-    row(h, "stroke S", &per(&|i| q(j[i].actuator.cylinder.stroke, "m")));
-    row(h, "dead volumes V<sub>A0</sub> = V<sub>B0</sub>", &per(&|i| q(j[i].actuator.cylinder.dead_volume_a, "m^3")));
-    row(
-        h,
-        "mount a, b, φ, L<sub>min</sub>",
-        &per(&|i| {
-            let m = &j[i].mount.params;
-            format!("{} m, {} m, {}°, {} m", sig(m.a, 4), sig(m.b, 4), sig(m.phi.to_degrees(), 4), sig(m.l_min, 4))
-        }),
-    );
-    row(h, "viscous friction B<sub>t</sub>", &per(&|i| q(j[i].actuator.friction.viscous, "N s/m")));
-    row(
-        h,
-        "rated flow Q<sub>N</sub> at Δp<sub>N</sub> per land",
-        &per(&|i| {
-            let v = &j[i].actuator.valve.params;
-            format!("{} L/min at {} bar", sig(v.rated_flow / LITRE_PER_MINUTE, 4), sig(v.rated_drop / BAR, 4))
-        }),
-    );
-    row(h, "leakage C<sub>L</sub>", &per(&|i| q(j[i].actuator.cylinder.leakage, "m^3/(s Pa)")));
-    row(h, "bulk modulus β", &per(&|i| q(j[i].actuator.cylinder.bulk_modulus, "Pa")));
-    row(
-        h,
-        "supply / tank pressure p<sub>S</sub> / p<sub>T</sub>",
-        &per(&|i| {
-            let p = &j[i].actuator.supply;
-            format!("{} / {} bar", sig(p.supply_pressure / BAR, 4), sig(p.tank_pressure / BAR, 4))
-        }),
-    );
-    row(
-        h,
-        "laminar transition Δp<sub>tr</sub>",
-        &per(&|i| q(j[i].actuator.valve.params.transition_pressure / BAR, "bar")),
-    );
-    row(
-        h,
-        "end stop stiffness, damping",
-        &per(&|i| {
-            let e = &j[i].actuator.end_stop;
-            format!("{}, {}", q(e.stiffness, "N/m"), q(e.damping, "N s/m"))
-        }),
-    );
     let m = r.equivalent_masses(
         r.payload.initial_mass,
         [0.5 * j[0].actuator.cylinder.stroke, 0.5 * j[1].actuator.cylinder.stroke],

@@ -17,7 +17,7 @@ use super::table::{Table, bad};
 use crate::error::{InputError, Res};
 
 /// The reference robot's value, for a key that has one per axis.
-const REFERENCE_AXIS: super::keys::DefaultValue = Computed("the reference robot's HSS i (docs/model.md section 2)");
+const REFERENCE_AXIS: super::keys::DefaultValue = Computed("the reference robot's");
 
 /// The cylinder's geometry and fluid: the piston areas in one of three
 /// forms, the stroke, the dead volumes, the bulk modulus and the leakage.
@@ -127,23 +127,29 @@ pub const SUPPLY: &[Key] = &[
         Si(120.0 * BAR),
         "supply pressure p_S, absolute, above tank_pressure_bar",
     ),
-    Key::number("tank_pressure_bar", IN_BAR, NonNegative, Si(BAR), "tank (return) pressure p_T, absolute"),
+    Key::number("tank_pressure_bar", IN_BAR, NonNegative, Si(BAR), "tank pressure p_T (the return), absolute"),
 ];
 
 /// `[hssN.cylinder]`.
 pub const CYLINDER: TableSpec = TableSpec {
     path: "hssN.cylinder",
+    defaults: None,
     doc: "the cylinder: geometry, fluid, friction and end stops",
     groups: &[CYLINDER_GEOMETRY, FRICTION_AND_STOPS],
 };
 
 /// `[hssN.valve]`.
-pub const VALVE: TableSpec =
-    TableSpec { path: "hssN.valve", doc: "the servo valve: flow law, lap and spool", groups: &[VALVE_FLOW, SPOOL] };
+pub const VALVE: TableSpec = TableSpec {
+    path: "hssN.valve",
+    defaults: None,
+    doc: "the servo valve: flow law, lap and spool",
+    groups: &[VALVE_FLOW, SPOOL],
+};
 
 /// `[hssN.mount]` (robot only).
 pub const MOUNT: TableSpec = TableSpec {
     path: "hssN.mount",
+    defaults: None,
     doc: "the cylinder's mount on the arm's joint (robot only)",
     groups: &[&[
         Key::number("a", si("m"), Positive, REFERENCE_AXIS, "distance a from the joint to the cylinder's pin"),

@@ -170,6 +170,13 @@ impl Key {
         Key { name, kind: Type::Tables(spec), unit: si(""), range: Range::Any, default: DefaultValue::Absent(""), doc }
     }
 
+    /// The first clause of its description, for a table's row label:
+    /// `stroke S` of `stroke S, x_p from 0 (retracted) to S`.
+    pub fn label(&self) -> &'static str {
+        let end = [", ", " (", ": ", "; "].iter().filter_map(|p| self.doc.find(p)).min().unwrap_or(self.doc.len());
+        &self.doc[..end]
+    }
+
     /// Whether the key holds a table or tables (written after the values).
     pub fn is_table(&self) -> bool {
         matches!(self.kind, Type::Table(_) | Type::Kind(_) | Type::Tables(_))
@@ -182,6 +189,9 @@ impl Key {
 pub struct TableSpec {
     /// The table's path in the documentation (`hssN.cylinder`).
     pub path: &'static str,
+    /// Where every key of the table takes its default from, when that
+    /// holds for all of them (the controller's model: the plant).
+    pub defaults: Option<&'static str>,
     /// What it describes.
     pub doc: &'static str,
     /// Its keys, in the order the resolved scenario writes them.

@@ -22,6 +22,7 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
             name: "rk4",
             spec: TableSpec {
                 path: "integrator",
+                defaults: None,
                 doc: "classical Runge-Kutta, a fixed number of steps per sample",
                 groups: &[&[Key::integer("substeps", Integers(1, 100_000), Si(10.0), "RK4 steps per control sample")]],
             },
@@ -32,6 +33,7 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
             name: "dopri5",
             spec: TableSpec {
                 path: "integrator",
+                defaults: None,
                 doc: "adaptive Dormand-Prince 5(4), stepped to land on each sample",
                 groups: &[&[Key::number(
                     "rtol",

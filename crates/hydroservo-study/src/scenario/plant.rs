@@ -26,11 +26,12 @@ pub struct PlantKind {
 }
 
 /// The reference robot's value.
-const REFERENCE_ARM: super::keys::DefaultValue = Computed("the reference robot's (docs/model.md section 2)");
+const REFERENCE_ARM: super::keys::DefaultValue = Computed("the reference robot's");
 
 /// `[plant.arm]`.
 pub const ARM: TableSpec = TableSpec {
     path: "plant.arm",
+    defaults: None,
     doc: "the two-link arm (docs/model.md section 1.4)",
     groups: &[&[
         Key::number("l1", si("m"), Positive, REFERENCE_ARM, "length l_1 of link 1"),
@@ -67,6 +68,7 @@ pub const ARM: TableSpec = TableSpec {
 /// `[[plant.payload_steps]]`.
 pub const PAYLOAD_STEP: TableSpec = TableSpec {
     path: "plant.payload_steps",
+    defaults: None,
     doc: "a step of the payload: mass added from a time on (any number)",
     groups: &[&[
         Key::number("time", si("s"), Depends("in [0, duration]"), Required, "time of the step"),
@@ -83,6 +85,7 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
             name: "robot",
             spec: TableSpec {
                 path: "plant",
+                defaults: None,
                 doc: "the reference robot: a two-link arm driven by two cylinders, hss1 and hss2",
                 groups: &[
                     SUPPLY,
@@ -99,6 +102,7 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
             name: "actuator",
             spec: TableSpec {
                 path: "plant",
+                defaults: None,
                 doc: "one cylinder, hss1, on a mass against a load and a spring",
                 groups: &[
                     SUPPLY,

@@ -36,6 +36,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
             name: "sweep",
             spec: TableSpec {
                 path: "hssN.reference",
+                defaults: None,
                 doc: "x_d = centre - amplitude cos(2 pi t / period): end to end and back (docs/model.md section 3)",
                 groups: &[&[
                     Key::number("centre", si("m"), Depends("in [0, S]"), Computed("S / 2"), "centre x_mid"),
@@ -62,6 +63,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
             name: "step",
             spec: TableSpec {
                 path: "hssN.reference",
+                defaults: None,
                 doc: "a step from initial to final at time",
                 groups: &[STEP_KEYS],
             },
@@ -78,6 +80,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
             name: "smooth-step",
             spec: TableSpec {
                 path: "hssN.reference",
+                defaults: None,
                 doc: "the quintic x_0 + (x_1 - x_0)(10 s^3 - 15 s^4 + 6 s^5), s = (t - t_0) / T_r, at rest at both ends",
                 groups: &[
                     STEP_KEYS,
@@ -96,7 +99,12 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
         },
         KindSpec {
             name: "none",
-            spec: TableSpec { path: "hssN.reference", doc: "no reference: the axis runs open loop", groups: &[] },
+            spec: TableSpec {
+                path: "hssN.reference",
+                defaults: None,
+                doc: "no reference: the axis runs open loop",
+                groups: &[],
+            },
             sub: None,
             resolve: |_, _, _| Ok(Reference::None),
         },

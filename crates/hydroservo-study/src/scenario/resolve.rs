@@ -35,6 +35,7 @@ pub const AXIS_NAMES: [&str; 2] = ["hss1", "hss2"];
 /// `[hssN]`: one cylinder, its valve, mount, reference and controller.
 pub const AXIS: TableSpec = TableSpec {
     path: "hssN",
+    defaults: None,
     doc: "one axis: a valve-controlled cylinder, its reference and its controller",
     groups: &[&[
         Key::number(
@@ -55,6 +56,7 @@ pub const AXIS: TableSpec = TableSpec {
 /// `[[metrics.windows]]`.
 pub const WINDOW: TableSpec = TableSpec {
     path: "metrics.windows",
+    defaults: None,
     doc: "a window for the error metrics of metrics.json (any number; the whole run is always one)",
     groups: &[&[
         Key::text("name", Computed("\"[start, end] s\""), "its name in metrics.json"),
@@ -66,6 +68,7 @@ pub const WINDOW: TableSpec = TableSpec {
 /// `[metrics]`.
 pub const METRICS: TableSpec = TableSpec {
     path: "metrics",
+    defaults: None,
     doc: "the error metrics",
     groups: &[&[Key::tables("windows", &WINDOW, "windows besides the whole run")]],
 };
@@ -73,6 +76,7 @@ pub const METRICS: TableSpec = TableSpec {
 /// The scenario file's top level.
 pub const SCENARIO: TableSpec = TableSpec {
     path: "",
+    defaults: None,
     doc: "the scenario: timing, numerics, plant, sensors, axes and metrics",
     groups: &[&[
         Key::text("name", Computed("the file's name"), "the scenario's name in outputs"),

@@ -36,6 +36,7 @@ pub static ESTIMATOR_KINDS: Kinds<EstimatorKind> = Kinds {
             name: "butterworth",
             spec: TableSpec {
                 path: "measurement",
+                defaults: None,
                 doc: "the paper's chain: second-order Butterworth filters, velocity from the differentiated position",
                 groups: &[&[
                     Key::number(
@@ -61,6 +62,7 @@ pub static ESTIMATOR_KINDS: Kinds<EstimatorKind> = Kinds {
             name: "kalman",
             spec: TableSpec {
                 path: "measurement",
+                defaults: None,
                 doc: "a steady-state Kalman filter of a constant-acceleration model, which also estimates the acceleration",
                 groups: &[&[Key::number(
                     "process_noise",
@@ -83,7 +85,12 @@ pub static MEASUREMENT_KINDS: Kinds<SensorsKind> = Kinds {
     kinds: &[
         KindSpec {
             name: "ideal",
-            spec: TableSpec { path: "measurement", doc: "exact signals, the acceleration included", groups: &[] },
+            spec: TableSpec {
+                path: "measurement",
+                defaults: None,
+                doc: "exact signals, the acceleration included",
+                groups: &[],
+            },
             sub: None,
             resolve: |_, _, _| Ok(SensorModel::Ideal),
         },
@@ -91,6 +98,7 @@ pub static MEASUREMENT_KINDS: Kinds<SensorsKind> = Kinds {
             name: "laboratory",
             spec: TableSpec {
                 path: "measurement",
+                defaults: None,
                 doc: "the emulated laboratory: noise, quantisation and an estimator; no acceleration",
                 groups: &[&[
                     Key::number("position_noise_um", IN_UM, NonNegative, PAPER_LAB, "position noise, 1 sigma"),

@@ -21,7 +21,7 @@ macro_rules! kind {
     ($name:expr, $doc:expr, $keys:expr, $resolve:expr $(,)?) => {
         KindSpec {
             name: $name,
-            spec: TableSpec { path: "hssN.control", doc: $doc, groups: &[$keys] },
+            spec: TableSpec { path: "hssN.control", defaults: None, doc: $doc, groups: &[$keys] },
             sub: None,
             resolve: $resolve,
         }
@@ -35,7 +35,12 @@ pub static CONTROL_KINDS: Kinds<ControlKind> = Kinds {
     kinds: &[
         KindSpec {
             name: "open-loop",
-            spec: TableSpec { path: "hssN.control", doc: "a valve command u(t) of time alone", groups: &[] },
+            spec: TableSpec {
+                path: "hssN.control",
+                defaults: None,
+                doc: "a valve command u(t) of time alone",
+                groups: &[],
+            },
             sub: Some(&SIGNAL_KINDS),
             resolve: open_loop::open_loop,
         },

@@ -14,6 +14,7 @@ use crate::error::Res;
 /// `[hssN.control.model]`.
 pub const MODEL: TableSpec = TableSpec {
     path: "hssN.control.model",
+    defaults: Some("the nominal plant's"),
     doc: "the controller's model of its axis; every key defaults to the nominal plant's value",
     groups: &[
         &[
