@@ -81,7 +81,9 @@ fn feedback_linearising_poles_are_checked_against_the_modes() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stdout(&o).contains("warning: hss1: a FLSC error pole at 316 rad/s is faster than the slowest hydraulic mode"),
+        stdout(&o).contains(
+            "warning: hss1.control.poles: a pole at |p| = 316.228 rad/s is faster than the slowest hydraulic mode"
+        ),
         "{}",
         stdout(&o)
     );

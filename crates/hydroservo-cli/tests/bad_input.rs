@@ -162,7 +162,7 @@ fn impossible_designs_are_refused_naming_their_inputs() {
     // The gain-margin design on an undamped model: no gain leaves a margin.
     assert_bad(
         "[plant]\nkind = \"actuator\"\n[hss1.cylinder]\nviscous_friction = 0.0\nleakage = 0.0\ncoulomb_friction = 0.0\n",
-        &["hss1.control.gain_margin = 2", "undamped", "set hss1.control.k_p instead", "viscous_friction"],
+        &["hss1.control.gain_margin = 2", "undamped", "set k_p instead", "viscous_friction"],
     );
     // A pole no sampled law can place.
     assert_bad(

@@ -15,13 +15,14 @@ use hydroservo::analysis::linear_model::{LinearModel, OUTPUTS_PER_AXIS, linearis
 use hydroservo::analysis::loop_response::{LoopLaw, SampledAxis};
 use hydroservo::analysis::operating_point::operating_point;
 use hydroservo::analysis::sine_dwell::{DwellSettings, velocity_response};
+use hydroservo::control::design::design_checks;
 use hydroservo::control::linearised::LinearisedAxis;
-use hydroservo::control::poles::roots;
-use hydroservo::control::{AxisModel, Controller};
+use hydroservo::control::{AxisModel, ControlLaw};
 use hydroservo::error::SimError;
 use hydroservo::plant::{Plant, PlantVisitor};
 
 use crate::scenario::Scenario;
+use crate::scenario::control::checks::design_warnings;
 
 /// One oscillatory mode.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -72,7 +73,10 @@ pub struct DesignCheck {
     /// `[re, im]` [rad/s].
     pub poles: Vec<[f64; 2]>,
     pub fastest_pole_rad_s: f64,
+    /// The axis's slowest hydraulic mode over its stroke, the other axes locked.
     pub slowest_mode_rad_s: f64,
+    /// Where it is slowest [m].
+    pub slowest_mode_position_m: f64,
     pub tenth_of_sample_rate_rad_s: f64,
     pub warnings: Vec<String>,
 }
@@ -191,7 +195,7 @@ impl PlantVisitor for Analyzer<'_> {
                         natural_frequency_rad_s: lin.natural_frequency(),
                         damping: lin.damping_ratio(),
                         formula_rad_s: lin.textbook_frequency(),
-                        controller: hydroservo::control::ControlLaw::name(controller).to_string(),
+                        controller: controller.name().to_string(),
                         gain_margin: margins.map(|m| m.gain_margin),
                         gain_margin_db: margins.map(|m| db(m.gain_margin)),
                         phase_margin_deg: margins.and_then(|m| m.phase_margin_deg),
@@ -212,7 +216,8 @@ impl PlantVisitor for Analyzer<'_> {
         }
         let (model, mid, op) = mid_model.expect("mid stroke is analysed first");
         let slowest = operating_points[0].modes.first().map_or(f64::INFINITY, |m| m.natural_frequency_rad_s);
-        let design_checks = (0..A).filter_map(|i| design_check(s, i, slowest)).collect();
+        let nominal = AxisModel::nominal_models(plant);
+        let design_checks = (0..A).filter_map(|i| design_check(s, i, &nominal[i])).collect();
 
         // The sine-dwell: eight frequencies from a twentieth to half of the
         // slowest mode at mid stroke.
@@ -295,39 +300,21 @@ fn unwrap_deg(z: &[hydroservo::nalgebra::Complex<f64>]) -> Vec<f64> {
     out
 }
 
-fn design_check(s: &Scenario, i: usize, slowest: f64) -> Option<DesignCheck> {
+/// The design rules of axis `i`'s law on its nominal model (the library's
+/// one definition of the slowest mode: the axis alone, over its stroke).
+fn design_check(s: &Scenario, i: usize, model: &AxisModel) -> Option<DesignCheck> {
     let controller = &s.axes[i].axis.controller;
-    let (name, gains): (&str, Vec<f64>) = match controller {
-        Controller::Flpc(f) => ("FLPC", f.gains.to_vec()),
-        Controller::Flsc(f) => ("FLSC", f.law.gains.to_vec()),
-        Controller::Aflsc(f) => ("AFLSC", f.law.gains.to_vec()),
-        _ => return None,
-    };
-    let poles: Vec<[f64; 2]> = roots(&gains).iter().map(|z| [z.re, z.im]).collect();
-    let fastest = poles.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
-    let tenth = TAU * s.config.sample_rate / 10.0;
-    let mut warnings = Vec::new();
-    if fastest > slowest {
-        warnings.push(format!(
-            "{}: a {name} error pole at {fastest:.0} rad/s is faster than the slowest hydraulic mode, {slowest:.0} rad/s{}",
-            s.axes[i].name,
-            if name == "FLPC" { "" } else { " (the law neglects the pressure dynamics: keep its poles well below)" }
-        ));
-    }
-    if fastest > tenth {
-        warnings.push(format!(
-            "{}: a {name} error pole at {fastest:.0} rad/s is faster than a tenth of the sample rate, {tenth:.0} rad/s",
-            s.axes[i].name
-        ));
-    }
+    let checks = design_checks(controller, model, s.config.sample_rate)?;
+    let key = format!("{}.control", s.axes[i].name);
     Some(DesignCheck {
         axis: s.axes[i].name.clone(),
-        controller: name.to_string(),
-        poles,
-        fastest_pole_rad_s: fastest,
-        slowest_mode_rad_s: slowest,
-        tenth_of_sample_rate_rad_s: tenth,
-        warnings,
+        controller: controller.name().to_string(),
+        poles: checks.poles.iter().map(|&(re, im)| [re, im]).collect(),
+        fastest_pole_rad_s: checks.fastest_pole,
+        slowest_mode_rad_s: checks.slowest_mode.natural_frequency,
+        slowest_mode_position_m: checks.slowest_mode.position,
+        tenth_of_sample_rate_rad_s: checks.sample_rate_limit,
+        warnings: design_warnings(&key, controller, model, s.config.sample_rate),
     })
 }
 

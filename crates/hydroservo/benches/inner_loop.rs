@@ -50,7 +50,7 @@ fn controllers(c: &mut Criterion) {
     let model = AxisModel::nominal_models(&reference::robot())[0];
     let law = FlscLaw { model, gains: [40.0, 800.0], lambda: 1e-8 };
     let laws = [
-        Controller::Linear(Linear::design("hss1", &model, ProportionalGain::GainMargin(2.0), true).expect("GM 2")),
+        Controller::Linear(Linear::design(&model, ProportionalGain::GainMargin(2.0), true).expect("GM 2")),
         Controller::Flpc(Flpc::new(model, [350.0, 41600.0, 1.74e6])),
         Controller::Flsc(Flsc::new(law)),
         Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),

@@ -53,6 +53,32 @@ impl SimError {
     }
 }
 
+impl SimError {
+    /// The same error with its key inside `prefix` (a table or a field
+    /// path): a library error names the field of the struct it checked,
+    /// `lambda`, and the caller says where that struct sits,
+    /// `hss1.control.lambda`. Other errors are returned as they are.
+    pub fn within(self, prefix: &str) -> Self {
+        match self {
+            SimError::InvalidParameter { key, value, allowed } if !prefix.is_empty() => {
+                SimError::InvalidParameter { key: format!("{prefix}.{key}"), value, allowed }
+            }
+            other => other,
+        }
+    }
+
+    /// The same error with its key replaced by `key` (a load that is the sum
+    /// of several fields, named by its sources).
+    pub fn renamed(self, key: impl Into<String>) -> Self {
+        match self {
+            SimError::InvalidParameter { value, allowed, .. } => {
+                SimError::InvalidParameter { key: key.into(), value, allowed }
+            }
+            other => other,
+        }
+    }
+}
+
 /// `v` in short form: its shortest round-trip digits, in exponent form
 /// outside [1e-4, 1e15) (`1e-300`, `2.5e20`), positional inside (`0.002`).
 pub fn short(v: f64) -> String {

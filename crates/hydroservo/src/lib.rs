@@ -16,10 +16,10 @@
 //! // linear baseline (gain margin 2 at mid stroke, velocity feed-forward).
 //! let robot = reference::robot();
 //! let axes = AxisModel::nominal_models(&robot).map(|model| Axis {
-//!     controller: Controller::from(Linear::design("hss", &model, ProportionalGain::GainMargin(2.0), true).unwrap()),
-//!     reference: Reference::sweep(model.cylinder.stroke, reference::SWEEP_PERIOD),
+//!     controller: Controller::from(Linear::design(&model, ProportionalGain::GainMargin(2.0), true).unwrap()),
+//!     reference: Some(Signal::sweep(model.cylinder.stroke, reference::SWEEP_PERIOD)),
 //! });
-//! let start = axes.each_ref().map(|a| a.reference.sample(0.0).unwrap().position);
+//! let start = axes.each_ref().map(|a| a.reference.as_ref().unwrap().sample(0.0).position);
 //! let x0 = robot.rest_state(0.0, &start).unwrap();
 //! let config = SimConfig { sample_rate: 1000.0, duration: 3.0, integrator: Integrator::Rk4 { substeps: 5 }, seed: 0 };
 //! let out = simulate(&robot, x0, &axes, &SensorModel::Ideal, &config).unwrap();
@@ -38,12 +38,12 @@ pub mod reference;
 pub mod sensing;
 pub mod signals;
 pub mod sim;
+pub mod time_signal;
 
 /// The types a closed-loop run needs.
 pub mod prelude {
     pub use crate::control::linear::{Linear, LinearGains, ProportionalGain};
     pub use crate::control::linearised::LinearisedAxis;
-    pub use crate::control::signal::Signal;
     pub use crate::control::{AxisModel, ControlInput, ControlLaw, ControlOutput, Controller, Needs};
     pub use crate::error::SimError;
     pub use crate::plant::Plant;
@@ -55,5 +55,5 @@ pub mod prelude {
     pub use crate::sim::closed_loop::{Axis, SimConfig, simulate};
     pub use crate::sim::integrator::Integrator;
     pub use crate::sim::metrics::{Window, error_stats};
-    pub use crate::sim::trajectory::Reference;
+    pub use crate::time_signal::Signal;
 }

@@ -191,12 +191,12 @@ fn the_pid_loop_law_is_the_z_transform_of_the_pid_it_runs() {
 fn the_linear_baselines_loop_law_is_its_gain() {
     use hydroservo::control::linear::{Linear, ProportionalGain};
     use hydroservo::control::open_loop::OpenLoop;
-    use hydroservo::control::signal::Signal;
     use hydroservo::control::{AxisModel, Controller};
+    use hydroservo::time_signal::Signal;
     use nalgebra::Complex;
 
     let model = AxisModel::nominal(&reference::actuator(0), actuator().axis_loads(0.0, &[0.125])[0]);
-    let linear = Linear::design("hss1", &model, ProportionalGain::Fixed(3.5), true).unwrap();
+    let linear = Linear::design(&model, ProportionalGain::Fixed(3.5), true).unwrap();
     let law = LoopLaw::of(&Controller::Linear(linear)).expect("the baseline is linear");
     assert_eq!(law, LoopLaw::Proportional(3.5));
     assert_eq!(law.name(), "linear P");

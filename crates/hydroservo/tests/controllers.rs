@@ -21,7 +21,7 @@ use hydroservo::sensing::SensorModel;
 use hydroservo::signals::{Measurement, RefSample};
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 const MASS: f64 = 680.0;
 const LOAD: f64 = 1500.0;
@@ -39,8 +39,8 @@ fn exact_model(p: &ActuatorOnMass) -> AxisModel {
 }
 
 /// A constant reference at mid stroke (a cosine of zero amplitude).
-fn hold(centre: f64) -> Reference {
-    Reference::Cosine { centre, amplitude: 0.0, period: 1.0 }
+fn hold(centre: f64) -> Option<Signal> {
+    Some(Signal::Cosine { centre, amplitude: 0.0, period: 1.0 })
 }
 
 proptest! {

@@ -10,7 +10,7 @@ use hydroservo::sensing::SensorModel;
 use hydroservo::signals::SignalSet;
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 /// `u = -U sign(e)` outside the band |e| <= `band`, 0 inside; its state
 /// counts the switchings, its channel publishes the error it acted on.
@@ -54,7 +54,8 @@ fn a_law_defined_outside_the_library_runs_in_the_simulator() {
     let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
     let target = 0.15;
     let law = BangBang { level: 0.2, band: 0.5e-3 };
-    let axes = [Axis { controller: law, reference: Reference::Cosine { centre: target, amplitude: 0.0, period: 1.0 } }];
+    let axes =
+        [Axis { controller: law, reference: Some(Signal::Cosine { centre: target, amplitude: 0.0, period: 1.0 }) }];
     let x0 = plant.rest_state(0.0, &[0.10]).unwrap();
     let config = SimConfig { sample_rate: 1000.0, duration: 2.0, integrator: Integrator::Rk4 { substeps: 5 }, seed: 0 };
     let out = simulate(&plant, x0, &axes, &SensorModel::Ideal, &config).unwrap();
@@ -98,7 +99,7 @@ fn a_law_that_needs_the_acceleration_is_refused_with_laboratory_sensors() {
     }
     let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
     let x0 = plant.rest_state(0.0, &[0.1]).unwrap();
-    let axes = [Axis { controller: NeedsAcceleration, reference: Reference::None }];
+    let axes = [Axis { controller: NeedsAcceleration, reference: None }];
     let lab = SensorModel::Laboratory(hydroservo::sensing::LabSensors::paper());
     let config = SimConfig { sample_rate: 1000.0, duration: 0.1, integrator: Integrator::Rk4 { substeps: 1 }, seed: 0 };
     let err = simulate(&plant, x0, &axes, &lab, &config).unwrap_err();

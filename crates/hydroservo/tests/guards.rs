@@ -220,7 +220,7 @@ fn laws_report_their_design_and_needs() {
         tail,
         [("gamma_1", 1.0), ("gamma_2", 2.0), ("gamma_3", 3.0), ("alpha_1", 4.0), ("alpha_2", 5.0), ("alpha_3", 6.0)]
     );
-    let bounded = aflsc.bounded("c", [0.1, 0.2, 0.3], Some(([0.0, 0.0, -1.0], [1.0, 2.0, 1.0]))).unwrap();
+    let bounded = aflsc.bounded([0.1, 0.2, 0.3], Some(([0.0, 0.0, -1.0], [1.0, 2.0, 1.0]))).unwrap();
     let p = table(bounded.parameters());
     assert_eq!(p.len(), 6 + 6 + 3 + 6);
     assert_eq!((p[12].0.as_str(), p[12].1, p[14].1), ("sigma_1", 0.1, 0.3));
@@ -333,7 +333,7 @@ fn aflsc_refuses_bounds_that_do_not_hold_the_start() {
     let a0 = a.a_hat0;
     let lo = a0.map(|v| v - 1.0);
     let hi = a0.map(|v| v + 1.0);
-    assert!(a.bounded("c", [0.0; 3], Some((lo, hi))).is_ok());
+    assert!(a.bounded([0.0; 3], Some((lo, hi))).is_ok());
     let with = |j: usize, v: f64, upper: bool| {
         let (mut l, mut h) = (lo, hi);
         if upper {
@@ -341,17 +341,17 @@ fn aflsc_refuses_bounds_that_do_not_hold_the_start() {
         } else {
             l[j] = v
         }
-        a.bounded("c", [0.0; 3], Some((l, h))).is_err()
+        a.bounded([0.0; 3], Some((l, h))).is_err()
     };
     for j in 0..3 {
         assert!(with(j, f64::NEG_INFINITY, false) && with(j, f64::NAN, false), "a^{} lower bound", j + 1);
         assert!(with(j, f64::INFINITY, true) && with(j, f64::NAN, true), "a^{} upper bound", j + 1);
         assert!(with(j, a0[j] + 0.5, false) && with(j, a0[j] - 0.5, true), "a^{} outside", j + 1);
     }
-    assert!(a.bounded("c", [0.0, -0.1, 0.0], None).is_err());
-    assert!(Aflsc::design("c", law, [1.0, -1.0, 0.0], [0.0; 3]).is_err());
-    assert!(Aflsc::design("c", law, [0.0; 3], [0.0, 0.0, f64::NAN]).is_err());
-    assert_eq!(Aflsc::design("c", law, [1.0, 2.0, 3.0], [0.0; 3]).unwrap().gamma, [1.0, 2.0, 3.0]);
+    assert!(a.bounded([0.0, -0.1, 0.0], None).is_err());
+    assert!(Aflsc::design(law, [1.0, -1.0, 0.0], [0.0; 3]).is_err());
+    assert!(Aflsc::design(law, [0.0; 3], [0.0, 0.0, f64::NAN]).is_err());
+    assert_eq!(Aflsc::design(law, [1.0, 2.0, 3.0], [0.0; 3]).unwrap().gamma, [1.0, 2.0, 3.0]);
 }
 
 /// The projection onto the bounds: inside them it changes nothing (the
@@ -364,7 +364,7 @@ fn aflsc_projection_by_hand() {
     let gamma = [0.0, 1000.0, 1000.0];
     let a0 = Aflsc::new(law, gamma, [0.0; 3]).a_hat0;
     let (lo, hi) = (a0.map(|v| v - 0.01), a0.map(|v| v + 0.01));
-    let a = Aflsc::new(law, gamma, [0.0; 3]).bounded("c", [0.0; 3], Some((lo, hi))).unwrap();
+    let a = Aflsc::new(law, gamma, [0.0; 3]).bounded([0.0; 3], Some((lo, hi))).unwrap();
     // e = 1 mm, x' = 0.1 m/s: w = [-200 * 0.1 - 11600 * 1e-3, 0.1, 1].
     let (e, dt) = (1e-3, 1e-3);
     let w = [-200.0 * 0.1 - 11600.0 * e, 0.1, 1.0];

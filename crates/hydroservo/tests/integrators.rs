@@ -3,21 +3,20 @@
 
 use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
-use hydroservo::control::signal::Signal;
 use hydroservo::math::StateVec;
 use hydroservo::plant::Plant;
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 fn open_loop_axes() -> [Axis; 2] {
     let sine = |phase| Axis {
         controller: Controller::OpenLoop(OpenLoop {
             signal: Signal::Sine { amplitude: 0.2, frequency: 0.5, phase, offset: 0.0 },
         }),
-        reference: Reference::None,
+        reference: None,
     };
     [sine(0.0), sine(std::f64::consts::FRAC_PI_2)]
 }
@@ -146,7 +145,7 @@ fn a_streamed_run_counts_its_samples_and_dates_its_divergence() {
     let clock = clock(false);
     let axes = [Axis {
         controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
-        reference: Reference::None,
+        reference: None,
     }];
     let config = SimConfig { sample_rate: 10.0, duration: 1.0, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
     let mut records = Vec::new();

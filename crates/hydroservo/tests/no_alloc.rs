@@ -19,7 +19,7 @@ use hydroservo::sensing::{LabSensors, SensorModel};
 use hydroservo::signals::{Measurement, RefSample};
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 struct Counting;
 
@@ -58,7 +58,7 @@ fn axes(kind: usize) -> [Axis; 2] {
             2 => Controller::Flsc(Flsc::new(law)),
             _ => Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [0.0; 3])),
         };
-        Axis { controller, reference: Reference::sweep(models[i].cylinder.stroke, 3.0) }
+        Axis { controller, reference: Some(Signal::sweep(models[i].cylinder.stroke, 3.0)) }
     })
 }
 
@@ -99,7 +99,7 @@ fn inner_loop_allocates_nothing() {
     for (kind, sensors) in [(1, SensorModel::Ideal), (3, lab.clone()), (2, lab)] {
         for integrator in [Integrator::Rk4 { substeps: 4 }, Integrator::Dopri5 { rtol: 1e-6 }] {
             let a = axes(kind);
-            let start = a.each_ref().map(|x| x.reference.sample(0.0).unwrap().position);
+            let start = a.each_ref().map(|x| x.reference.as_ref().unwrap().sample(0.0).position);
             let x0 = robot.rest_state(0.0, &start).unwrap();
             let count = |duration: f64| {
                 let config = SimConfig { sample_rate: 1000.0, duration, integrator, seed: 1 };

@@ -3,7 +3,6 @@
 
 use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
-use hydroservo::control::signal::Signal;
 use hydroservo::math::{StateVec, Vec2};
 use hydroservo::plant::Plant;
 use hydroservo::plant::actuator::ActuatorOnMass;
@@ -13,7 +12,7 @@ use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
 use hydroservo::sim::integrator::{Integrator, rk4_step};
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 /// The arm alone, no hydraulics, no friction: `M q'' + c + g = 0` conserves
 /// kinetic plus potential energy. RK4 at 0.1 ms over 10 s of a swinging
@@ -125,7 +124,7 @@ fn hydraulic_natural_frequency_of_the_single_actuator() {
     plant.load_force = 1000.0; // the step, at t = 0
     let axes = [Axis {
         controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
-        reference: Reference::None,
+        reference: None,
     }];
     let config =
         SimConfig { sample_rate: 20_000.0, duration: 0.3, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
@@ -161,13 +160,13 @@ fn pressures_stay_non_negative_under_cavitation() {
                 controller: Controller::OpenLoop(OpenLoop {
                     signal: Signal::Step { time: 0.0, initial: 0.0, final_value: u1 },
                 }),
-                reference: Reference::None,
+                reference: None,
             },
             Axis {
                 controller: Controller::OpenLoop(OpenLoop {
                     signal: Signal::Step { time: 0.5, initial: 0.0, final_value: u2 },
                 }),
-                reference: Reference::None,
+                reference: None,
             },
         ];
         let config =

@@ -19,7 +19,7 @@ use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig, SimOutput, simulate};
 use hydroservo::sim::integrator::{Integrator, rk4_step};
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 /// model.md section 9's single-rod actuator: bore 63 mm, rod 36 mm, 500 kg, 5 kN.
 fn single_rod() -> ActuatorOnMass {
@@ -36,8 +36,8 @@ fn exact_model(p: &ActuatorOnMass) -> AxisModel {
     AxisModel::nominal_models(p)[0]
 }
 
-fn hold(centre: f64) -> Reference {
-    Reference::Cosine { centre, amplitude: 0.0, period: 1.0 }
+fn hold(centre: f64) -> Option<Signal> {
+    Some(Signal::Cosine { centre, amplitude: 0.0, period: 1.0 })
 }
 
 #[test]
@@ -219,8 +219,8 @@ fn single_rod_flsc_approaches_the_reduced_model_as_beta_grows() {
 fn pid_step(anti_windup: bool) -> SimOutput<6, 1> {
     let p = single_rod();
     let pid = Pid { k_p: 40.0, k_i: 100.0, k_d: 0.0, derivative_filter: 0.0, anti_windup };
-    let reference = Reference::Step { time: 0.5, initial: 0.2, final_value: 0.3 };
-    let axes = [Axis { controller: Controller::Pid(pid), reference }];
+    let reference = Signal::Step { time: 0.5, initial: 0.2, final_value: 0.3 };
+    let axes = [Axis { controller: Controller::Pid(pid), reference: Some(reference) }];
     let x0 = p.rest_state(0.0, &[0.2]).unwrap();
     let config = SimConfig { sample_rate: 1000.0, duration: 3.0, integrator: Integrator::Rk4 { substeps: 5 }, seed: 0 };
     simulate(&p, x0, &axes, &SensorModel::Ideal, &config).unwrap()

@@ -49,7 +49,7 @@ pub(crate) fn layout<const A: usize>(axes: &[Axis; A], sensors: &SensorModel) ->
     }
     per_axis(&mut add, Quantity::Command, |a| a.control.u);
     for (i, axis) in axes.iter().enumerate() {
-        if axis.reference.range().is_some() {
+        if axis.reference.is_some() {
             add(Quantity::Reference, Some(i), Box::new(move |r| r.axes[i].reference.map_or(f64::NAN, |x| x.position)));
             add(Quantity::Error, Some(i), Box::new(move |r| r.axes[i].error.unwrap_or(f64::NAN)));
         }

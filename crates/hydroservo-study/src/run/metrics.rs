@@ -5,7 +5,6 @@
 use serde::Serialize;
 
 use hydroservo::control::{ControlLaw, Controller};
-use hydroservo::sim::trajectory::Reference;
 
 use crate::scenario::Scenario;
 use crate::table::Quantity;
@@ -81,7 +80,7 @@ pub fn warnings(s: &Scenario, m: &Metrics) -> Vec<String> {
     m.axes
         .iter()
         .zip(&s.axes)
-        .filter(|(a, spec)| spec.axis.reference != Reference::None && a.valve_saturated_fraction > 0.1)
+        .filter(|(a, spec)| spec.axis.reference.is_some() && a.valve_saturated_fraction > 0.1)
         .map(|(a, _)| a)
         .map(|a| {
             format!(

@@ -3,7 +3,6 @@
 
 use hydroservo::sim::closed_loop::{Axis, Record, RecordSink};
 use hydroservo::sim::metrics::WindowAccumulator;
-use hydroservo::sim::trajectory::Reference;
 
 use super::error::RunError;
 use super::metrics::{AxisInfo, AxisStats, Metrics, WindowStats, axis_info};
@@ -30,9 +29,7 @@ impl<'a, const A: usize> Recorder<'a, A> {
         let windows = s
             .windows
             .iter()
-            .map(|(_, w)| {
-                std::array::from_fn(|i| (axes[i].reference != Reference::None).then(|| WindowAccumulator::new(*w)))
-            })
+            .map(|(_, w)| std::array::from_fn(|i| (axes[i].reference.is_some()).then(|| WindowAccumulator::new(*w))))
             .collect();
         Recorder { windows, saturated: [0; A], every: s.record_every, last: samples - 1, k: 0, written: 0, rows }
     }

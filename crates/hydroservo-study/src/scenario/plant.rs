@@ -3,7 +3,7 @@
 //! two-link arm with two cylinders, `actuator` one cylinder on a mass.
 
 use hydroservo::control::AxisModel;
-use hydroservo::error::{require_finite, require_in, short};
+use hydroservo::error::{SimError, require_finite, require_in, short};
 use hydroservo::plant::AnyPlant;
 use hydroservo::plant::actuator::ActuatorOnMass;
 use hydroservo::plant::arm::ArmParams;
@@ -15,6 +15,9 @@ use super::keys::{DefaultValue::*, Key, KindSpec, Kinds, Range::*, TableSpec, si
 use super::table::{Table, bad};
 use crate::error::{InputError, Res};
 
+/// The names of the axes' tables, in the plant's order.
+pub const AXIS_NAMES: [&str; 2] = ["hss1", "hss2"];
+
 /// How a plant kind is built: its number of axes, and the plant from its
 /// `[plant]` table, the axes' tables and the run's duration [s].
 #[derive(Debug, Clone, Copy)]
@@ -23,6 +26,24 @@ pub struct PlantKind {
     pub axes: usize,
     /// Builds the plant.
     pub build: fn(&mut Table, &mut [Table], f64) -> Res<AnyPlant>,
+    /// Names the plant's fields in an error by the file's keys
+    /// (`joints[0]` is `hss1`, `arm` is `plant.arm`).
+    pub keys: fn(SimError) -> SimError,
+}
+
+/// The robot's fields by the file's keys: joint `i` is axis `hss{i+1}`,
+/// the arm is `[plant.arm]`.
+fn robot_keys(e: SimError) -> SimError {
+    match e {
+        SimError::InvalidParameter { key, value, allowed } => {
+            let mut key = key.replace("(from arm:", "(from plant.arm:");
+            for (i, name) in AXIS_NAMES.iter().enumerate() {
+                key = key.replace(&format!("joints[{i}]"), name);
+            }
+            SimError::InvalidParameter { key, value, allowed }
+        }
+        other => other,
+    }
 }
 
 /// The reference robot's value.
@@ -96,7 +117,7 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                 ],
             },
             sub: None,
-            resolve: PlantKind { axes: 2, build: robot },
+            resolve: PlantKind { axes: 2, build: robot, keys: robot_keys },
         },
         KindSpec {
             name: "actuator",
@@ -139,7 +160,7 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                 ],
             },
             sub: None,
-            resolve: PlantKind { axes: 1, build: actuator },
+            resolve: PlantKind { axes: 1, build: actuator, keys: |e| e.within("plant") },
         },
     ],
 };
@@ -150,11 +171,12 @@ fn robot(p: &mut Table, axes: &mut [Table], duration: f64) -> Res<AnyPlant> {
     for (i, a) in axes.iter_mut().enumerate() {
         let actuator = hydraulics::actuator(a, i, supply)?;
         let mount = hydraulics::mount(a, i)?;
+        mount.validate(actuator.cylinder.stroke).map_err(|e| e.within(&a.key_name("mount")))?;
         joints.push((mount, actuator));
     }
     let (arm, payload) = arm(p, duration)?;
     let [j1, j2]: [_; 2] = joints.try_into().expect("the robot has two joints");
-    Ok(AnyPlant::Robot(Box::new(Robot::new(arm, payload, [j1, j2])?)))
+    Ok(AnyPlant::Robot(Box::new(Robot::new(arm, payload, [j1, j2]).map_err(robot_keys)?)))
 }
 
 fn actuator(p: &mut Table, axes: &mut [Table], _duration: f64) -> Res<AnyPlant> {

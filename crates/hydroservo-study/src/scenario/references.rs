@@ -5,7 +5,7 @@
 
 use hydroservo::error::short;
 use hydroservo::reference;
-use hydroservo::sim::trajectory::Reference;
+use hydroservo::time_signal::Signal;
 
 use super::keys::{DefaultValue::*, Key, KindSpec, Kinds, Range::*, TableSpec, si};
 use super::table::{Table, bad};
@@ -13,7 +13,7 @@ use crate::error::Res;
 
 /// Builds a reference from its table, for a cylinder of `stroke` [m]
 /// sampled at `sample_rate` [Hz].
-pub type ReferenceKind = fn(&mut Table, f64, f64) -> Res<Reference>;
+pub type ReferenceKind = fn(&mut Table, f64, f64) -> Res<Option<Signal>>;
 
 const STEP_KEYS: &[Key] = &[
     Key::number(
@@ -69,11 +69,11 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
             },
             sub: None,
             resolve: |t, stroke, _| {
-                Ok(Reference::Step {
+                Ok(Some(Signal::Step {
                     initial: in_stroke(t, "initial", 0.45 * stroke, stroke)?,
                     final_value: in_stroke(t, "final", 0.55 * stroke, stroke)?,
                     time: t.number("time")?,
-                })
+                }))
             },
         },
         KindSpec {
@@ -89,12 +89,12 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
             },
             sub: None,
             resolve: |t, stroke, _| {
-                Ok(Reference::SmoothStep {
+                Ok(Some(Signal::SmoothStep {
                     initial: in_stroke(t, "initial", 0.45 * stroke, stroke)?,
                     final_value: in_stroke(t, "final", 0.55 * stroke, stroke)?,
                     time: t.number("time")?,
                     rise_time: t.number("rise_time")?,
-                })
+                }))
             },
         },
         KindSpec {
@@ -106,7 +106,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
                 groups: &[],
             },
             sub: None,
-            resolve: |_, _, _| Ok(Reference::None),
+            resolve: |_, _, _| Ok(None),
         },
     ],
 };
@@ -115,8 +115,8 @@ fn in_stroke(t: &mut Table, name: &str, default: f64, stroke: f64) -> Res<f64> {
     t.number_in(name, default, 0.0, stroke, "m (the stroke)")
 }
 
-fn sweep(t: &mut Table, stroke: f64, sample_rate: f64) -> Res<Reference> {
-    let Reference::Cosine { centre, amplitude, period } = Reference::sweep(stroke, reference::SWEEP_PERIOD) else {
+fn sweep(t: &mut Table, stroke: f64, sample_rate: f64) -> Res<Option<Signal>> {
+    let Signal::Cosine { centre, amplitude, period } = Signal::sweep(stroke, reference::SWEEP_PERIOD) else {
         unreachable!("a sweep is a cosine")
     };
     let centre = t.number_in("centre", centre, 0.0, stroke, "m (0 to the cylinder's stroke)")?;
@@ -147,5 +147,5 @@ fn sweep(t: &mut Table, stroke: f64, sample_rate: f64) -> Res<Reference> {
             ),
         ));
     }
-    Ok(Reference::Cosine { centre, amplitude, period })
+    Ok(Some(Signal::Cosine { centre, amplitude, period }))
 }

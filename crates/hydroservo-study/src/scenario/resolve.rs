@@ -15,22 +15,18 @@ use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::integrator::Integrator;
 use hydroservo::sim::metrics::Window;
-use hydroservo::sim::trajectory::Reference;
 
 use super::control::{self, AxisContext, CONTROL_KINDS};
 use super::document::{Document, Path as KeyPath};
 use super::hydraulics::{CYLINDER, MOUNT, VALVE};
 use super::keys::{DefaultValue::*, Key, Range::*, TableSpec, si};
 use super::numerics::{INTEGRATOR_KINDS, check_rk4_step};
-use super::plant::PLANT_KINDS;
+use super::plant::{AXIS_NAMES, PLANT_KINDS};
 use super::references::REFERENCE_KINDS;
 use super::sensors::MEASUREMENT_KINDS;
 use super::table::{Table, bad};
 use super::validated::{AxisSpec, Scenario};
 use crate::error::{InputError, Res};
-
-/// The names of the axes' tables, in the plant's order.
-pub const AXIS_NAMES: [&str; 2] = ["hss1", "hss2"];
 
 /// `[hssN]`: one cylinder, its valve, mount, reference and controller.
 pub const AXIS: TableSpec = TableSpec {
@@ -199,7 +195,7 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
         a.put_table("reference", r);
         let ctx = AxisContext {
             model: nominal[i],
-            has_reference: reference != Reference::None,
+            has_reference: reference.is_some(),
             base_dir,
             duration,
             sample_rate,
@@ -212,7 +208,7 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
                 control_kind, sensors_kind.name
             )));
         }
-        let default_start = reference.sample(0.0).map(|r| r.position).unwrap_or(0.5 * stroke);
+        let default_start = reference.as_ref().map_or(0.5 * stroke, |r| r.sample(0.0).position);
         let start = a.number_unchecked("initial_position", default_start);
         require_in(&a.key_name("initial_position"), start, 0.0, stroke, "m (the stroke)")?;
         axes.push(AxisSpec { name: key, axis: Axis { controller, reference }, initial_position: start });
@@ -220,7 +216,10 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
 
     // The initial state must exist (static balance within the supply).
     let starts: Vec<f64> = axes.iter().map(|a| a.initial_position).collect();
-    plant.visit(RestState(&starts))?;
+    plant.visit(RestState(&starts)).map_err(|e| match e {
+        InputError::Invalid(e) => InputError::Invalid((kind.resolve.keys)(e)),
+        other => other,
+    })?;
 
     let mut metrics = top.table("metrics")?;
     let windows = resolve_windows(&mut metrics, duration)?;

@@ -18,13 +18,12 @@ use nalgebra::Complex;
 use crate::analysis::operating_point::OperatingPoint;
 use crate::control::Controller;
 use crate::control::open_loop::OpenLoop;
-use crate::control::signal::Signal;
 use crate::error::SimError;
 use crate::plant::Plant;
 use crate::sensing::SensorModel;
 use crate::sim::closed_loop::{Axis, SimConfig, simulate};
 use crate::sim::integrator::Integrator;
-use crate::sim::trajectory::Reference;
+use crate::time_signal::Signal;
 
 /// How a sine-dwell is run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,7 +63,7 @@ pub fn velocity_response<P: Plant<N, A>, const N: usize, const A: usize>(
         } else {
             Signal::Constant { value: op.commands[i] }
         };
-        Axis { controller: Controller::OpenLoop(OpenLoop { signal }), reference: Reference::None }
+        Axis { controller: Controller::OpenLoop(OpenLoop { signal }), reference: None }
     });
     let config =
         SimConfig { sample_rate: settings.sample_rate, duration, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };

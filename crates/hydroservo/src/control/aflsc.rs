@@ -48,11 +48,11 @@ pub struct Aflsc {
 
 impl Aflsc {
     /// AFLSC starting from FLSC's nominal estimates, the gains checked
-    /// (finite, >= 0); `key` names the controller's table in errors.
-    pub fn design(key: &str, law: FlscLaw, gamma: [f64; 3], alpha: [f64; 3]) -> Result<Self, SimError> {
+    /// (finite, >= 0); errors name the field.
+    pub fn design(law: FlscLaw, gamma: [f64; 3], alpha: [f64; 3]) -> Result<Self, SimError> {
         for (name, gains) in [("gamma", &gamma), ("alpha", &alpha)] {
             for g in gains {
-                require_non_negative(&format!("{key}.{name}"), *g, "")?;
+                require_non_negative(name, *g, "")?;
             }
         }
         Ok(Aflsc::new(law, gamma, alpha))
@@ -63,24 +63,19 @@ impl Aflsc {
         Aflsc { a_hat0: law.nominal_estimates(), law, gamma, alpha, sigma: [0.0; 3], bounds: None }
     }
 
-    /// This law with sigma-modification `sigma` [1/s] and bounds; `key`
-    /// names the controller's table in errors. The bounds must hold the
+    /// This law with sigma-modification `sigma` [1/s] and bounds; errors
+    /// name the field. The bounds must hold the
     /// initial estimates.
-    pub fn bounded(
-        mut self,
-        key: &str,
-        sigma: [f64; 3],
-        bounds: Option<([f64; 3], [f64; 3])>,
-    ) -> Result<Self, SimError> {
+    pub fn bounded(mut self, sigma: [f64; 3], bounds: Option<([f64; 3], [f64; 3])>) -> Result<Self, SimError> {
         for s in sigma {
-            require_non_negative(&format!("{key}.sigma"), s, "1/s")?;
+            require_non_negative("sigma", s, "1/s")?;
         }
         if let Some((lo, hi)) = bounds {
             for j in 0..3 {
                 let a0 = self.a_hat0[j];
                 if !(lo[j].is_finite() && hi[j].is_finite() && lo[j] <= a0 && a0 <= hi[j]) {
                     return Err(SimError::invalid(
-                        format!("{key}.a_min / {key}.a_max"),
+                        "a_min / a_max",
                         format!("[{}, {}] for a^{}", lo[j], hi[j], j + 1),
                         format!("finite bounds around the initial estimate a^{}(0) = {a0}", j + 1),
                     ));
@@ -143,6 +138,10 @@ impl ControlLaw for Aflsc {
             }
         }
         p
+    }
+
+    fn error_polynomial(&self) -> Option<Vec<f64>> {
+        Some(self.law.gains.to_vec())
     }
 
     fn initial_state(&self) -> [f64; 3] {
@@ -215,13 +214,13 @@ mod tests {
     #[test]
     fn sigma_modification_leaks_the_integral_and_zero_sigma_is_the_paper_law() {
         let paper = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]);
-        let leaky = paper.bounded("c", [0.0, 0.2, 0.0], None).unwrap();
+        let leaky = paper.bounded([0.0, 0.2, 0.0], None).unwrap();
         let i0 = [1e-4, 2e-4, -3e-4];
         // At zero error the integral decays by sigma dt per sample.
         let (next, _) = leaky.step(&i0, &input(0.1, 0.1));
         assert_eq!(next[0], i0[0]);
         assert!((next[1] - i0[1] * (1.0 - 0.2e-3)).abs() < 1e-18);
-        let same = paper.bounded("c", [0.0; 3], None).unwrap();
+        let same = paper.bounded([0.0; 3], None).unwrap();
         let inp = input(0.1023, 0.1);
         assert_eq!(same.step(&i0, &inp), paper.step(&i0, &inp));
     }
@@ -231,7 +230,7 @@ mod tests {
         let a0 = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]).a_hat0;
         let lo = [0.9 * a0[0], 0.99 * a0[1], a0[2] - 1e-3];
         let hi = [1.1 * a0[0], 1.01 * a0[1], a0[2] + 1e-3];
-        let a = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]).bounded("c", [0.0; 3], Some((lo, hi))).unwrap();
+        let a = Aflsc::new(law(), [10.0, 1000.0, 1000.0], [0.0; 3]).bounded([0.0; 3], Some((lo, hi))).unwrap();
         // A persistent error drives every estimate to a bound and holds it there.
         let mut s = [0.0; 3];
         let mut out = ControlOutput::default();
@@ -246,6 +245,6 @@ mod tests {
         // The error turns: the estimate leaves the bound at once.
         let (_, back) = a.step(&s, &input(0.09, 0.1));
         assert_ne!(back.channels[3], out.channels[3]);
-        assert!(a.bounded("c", [0.0; 3], Some((hi, lo))).is_err());
+        assert!(a.bounded([0.0; 3], Some((hi, lo))).is_err());
     }
 }

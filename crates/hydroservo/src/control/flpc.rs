@@ -73,10 +73,10 @@ pub struct LieDerivatives {
 }
 
 impl Flpc {
-    /// FLPC for `model` with the error poles `poles` (three); `key` names
-    /// them in errors.
-    pub fn design(key: &str, model: AxisModel, poles: &[Complex<f64>]) -> Result<Self, SimError> {
-        Ok(Flpc::new(model, gains_from_poles(key, poles)?))
+    /// FLPC for `model` with the error poles `poles` (three); errors name
+    /// the field `poles`.
+    pub fn design(model: AxisModel, poles: &[Complex<f64>]) -> Result<Self, SimError> {
+        Ok(Flpc::new(model, gains_from_poles("poles", poles)?))
     }
 
     /// FLPC for `model` with gains `[k_a, k_v, k_p]` and `K^ = 0`.
@@ -159,6 +159,10 @@ impl ControlLaw for Flpc {
             Parameter::new("B^_t", self.model.viscous, "N s/m"),
             Parameter::new("beta^", self.model.cylinder.bulk_modulus, "Pa"),
         ]
+    }
+
+    fn error_polynomial(&self) -> Option<Vec<f64>> {
+        Some(self.gains.to_vec())
     }
 
     fn initial_state(&self) {}

@@ -62,11 +62,11 @@ pub struct FlscLaw {
 
 impl FlscLaw {
     /// The law for `model` with error poles `poles` (two) and pressure
-    /// feedback `lambda` [m/(s Pa)]; `key` names the controller's table in
-    /// errors (`{key}.poles`, `{key}.lambda`).
-    pub fn design(key: &str, model: AxisModel, poles: &[Complex<f64>], lambda: f64) -> Result<Self, SimError> {
-        let gains = gains_from_poles(&format!("{key}.poles"), poles)?;
-        let lambda = require_non_negative(&format!("{key}.lambda"), lambda, "m/(s Pa)")?;
+    /// feedback `lambda` [m/(s Pa)]; errors name the field
+    /// (`poles`, `lambda`).
+    pub fn design(model: AxisModel, poles: &[Complex<f64>], lambda: f64) -> Result<Self, SimError> {
+        let gains = gains_from_poles("poles", poles)?;
+        let lambda = require_non_negative("lambda", lambda, "m/(s Pa)")?;
         Ok(FlscLaw { model, gains, lambda })
     }
 
@@ -160,6 +160,10 @@ impl ControlLaw for Flsc {
 
     fn parameters(&self) -> Vec<Parameter> {
         self.law.parameters(&self.a_hat)
+    }
+
+    fn error_polynomial(&self) -> Option<Vec<f64>> {
+        Some(self.law.gains.to_vec())
     }
 
     fn initial_state(&self) {}

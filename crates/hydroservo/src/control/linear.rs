@@ -46,20 +46,15 @@ pub struct Linear {
 }
 
 impl Linear {
-    /// Designs the baseline on `model` at mid stroke; `key` names the
-    /// controller's table in errors (`{key}.gain_margin`, `{key}.k_p`).
-    pub fn design(
-        key: &str,
-        model: &AxisModel,
-        gain: ProportionalGain,
-        velocity_feedforward: bool,
-    ) -> Result<Self, SimError> {
+    /// Designs the baseline on `model` at mid stroke; errors name the
+    /// field (`gain_margin`, `k_p`).
+    pub fn design(model: &AxisModel, gain: ProportionalGain, velocity_feedforward: bool) -> Result<Self, SimError> {
         let plant = LinearisedAxis::at(model, 0.5 * model.cylinder.stroke);
         let k_p = match gain {
-            ProportionalGain::Fixed(k_p) => crate::error::require_positive(&format!("{key}.k_p"), k_p, "1/m")?,
+            ProportionalGain::Fixed(k_p) => crate::error::require_positive("k_p", k_p, "1/m")?,
             ProportionalGain::GainMargin(gm) => {
                 if !(gm.is_finite() && gm > 1.0) {
-                    return Err(SimError::invalid(format!("{key}.gain_margin"), gm, "> 1 (a factor; 2 is 6 dB)"));
+                    return Err(SimError::invalid("gain_margin", gm, "> 1 (a factor; 2 is 6 dB)"));
                 }
                 let k_p = plant.gain_for_margin(gm);
                 // Without damping the resonance is infinitely high, so no
@@ -80,12 +75,11 @@ impl Linear {
                         )
                     };
                     return Err(SimError::invalid(
-                        format!("{key}.gain_margin"),
+                        "gain_margin",
                         gm,
                         format!(
                             "a margin the model at mid stroke can give, but {why}: the design gives K_p = {k_p}; \
-                             set {key}.k_p instead, or give the model damping ({key}.model.viscous_friction or \
-                             leakage > 0)"
+                             set k_p instead, or give the model damping (its viscous_friction or leakage > 0)"
                         ),
                     ));
                 }
@@ -148,7 +142,7 @@ mod tests {
         // w_h = sqrt(beta A^2 (1 / V_A + 1 / V_B) / M) = sqrt(1e9 * 4e-6 * 6666.7 / 680) = 198.030 rad/s.
         let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
         let model = AxisModel::nominal_models(&p)[0];
-        let l = Linear::design("linear", &model, ProportionalGain::Fixed(10.0), false).unwrap();
+        let l = Linear::design(&model, ProportionalGain::Fixed(10.0), false).unwrap();
         let w = l.plant.textbook_frequency();
         assert!((w - 198.030).abs() < 1e-3, "w_h = {w} rad/s");
     }
@@ -169,7 +163,7 @@ mod tests {
         // K_ff = 2e-3 / 8.69227e-4 = 2.30089 s/m.
         let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
         let model = AxisModel::nominal_models(&p)[0];
-        let l = Linear::design("linear", &model, ProportionalGain::GainMargin(2.0), true).unwrap();
+        let l = Linear::design(&model, ProportionalGain::GainMargin(2.0), true).unwrap();
         assert!((l.gains.k_ff - 2.30089).abs() < 1e-5, "K_ff = {}", l.gains.k_ff);
         let listed = |name: &str| l.parameters().iter().find(|q| q.name == name).map(|q| q.value);
         assert_eq!(listed("K_p"), Some(l.gains.k_p));
@@ -188,9 +182,9 @@ mod tests {
         let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
         let model = AxisModel::nominal_models(&p)[0];
         for gm in [1.0, 0.5, f64::INFINITY, f64::NAN] {
-            let e = Linear::design("linear", &model, ProportionalGain::GainMargin(gm), false).unwrap_err().to_string();
-            assert!(e.contains("linear.gain_margin"), "{gm}: {e}");
+            let e = Linear::design(&model, ProportionalGain::GainMargin(gm), false).unwrap_err().to_string();
+            assert!(e.starts_with("gain_margin = "), "{gm}: {e}");
         }
-        assert!(Linear::design("linear", &model, ProportionalGain::GainMargin(2.0), false).is_ok());
+        assert!(Linear::design(&model, ProportionalGain::GainMargin(2.0), false).is_ok());
     }
 }

@@ -16,6 +16,7 @@
 //! ```
 
 pub mod aflsc;
+pub mod design;
 pub mod flpc;
 pub mod flsc;
 pub mod linear;
@@ -24,7 +25,6 @@ pub mod model;
 pub mod open_loop;
 pub mod pid;
 pub mod poles;
-pub mod signal;
 
 use crate::error::SimError;
 use crate::signals::{Measurement, RefSample, SignalSet};
@@ -147,6 +147,19 @@ pub trait ControlLaw {
     /// The state a run starts from.
     fn initial_state(&self) -> Self::State;
 
+    /// Checks what a caller built; errors name the field. The simulator
+    /// calls it before a run.
+    fn validate(&self) -> Result<(), SimError> {
+        Ok(())
+    }
+
+    /// The coefficients `[k_{n-1}, ..., k_0]` of the error dynamics the
+    /// law imposes, `e^(n) + k_{n-1} e^(n-1) + ... + k_0 e = 0`, for a law
+    /// that places them (the feedback-linearising laws); `None` for others.
+    fn error_polynomial(&self) -> Option<Vec<f64>> {
+        None
+    }
+
     /// One control sample: the next state and the output.
     fn step(&self, state: &Self::State, input: &ControlInput) -> (Self::State, ControlOutput);
 }
@@ -220,6 +233,14 @@ macro_rules! register_controllers {
 
             fn parameters(&self) -> Vec<Parameter> {
                 match self { $(Controller::$variant(law) => law.parameters(),)* }
+            }
+
+            fn validate(&self) -> Result<(), SimError> {
+                match self { $(Controller::$variant(law) => law.validate(),)* }
+            }
+
+            fn error_polynomial(&self) -> Option<Vec<f64>> {
+                match self { $(Controller::$variant(law) => law.error_polynomial(),)* }
             }
 
             fn initial_state(&self) -> ControllerState {

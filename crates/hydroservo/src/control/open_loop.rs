@@ -4,8 +4,9 @@
 //! u(t) = signal(t)
 //! ```
 
-use crate::control::signal::Signal;
 use crate::control::{ControlInput, ControlLaw, ControlOutput, Needs};
+use crate::error::SimError;
+use crate::time_signal::Signal;
 
 /// Open loop: `u = signal(t)`, no feedback.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,6 +24,10 @@ impl ControlLaw for OpenLoop {
 
     fn needs(&self) -> Needs {
         Needs::default()
+    }
+
+    fn validate(&self) -> Result<(), SimError> {
+        self.signal.validate().map_err(|e| e.within("signal"))
     }
 
     fn initial_state(&self) {}

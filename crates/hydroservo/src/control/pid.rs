@@ -54,21 +54,14 @@ pub struct PidState {
 }
 
 impl Pid {
-    /// A PID law, the gains checked (finite, >= 0); `key` names the
-    /// controller's table in errors.
-    pub fn design(
-        key: &str,
-        k_p: f64,
-        k_i: f64,
-        k_d: f64,
-        derivative_filter: f64,
-        anti_windup: bool,
-    ) -> Result<Self, SimError> {
+    /// A PID law, the gains checked (finite, >= 0); errors name the
+    /// field (`k_p`, `derivative_filter`).
+    pub fn design(k_p: f64, k_i: f64, k_d: f64, derivative_filter: f64, anti_windup: bool) -> Result<Self, SimError> {
         Ok(Pid {
-            k_p: require_non_negative(&format!("{key}.k_p"), k_p, "1/m")?,
-            k_i: require_non_negative(&format!("{key}.k_i"), k_i, "1/(m s)")?,
-            k_d: require_non_negative(&format!("{key}.k_d"), k_d, "s/m")?,
-            derivative_filter: require_non_negative(&format!("{key}.derivative_filter"), derivative_filter, "s")?,
+            k_p: require_non_negative("k_p", k_p, "1/m")?,
+            k_i: require_non_negative("k_i", k_i, "1/(m s)")?,
+            k_d: require_non_negative("k_d", k_d, "s/m")?,
+            derivative_filter: require_non_negative("derivative_filter", derivative_filter, "s")?,
             anti_windup,
         })
     }

@@ -30,6 +30,25 @@ pub struct Actuator {
 }
 
 impl Actuator {
+    /// Checks every part (errors name `cylinder.stroke`, `valve.lap`, ...),
+    /// and a laminar region inside the supply's pressure range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.cylinder.validate().map_err(|e| e.within("cylinder"))?;
+        self.valve.params.validate().map_err(|e| e.within("valve"))?;
+        self.supply.validate().map_err(|e| e.within("supply"))?;
+        self.friction.validate().map_err(|e| e.within("friction"))?;
+        self.end_stop.validate().map_err(|e| e.within("end_stop"))?;
+        let span = self.supply.supply_pressure - self.supply.tank_pressure;
+        if self.valve.params.transition_pressure >= span {
+            return Err(SimError::invalid(
+                "valve.transition_pressure",
+                self.valve.params.transition_pressure,
+                format!("< p_S - p_T = {span} Pa"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Spool position seen by the flow law, and the spool state's rates, for
     /// spool state `(s, s')` and command `u_cmd`. Without spool dynamics the
     /// spool is the (clamped) command and its state does not move.
@@ -133,6 +152,15 @@ impl ActuatorOnMass {
 }
 
 impl Plant<6, 1> for ActuatorOnMass {
+    fn validate(&self) -> Result<(), SimError> {
+        self.actuator.validate().map_err(|e| e.within("actuator"))?;
+        crate::error::require_positive("mass", self.mass, "kg")?;
+        crate::error::require_finite("load_force", self.load_force, "N")?;
+        crate::error::require_non_negative("spring_stiffness", self.spring_stiffness, "N/m")?;
+        crate::error::require_finite("spring_preload", self.spring_preload, "N")?;
+        Ok(())
+    }
+
     #[inline]
     fn derivatives(&self, _t: f64, x: &StateVec<6>, u_cmd: &[f64; 1]) -> StateVec<6> {
         self.evaluate(x, u_cmd[0]).0
@@ -155,9 +183,9 @@ impl Plant<6, 1> for ActuatorOnMass {
     fn rest_state(&self, _t: f64, positions: &[f64; 1]) -> Result<StateVec<6>, SimError> {
         let force = self.external_force(positions[0]);
         let key = if self.spring_stiffness == 0.0 && self.spring_preload == 0.0 {
-            "plant.load_force".to_string()
+            "load_force".to_string()
         } else {
-            format!("plant.load_force + spring (spring_stiffness, spring_preload) at x = {} m", positions[0])
+            format!("load_force + spring (spring_stiffness, spring_preload) at x = {} m", positions[0])
         };
         let (p_a, p_b) = self.actuator.balanced_pressures(&key, force)?;
         Ok(StateVec::<6>::from([positions[0], 0.0, p_a, p_b, 0.0, 0.0]))
@@ -231,11 +259,11 @@ mod tests {
     fn an_unholdable_rest_names_the_load_and_the_spring() {
         let mut p = ActuatorOnMass::new(reference::actuator(0), 680.0, 30_000.0);
         let e = p.rest_state(0.0, &[0.1]).unwrap_err().to_string();
-        assert!(e.contains("plant.load_force") && !e.contains("spring"), "{e}");
+        assert!(e.starts_with("load_force = ") && !e.contains("spring"), "{e}");
         // 1000 N of load and 1e5 N/m at 0.25 m: 26000 N, beyond the 23800 N the supply holds.
         (p.load_force, p.spring_stiffness) = (1000.0, 1e5);
         let e = p.rest_state(0.0, &[0.25]).unwrap_err().to_string();
-        assert!(e.contains("plant.load_force + spring (spring_stiffness, spring_preload) at x = 0.25 m"), "{e}");
+        assert!(e.contains("load_force + spring (spring_stiffness, spring_preload) at x = 0.25 m"), "{e}");
         (p.spring_stiffness, p.spring_preload) = (0.0, 25_000.0);
         let e = p.rest_state(0.0, &[0.25]).unwrap_err().to_string();
         assert!(e.contains("spring"), "{e}");
@@ -244,17 +272,17 @@ mod tests {
     #[test]
     fn a_non_finite_state_is_named_with_its_unit() {
         // State [x_p, x_p', p_A, p_B, u, u']: an infinite fourth entry is chamber B's pressure.
-        use crate::control::{Controller, open_loop::OpenLoop, signal::Signal};
+        use crate::control::{Controller, open_loop::OpenLoop};
         use crate::sensing::SensorModel;
         use crate::sim::closed_loop::{Axis, SimConfig, simulate};
         use crate::sim::integrator::Integrator;
-        use crate::sim::trajectory::Reference;
+        use crate::time_signal::Signal;
         let p = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
         let mut x0 = p.rest_state(0.0, &[0.1]).unwrap();
         x0[3] = f64::INFINITY;
         let axes = [Axis {
             controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
-            reference: Reference::None,
+            reference: None,
         }];
         let config =
             SimConfig { sample_rate: 1000.0, duration: 0.01, integrator: Integrator::Rk4 { substeps: 1 }, seed: 0 };

@@ -16,6 +16,7 @@
 //! the cosines and sines of the pose ([`ArmTrig`]) so that a caller that
 //! already has them computes no trigonometry here.
 
+use crate::error::SimError;
 use crate::math::{Mat2, Vec2};
 
 /// Links of the arm.
@@ -39,6 +40,26 @@ pub struct ArmParams {
     pub i2: f64,
     /// Gravitational acceleration g [m/s^2], along -y.
     pub gravity: f64,
+}
+
+impl ArmParams {
+    /// Checks the parameters: lengths and masses > 0, centres of mass on
+    /// their links, inertias and gravity >= 0.
+    pub fn validate(&self) -> Result<(), SimError> {
+        for (name, v, unit) in
+            [("l1", self.l1, "m"), ("l2", self.l2, "m"), ("m1", self.m1, "kg"), ("m2", self.m2, "kg")]
+        {
+            crate::error::require_positive(name, v, unit)?;
+        }
+        crate::error::require_in("lc1", self.lc1, 0.0, self.l1, "m (along link 1)")?;
+        crate::error::require_in("lc2", self.lc2, 0.0, self.l2, "m (along link 2)")?;
+        for (name, v, unit) in
+            [("i1", self.i1, "kg m^2"), ("i2", self.i2, "kg m^2"), ("gravity", self.gravity, "m/s^2")]
+        {
+            crate::error::require_non_negative(name, v, unit)?;
+        }
+        Ok(())
+    }
 }
 
 /// Cosines and sines of a pose `q = (q1, q2)`.

@@ -22,6 +22,8 @@
 //! `p' ~ -c p^2`, which approaches zero without crossing it; above 10 bar the
 //! model is the paper's, unchanged.
 
+use crate::error::{SimError, require_non_negative, require_positive};
+
 /// Pressure from which the effective bulk modulus equals `beta` exactly [Pa]
 /// (10 bar). Below it, a falling pressure sees the cavitation softening.
 pub const CAVITATION_PRESSURE: f64 = 10.0e5;
@@ -90,6 +92,26 @@ impl CylinderParams {
             bulk_modulus,
             leakage,
         }
+    }
+
+    /// Checks the parameters: areas > 0 with `A_B <= A_A` (B is the rod
+    /// side), stroke, dead volumes and bulk modulus > 0, leakage >= 0.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_positive("area_a", self.area_a, "m^2")?;
+        require_positive("area_b", self.area_b, "m^2")?;
+        if self.area_b > self.area_a {
+            return Err(SimError::invalid(
+                "area_b",
+                self.area_b,
+                format!("<= area_a = {} m^2 (B is the rod side)", self.area_a),
+            ));
+        }
+        require_positive("stroke", self.stroke, "m")?;
+        require_positive("dead_volume_a", self.dead_volume_a, "m^3")?;
+        require_positive("dead_volume_b", self.dead_volume_b, "m^3")?;
+        require_positive("bulk_modulus", self.bulk_modulus, "Pa")?;
+        require_non_negative("leakage", self.leakage, "m^3/(s Pa)")?;
+        Ok(())
     }
 
     /// Hydraulic force on the piston `A_A p_A - A_B p_B` [N], written as

@@ -9,6 +9,8 @@
 //! `x_p = S` are Kelvin-Voigt contacts: over a penetration `d > 0` they push
 //! back with `max(0, k d + c d')`, and never pull.
 
+use crate::error::{SimError, require_non_negative, require_positive};
+
 /// Viscous and Coulomb friction of one piston.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionParams {
@@ -18,6 +20,16 @@ pub struct FrictionParams {
     pub coulomb: f64,
     /// Velocity scale v_s of the tanh smoothing [m/s]. Default 1 mm/s.
     pub coulomb_velocity: f64,
+}
+
+impl FrictionParams {
+    /// Checks the parameters: viscous and Coulomb levels >= 0, `v_s > 0`.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_non_negative("viscous", self.viscous, "N s/m")?;
+        require_non_negative("coulomb", self.coulomb, "N")?;
+        require_positive("coulomb_velocity", self.coulomb_velocity, "m/s")?;
+        Ok(())
+    }
 }
 
 /// Spring-damper contact at both ends of the stroke.
@@ -30,6 +42,15 @@ pub struct EndStopParams {
     /// Contact damping c [N s/m]. Default 2e5 N s/m: damping ratio about 0.4
     /// on the reference robot's equivalent masses.
     pub damping: f64,
+}
+
+impl EndStopParams {
+    /// Checks the parameters: stiffness > 0, damping >= 0.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_positive("stiffness", self.stiffness, "N/m")?;
+        require_non_negative("damping", self.damping, "N s/m")?;
+        Ok(())
+    }
 }
 
 impl FrictionParams {

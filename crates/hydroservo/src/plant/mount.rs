@@ -116,16 +116,16 @@ impl MountParams {
     /// Checks that every piston position in [0, stroke] has a pose with a
     /// positive moment arm: `|a - b| < L < a + b` over the whole stroke.
     /// `key` prefixes the parameter names in the error.
-    pub fn validate(&self, key: &str, stroke: f64) -> Result<(), SimError> {
+    pub fn validate(&self, stroke: f64) -> Result<(), SimError> {
         for (name, v) in [("a", self.a), ("b", self.b), ("l_min", self.l_min)] {
-            crate::error::require_positive(&format!("{key}.{name}"), v, "m")?;
+            crate::error::require_positive(name, v, "m")?;
         }
-        crate::error::require_finite(&format!("{key}.phi"), self.phi, "rad")?;
+        crate::error::require_finite("phi", self.phi, "rad")?;
         let (lo, hi) = ((self.a - self.b).abs(), self.a + self.b);
         let l_max = self.l_min + stroke;
         if self.l_min <= lo || l_max >= hi {
             return Err(SimError::invalid(
-                format!("{key}.l_min"),
+                "l_min",
                 format!("{} m (pin distance {} m to {} m over the stroke)", self.l_min, self.l_min, l_max),
                 format!(
                     "such that the pin distance stays inside ({lo:.4} m, {hi:.4} m), the lengths the mount a = {} m, b = {} m can reach",
@@ -191,9 +191,9 @@ mod tests {
     #[test]
     fn unreachable_geometry_is_rejected() {
         let mut m = params();
-        assert!(m.validate("hss1.mount", 0.25).is_ok());
+        assert!(m.validate(0.25).is_ok());
         m.l_min = 0.5; // 0.5 + 0.25 > a + b = 0.55
-        let e = m.validate("hss1.mount", 0.25).unwrap_err().to_string();
-        assert!(e.contains("hss1.mount.l_min"), "{e}");
+        let e = m.validate(0.25).unwrap_err().to_string();
+        assert!(e.starts_with("l_min = 0.5 m"), "{e}");
     }
 }

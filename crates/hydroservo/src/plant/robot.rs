@@ -92,7 +92,7 @@ impl Robot {
     /// A robot from its parts; fails when a mount cannot reach its stroke.
     pub fn new(arm: ArmParams, payload: Payload, joints: [(MountParams, Actuator); 2]) -> Result<Self, SimError> {
         for (i, (m, a)) in joints.iter().enumerate() {
-            m.validate(&format!("hss{}.mount", i + 1), a.cylinder.stroke)?;
+            m.validate(a.cylinder.stroke).map_err(|e| e.within(&format!("joints[{i}].mount")))?;
         }
         let [(m1, a1), (m2, a2)] = joints;
         Ok(Robot {
@@ -184,6 +184,16 @@ impl Robot {
 }
 
 impl Plant<ROBOT_STATES, 2> for Robot {
+    fn validate(&self) -> Result<(), SimError> {
+        self.arm.validate().map_err(|e| e.within("arm"))?;
+        crate::error::require_non_negative("payload.initial_mass", self.payload.initial_mass, "kg")?;
+        for (i, j) in self.joints.iter().enumerate() {
+            j.actuator.validate().map_err(|e| e.within(&format!("joints[{i}].actuator")))?;
+            j.mount.params.validate(j.actuator.cylinder.stroke).map_err(|e| e.within(&format!("joints[{i}].mount")))?;
+        }
+        Ok(())
+    }
+
     // Inlined into the integrators' stages: 10 % of a whole run.
     #[inline(always)]
     fn derivatives(&self, t: f64, x: &StateVec<ROBOT_STATES>, u_cmd: &[f64; 2]) -> StateVec<ROBOT_STATES> {
@@ -211,8 +221,7 @@ impl Plant<ROBOT_STATES, 2> for Robot {
         let mut x = StateVec::<ROBOT_STATES>::zeros();
         for i in 0..2 {
             let key = format!(
-                "hss{} static load at x = {} m (from plant.arm: m1, m2, payload, gravity)",
-                i + 1,
+                "joints[{i}] static load at x = {} m (from arm: m1, m2, payload, gravity)",
                 crate::error::short(positions[i])
             );
             let (p_a, p_b) = self.joints[i].actuator.balanced_pressures(&key, force[i])?;

@@ -37,6 +37,13 @@ pub struct AxisStates {
 /// `x' = f(t, x, u_c)` with `u_c` the valve commands, held constant by the
 /// simulator between control samples.
 pub trait Plant<const N: usize, const A: usize> {
+    /// Checks what a caller built: every parameter in its physical range,
+    /// errors naming the field (`actuator.cylinder.stroke`). The simulator
+    /// calls it before a run.
+    fn validate(&self) -> Result<(), SimError> {
+        Ok(())
+    }
+
     /// State derivative `x' = f(t, x, u_c)`. Allocation-free.
     fn derivatives(&self, t: f64, x: &StateVec<N>, u_cmd: &[f64; A]) -> StateVec<N>;
 

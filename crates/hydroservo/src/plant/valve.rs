@@ -34,6 +34,8 @@
 //! `u'' = w_v^2 (u_c - u) - 2 zeta_v w_v u'`. The spool saturates at
 //! `|u| <= 1`: the flow law only ever sees the clamped position.
 
+use crate::error::{SimError, require_non_negative, require_positive};
+
 /// Hydraulic supply: the two pressures every valve port sees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Supply {
@@ -88,7 +90,39 @@ pub fn signed_sqrt(dp: f64, dp_tr: f64, sqrt_dp_tr: f64) -> f64 {
     if a < dp_tr { dp / sqrt_dp_tr } else { a.sqrt().copysign(dp) }
 }
 
+impl Supply {
+    /// Checks the pressures: `p_S > p_T >= 0`.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_non_negative("tank_pressure", self.tank_pressure, "Pa")?;
+        require_positive("supply_pressure", self.supply_pressure, "Pa")?;
+        if self.supply_pressure <= self.tank_pressure {
+            return Err(SimError::invalid(
+                "supply_pressure",
+                self.supply_pressure,
+                format!("> tank_pressure = {} Pa", self.tank_pressure),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl ValveParams {
+    /// Checks the parameters: rated flow, drop and transition > 0, lap in
+    /// (-0.5, 0.5), a spool with a positive frequency and damping.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_positive("rated_flow", self.rated_flow, "m^3/s")?;
+        require_positive("rated_drop", self.rated_drop, "Pa")?;
+        require_positive("transition_pressure", self.transition_pressure, "Pa")?;
+        if !(self.lap.is_finite() && self.lap > -0.5 && self.lap < 0.5) {
+            return Err(SimError::invalid("lap", self.lap, "in (-0.5, 0.5)"));
+        }
+        if let Some(sp) = &self.spool {
+            require_positive("spool.natural_frequency", sp.natural_frequency, "rad/s")?;
+            require_positive("spool.damping", sp.damping, "")?;
+        }
+        Ok(())
+    }
+
     /// Discharge coefficient `K_v = Q_N / sqrt(dp_N)` [m^3/(s sqrt(Pa))].
     pub fn k_v(&self) -> f64 {
         self.rated_flow / self.rated_drop.sqrt()

@@ -14,13 +14,13 @@
 //! memory need not grow with the duration. The loop itself allocates nothing.
 
 use crate::control::{ControlInput, ControlLaw, ControlOutput, Controller, check_pairing};
-use crate::error::SimError;
+use crate::error::{SimError, require_non_negative, require_positive};
 use crate::math::StateVec;
 use crate::plant::Plant;
 use crate::sensing::SensorModel;
 use crate::signals::{CylinderSignals, Measurement, RefSample};
 use crate::sim::integrator::{Integrator, Stepper};
-use crate::sim::trajectory::Reference;
+use crate::time_signal::Signal;
 
 /// Timing and numerics of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,8 +40,8 @@ pub struct SimConfig {
 pub struct Axis<C = Controller> {
     /// Control law.
     pub controller: C,
-    /// Reference trajectory.
-    pub reference: Reference,
+    /// The position the axis tracks; `None` for an axis that runs open loop.
+    pub reference: Option<Signal>,
 }
 
 /// One axis at one sample.
@@ -117,7 +117,27 @@ impl SimConfig {
     pub fn intervals(&self) -> usize {
         (self.duration * self.sample_rate).round() as usize
     }
+
+    /// Checks what a caller built: a sample rate > 0, a duration >= 0 that
+    /// makes at most 1e9 samples, an integrator that can step. Errors name
+    /// the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_positive("sample_rate", self.sample_rate, "Hz")?;
+        require_non_negative("duration", self.duration, "s")?;
+        let samples = self.duration * self.sample_rate;
+        if samples > MAX_SAMPLES {
+            return Err(SimError::invalid(
+                "duration",
+                self.duration,
+                format!("at most {MAX_SAMPLES:e} samples at sample_rate"),
+            ));
+        }
+        self.integrator.validate().map_err(|e| e.within("integrator"))
+    }
 }
+
+/// Most samples a run makes: each is a record, and the count is a `usize`.
+const MAX_SAMPLES: f64 = 1e9;
 
 /// The command the valve gets: `u` saturated to [-1, 1]; a non-finite
 /// command (which only a non-finite measurement can cause) becomes 0, the
@@ -163,6 +183,14 @@ where
     C: ControlLaw,
     S: RecordSink<A>,
 {
+    config.validate()?;
+    plant.validate()?;
+    for (i, axis) in axes.iter().enumerate() {
+        if let Some(r) = &axis.reference {
+            r.validate().map_err(|e| e.within(&format!("axes[{i}].reference")))?;
+        }
+        axis.controller.validate().map_err(|e| e.within(&format!("axes[{i}].controller")))?;
+    }
     let dt = 1.0 / config.sample_rate;
     let n = config.intervals();
     let mut stepper = Stepper::new(config.integrator, plant.state_scales());
@@ -173,7 +201,7 @@ where
     let mut sensor_state = sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed, config.sample_rate)?;
     for (i, axis) in axes.iter().enumerate() {
         let key = format!("axis {} controller", i + 1);
-        check_pairing(&key, &axis.controller, axis.reference != Reference::None, sensors.provides())?;
+        check_pairing(&key, &axis.controller, axis.reference.is_some(), sensors.provides())?;
     }
 
     for k in 0..=n {
@@ -184,7 +212,7 @@ where
         let measured = sensors.measure(&mut sensor_state, &truth, dt);
         let mut axis_records = [AxisRecord::default(); A];
         for i in 0..A {
-            let reference = axes[i].reference.sample(t);
+            let reference = axes[i].reference.as_ref().map(|r| r.sample(t));
             let input = ControlInput { t, dt, reference, measured: measured[i] };
             let (next, mut out) = axes[i].controller.step(&ctrl_state[i], &input);
             out.u = valve_command(out.u);

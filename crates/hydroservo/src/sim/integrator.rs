@@ -60,6 +60,21 @@ where
     x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
 }
 
+impl Integrator {
+    /// Checks the method's parameter: at least one RK4 step per sample, a
+    /// relative tolerance in (0, 1).
+    pub fn validate(&self) -> Result<(), SimError> {
+        match *self {
+            Integrator::Rk4 { substeps: 0 } => Err(SimError::invalid("substeps", 0, ">= 1")),
+            Integrator::Rk4 { .. } => Ok(()),
+            Integrator::Dopri5 { rtol } if !(rtol > 0.0 && rtol < 1.0) => {
+                Err(SimError::invalid("rtol", rtol, "in (0, 1)"))
+            }
+            Integrator::Dopri5 { .. } => Ok(()),
+        }
+    }
+}
+
 /// The plant with its command frozen: the ODE the adaptive solver sees.
 struct Held<'a, P, const A: usize> {
     plant: &'a P,

@@ -4,4 +4,3 @@
 pub mod closed_loop;
 pub mod integrator;
 pub mod metrics;
-pub mod trajectory;

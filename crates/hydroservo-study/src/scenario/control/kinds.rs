@@ -6,6 +6,7 @@
 
 use hydroservo::control::{AxisModel, ControlLaw, Controller};
 
+use super::checks::design_warnings;
 use super::context::{AxisContext, model_inputs};
 use super::laws::{self, AFLSC, FLPC, FLSC, LINEAR, PID};
 use super::open_loop::{self, SIGNAL_KINDS};
@@ -76,6 +77,7 @@ pub fn resolve(axis: &mut Table, ctx: &AxisContext) -> Res<(Controller, &'static
     }
     let controller = (kind.resolve)(&mut t, ctx, sub)?;
     let key = t.path().to_string();
+    ctx.warnings.borrow_mut().extend(design_warnings(&key, &controller, &ctx.model, ctx.sample_rate));
     let resolved = t.finish();
     check_design(&key, kind.name, &resolved, &controller, &ctx.model)?;
     axis.put_resolved("control", resolved);

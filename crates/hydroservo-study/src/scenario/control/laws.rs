@@ -7,7 +7,6 @@ use hydroservo::control::aflsc::Aflsc;
 use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
 use hydroservo::control::linear::{Linear, ProportionalGain};
-use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::control::pid::Pid;
 use hydroservo::control::poles::{Complex, parse_pole};
 use hydroservo::control::{AxisModel, Controller};
@@ -94,11 +93,10 @@ pub const PID: &[Key] = &[
     Key::flag("anti_windup", true, "conditional integration while the valve is saturated"),
 ];
 
-/// Parses the poles at `key`, `default` when absent. A sampled law cannot
-/// place a pole above the Nyquist frequency `pi f_s` [rad/s]: such a pole
-/// is refused. Poles faster than a tenth of the sample rate, or than the
-/// slowest hydraulic mode of the model (where the law must cancel the
-/// resonance exactly), get a warning.
+/// Parses the poles of table `t`, `default` when absent. A sampled law
+/// cannot place a pole above the Nyquist frequency `pi f_s` [rad/s]: such a
+/// pole is refused. (The design rules, poles below the slowest mode and a
+/// tenth of the sample rate, are checked on the designed law.)
 fn poles(t: &mut Table, default: &[&str], ctx: &AxisContext) -> Res<Vec<Complex<f64>>> {
     let key = t.key_name("poles");
     let texts = t.texts_or("poles", default);
@@ -125,33 +123,6 @@ fn poles(t: &mut Table, default: &[&str], ctx: &AxisContext) -> Res<Vec<Complex<
             Ok(pole)
         })
         .collect::<Res<_>>()?;
-    let fastest = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);
-    let tenth = 0.2 * std::f64::consts::PI * sample_rate;
-    let mut warnings = ctx.warnings.borrow_mut();
-    if fastest > tenth {
-        warnings.push(format!(
-            "{key}: a pole at |p| = {} rad/s is faster than a tenth of the sample rate (2 pi f_s / 10 = {} rad/s): \
-             the sampled law lags the continuous design it was placed for",
-            short(fastest),
-            short(tenth.round())
-        ));
-    }
-    let c = &ctx.model.cylinder;
-    let (slowest, at) = (1..20)
-        .map(|k| {
-            let x = c.stroke * k as f64 / 20.0;
-            (LinearisedAxis::at(&ctx.model, x).natural_frequency(), x)
-        })
-        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
-    if fastest > slowest {
-        warnings.push(format!(
-            "{key}: a pole at |p| = {} rad/s is faster than the slowest hydraulic mode of the model \
-             (w_h = {} rad/s at x_p = {} m): the law must then cancel the resonance exactly, which a model error spoils",
-            short(fastest),
-            short(slowest.round()),
-            short(at)
-        ));
-    }
     Ok(poles)
 }
 
@@ -180,7 +151,7 @@ pub fn linear(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controll
         (false, _) => ProportionalGain::GainMargin(t.number_unchecked("gain_margin", 2.0)),
     };
     let ff = t.flag("velocity_feedforward");
-    let linear = Linear::design(&key, &model, gain, ff).map_err(|e| match e {
+    let linear = Linear::design(&model, gain, ff).map_err(|e| match e.within(&key) {
         SimError::InvalidParameter { key: k, value, allowed } => {
             SimError::InvalidParameter { key: k, value, allowed: format!("{allowed}; {}", model_inputs(&key, &model)) }
         }
@@ -193,7 +164,7 @@ pub fn linear(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controll
 pub fn flpc(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controller> {
     let poles = poles(t, &FLPC_POLES, ctx)?;
     let model = axis_model(t, ctx)?;
-    Ok(Flpc::design(&t.key_name("poles"), model, &poles)?.into())
+    Ok(Flpc::design(model, &poles).map_err(|e| e.within(&t.path().to_string()))?.into())
 }
 
 /// The FLSC law of FLSC and AFLSC, from their shared keys.
@@ -201,7 +172,7 @@ fn flsc_law(t: &mut Table, ctx: &AxisContext) -> Res<FlscLaw> {
     let poles = poles(t, &FLSC_POLES, ctx)?;
     let lambda = t.number("lambda")?;
     let model = axis_model(t, ctx)?;
-    Ok(FlscLaw::design(&t.path().to_string(), model, &poles, lambda)?)
+    Ok(FlscLaw::design(model, &poles, lambda).map_err(|e| e.within(&t.path().to_string()))?)
 }
 
 /// `kind = "flsc"`.
@@ -221,7 +192,8 @@ pub fn aflsc(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controlle
         (true, true) => Some((triple(t, "a_min", [0.0; 3])?, triple(t, "a_max", [0.0; 3])?)),
         _ => return Err(InputError::Message(format!("{key}: give both a_min and a_max, or neither"))),
     };
-    Ok(Aflsc::design(&key, law, gamma, alpha)?.bounded(&key, sigma, bounds)?.into())
+    let within = |e: SimError| e.within(&key);
+    Ok(Aflsc::design(law, gamma, alpha).map_err(within)?.bounded(sigma, bounds).map_err(within)?.into())
 }
 
 /// `kind = "pid"`.
@@ -240,5 +212,5 @@ pub fn pid(t: &mut Table, _: &AxisContext, _: Option<&str>) -> Res<Controller> {
     let k_d = t.number_unchecked("k_d", 0.0);
     let t_f = t.number_unchecked("derivative_filter", 0.0);
     let anti_windup = t.flag("anti_windup");
-    Ok(Pid::design(&key, k_p, k_i, k_d, t_f, anti_windup)?.into())
+    Ok(Pid::design(k_p, k_i, k_d, t_f, anti_windup).map_err(|e| e.within(&key))?.into())
 }

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
-use hydroservo::control::signal::Signal;
 use hydroservo::error::{require_finite, require_in};
+use hydroservo::time_signal::Signal;
 
 use super::context::AxisContext;
 use crate::error::{InputError, Res};
