@@ -10,7 +10,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
-    if let Ok(s) = hydroservo_cli::scenario::from_text(text, "fuzz", "fuzz", std::path::Path::new(".")) {
+    if let Ok(s) = hydroservo_study::scenario::from_text(text, "fuzz", "fuzz", std::path::Path::new(".")) {
         for a in &s.axes {
             for p in a.axis.controller.parameters() {
                 assert!(p.value.is_finite(), "{}: {} = {} accepted", a.name, p.name, p.value);

@@ -10,9 +10,14 @@ use crate::format::esc;
 /// caption and pixel sizes of its desktop and phone PNGs.
 #[derive(Debug, Clone)]
 pub struct FigureRef {
+    /// The figure's path without extension, relative to the report
+    /// (`fig2-flpc-sim/position`): `.png`, `.phone.png` and `.svg` follow it.
     pub stem: String,
+    /// The caption, also the image's alternative text.
     pub caption: String,
+    /// `(width, height)` of the desktop PNG \[px\].
     pub desktop: (u32, u32),
+    /// `(width, height)` of the phone PNG \[px\].
     pub phone: (u32, u32),
 }
 

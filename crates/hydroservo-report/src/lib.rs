@@ -3,7 +3,7 @@
 //! `hydroservo-study`.
 //!
 //! - [`plot`]: figures as data, drawn to PNG and SVG at desktop and phone size;
-//! - [`format`], [`html`], [`style`]: numbers and units as an engineer
+//! - [`format`](mod@format), [`html`], [`style`]: numbers and units as an engineer
 //!   writes them, the HTML the pages share, their stylesheet;
 //! - [`figures`], [`schematic`]: the reproduction's figures, the robot to
 //!   scale and the AFLSC block diagram;
@@ -13,6 +13,8 @@
 //!
 //! Modules import one way: `format` ← `plot`, `html`, `style` ← `figures`,
 //! `schematic` ← `reproduction`, `analysis`, `sweep` ← `reproduce`.
+
+#![deny(missing_docs)]
 
 pub mod analysis;
 pub mod figures;

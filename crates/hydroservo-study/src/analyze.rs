@@ -27,30 +27,52 @@ use crate::scenario::control::checks::design_warnings;
 /// One oscillatory mode.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ModeInfo {
+    /// Natural frequency |lambda| of the eigenvalue pair \[rad/s\].
     pub natural_frequency_rad_s: f64,
+    /// The same in hertz, |lambda| / 2 pi \[Hz\].
     pub natural_frequency_hz: f64,
+    /// Damping ratio -Re(lambda) / |lambda| \[-\].
     pub damping: f64,
 }
 
 /// One axis at one operating point.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct AxisInfo {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// Piston position x_p at this operating point \[m\].
     pub position_m: f64,
+    /// The valve command u that holds the piston's force at rest, making up
+    /// the leakage \[-\]: small, but not zero with leakage.
     pub holding_command: f64,
+    /// Equivalent moving mass M_eq the cylinder drives at this point \[kg\].
     pub equivalent_mass_kg: f64,
     /// Decoupled: the other axes locked.
     pub natural_frequency_rad_s: f64,
+    /// Damping ratio of that hydraulic mode, friction and leakage included \[-\].
     pub damping: f64,
     /// `sqrt(beta (A_A^2 / V_A + A_B^2 / V_B) / M_eq)`.
     pub formula_rad_s: f64,
+    /// The axis's control law by its short name (`linear P`, `FLSC`, ...).
     pub controller: String,
     /// With the zero-order hold of the sample rate; `None` for laws that are not linear.
     pub gain_margin: Option<f64>,
+    /// `gain_margin` in decibels, 20 log10 of it \[dB\]; `None` where
+    /// `gain_margin` is. Both are infinite, `null` in JSON, without a phase
+    /// crossover up to Nyquist.
     pub gain_margin_db: Option<f64>,
+    /// Phase margin of the sampled loop \[deg\]; `None` without a gain
+    /// crossover up to Nyquist, or for laws that are not linear.
     pub phase_margin_deg: Option<f64>,
+    /// Gain crossover of the sampled loop, where |L| = 1 \[rad/s\]; `None` as
+    /// for `phase_margin_deg`.
     pub gain_crossover_rad_s: Option<f64>,
+    /// Phase crossover of the sampled loop, where the phase of L passes
+    /// -180 deg, or Nyquist itself when L reaches -180 deg only there
+    /// \[rad/s\]; `None` without one, or for laws that are not linear.
     pub phase_crossover_rad_s: Option<f64>,
+    /// Closed-loop bandwidth, where |L / (1 + L)| falls to -3 dB \[rad/s\];
+    /// `None` without one below Nyquist, or for laws that are not linear.
     pub bandwidth_rad_s: Option<f64>,
     /// The same loop in continuous time (no hold): what the linear baseline is designed on.
     pub gain_margin_continuous: Option<f64>,
@@ -59,57 +81,85 @@ pub struct AxisInfo {
 /// One operating point.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct OperatingPointInfo {
+    /// Piston positions x_p of the point, one per axis \[m\].
     pub positions_m: Vec<f64>,
     /// Coupled modes, slowest first.
     pub modes: Vec<ModeInfo>,
+    /// Each axis alone at this point (the other axes locked), in axis order.
     pub axes: Vec<AxisInfo>,
 }
 
 /// The error poles of a feedback-linearising law next to the plant.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct DesignCheck {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// The law's short name: `FLPC`, `FLSC` or `AFLSC`.
     pub controller: String,
-    /// `[re, im]` [rad/s].
+    /// `[re, im]` \[rad/s\].
     pub poles: Vec<[f64; 2]>,
+    /// |p| of the fastest error pole \[rad/s\].
     pub fastest_pole_rad_s: f64,
     /// The axis's slowest hydraulic mode over its stroke, the other axes locked.
     pub slowest_mode_rad_s: f64,
-    /// Where it is slowest [m].
+    /// Where it is slowest \[m\].
     pub slowest_mode_position_m: f64,
+    /// A tenth of the sample rate, 2 pi f_s / 10 \[rad/s\]: the fastest pole
+    /// should stay below it, and below `slowest_mode_rad_s`.
     pub tenth_of_sample_rate_rad_s: f64,
+    /// The design rules the poles break, as `run` prints them: the sample
+    /// rate's first, then the mode's; empty when the design keeps both.
     pub warnings: Vec<String>,
 }
 
 /// One frequency of the sine-dwell.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct DwellPoint {
+    /// The frequency w of the dwell \[rad/s\].
     pub frequency_rad_s: f64,
+    /// |x_p' / u| measured on the nonlinear plant (x_p' in m/s, u the valve
+    /// command) \[dB\].
     pub simulated_db: f64,
+    /// |x_p' / u| of the whole plant linearised at mid stroke (axes coupled)
+    /// \[dB\].
     pub linearised_db: f64,
+    /// Phase of x_p' / u measured on the nonlinear plant, in (-180, 180] \[deg\].
     pub simulated_deg: f64,
+    /// Phase of x_p' / u of the linearised plant, in (-180, 180] \[deg\].
     pub linearised_deg: f64,
 }
 
 /// The sine-dwell of one axis at mid stroke: `x_p' / u`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct CrossCheck {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// Eight frequencies, log-spaced from a twentieth to half of the plant's
+    /// slowest coupled mode at mid stroke.
     pub points: Vec<DwellPoint>,
+    /// Largest |`simulated_db` - `linearised_db`| over the points \[dB\].
     pub max_error_db: f64,
+    /// Largest difference of the phases over the points, taken modulo 360 (so
+    /// at most 180) \[deg\].
     pub max_error_deg: f64,
 }
 
 /// Bode data of one axis at mid stroke, for the figures.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Bode {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// 401 frequencies, log-spaced from 1e-3 omega_h (the textbook value) to
+    /// the lower of 100 omega_h and 0.999 times Nyquist \[rad/s\].
     pub frequency_rad_s: Vec<f64>,
-    /// `x_p / u` of the decoupled axis, sampled [dB] and [deg].
+    /// `x_p / u` of the decoupled axis, sampled \[dB\] and \[deg\].
     pub plant_db: Vec<f64>,
+    /// Phase of `x_p / u`, unwrapped along the frequencies \[deg\].
     pub plant_deg: Vec<f64>,
     /// The open loop `C(z) G(z)`, where the law is linear.
     pub loop_db: Vec<f64>,
+    /// Phase of the open loop, unwrapped \[deg\]; empty, as `loop_db` is,
+    /// where the law is not linear.
     pub loop_deg: Vec<f64>,
     /// Closed-loop response to a unit step `(t, x_p)`.
     pub step: Vec<(f64, f64)>,
@@ -118,12 +168,17 @@ pub struct Bode {
 /// `analysis.json`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Analysis {
+    /// The scenario's name (file stem or preset name).
     pub scenario: String,
+    /// The controllers' sample rate f_s \[Hz\].
     pub sample_rate_hz: f64,
     /// The first is mid stroke.
     pub operating_points: Vec<OperatingPointInfo>,
+    /// One per axis whose law places error poles (FLPC, FLSC, AFLSC).
     pub design_checks: Vec<DesignCheck>,
+    /// The sine-dwell of each axis at mid stroke, in axis order.
     pub cross_check: Vec<CrossCheck>,
+    /// Bode data of each axis, for the figures; not written to `analysis.json`.
     #[serde(skip)]
     pub bode: Vec<Bode>,
 }
@@ -134,7 +189,7 @@ pub struct Analysis {
 pub enum Points {
     /// Mid stroke and this many across the stroke.
     Across(usize),
-    /// Mid stroke and these positions, one per axis [m].
+    /// Mid stroke and these positions, one per axis \[m\].
     At(Vec<f64>),
 }
 

@@ -20,6 +20,8 @@
 //! Modules import one way: `error`, `progress`, `workers`, `table`, `csv`,
 //! `staging`, `presets` ← `scenario` ← `run` ← `analyze`, `paper`, `sweep`.
 
+#![deny(missing_docs)]
+
 pub mod analyze;
 pub mod csv;
 pub mod error;

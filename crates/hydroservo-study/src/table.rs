@@ -5,39 +5,39 @@
 /// What a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
-    /// Sample time `t` [s].
+    /// Sample time `t` \[s\].
     Time,
-    /// True piston position `x` [m].
+    /// True piston position `x` \[m\].
     Position,
-    /// True piston velocity `v` [m/s].
+    /// True piston velocity `v` \[m/s\].
     Velocity,
-    /// Chamber A pressure `pA` [Pa].
+    /// Chamber A pressure `pA` \[Pa\].
     PressureA,
-    /// Chamber B pressure `pB` [Pa].
+    /// Chamber B pressure `pB` \[Pa\].
     PressureB,
     /// Valve command `u`, held until the next sample.
     Command,
-    /// Reference position `x_ref` [m].
+    /// Reference position `x_ref` \[m\].
     Reference,
-    /// Tracking error of the true position `e = x - x_ref` [m].
+    /// Tracking error of the true position `e = x - x_ref` \[m\].
     Error,
     /// Spool position seen by the flow law `spool`.
     Spool,
-    /// Piston acceleration `a` [m/s^2].
+    /// Piston acceleration `a` \[m/s^2\].
     Acceleration,
-    /// Measured position `x_meas` [m].
+    /// Measured position `x_meas` \[m\].
     MeasuredPosition,
-    /// Measured velocity `v_meas` [m/s].
+    /// Measured velocity `v_meas` \[m/s\].
     MeasuredVelocity,
-    /// Measured chamber A pressure `pA_meas` [Pa].
+    /// Measured chamber A pressure `pA_meas` \[Pa\].
     MeasuredPressureA,
-    /// Measured chamber B pressure `pB_meas` [Pa].
+    /// Measured chamber B pressure `pB_meas` \[Pa\].
     MeasuredPressureB,
-    /// Estimated position `x_est` [m] (Kalman estimator).
+    /// Estimated position `x_est` \[m\] (Kalman estimator).
     EstimatedPosition,
-    /// Estimated velocity `v_est` [m/s].
+    /// Estimated velocity `v_est` \[m/s\].
     EstimatedVelocity,
-    /// Estimated acceleration `a_est` [m/s^2].
+    /// Estimated acceleration `a_est` \[m/s^2\].
     EstimatedAcceleration,
     /// A controller's channel, by its name.
     Channel(&'static str),

@@ -18,7 +18,7 @@ pub enum SimError {
     /// The state became NaN or infinite: the run diverged.
     #[error("the state became non-finite at t = {t_s} s ({variable} = {value})")]
     NonFinite {
-        /// Time at which the state was found non-finite [s].
+        /// Time at which the state was found non-finite \[s\].
         t_s: f64,
         /// Name of the first non-finite state variable.
         variable: &'static str,
@@ -28,7 +28,7 @@ pub enum SimError {
     /// The adaptive integrator gave up (step size collapsed, too many steps).
     #[error("the integrator failed at t = {t_s} s: {reason}")]
     Integrator {
-        /// Time at which the integrator stopped [s].
+        /// Time at which the integrator stopped \[s\].
         t_s: f64,
         /// What the integrator reported.
         reason: String,

@@ -27,6 +27,8 @@
 //! assert!(stats.max_abs < 0.02); // metres
 //! ```
 
+#![deny(missing_docs)]
+
 pub mod analysis;
 /// The linear algebra the library is written in, for its users.
 pub use nalgebra;

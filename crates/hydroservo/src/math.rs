@@ -18,7 +18,7 @@ pub const LITRE_PER_MINUTE: f64 = 1.0e-3 / 60.0;
 pub const MM: f64 = 1.0e-3;
 /// One micrometre in metres.
 pub const UM: f64 = 1.0e-6;
-/// Standard gravity [m/s^2].
+/// Standard gravity \[m/s^2\].
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
 /// Sign of `x` with `sign(0) = +1`, the convention of the valve law

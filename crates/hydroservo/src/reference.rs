@@ -25,11 +25,11 @@ use crate::plant::mount::MountParams;
 use crate::plant::robot::{Payload, Robot};
 use crate::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
 
-/// Tool payload of the reference robot [kg].
+/// Tool payload of the reference robot \[kg\].
 pub const PAYLOAD: f64 = 20.0;
-/// Period of the reference sweep [s].
+/// Period of the reference sweep \[s\].
 pub const SWEEP_PERIOD: f64 = 3.0;
-/// Velocity scale of the Coulomb friction's tanh [m/s].
+/// Velocity scale of the Coulomb friction's tanh \[m/s\].
 pub const COULOMB_VELOCITY: f64 = 1.0e-3;
 
 /// Supply 120 bar, tank 1 bar.

@@ -12,15 +12,15 @@
 /// would read. Controllers never get this; sensors turn it into measurements.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CylinderSignals {
-    /// Piston position x_p [m], 0 at the retracted end.
+    /// Piston position x_p \[m\], 0 at the retracted end.
     pub position: f64,
-    /// Piston velocity x_p' [m/s].
+    /// Piston velocity x_p' \[m/s\].
     pub velocity: f64,
-    /// Piston acceleration x_p'' [m/s^2].
+    /// Piston acceleration x_p'' \[m/s^2\].
     pub acceleration: f64,
-    /// Chamber A pressure p_A [Pa, absolute].
+    /// Chamber A pressure p_A \[Pa, absolute\].
     pub pressure_a: f64,
-    /// Chamber B pressure p_B [Pa, absolute].
+    /// Chamber B pressure p_B \[Pa, absolute\].
     pub pressure_b: f64,
     /// Spool position the flow law sees, in [-1, 1].
     pub spool: f64,
@@ -29,20 +29,20 @@ pub struct CylinderSignals {
 /// What the sensors deliver to a controller at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
-    /// Piston position [m].
+    /// Piston position \[m\].
     pub position: f64,
-    /// Piston velocity [m/s].
+    /// Piston velocity \[m/s\].
     pub velocity: f64,
-    /// Piston acceleration [m/s^2], when a sensor provides it.
+    /// Piston acceleration \[m/s^2\], when a sensor provides it.
     pub acceleration: Option<f64>,
-    /// Chamber A pressure [Pa].
+    /// Chamber A pressure \[Pa\].
     pub pressure_a: f64,
-    /// Chamber B pressure [Pa].
+    /// Chamber B pressure \[Pa\].
     pub pressure_b: f64,
 }
 
 impl Measurement {
-    /// Load pressure `p_L = p_A - p_B` [Pa].
+    /// Load pressure `p_L = p_A - p_B` \[Pa\].
     #[inline]
     pub fn load_pressure(&self) -> f64 {
         self.pressure_a - self.pressure_b
@@ -52,13 +52,13 @@ impl Measurement {
 /// The reference and its first three derivatives at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RefSample {
-    /// x_d [m]
+    /// x_d \[m\]
     pub position: f64,
-    /// x_d' [m/s]
+    /// x_d' \[m/s\]
     pub velocity: f64,
-    /// x_d'' [m/s^2]
+    /// x_d'' \[m/s^2\]
     pub acceleration: f64,
-    /// x_d''' [m/s^3]
+    /// x_d''' \[m/s^3\]
     pub jerk: f64,
 }
 

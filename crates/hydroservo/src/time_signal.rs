@@ -22,7 +22,7 @@ use std::f64::consts::TAU;
 use crate::error::{SimError, require_finite, require_non_negative, require_positive};
 use crate::signals::RefSample;
 
-/// A function of time: a reference position [m] or a valve command [-].
+/// A function of time: a reference position \[m\] or a valve command \[-\].
 #[derive(Debug, Clone, PartialEq)]
 pub enum Signal {
     /// `x = value`.
@@ -32,7 +32,7 @@ pub enum Signal {
     },
     /// `x = initial` before `time`, `final_value` from `time` on.
     Step {
-        /// Step time t_0 [s].
+        /// Step time t_0 \[s\].
         time: f64,
         /// Value before the step.
         initial: f64,
@@ -41,13 +41,13 @@ pub enum Signal {
     },
     /// The quintic from `initial` to `final_value` over `rise_time` from `time`.
     SmoothStep {
-        /// Start t_0 [s].
+        /// Start t_0 \[s\].
         time: f64,
         /// x_0.
         initial: f64,
         /// x_1.
         final_value: f64,
-        /// Rise time T_r [s], > 0.
+        /// Rise time T_r \[s\], > 0.
         rise_time: f64,
     },
     /// `x = offset + amplitude sin(2 pi frequency t + phase)`.

@@ -19,9 +19,9 @@ use hydroservo_study::table::{Quantity, Table};
 use crate::format::typeset;
 use crate::plot::{COLORS, Dash, Figure, GREY, Level, Line, Panel, Span};
 
-/// Width of the windows of the error envelope [s].
+/// Width of the windows of the error envelope \[s\].
 pub const ENVELOPE_WINDOW: f64 = 0.02;
-/// Floor of the log-scale error axes [mm].
+/// Floor of the log-scale error axes \[mm\].
 pub const LOG_FLOOR_MM: f64 = 1e-5;
 
 fn column(table: &Table, quantity: Quantity, axis: usize) -> Vec<f64> {
@@ -32,7 +32,7 @@ fn scaled(table: &Table, quantity: Quantity, axis: usize, factor: f64) -> Vec<f6
     table.axis(quantity, axis).map(|v| v.iter().map(|x| x * factor).collect()).unwrap_or_default()
 }
 
-/// The measured tracking error `x_meas - x_ref` [mm], what the controller
+/// The measured tracking error `x_meas - x_ref` \[mm\], what the controller
 /// (and the paper's laboratory plots) could see; `None` with ideal sensors.
 pub fn measured_error_mm(table: &Table, axis: usize) -> Option<Vec<f64>> {
     let x = table.axis(Quantity::MeasuredPosition, axis)?;
@@ -45,7 +45,7 @@ pub fn stats_of(t: &[f64], y: &[f64], window: Window) -> Option<(f64, f64)> {
     window_stats(t.iter().copied().zip(y.iter().copied()), window).map(|s| (s.rms, s.max_abs))
 }
 
-/// Max |y| over consecutive windows of `width` [s]: `(window centre, max)`.
+/// Max |y| over consecutive windows of `width` \[s\]: `(window centre, max)`.
 pub fn envelope(t: &[f64], y: &[f64], width: f64) -> (Vec<f64>, Vec<f64>) {
     let (mut xs, mut ys) = (Vec::new(), Vec::new());
     let mut i = 0;

@@ -11,13 +11,13 @@ use super::style::Dash;
 pub struct Line {
     /// Legend entry.
     pub label: String,
-    /// Abscissae (time [s]).
+    /// Abscissae (time \[s\]).
     pub x: Vec<f64>,
     /// Ordinates, in the panel's unit.
     pub y: Vec<f64>,
     /// Colour.
     pub color: RGBColor,
-    /// Stroke width [px at desktop size]. Keep 1 for raw, chattering
+    /// Stroke width \[px at desktop size\]. Keep 1 for raw, chattering
     /// signals: plotters joins wider polylines with miters, which spike at
     /// sharp reversals.
     pub width: u32,
@@ -33,26 +33,37 @@ impl Line {
 /// A horizontal level across a panel: a supply pressure, a saturation limit.
 #[derive(Debug, Clone)]
 pub struct Level {
+    /// Its ordinate, in the panel's unit.
     pub y: f64,
+    /// Legend entry; empty for none.
     pub label: String,
+    /// Colour.
     pub color: RGBColor,
+    /// Dash pattern.
     pub dash: Dash,
 }
 
 /// A horizontal band `[lo, hi]`, e.g. a claim's threshold `±0.5 mm`.
 #[derive(Debug, Clone)]
 pub struct Band {
+    /// Lower edge, in the panel's unit.
     pub lo: f64,
+    /// Upper edge, in the panel's unit.
     pub hi: f64,
+    /// Legend entry; empty for none.
     pub label: String,
+    /// Colour, filled at 16 % opacity.
     pub color: RGBColor,
 }
 
 /// A shaded time window `[start, end]`, e.g. the window a metric is taken over.
 #[derive(Debug, Clone)]
 pub struct Span {
+    /// Start, on the x axis (time \[s\]).
     pub start: f64,
+    /// End, on the x axis (time \[s\]).
     pub end: f64,
+    /// Legend entry; empty for none.
     pub label: String,
 }
 

@@ -10,13 +10,18 @@ use super::style::{Dash, FONT, GREY, Layout};
 
 /// A legend entry: what its swatch looks like and its text.
 pub enum Entry<'a> {
+    /// A line and its dash pattern.
     Line(&'a Line, Dash),
+    /// A horizontal level.
     Level(&'a Level),
+    /// A horizontal band.
     Band(&'a Band),
+    /// A shaded time window.
     Span(&'a Span),
 }
 
 impl Entry<'_> {
+    /// The entry's text.
     pub fn label(&self) -> &str {
         match self {
             Entry::Line(l, _) => &l.label,
@@ -27,6 +32,8 @@ impl Entry<'_> {
     }
 }
 
+/// The legend entries of panel `p`: its lines, levels, bands and shaded
+/// windows in that order, those with an empty label left out.
 pub fn legend_entries(p: &Panel) -> Vec<Entry<'_>> {
     let mut v: Vec<Entry> = p
         .lines
@@ -41,6 +48,8 @@ pub fn legend_entries(p: &Panel) -> Vec<Entry<'_>> {
     v
 }
 
+/// Draws `entries` in the legend strip `strip`, at the places and on the
+/// rows that `layout` gives them.
 pub fn draw_legend<DB: DrawingBackend>(
     strip: &DrawingArea<DB, Shift>,
     entries: &[Entry],

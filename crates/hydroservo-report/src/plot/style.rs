@@ -27,14 +27,17 @@ pub const GREY: RGBColor = RGBColor(90, 90, 90);
 /// Dash pattern of a line, so that lines differ without colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Dash {
+    /// A continuous line.
     #[default]
     Solid,
+    /// Dashes 10 px long with 6 px gaps, at desktop size.
     Dashed,
+    /// Dots 3 px long with 4 px gaps, at desktop size.
     Dotted,
 }
 
 impl Dash {
-    /// `(on, off)` lengths [px at desktop size], `None` for solid.
+    /// `(on, off)` lengths \[px at desktop size\], `None` for solid.
     pub fn pattern(self) -> Option<(u32, u32)> {
         match self {
             Dash::Solid => None,
@@ -52,11 +55,11 @@ impl Dash {
 /// Pixel sizes of one rendering.
 #[derive(Debug, Clone)]
 pub struct Layout {
-    /// Image width [px].
+    /// Image width \[px\].
     pub width: u32,
     /// Text and line scale relative to the desktop rendering.
     scale: f64,
-    /// Height of one panel's plotting area [px].
+    /// Height of one panel's plotting area \[px\].
     chart: u32,
     /// Legend rows of each panel.
     pub legend_rows: Vec<usize>,
@@ -74,34 +77,34 @@ impl Layout {
         }
     }
 
-    /// Font size [px] for a desktop size `n`.
+    /// Font size \[px\] for a desktop size `n`.
     pub fn font(&self, n: u32) -> u32 {
         (f64::from(n) * self.scale).round() as u32
     }
 
-    /// A length [px] for a desktop length `n`.
+    /// A length \[px\] for a desktop length `n`.
     pub fn px(&self, n: u32) -> u32 {
         (f64::from(n) * self.scale).round() as u32
     }
 
-    /// Height of a legend row [px].
+    /// Height of a legend row \[px\].
     pub fn legend_line(&self) -> u32 {
         self.px(24)
     }
 
-    /// Estimated width of a text [px] at desktop size `font` (DejaVu Sans
+    /// Estimated width of a text \[px\] at desktop size `font` (DejaVu Sans
     /// averages 0.58 em).
     pub fn text_width(&self, s: &str, font: u32) -> u32 {
         (s.chars().count() as f64 * f64::from(self.font(font)) * 0.58).ceil() as u32
     }
 
-    /// Height of panel `k`'s legend strip [px].
+    /// Height of panel `k`'s legend strip \[px\].
     pub fn strip_height(&self, k: usize) -> u32 {
         let rows = self.legend_rows.get(k).copied().unwrap_or(0) as u32;
         if rows == 0 { self.px(6) } else { rows * self.legend_line() + self.px(10) }
     }
 
-    /// Height of panel `k` with its legend strip [px].
+    /// Height of panel `k` with its legend strip \[px\].
     pub fn panel_height(&self, k: usize, last: bool) -> u32 {
         self.strip_height(k) + self.chart + if last { self.px(24) } else { 0 }
     }
@@ -111,12 +114,12 @@ impl Layout {
         wrap(title, self.width - self.px(40), |s| self.text_width(s, 24))
     }
 
-    /// Height of a title of `lines` lines [px].
+    /// Height of a title of `lines` lines \[px\].
     pub fn title_height(&self, lines: usize) -> u32 {
         lines as u32 * self.px(30) + self.px(14)
     }
 
-    /// Height of a figure with `panels` panels and a title of `title_lines` lines [px].
+    /// Height of a figure with `panels` panels and a title of `title_lines` lines \[px\].
     pub fn height(&self, panels: usize, title_lines: usize) -> u32 {
         self.title_height(title_lines)
             + (0..panels).map(|k| self.panel_height(k, k + 1 == panels)).sum::<u32>()

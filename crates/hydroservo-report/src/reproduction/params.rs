@@ -115,7 +115,7 @@ pub fn robot(h: &mut String, s: &Scenario) {
     );
 }
 
-/// ω_h [rad/s] of each axis's nominal model at mid stroke.
+/// ω_h \[rad/s\] of each axis's nominal model at mid stroke.
 pub fn natural_frequencies(s: &Scenario) -> Vec<f64> {
     struct Nominal;
     impl PlantVisitor for Nominal {

@@ -21,8 +21,11 @@ const CDF_STEPS: usize = 4096;
 /// A figure and where it goes: `figures/{stem}.png` and `.svg`.
 #[derive(Debug, Clone)]
 pub struct SweepFigure {
+    /// File stem under `figures/`: `cdf-...`, `limit-...` or `sens-...`.
     pub stem: String,
+    /// The caption under the figure on `sweep.html`.
     pub caption: String,
+    /// The figure.
     pub figure: Figure,
 }
 

@@ -14,11 +14,11 @@ use crate::run::RunOutput;
 /// The presets of the beyond-the-paper claims.
 pub const SCENARIOS: [&str; 2] = ["fig7-aflsc-lab-kalman", "fig7-aflsc-lab-60s"];
 
-/// Last-period max |e| the Kalman estimator must keep, both cylinders [mm].
+/// Last-period max |e| the Kalman estimator must keep, both cylinders \[mm\].
 pub const KALMAN_LAST_PERIOD_MM: f64 = 0.12;
 /// Largest ratio of the 60 s run's last-period max to its max over [9, 12] s.
 pub const LONG_RUN_GROWTH: f64 = 1.3;
-/// The last reference period of the 60 s run [s].
+/// The last reference period of the 60 s run \[s\].
 pub const LONG_LAST_PERIOD: Window = Window { start: 57.0, end: 60.0 };
 
 /// The beyond-the-paper claims, per cylinder.

@@ -28,11 +28,11 @@ pub struct Claim {
     pub paper: String,
     /// What is measured, in words.
     pub quantity: String,
-    /// Measured value [mm].
+    /// Measured value, in `unit` (mm; a bare ratio for the long-run claim B2).
     pub measured: f64,
     /// `"<="` or `">="`.
     pub comparison: String,
-    /// The threshold [mm].
+    /// The threshold, in `unit`.
     pub threshold: f64,
     /// How the threshold is formed, in words.
     pub threshold_from: String,
@@ -47,6 +47,7 @@ pub struct Claim {
 /// `claims.json`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ClaimsFile {
+    /// Every claim on every cylinder: the paper's first, then those beyond it.
     pub claims: Vec<Claim>,
 }
 

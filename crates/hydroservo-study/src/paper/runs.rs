@@ -23,7 +23,7 @@ use crate::staging::Staged;
 use crate::table::{Column, Table};
 use crate::workers::pool;
 
-/// Rate of the rows a reproduction writes to each `trajectory.csv` [Hz]:
+/// Rate of the rows a reproduction writes to each `trajectory.csv` \[Hz\]:
 /// above twice the 80 Hz laboratory limit cycle, and small enough that the
 /// whole output stays well under 20 MB.
 pub const CSV_RATE_HZ: f64 = 200.0;

@@ -35,11 +35,11 @@ pub fn label(id: &str) -> String {
     scenario(id).map_or_else(|| id.to_string(), |s| s.label.to_string())
 }
 
-/// Window of the RMS claims [s]: after the start-up transient.
+/// Window of the RMS claims \[s\]: after the start-up transient.
 pub const SETTLED: Window = Window { start: 1.0, end: 12.0 };
-/// Window after the 50 kg payload step of Fig. 2 [s].
+/// Window after the 50 kg payload step of Fig. 2 \[s\].
 pub const AFTER_STEP: Window = Window { start: 6.0, end: 12.0 };
-/// The last reference period [s].
+/// The last reference period \[s\].
 pub const LAST_PERIOD: Window = Window { start: 9.0, end: 12.0 };
 
 /// `[start, end] s`.
@@ -64,7 +64,9 @@ pub struct ClaimWindow {
     pub id: &'static str,
     /// The run it measures.
     pub scenario: &'static str,
+    /// The window the statistic is taken over \[s\].
     pub window: Window,
+    /// The statistic of the error e it measures.
     pub stat: Stat,
 }
 

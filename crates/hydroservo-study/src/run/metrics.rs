@@ -12,46 +12,75 @@ use crate::table::Quantity;
 /// Error statistics of one axis in one window, in metres and millimetres.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct AxisStats {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// RMS of the tracking error e = x_p - x_d (true position) over the
+    /// window's samples \[m\]; `None` when the axis has no reference or the
+    /// window holds no sample.
     pub rms_m: Option<f64>,
+    /// Largest |e| over the window's samples \[m\]; `None` as for `rms_m`.
     pub max_abs_m: Option<f64>,
+    /// `rms_m` in millimetres \[mm\].
     pub rms_mm: Option<f64>,
+    /// `max_abs_m` in millimetres \[mm\].
     pub max_abs_mm: Option<f64>,
+    /// Control samples in the window, its edges included; 0 when the axis has
+    /// no reference.
     pub samples: usize,
 }
 
 /// One metrics window.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct WindowStats {
+    /// The window's name: `whole run`, or the name the scenario's
+    /// `[[metrics.windows]]` gives it.
     pub name: String,
+    /// Start of the window \[s\].
     pub start_s: f64,
+    /// End of the window \[s\]. Samples on either edge count, with a relative
+    /// slack of 1e-9 of the end time for the rounding of t.
     pub end_s: f64,
+    /// One per cylinder, in the plant's order.
     pub axes: Vec<AxisStats>,
 }
 
 /// A designed parameter of a controller, for reports.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Derived {
+    /// Its name, with the paper's symbol (`K_p`, `k_v`, `a^1(0)`).
     pub name: String,
+    /// Its value, in SI units.
     pub value: f64,
+    /// Its unit, empty for none.
     pub unit: String,
 }
 
 /// A controller channel and the column that holds it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ChannelInfo {
+    /// The channel's short name (`nu`, `a1`), the stem of its column.
     pub name: String,
+    /// Its column in `trajectory.csv`: the name and the axis number (`nu1`;
+    /// `a1_2` when the name ends in a digit).
     pub column: String,
+    /// Its unit, empty for none.
     pub unit: String,
+    /// What it is, in words.
     pub description: String,
 }
 
 /// One axis's description in the metrics.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct AxisInfo {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// The control law by its short name: `open loop`, `linear P`, `PID`,
+    /// `FLPC`, `FLSC` or `AFLSC`.
     pub controller: String,
+    /// The gains and estimates the law designed, e.g. `K_p`, `gain margin`
+    /// and `w_h` of the linear law.
     pub derived: Vec<Derived>,
+    /// The law's signals and their columns in `trajectory.csv`.
     pub channels: Vec<ChannelInfo>,
     /// Fraction of the samples at which the valve command was saturated (|u| = 1).
     pub valve_saturated_fraction: f64,
@@ -60,6 +89,7 @@ pub struct AxisInfo {
 /// `metrics.json`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Metrics {
+    /// The scenario's name (file stem or preset name).
     pub scenario: String,
     /// Samples simulated, each seen by the metrics.
     pub samples: usize,
@@ -67,10 +97,15 @@ pub struct Metrics {
     pub rows: usize,
     /// A row every this many samples, and the last.
     pub record_every: usize,
+    /// Control sample rate f_s \[Hz\].
     pub sample_rate_hz: f64,
+    /// Simulated duration \[s\].
     pub duration_s: f64,
+    /// Evaluations of the plant's right-hand side the integrator spent.
     pub rhs_evaluations: usize,
+    /// One per cylinder, in the plant's order.
     pub axes: Vec<AxisInfo>,
+    /// `whole run` first, then each window the scenario names.
     pub windows: Vec<WindowStats>,
 }
 

@@ -4,8 +4,8 @@
 //! simulated.
 //!
 //! - [`runner`]: [`run`], [`run_metrics`], [`run_to_csv`] on the concrete plant;
-//! - [`recorder`]: the sink that keeps the metrics and hands on the rows;
-//! - [`layout`], [`rows`]: the columns, and where the rows go (the CSV
+//! - `recorder`: the sink that keeps the metrics and hands on the rows;
+//! - `layout`, `rows`: the columns, and where the rows go (the CSV
 //!   writer thread);
 //! - [`metrics`]: `metrics.json` and the warnings of a finished run;
 //! - [`files`]: the three files of a run, all or none.

@@ -19,8 +19,11 @@ use hydroservo::error::SimError;
 /// A finished run.
 #[derive(Debug, Clone)]
 pub struct RunOutput {
+    /// The trajectory's columns: every `record_every`-th sample and the last.
     pub table: Table,
+    /// What `metrics.json` holds, from every sample.
     pub metrics: Metrics,
+    /// Wall-clock time the run took.
     pub elapsed: Duration,
 }
 

@@ -32,7 +32,7 @@ pub const IN_UM: Unit = Unit("um", UM);
 /// Frequency in hertz, for a value used in rad/s.
 pub const IN_HZ_AS_RAD: Unit = Unit("Hz", std::f64::consts::TAU);
 
-/// `si` [SI] in `unit`, as the shortest decimal that converts back to `si`
+/// `si` \[SI\] in `unit`, as the shortest decimal that converts back to `si`
 /// exactly: the resolved scenario reads `position_noise_um = 5.0`, not
 /// `5.000000000000001`, and a rerun gets the same SI value bit for bit.
 pub fn in_unit(si: f64, unit: Unit) -> f64 {

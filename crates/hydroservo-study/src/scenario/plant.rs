@@ -19,7 +19,7 @@ use crate::error::{InputError, Res};
 pub const AXIS_NAMES: [&str; 2] = ["hss1", "hss2"];
 
 /// How a plant kind is built: its number of axes, and the plant from its
-/// `[plant]` table, the axes' tables and the run's duration [s].
+/// `[plant]` table, the axes' tables and the run's duration \[s\].
 #[derive(Debug, Clone, Copy)]
 pub struct PlantKind {
     /// Cylinders, one table `[hssN]` each.

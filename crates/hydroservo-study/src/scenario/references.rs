@@ -11,8 +11,8 @@ use super::keys::{DefaultValue::*, Key, KindSpec, Kinds, Range::*, TableSpec, si
 use super::table::{Table, bad};
 use crate::error::Res;
 
-/// Builds a reference from its table, for a cylinder of `stroke` [m]
-/// sampled at `sample_rate` [Hz].
+/// Builds a reference from its table, for a cylinder of `stroke` \[m\]
+/// sampled at `sample_rate` \[Hz\].
 pub type ReferenceKind = fn(&mut Table, f64, f64) -> Res<Option<Signal>>;
 
 const STEP_KEYS: &[Key] = &[

@@ -9,22 +9,22 @@ use super::keys::{DefaultValue::*, IN_BAR, IN_UM, Key, KindSpec, Kinds, Range::*
 use super::table::{Table, bad};
 use crate::error::{InputError, Res};
 
-/// Default jerk density of the Kalman estimator [m^2/s^5]: the middle of
+/// Default jerk density of the Kalman estimator \[m^2/s^5\]: the middle of
 /// the 100-1000 that suits the laboratory's 5 um noise at 1 kHz.
 const KALMAN_PROCESS_NOISE: f64 = 300.0;
 
 /// The paper's laboratory value (docs/model.md section 5).
 const PAPER_LAB: super::keys::DefaultValue = Computed("the paper's laboratory (docs/model.md section 5)");
 
-/// Builds the sensors of a measurement kind from its table at `sample_rate` [Hz].
+/// Builds the sensors of a measurement kind from its table at `sample_rate` \[Hz\].
 pub type SensorsKind = fn(&mut Table, f64, Option<&str>) -> Res<SensorModel>;
 
 /// What an estimator kind sets: the estimator, the position and velocity
-/// filters' cut-offs [Hz] and the default of the pressure filter's [Hz].
+/// filters' cut-offs \[Hz\] and the default of the pressure filter's \[Hz\].
 type EstimatorChoice = (Estimator, f64, f64, f64);
 
-/// Builds an estimator from its keys, at `sample_rate` [Hz], with the
-/// position noise and resolution [m] it weighs.
+/// Builds an estimator from its keys, at `sample_rate` \[Hz\], with the
+/// position noise and resolution \[m\] it weighs.
 type EstimatorKind = fn(&mut Table, f64, f64, f64) -> Res<EstimatorChoice>;
 
 /// The laboratory's estimators.
@@ -119,7 +119,7 @@ pub static MEASUREMENT_KINDS: Kinds<SensorsKind> = Kinds {
     ],
 };
 
-/// `v` [Hz] if it lies in (0, Nyquist) of `sample_rate`.
+/// `v` \[Hz\] if it lies in (0, Nyquist) of `sample_rate`.
 fn cutoff(key: &str, v: f64, sample_rate: f64) -> Res<f64> {
     let nyquist = 0.5 * sample_rate;
     if v.is_finite() && v > 0.0 && v < nyquist {

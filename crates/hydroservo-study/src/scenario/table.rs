@@ -215,7 +215,7 @@ impl<'d> Table<'d> {
         self.put(key.name, toml::Value::String(value.to_string()));
     }
 
-    /// The file's value of number `name` [its unit], or `default` [SI] in
+    /// The file's value of number `name` \[its unit\], or `default` \[SI\] in
     /// its unit; written into the resolved table either way.
     fn raw_number(&mut self, name: &str, default: f64) -> (&'static Key, f64) {
         let key = self.key(name);
@@ -250,7 +250,7 @@ impl<'d> Table<'d> {
         }
     }
 
-    /// The declared default of number `name` [SI].
+    /// The declared default of number `name` \[SI\].
     pub fn declared(&mut self, name: &str) -> f64 {
         Table::declared_default(self.key(name))
     }
@@ -262,7 +262,7 @@ impl<'d> Table<'d> {
         self.number_or(name, default)
     }
 
-    /// Number `name` in SI, `default` [SI] when absent (a default that
+    /// Number `name` in SI, `default` \[SI\] when absent (a default that
     /// depends on other keys), checked against its declared range.
     pub fn number_or(&mut self, name: &str, default: f64) -> Res<f64> {
         let (key, v) = self.raw_number(name, default);
@@ -277,7 +277,7 @@ impl<'d> Table<'d> {
     }
 
     /// Number `name` in the file's unit, unchecked (its range depends on
-    /// others: the caller checks it); `default` [SI].
+    /// others: the caller checks it); `default` \[SI\].
     pub fn number_unchecked(&mut self, name: &str, default: f64) -> f64 {
         self.raw_number(name, default).1
     }

@@ -13,7 +13,7 @@ pub struct AxisSpec {
     pub name: String,
     /// Control law and reference.
     pub axis: Axis,
-    /// Piston position at t = 0 [m].
+    /// Piston position at t = 0 \[m\].
     pub initial_position: f64,
 }
 

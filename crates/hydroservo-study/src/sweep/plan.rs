@@ -22,9 +22,9 @@ use crate::scenario::{self, Scenario};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stat {
-    /// RMS of the tracking error [mm].
+    /// RMS of the tracking error \[mm\].
     RmsMm,
-    /// Maximum of |e| [mm].
+    /// Maximum of |e| \[mm\].
     MaxAbsMm,
 }
 
@@ -49,8 +49,11 @@ impl Stat {
 /// One metric column: an axis's statistic in a metrics window.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Metric {
+    /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
+    /// The metrics window's name, e.g. `whole run`.
     pub window: String,
+    /// The statistic of the axis's error over the window.
     pub stat: Stat,
 }
 
@@ -64,11 +67,14 @@ impl Metric {
 /// A checked sweep.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// The parsed sweep file, each varied key's `integer` read from the base.
     pub spec: SweepSpec,
     /// The base scenario's text as a table, which each sample edits.
     pub base_table: toml::Table,
     /// The base scenario's name and where its relative paths start.
     pub base_name: String,
+    /// The directory the base scenario's relative paths start from: its
+    /// file's, or `.` for a preset.
     pub base_dir: PathBuf,
     /// The columns after the varied keys, windows outer, axes, statistics inner.
     pub metrics: Vec<Metric>,

@@ -55,24 +55,41 @@ impl std::fmt::Display for Shard {
 /// `sweep.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Meta {
+    /// The sweep's name: `sweep.name`, or the sweep file's stem (a built-in
+    /// sweep's own name) when it gives none.
     pub name: String,
+    /// `sweep.description`; empty when the file gives none.
     pub description: String,
+    /// The base scenario's name: the preset's, or its file's stem.
     pub base: String,
+    /// `sweep.seed` (0 by default): each sample's values and sensor-noise seed
+    /// are drawn from it and the sample's index alone.
     pub seed: u64,
+    /// `sweep.samples`: samples per grid point (in all, without grids).
     pub samples_per_point: u64,
     /// All samples of the sweep (every shard).
     pub samples: u64,
+    /// The shard this directory holds, `index` 0 of `count` 1 for the whole sweep.
     pub shard: Shard,
     /// The samples in this directory: `[first, end)`.
     pub first: u64,
+    /// The end of that range, exclusive.
     pub end: u64,
+    /// Hash of the sweep file's and the base scenario's texts (FNV-1a, 16 hex
+    /// digits): `sweep-merge` merges only shards that share it.
     pub fingerprint: String,
+    /// The varied keys, in the file's order: `samples.csv`'s columns after
+    /// `status`.
     pub vary: Vec<Vary>,
+    /// The metric columns of `samples.csv`, after the varied keys: windows
+    /// outer, then axes, then statistics.
     pub metrics: Vec<Metric>,
+    /// The `[[sweep.limit]]` bounds, in the file's order.
     pub limits: Vec<Limit>,
 }
 
 impl Meta {
+    /// The `sweep.json` of shard `shard` of `plan`.
     pub fn new(plan: &Plan, shard: Shard) -> Meta {
         let samples = plan.spec.total();
         let (first, end) = shard.range(samples);
@@ -93,6 +110,7 @@ impl Meta {
         }
     }
 
+    /// `sweep.json`'s text: pretty-printed, with a final newline.
     pub fn json(&self) -> Result<String> {
         Ok(format!("{}\n", serde_json::to_string_pretty(self).context("serialising sweep.json")?))
     }
@@ -164,21 +182,32 @@ pub fn read_csv(meta: &Meta, bytes: &[u8]) -> Result<Vec<Row>> {
 /// Percentiles and mean of one metric over the samples that ran.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MetricSummary {
+    /// The metric's column, `axis/window/stat` (`hss1/whole run/rms_mm`).
     pub metric: String,
     /// Samples with a finite value.
     pub n: usize,
+    /// 5th percentile of those values, interpolated between the order
+    /// statistics \[mm\]; `None` when `n` is 0.
     pub p5: Option<f64>,
+    /// Median (50th percentile) of those values \[mm\]; `None` when `n` is 0.
     pub p50: Option<f64>,
+    /// 95th percentile of those values, interpolated between the order
+    /// statistics \[mm\]; `None` when `n` is 0.
     pub p95: Option<f64>,
+    /// Largest of those values \[mm\]; `None` when `n` is 0.
     pub max: Option<f64>,
+    /// Mean of those values \[mm\]; `None` when `n` is 0.
     pub mean: Option<f64>,
 }
 
 /// How many samples keep a limit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LimitSummary {
+    /// The limit's name, as in the sweep file.
     pub name: String,
+    /// Its bound on each metric \[mm\].
     pub max: f64,
+    /// The metric columns it bounds.
     pub metrics: Vec<String>,
     /// Samples that ran and keep the bound on every metric.
     pub kept: u64,
@@ -191,13 +220,21 @@ pub struct LimitSummary {
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
+    /// The sweep's name.
     pub sweep: String,
+    /// Samples summarised: every row of the directory's `samples.csv`.
     pub samples: u64,
+    /// Samples that ran to the end.
     pub ok: u64,
+    /// Samples whose run stopped on a diverged state.
     pub diverged: u64,
+    /// Samples not run: a drawn value outside its physical range.
     pub invalid: u64,
+    /// Samples that did not run to the end, `diverged + invalid`.
     pub failed: u64,
+    /// One per metric column, in `samples.csv`'s order.
     pub metrics: Vec<MetricSummary>,
+    /// One per `[[sweep.limit]]`, in the file's order.
     pub limits: Vec<LimitSummary>,
 }
 
@@ -265,6 +302,7 @@ pub fn summarise(meta: &Meta, rows: &[Row]) -> Summary {
 }
 
 impl Summary {
+    /// `summary.json`'s text: pretty-printed, with a final newline.
     pub fn json(&self) -> Result<String> {
         Ok(format!("{}\n", serde_json::to_string_pretty(self).context("serialising summary.json")?))
     }

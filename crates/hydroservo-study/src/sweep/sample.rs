@@ -54,6 +54,7 @@ impl Status {
         }
     }
 
+    /// Whether the sample failed: diverged or invalid.
     pub fn failed(&self) -> bool {
         *self != Status::Ok
     }
@@ -88,7 +89,9 @@ impl Keep {
 /// One row of `samples.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// The sample's index `i` in the whole sweep, from 0.
     pub sample: u64,
+    /// How it ended: the `status` and `detail` columns.
     pub status: Status,
     /// One per varied key.
     pub values: Vec<f64>,

@@ -77,15 +77,36 @@ struct Values {
 #[serde(rename_all = "lowercase")]
 pub enum Distribution {
     /// Uniform on `[low, high]`.
-    Uniform { low: f64, high: f64 },
+    Uniform {
+        /// Lower end, in the key's unit.
+        low: f64,
+        /// Upper end, in the key's unit (at least `low`).
+        high: f64,
+    },
     /// Normal with mean and standard deviation.
-    Normal { mean: f64, std: f64 },
+    Normal {
+        /// Mean, in the key's unit.
+        mean: f64,
+        /// Standard deviation, in the key's unit (at least 0).
+        std: f64,
+    },
     /// Log-normal: `ln x` normal with mean `ln median` and deviation `sigma`.
-    LogNormal { median: f64, sigma: f64 },
+    LogNormal {
+        /// Median, in the key's unit (above 0).
+        median: f64,
+        /// Standard deviation of `ln x` \[-\] (at least 0).
+        sigma: f64,
+    },
     /// One of `values`, each equally likely.
-    Choice { values: Vec<f64> },
+    Choice {
+        /// The values, in the key's unit.
+        values: Vec<f64>,
+    },
     /// Every one of `values`: the grids form a cartesian product.
-    Grid { values: Vec<f64> },
+    Grid {
+        /// The grid's values, in the key's unit, in order.
+        values: Vec<f64>,
+    },
 }
 
 /// The distribution names, for messages.
@@ -123,8 +144,11 @@ pub struct Vary {
 /// metric named is at most `max`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Limit {
+    /// Its name, in the summary and the figures.
     pub name: String,
+    /// The metric columns it bounds, by name (`hss1/whole run/rms_mm`).
     pub metrics: Vec<String>,
+    /// The bound on each of them \[mm\].
     pub max: f64,
 }
 
@@ -140,13 +164,19 @@ pub enum Base {
 /// A parsed sweep file (its keys not yet checked against the base).
 #[derive(Debug, Clone)]
 pub struct SweepSpec {
+    /// `sweep.name`, or the default name (the file's stem) when it gives none.
     pub name: String,
+    /// `sweep.description`, empty when the file gives none.
     pub description: String,
+    /// The base scenario: a preset when `sweep.base` names one, else a file.
     pub base: Base,
     /// Samples per grid point.
     pub samples_per_point: u64,
+    /// `sweep.seed`, 0 by default: the seed of every sample's draws.
     pub seed: u64,
+    /// The `[[sweep.vary]]` keys, in the file's order.
     pub vary: Vec<Vary>,
+    /// The `[[sweep.limit]]` bounds, in the file's order.
     pub limits: Vec<Limit>,
 }
 

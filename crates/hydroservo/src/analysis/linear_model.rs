@@ -24,7 +24,7 @@ use crate::plant::Plant;
 /// Outputs per axis: position, velocity, chamber pressures.
 pub const OUTPUTS_PER_AXIS: usize = 4;
 
-/// Perturbation of the valve command for `B` [-], wide enough to straddle null.
+/// Perturbation of the valve command for `B` \[-\], wide enough to straddle null.
 const COMMAND_STEP: f64 = 1e-3;
 
 /// The linearised plant on its kept states, scaled.
@@ -45,9 +45,9 @@ pub struct LinearModel {
 /// An oscillatory mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mode {
-    /// Natural frequency [rad/s].
+    /// Natural frequency \[rad/s\].
     pub natural_frequency: f64,
-    /// Damping ratio [-].
+    /// Damping ratio \[-\].
     pub damping: f64,
 }
 
@@ -111,7 +111,7 @@ impl LinearModel {
 
     /// Frequency response of output `output` (an index into `[x_p, x_p',
     /// p_A, p_B]` of each axis, `OUTPUTS_PER_AXIS * axis + k`) to valve
-    /// `input` at `w` [rad/s].
+    /// `input` at `w` \[rad/s\].
     pub fn response(&self, output: usize, input: usize, w: f64) -> Complex<f64> {
         let n = self.a.nrows();
         let lhs = DMatrix::from_fn(n, n, |r, k| Complex::new(-self.a[(r, k)], if r == k { w } else { 0.0 }));

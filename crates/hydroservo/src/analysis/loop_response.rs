@@ -34,7 +34,7 @@ pub struct SampledAxis {
     pub phi: Matrix4<f64>,
     /// Gamma.
     pub gamma: Vector4<f64>,
-    /// Sample period T [s].
+    /// Sample period T \[s\].
     pub period: f64,
 }
 
@@ -57,7 +57,7 @@ impl LoopLaw {
         }
     }
 
-    /// `C(z)` at `z` for sample period `t` [s].
+    /// `C(z)` at `z` for sample period `t` \[s\].
     pub fn response(&self, z: Complex<f64>, t: f64) -> Complex<f64> {
         match *self {
             LoopLaw::Proportional(k_p) => Complex::new(k_p, 0.0),
@@ -84,20 +84,20 @@ impl LoopLaw {
 /// Margins and bandwidth of one loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Margins {
-    /// Gain margin [-] (a factor), infinite without a phase crossover up to Nyquist.
+    /// Gain margin \[-\] (a factor), infinite without a phase crossover up to Nyquist.
     pub gain_margin: f64,
-    /// Phase margin [deg], `None` without a gain crossover.
+    /// Phase margin \[deg\], `None` without a gain crossover.
     pub phase_margin_deg: Option<f64>,
-    /// Gain crossover frequency [rad/s].
+    /// Gain crossover frequency \[rad/s\].
     pub gain_crossover: Option<f64>,
-    /// Phase crossover frequency [rad/s].
+    /// Phase crossover frequency \[rad/s\].
     pub phase_crossover: Option<f64>,
-    /// Closed-loop -3 dB bandwidth [rad/s].
+    /// Closed-loop -3 dB bandwidth \[rad/s\].
     pub bandwidth: Option<f64>,
 }
 
 impl SampledAxis {
-    /// `axis` sampled at `sample_rate` [Hz].
+    /// `axis` sampled at `sample_rate` \[Hz\].
     pub fn new(axis: &LinearisedAxis, sample_rate: f64) -> Self {
         let t = 1.0 / sample_rate;
         let (a, b) = axis.state_space();
@@ -112,7 +112,7 @@ impl SampledAxis {
         }
     }
 
-    /// `x_p / u` at `w` [rad/s]: `G(exp(j w T))`.
+    /// `x_p / u` at `w` \[rad/s\]: `G(exp(j w T))`.
     pub fn response(&self, w: f64) -> Complex<f64> {
         let z = Complex::from_polar(1.0, w * self.period);
         let lhs = Matrix4::from_fn(|r, k| Complex::new(if r == k { 1.0 } else { 0.0 }, 0.0) * z - self.phi[(r, k)]);
@@ -120,17 +120,17 @@ impl SampledAxis {
         lhs.lu().solve(&rhs).map_or(Complex::new(f64::NAN, f64::NAN), |x| x[0])
     }
 
-    /// The open loop `L = C(z) G(z)` at `w` [rad/s].
+    /// The open loop `L = C(z) G(z)` at `w` \[rad/s\].
     pub fn open_loop(&self, law: &LoopLaw, w: f64) -> Complex<f64> {
         law.response(Complex::from_polar(1.0, w * self.period), self.period) * self.response(w)
     }
 
-    /// The Nyquist frequency pi / T [rad/s].
+    /// The Nyquist frequency pi / T \[rad/s\].
     pub fn nyquist(&self) -> f64 {
         std::f64::consts::PI / self.period
     }
 
-    /// Margins and bandwidth of `law` around this axis; `w_low` [rad/s] is
+    /// Margins and bandwidth of `law` around this axis; `w_low` \[rad/s\] is
     /// where the search starts (well below every crossover).
     pub fn margins(&self, law: &LoopLaw, w_low: f64) -> Margins {
         let points = 4000;

@@ -23,18 +23,18 @@ use crate::plant::Plant;
 /// A plant's state at rest and the commands that hold it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint<const N: usize, const A: usize> {
-    /// Piston positions [m].
+    /// Piston positions \[m\].
     pub positions: [f64; A],
     /// The state at rest.
     pub state: StateVec<N>,
-    /// The valve commands that hold it [-].
+    /// The valve commands that hold it \[-\].
     pub commands: [f64; A],
 }
 
-/// Command step used to read the valve's gain on each branch [-].
+/// Command step used to read the valve's gain on each branch \[-\].
 const BRANCH_STEP: f64 = 1e-3;
 
-/// The operating point at `positions` [m]. Fails when the supply cannot
+/// The operating point at `positions` \[m\]. Fails when the supply cannot
 /// hold the load there, naming the axis and the load.
 pub fn operating_point<P: Plant<N, A>, const N: usize, const A: usize>(
     plant: &P,

@@ -28,13 +28,13 @@ use crate::time_signal::Signal;
 /// How a sine-dwell is run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DwellSettings {
-    /// Amplitude of the command sine delta [-].
+    /// Amplitude of the command sine delta \[-\].
     pub amplitude: f64,
-    /// Simulated time before measuring [s].
+    /// Simulated time before measuring \[s\].
     pub settle: f64,
-    /// Least time measured, rounded up to whole periods [s].
+    /// Least time measured, rounded up to whole periods \[s\].
     pub measure: f64,
-    /// Sample rate of the simulation [Hz].
+    /// Sample rate of the simulation \[Hz\].
     pub sample_rate: f64,
 }
 
@@ -44,7 +44,7 @@ impl Default for DwellSettings {
     }
 }
 
-/// `x_p' / u` of axis `axis` at `w` [rad/s], measured on the nonlinear plant.
+/// `x_p' / u` of axis `axis` at `w` \[rad/s\], measured on the nonlinear plant.
 pub fn velocity_response<P: Plant<N, A>, const N: usize, const A: usize>(
     plant: &P,
     op: &OperatingPoint<N, A>,

@@ -33,14 +33,14 @@ use crate::error::{SimError, require_non_negative};
 pub struct Aflsc {
     /// The law.
     pub law: FlscLaw,
-    /// Initial estimates `a^(0)` [s, -, m/s].
+    /// Initial estimates `a^(0)` \[s, -, m/s\].
     pub a_hat0: [f64; 3],
     /// Integral gains gamma, one per element of `w` (`gamma_j e w_j` has the
     /// unit of `a^j` per second).
     pub gamma: [f64; 3],
     /// Proportional gains alpha, one per element of `w`.
     pub alpha: [f64; 3],
-    /// sigma-modification rates sigma [1/s], one per estimate; 0 for the paper's law.
+    /// sigma-modification rates sigma \[1/s\], one per estimate; 0 for the paper's law.
     pub sigma: [f64; 3],
     /// Bounds `(a_min, a_max)` of the integrated estimates, if any.
     pub bounds: Option<([f64; 3], [f64; 3])>,
@@ -63,7 +63,7 @@ impl Aflsc {
         Aflsc { a_hat0: law.nominal_estimates(), law, gamma, alpha, sigma: [0.0; 3], bounds: None }
     }
 
-    /// This law with sigma-modification `sigma` [1/s] and bounds; errors
+    /// This law with sigma-modification `sigma` \[1/s\] and bounds; errors
     /// name the field. The bounds must hold the
     /// initial estimates.
     pub fn bounded(mut self, sigma: [f64; 3], bounds: Option<([f64; 3], [f64; 3])>) -> Result<Self, SimError> {

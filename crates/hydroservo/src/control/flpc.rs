@@ -56,9 +56,9 @@ pub const LGH_FLOOR_FRACTION: f64 = 1e-3;
 pub struct Flpc {
     /// The controller's estimates (`M^_eq = model.mass`, `B^_t = model.viscous`).
     pub model: AxisModel,
-    /// `[k_a, k_v, k_p]` [1/s, 1/s^2, 1/s^3] of `s^3 + k_a s^2 + k_v s + k_p`.
+    /// `[k_a, k_v, k_p]` \[1/s, 1/s^2, 1/s^3\] of `s^3 + k_a s^2 + k_v s + k_p`.
     pub gains: [f64; 3],
-    /// Disturbance force-rate estimate K^ [N/s]. model.md: 0.
+    /// Disturbance force-rate estimate K^ \[N/s\]. model.md: 0.
     pub k_hat: f64,
     lgh_floor: f64,
 }
@@ -66,9 +66,9 @@ pub struct Flpc {
 /// The two Lie derivatives at one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LieDerivatives {
-    /// Drift `L_f h` [N/s].
+    /// Drift `L_f h` \[N/s\].
     pub lf_h: f64,
-    /// Input gain `L_g h` [N/s per unit u], on the branch asked for.
+    /// Input gain `L_g h` \[N/s per unit u\], on the branch asked for.
     pub lg_h: f64,
 }
 
@@ -103,7 +103,7 @@ impl Flpc {
         LieDerivatives { lf_h, lg_h: ba * m.valve.k_v() * (h / v_a + alpha * i / v_b) }
     }
 
-    /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` [N/s].
+    /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` \[N/s\].
     #[inline]
     pub fn virtual_input(&self, meas: &Measurement, r: &RefSample) -> f64 {
         let [k_a, k_v, k_p] = self.gains;

@@ -29,7 +29,7 @@
 //! Neglecting the pressure dynamics (the valve's load flow equals the
 //! displacement plus leakage flow, Eq. 23) and feeding back `lambda p_L`, the
 //! motion obeys `nu = a1 x_p'' + a2 x_p' + a3` (Eq. 27); with exact `a^` the
-//! error then follows `e'' + k_v e' + k_p e = 0`. `lambda` [m/(s Pa)] acts
+//! error then follows `e'' + k_v e' + k_p e = 0`. `lambda` \[m/(s Pa)\] acts
 //! as a flow-pressure coefficient `A_p lambda` and damps the hydraulic
 //! resonance.
 //!
@@ -54,15 +54,15 @@ pub const RADICAND_FLOOR_FRACTION: f64 = 1e-3;
 pub struct FlscLaw {
     /// The controller's model of the axis.
     pub model: AxisModel,
-    /// `[k_v, k_p]` [1/s, 1/s^2] of `s^2 + k_v s + k_p`.
+    /// `[k_v, k_p]` \[1/s, 1/s^2\] of `s^2 + k_v s + k_p`.
     pub gains: [f64; 2],
-    /// Pressure feedback lambda [m/(s Pa)].
+    /// Pressure feedback lambda \[m/(s Pa)\].
     pub lambda: f64,
 }
 
 impl FlscLaw {
     /// The law for `model` with error poles `poles` (two) and pressure
-    /// feedback `lambda` [m/(s Pa)]; errors name the field
+    /// feedback `lambda` \[m/(s Pa)\]; errors name the field
     /// (`poles`, `lambda`).
     pub fn design(model: AxisModel, poles: &[Complex<f64>], lambda: f64) -> Result<Self, SimError> {
         let gains = gains_from_poles("poles", poles)?;
@@ -129,7 +129,7 @@ impl FlscLaw {
 pub struct Flsc {
     /// The law.
     pub law: FlscLaw,
-    /// The estimates `[a^1, a^2, a^3]` [s, -, m/s].
+    /// The estimates `[a^1, a^2, a^3]` \[s, -, m/s\].
     pub a_hat: [f64; 3],
 }
 

@@ -21,9 +21,9 @@ use crate::error::SimError;
 /// Gains of the linear baseline.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearGains {
-    /// Proportional gain K_p [1/m].
+    /// Proportional gain K_p \[1/m\].
     pub k_p: f64,
-    /// Velocity feed-forward gain K_ff [s/m]; 0 for pure P control.
+    /// Velocity feed-forward gain K_ff \[s/m\]; 0 for pure P control.
     pub k_ff: f64,
 }
 
@@ -32,7 +32,7 @@ pub struct LinearGains {
 pub enum ProportionalGain {
     /// `K_p` that leaves this gain margin (a factor > 1; 2 is 6 dB) at mid stroke.
     GainMargin(f64),
-    /// `K_p` as given [1/m].
+    /// `K_p` as given \[1/m\].
     Fixed(f64),
 }
 

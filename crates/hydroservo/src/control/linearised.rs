@@ -32,23 +32,23 @@ use crate::control::AxisModel;
 /// The linearised axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearisedAxis {
-    /// Piston areas A_A, A_B [m^2].
+    /// Piston areas A_A, A_B \[m^2\].
     pub area_a: f64,
-    /// [m^2]
+    /// \[m^2\]
     pub area_b: f64,
-    /// Moving mass M [kg].
+    /// Moving mass M \[kg\].
     pub mass: f64,
-    /// Viscous friction B_t [N s/m].
+    /// Viscous friction B_t \[N s/m\].
     pub viscous: f64,
-    /// Flow gains at null K_qA, K_qB [m^3/s per unit u].
+    /// Flow gains at null K_qA, K_qB \[m^3/s per unit u\].
     pub flow_gain_a: f64,
-    /// [m^3/s per unit u]
+    /// \[m^3/s per unit u\]
     pub flow_gain_b: f64,
-    /// Leakage C_L [m^3/(s Pa)].
+    /// Leakage C_L \[m^3/(s Pa)\].
     pub leakage: f64,
-    /// Chamber stiffnesses k_A = beta / V_A, k_B = beta / V_B [Pa/m^3].
+    /// Chamber stiffnesses k_A = beta / V_A, k_B = beta / V_B \[Pa/m^3\].
     pub stiffness_a: f64,
-    /// [Pa/m^3]
+    /// \[Pa/m^3\]
     pub stiffness_b: f64,
 }
 
@@ -99,7 +99,7 @@ impl LinearisedAxis {
         (a, Vector3::new(0.0, ka * self.flow_gain_a, -kb * self.flow_gain_b))
     }
 
-    /// The pressure unit [Pa per m/s] that balances the model: the raw
+    /// The pressure unit \[Pa per m/s\] that balances the model: the raw
     /// entries span 1e-6 to 1e13.
     fn pressure_scale(&self) -> f64 {
         (0.5 * (self.stiffness_a + self.stiffness_b) * self.mass).sqrt()
@@ -138,7 +138,7 @@ impl LinearisedAxis {
         crate::math::eigenvalues(nalgebra::DMatrix::from_iterator(3, 3, a.iter().copied()))
     }
 
-    /// The fastest rate of the linearised dynamics, `max |lambda|` [1/s]: an
+    /// The fastest rate of the linearised dynamics, `max |lambda|` \[1/s\]: an
     /// explicit integrator's step must stay well below its inverse. With
     /// little mass and much friction the modes are real, and this is `B / M`
     /// rather than `w_h`.
@@ -158,22 +158,22 @@ impl LinearisedAxis {
         (w, if w > 0.0 { -pair.re / w } else { 0.0 })
     }
 
-    /// Hydraulic natural frequency w_h [rad/s], friction and leakage included.
+    /// Hydraulic natural frequency w_h \[rad/s\], friction and leakage included.
     pub fn natural_frequency(&self) -> f64 {
         self.hydraulic_mode().0
     }
 
-    /// Damping ratio of the hydraulic resonance [-].
+    /// Damping ratio of the hydraulic resonance \[-\].
     pub fn damping_ratio(&self) -> f64 {
         self.hydraulic_mode().1
     }
 
-    /// The textbook `omega_h = sqrt(beta (A_A^2 / V_A + A_B^2 / V_B) / M)` [rad/s].
+    /// The textbook `omega_h = sqrt(beta (A_A^2 / V_A + A_B^2 / V_B) / M)` \[rad/s\].
     pub fn textbook_frequency(&self) -> f64 {
         ((self.stiffness_a * self.area_a.powi(2) + self.stiffness_b * self.area_b.powi(2)) / self.mass).sqrt()
     }
 
-    /// Open-loop frequency response `x_p / u` at `w` [rad/s] as `(re, im)`.
+    /// Open-loop frequency response `x_p / u` at `w` \[rad/s\] as `(re, im)`.
     pub fn response(&self, w: f64) -> (f64, f64) {
         let (a, b) = self.system();
         let jw = Complex::new(0.0, w);
@@ -184,7 +184,7 @@ impl LinearisedAxis {
         (x.re, x.im)
     }
 
-    /// The phase crossover (-180 deg) of `x_p / u` [rad/s]: the first
+    /// The phase crossover (-180 deg) of `x_p / u` \[rad/s\]: the first
     /// frequency above the integrator's -90 deg where the response turns
     /// real and negative. `None` when there is none below `1e3 w_h`.
     pub fn phase_crossover(&self) -> Option<f64> {
@@ -208,7 +208,7 @@ impl LinearisedAxis {
         None
     }
 
-    /// Gain margin [-] (a factor, not dB) of the loop under `K_p` [1/m];
+    /// Gain margin \[-\] (a factor, not dB) of the loop under `K_p` \[1/m\];
     /// infinite without a phase crossover.
     pub fn gain_margin(&self, k_p: f64) -> f64 {
         match self.phase_crossover() {
@@ -220,12 +220,12 @@ impl LinearisedAxis {
         }
     }
 
-    /// The `K_p` [1/m] that leaves gain margin `margin` (a factor > 1).
+    /// The `K_p` \[1/m\] that leaves gain margin `margin` (a factor > 1).
     pub fn gain_for_margin(&self, margin: f64) -> f64 {
         self.gain_margin(1.0) / margin
     }
 
-    /// Feed-forward gain `A_A / K_qA` [s/m].
+    /// Feed-forward gain `A_A / K_qA` \[s/m\].
     pub fn feedforward_gain(&self) -> f64 {
         self.area_a / self.flow_gain_a
     }

@@ -34,9 +34,9 @@ pub use model::AxisModel;
 /// Everything a controller may use at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlInput {
-    /// Sample time [s].
+    /// Sample time \[s\].
     pub t: f64,
-    /// Sample period [s].
+    /// Sample period \[s\].
     pub dt: f64,
     /// Reference and its derivatives, when the axis has one.
     pub reference: Option<RefSample>,

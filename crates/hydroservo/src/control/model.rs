@@ -21,11 +21,11 @@ pub struct AxisModel {
     pub valve: Valve,
     /// Supply and tank pressures.
     pub supply: Supply,
-    /// Equivalent moving mass M^_eq [kg].
+    /// Equivalent moving mass M^_eq \[kg\].
     pub mass: f64,
-    /// Viscous friction B^_t [N s/m].
+    /// Viscous friction B^_t \[N s/m\].
     pub viscous: f64,
-    /// Static load F^_L [N] (positive opposes extension).
+    /// Static load F^_L \[N\] (positive opposes extension).
     pub load_force: f64,
 }
 
@@ -49,7 +49,7 @@ impl AxisModel {
         std::array::from_fn(|i| AxisModel::nominal(plant.actuator(i), loads[i]))
     }
 
-    /// Supply minus tank pressure `p_S - p_T` [Pa].
+    /// Supply minus tank pressure `p_S - p_T` \[Pa\].
     #[inline]
     pub fn pressure_span(&self) -> f64 {
         self.supply.supply_pressure - self.supply.tank_pressure

@@ -28,13 +28,13 @@ use crate::error::{SimError, require_non_negative};
 /// The PID gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pid {
-    /// Proportional gain K_p [1/m].
+    /// Proportional gain K_p \[1/m\].
     pub k_p: f64,
-    /// Integral gain K_i [1/(m s)].
+    /// Integral gain K_i \[1/(m s)\].
     pub k_i: f64,
-    /// Derivative gain K_d [s/m].
+    /// Derivative gain K_d \[s/m\].
     pub k_d: f64,
-    /// Derivative filter time constant T_f [s].
+    /// Derivative filter time constant T_f \[s\].
     pub derivative_filter: f64,
     /// Conditional integration while saturated.
     pub anti_windup: bool,
@@ -43,11 +43,11 @@ pub struct Pid {
 /// The memory of [`Pid`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PidState {
-    /// Integral term I [-].
+    /// Integral term I \[-\].
     pub integral: f64,
-    /// Filtered derivative term D [-].
+    /// Filtered derivative term D \[-\].
     pub derivative: f64,
-    /// Error of the previous sample [m].
+    /// Error of the previous sample \[m\].
     pub last_error: f64,
     /// Whether a sample has been taken.
     pub started: bool,

@@ -63,21 +63,21 @@ impl Actuator {
         }
     }
 
-    /// Pressure rates `(p_A', p_B')` [Pa/s] at spool position `u`.
+    /// Pressure rates `(p_A', p_B')` \[Pa/s\] at spool position `u`.
     #[inline]
     pub fn pressure_rates(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, u: f64) -> (f64, f64) {
         let (q_a, q_b) = self.valve.flows(u, p_a, p_b, &self.supply);
         self.cylinder.pressure_rates(x_p, v, p_a, p_b, q_a, q_b)
     }
 
-    /// Piston force `F_p = A_A p_A - A_B p_B - B_t v - F_c(v) + F_stop` [N].
+    /// Piston force `F_p = A_A p_A - A_B p_B - B_t v - F_c(v) + F_stop` \[N\].
     #[inline]
     pub fn piston_force(&self, x_p: f64, v: f64, p_a: f64, p_b: f64) -> f64 {
         self.cylinder.hydraulic_force(p_a, p_b) - self.friction.force(v)
             + self.end_stop.force(x_p, v, self.cylinder.stroke)
     }
 
-    /// Chamber pressures that hold a piston at rest against `force` [N]
+    /// Chamber pressures that hold a piston at rest against `force` \[N\]
     /// ([`CylinderParams::balanced_pressures`]). Fails when that needs a
     /// pressure outside [p_T, p_S]; `key` names the load in the error.
     pub fn balanced_pressures(&self, key: &str, force: f64) -> Result<(f64, f64), SimError> {
@@ -107,13 +107,13 @@ impl Actuator {
 pub struct ActuatorOnMass {
     /// The valve-controlled cylinder.
     pub actuator: Actuator,
-    /// Moving mass M_eq [kg].
+    /// Moving mass M_eq \[kg\].
     pub mass: f64,
-    /// Constant external load F_L [N], opposing extension when positive.
+    /// Constant external load F_L \[N\], opposing extension when positive.
     pub load_force: f64,
-    /// Spring stiffness k_s [N/m], the spring relaxed at x_p = 0.
+    /// Spring stiffness k_s \[N/m\], the spring relaxed at x_p = 0.
     pub spring_stiffness: f64,
-    /// Spring preload F_s0 [N] at x_p = 0, opposing extension when positive.
+    /// Spring preload F_s0 \[N\] at x_p = 0, opposing extension when positive.
     pub spring_preload: f64,
 }
 
@@ -122,12 +122,12 @@ pub const ACTUATOR_STATE_NAMES: [&str; 6] =
     ["x1 [m]", "v1 [m/s]", "pA1 [Pa]", "pB1 [Pa]", "spool1 [-]", "spool_rate1 [1/s]"];
 
 impl ActuatorOnMass {
-    /// `actuator` on `mass` [kg] against `load_force` [N], no spring.
+    /// `actuator` on `mass` \[kg\] against `load_force` \[N\], no spring.
     pub fn new(actuator: Actuator, mass: f64, load_force: f64) -> Self {
         ActuatorOnMass { actuator, mass, load_force, spring_stiffness: 0.0, spring_preload: 0.0 }
     }
 
-    /// External force opposing extension at `x_p` [N]: `F_L + k_s x_p + F_s0`.
+    /// External force opposing extension at `x_p` \[N\]: `F_L + k_s x_p + F_s0`.
     #[inline]
     pub fn external_force(&self, x_p: f64) -> f64 {
         self.load_force + (self.spring_stiffness * x_p + self.spring_preload)

@@ -22,23 +22,23 @@ use crate::math::{Mat2, Vec2};
 /// Links of the arm.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmParams {
-    /// Length of link 1, l1 [m].
+    /// Length of link 1, l1 \[m\].
     pub l1: f64,
-    /// Length of link 2, l2 [m].
+    /// Length of link 2, l2 \[m\].
     pub l2: f64,
-    /// Mass of link 1, m1 [kg].
+    /// Mass of link 1, m1 \[kg\].
     pub m1: f64,
-    /// Mass of link 2, m2 [kg].
+    /// Mass of link 2, m2 \[kg\].
     pub m2: f64,
-    /// Joint 1 to the centre of mass of link 1, lc1 [m].
+    /// Joint 1 to the centre of mass of link 1, lc1 \[m\].
     pub lc1: f64,
-    /// Joint 2 to the centre of mass of link 2, lc2 [m].
+    /// Joint 2 to the centre of mass of link 2, lc2 \[m\].
     pub lc2: f64,
-    /// Inertia of link 1 about its centre of mass, I1 [kg m^2].
+    /// Inertia of link 1 about its centre of mass, I1 \[kg m^2\].
     pub i1: f64,
-    /// Inertia of link 2 about its centre of mass, I2 [kg m^2].
+    /// Inertia of link 2 about its centre of mass, I2 \[kg m^2\].
     pub i2: f64,
-    /// Gravitational acceleration g [m/s^2], along -y.
+    /// Gravitational acceleration g \[m/s^2\], along -y.
     pub gravity: f64,
 }
 
@@ -95,7 +95,7 @@ impl ArmTrig {
 }
 
 impl ArmParams {
-    /// Mass matrix M(q) [kg m^2] with payload `m_p` [kg].
+    /// Mass matrix M(q) \[kg m^2\] with payload `m_p` \[kg\].
     #[inline]
     pub fn mass_matrix(&self, t: &ArmTrig, m_p: f64) -> Mat2 {
         let (l1, l2, lc2) = (self.l1, self.l2, self.lc2);
@@ -109,14 +109,14 @@ impl ArmParams {
         Mat2::new(m11, m12, m12, m22)
     }
 
-    /// Coriolis and centrifugal torques c(q, q') [N m].
+    /// Coriolis and centrifugal torques c(q, q') \[N m\].
     #[inline]
     pub fn coriolis(&self, t: &ArmTrig, qd: Vec2, m_p: f64) -> Vec2 {
         let h = (self.m2 * self.lc2 + m_p * self.l2) * self.l1 * t.s2;
         Vec2::new(-h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0])
     }
 
-    /// Gravity torques g(q) [N m].
+    /// Gravity torques g(q) \[N m\].
     #[inline]
     pub fn gravity_torque(&self, t: &ArmTrig, m_p: f64) -> Vec2 {
         let g = self.gravity;
@@ -124,7 +124,7 @@ impl ArmParams {
         Vec2::new((self.m1 * self.lc1 + (self.m2 + m_p) * self.l1) * g * t.c1 + outer, outer)
     }
 
-    /// Joint accelerations `q'' = M^-1 (tau - c - g)` [rad/s^2].
+    /// Joint accelerations `q'' = M^-1 (tau - c - g)` \[rad/s^2\].
     #[inline]
     pub fn acceleration(&self, t: &ArmTrig, qd: Vec2, tau: Vec2, m_p: f64) -> Vec2 {
         let m = self.mass_matrix(t, m_p);
@@ -137,14 +137,14 @@ impl ArmParams {
         )
     }
 
-    /// Potential energy [J], zero with both links horizontal.
+    /// Potential energy \[J\], zero with both links horizontal.
     pub fn potential_energy(&self, t: &ArmTrig, m_p: f64) -> f64 {
         let g = self.gravity;
         let y1 = self.l1 * t.s1;
         g * (self.m1 * self.lc1 * t.s1 + self.m2 * (y1 + self.lc2 * t.s12()) + m_p * (y1 + self.l2 * t.s12()))
     }
 
-    /// Kinetic plus potential energy [J].
+    /// Kinetic plus potential energy \[J\].
     pub fn energy(&self, t: &ArmTrig, qd: Vec2, m_p: f64) -> f64 {
         0.5 * qd.dot(&(self.mass_matrix(t, m_p) * qd)) + self.potential_energy(t, m_p)
     }

@@ -24,7 +24,7 @@
 
 use crate::error::{SimError, require_non_negative, require_positive};
 
-/// Pressure from which the effective bulk modulus equals `beta` exactly [Pa]
+/// Pressure from which the effective bulk modulus equals `beta` exactly \[Pa\]
 /// (10 bar). Below it, a falling pressure sees the cavitation softening.
 pub const CAVITATION_PRESSURE: f64 = 10.0e5;
 
@@ -36,19 +36,19 @@ pub const MIN_VOLUME_FRACTION: f64 = 0.01;
 /// Geometry and fluid of one cylinder.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CylinderParams {
-    /// Piston area of chamber A (cap side) A_A [m^2].
+    /// Piston area of chamber A (cap side) A_A \[m^2\].
     pub area_a: f64,
-    /// Piston area of chamber B (rod side) A_B [m^2]; `A_A` for a double-rod cylinder.
+    /// Piston area of chamber B (rod side) A_B \[m^2\]; `A_A` for a double-rod cylinder.
     pub area_b: f64,
-    /// Stroke S [m].
+    /// Stroke S \[m\].
     pub stroke: f64,
-    /// Dead volume of chamber A at x_p = 0, V_A0 [m^3] (hoses included).
+    /// Dead volume of chamber A at x_p = 0, V_A0 \[m^3\] (hoses included).
     pub dead_volume_a: f64,
-    /// Dead volume of chamber B at x_p = S, V_B0 [m^3].
+    /// Dead volume of chamber B at x_p = S, V_B0 \[m^3\].
     pub dead_volume_b: f64,
-    /// Effective bulk modulus of the oil beta [Pa]. Reference robot: 1.0e9.
+    /// Effective bulk modulus of the oil beta \[Pa\]. Reference robot: 1.0e9.
     pub bulk_modulus: f64,
-    /// Internal leakage coefficient C_L [m^3/(s Pa)], flow A -> B per p_L.
+    /// Internal leakage coefficient C_L \[m^3/(s Pa)\], flow A -> B per p_L.
     pub leakage: f64,
 }
 
@@ -74,7 +74,7 @@ fn chamber_rate(beta_over_volume: f64, p: f64, q_net: f64) -> f64 {
 }
 
 impl CylinderParams {
-    /// A double-rod cylinder: piston area `piston_area` [m^2] on both sides.
+    /// A double-rod cylinder: piston area `piston_area` \[m^2\] on both sides.
     pub fn double_rod(
         piston_area: f64,
         stroke: f64,
@@ -114,14 +114,14 @@ impl CylinderParams {
         Ok(())
     }
 
-    /// Hydraulic force on the piston `A_A p_A - A_B p_B` [N], written as
+    /// Hydraulic force on the piston `A_A p_A - A_B p_B` \[N\], written as
     /// `A_A p_L + (A_A - A_B) p_B` so that equal areas give `A_p p_L` exactly.
     #[inline]
     pub fn hydraulic_force(&self, p_a: f64, p_b: f64) -> f64 {
         self.area_a * (p_a - p_b) + (self.area_a - self.area_b) * p_b
     }
 
-    /// Chamber volumes `(V_A, V_B)` [m^3] at piston position `x_p`, never
+    /// Chamber volumes `(V_A, V_B)` \[m^3\] at piston position `x_p`, never
     /// below [`MIN_VOLUME_FRACTION`] of the dead volumes.
     #[inline]
     pub fn volumes(&self, x_p: f64) -> (f64, f64) {
@@ -131,7 +131,7 @@ impl CylinderParams {
         (v_a, v_b)
     }
 
-    /// Pressure rates `(p_A', p_B')` [Pa/s] (Eqs. 3-4) for valve flows
+    /// Pressure rates `(p_A', p_B')` \[Pa/s\] (Eqs. 3-4) for valve flows
     /// `q_a` (into A) and `q_b` (out of B) at piston position `x_p` and
     /// velocity `v`.
     #[inline]
@@ -146,20 +146,20 @@ impl CylinderParams {
         )
     }
 
-    /// Hydraulic stiffness `beta (A_A^2 / V_A + A_B^2 / V_B)` [N/m] at `x_p`.
+    /// Hydraulic stiffness `beta (A_A^2 / V_A + A_B^2 / V_B)` \[N/m\] at `x_p`.
     pub fn hydraulic_stiffness(&self, x_p: f64) -> f64 {
         let (v_a, v_b) = self.volumes(x_p);
         self.bulk_modulus * (self.area_a.powi(2) / v_a + self.area_b.powi(2) / v_b)
     }
 
-    /// Area ratio `alpha = A_B / A_A` [-]; 1 for a double-rod cylinder.
+    /// Area ratio `alpha = A_B / A_A` \[-\]; 1 for a double-rod cylinder.
     #[inline]
     pub fn area_ratio(&self) -> f64 {
         self.area_b / self.area_a
     }
 
-    /// Chamber pressures `(p_A, p_B)` [Pa] that hold the piston at rest
-    /// against `force` [N] between supply `p_s` and tank `p_t` (model.md
+    /// Chamber pressures `(p_A, p_B)` \[Pa\] that hold the piston at rest
+    /// against `force` \[N\] between supply `p_s` and tank `p_t` (model.md
     /// section 9): `A_A p_A - A_B p_B = F` with `p_B - p_T = alpha^2 (p_S - p_A)`,
     /// the balance a small extending command holds (`Q_B / Q_A = alpha`),
     ///
@@ -180,7 +180,7 @@ impl CylinderParams {
         (p_a, p_t + a2 * (p_s - p_a))
     }
 
-    /// The load pressure `p_L = p_A - p_B` [Pa] at rest against `force` [N]
+    /// The load pressure `p_L = p_A - p_B` \[Pa\] at rest against `force` \[N\]
     /// (the pressure that drives the leakage); `force / A_p` for equal areas.
     pub fn rest_load_pressure(&self, force: f64, p_s: f64, p_t: f64) -> f64 {
         if self.area_a == self.area_b {

@@ -14,11 +14,11 @@ use crate::error::{SimError, require_non_negative, require_positive};
 /// Viscous and Coulomb friction of one piston.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionParams {
-    /// Viscous friction coefficient B_t [N s/m].
+    /// Viscous friction coefficient B_t \[N s/m\].
     pub viscous: f64,
-    /// Coulomb friction level F_c0 [N]. Zero in "simulation" scenarios.
+    /// Coulomb friction level F_c0 \[N\]. Zero in "simulation" scenarios.
     pub coulomb: f64,
-    /// Velocity scale v_s of the tanh smoothing [m/s]. Default 1 mm/s.
+    /// Velocity scale v_s of the tanh smoothing \[m/s\]. Default 1 mm/s.
     pub coulomb_velocity: f64,
 }
 
@@ -35,11 +35,11 @@ impl FrictionParams {
 /// Spring-damper contact at both ends of the stroke.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndStopParams {
-    /// Contact stiffness k [N/m]. Default 1e8 N/m (1 mm of penetration
+    /// Contact stiffness k \[N/m\]. Default 1e8 N/m (1 mm of penetration
     /// carries 100 kN, far above any force the reference robot's cylinders
     /// can produce).
     pub stiffness: f64,
-    /// Contact damping c [N s/m]. Default 2e5 N s/m: damping ratio about 0.4
+    /// Contact damping c \[N s/m\]. Default 2e5 N s/m: damping ratio about 0.4
     /// on the reference robot's equivalent masses.
     pub damping: f64,
 }
@@ -54,7 +54,7 @@ impl EndStopParams {
 }
 
 impl FrictionParams {
-    /// Friction force `B_t v + F_c0 tanh(v / v_s)` [N], opposing `v`.
+    /// Friction force `B_t v + F_c0 tanh(v / v_s)` \[N\], opposing `v`.
     #[inline]
     pub fn force(&self, v: f64) -> f64 {
         let coulomb = if self.coulomb == 0.0 { 0.0 } else { self.coulomb * (v / self.coulomb_velocity).tanh() };
@@ -63,7 +63,7 @@ impl FrictionParams {
 }
 
 impl EndStopParams {
-    /// Contact force [N] on the piston at `x_p`, `v` for a stroke `stroke`:
+    /// Contact force \[N\] on the piston at `x_p`, `v` for a stroke `stroke`:
     /// positive (extending) at the retracted end, negative at the extended end.
     #[inline]
     pub fn force(&self, x_p: f64, v: f64, stroke: f64) -> f64 {

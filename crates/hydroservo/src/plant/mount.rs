@@ -18,24 +18,24 @@ use crate::error::SimError;
 /// Mounting of one cylinder across its joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MountParams {
-    /// Distance a from the joint to the cylinder's pin on the inner body [m].
+    /// Distance a from the joint to the cylinder's pin on the inner body \[m\].
     pub a: f64,
-    /// Distance b from the joint to the rod's pin on the outer link [m].
+    /// Distance b from the joint to the rod's pin on the outer link \[m\].
     pub b: f64,
-    /// Offset phi between the joint angle and the mounting angle psi [rad].
+    /// Offset phi between the joint angle and the mounting angle psi \[rad\].
     pub phi: f64,
-    /// Pin-to-pin length at x_p = 0, L_min [m].
+    /// Pin-to-pin length at x_p = 0, L_min \[m\].
     pub l_min: f64,
 }
 
 /// Geometry of a mount at one pose: everything the dynamics need.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MountPose {
-    /// Pin-to-pin length L [m].
+    /// Pin-to-pin length L \[m\].
     pub length: f64,
-    /// Moment arm r = dL/dq [m].
+    /// Moment arm r = dL/dq \[m\].
     pub moment_arm: f64,
-    /// dr/dq [m/rad].
+    /// dr/dq \[m/rad\].
     pub moment_arm_rate: f64,
     /// cos q of the joint angle.
     pub cos_q: f64,
@@ -100,12 +100,12 @@ impl Mount {
         }
     }
 
-    /// Piston position x_p [m] at joint angle `q` [rad].
+    /// Piston position x_p \[m\] at joint angle `q` \[rad\].
     pub fn piston_position(&self, q: f64) -> f64 {
         self.pose_from_joint(q).length - self.params.l_min
     }
 
-    /// Joint angle q [rad] at piston position `x_p` [m].
+    /// Joint angle q \[rad\] at piston position `x_p` \[m\].
     pub fn joint_angle(&self, x_p: f64) -> f64 {
         let p = self.pose_from_piston(x_p);
         p.sin_q.atan2(p.cos_q)

@@ -48,14 +48,14 @@ pub const ROBOT_STATE_NAMES: [&str; ROBOT_STATES] = [
 /// A payload at the tool centre point that may step in time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Payload {
-    /// Payload from t = 0 [kg].
+    /// Payload from t = 0 \[kg\].
     pub initial_mass: f64,
     /// `(t [s], added mass [kg])`: from time t on, the mass is added.
     pub steps: Vec<(f64, f64)>,
 }
 
 impl Payload {
-    /// Payload mass m_p(t) [kg].
+    /// Payload mass m_p(t) \[kg\].
     #[inline]
     pub fn mass(&self, t: f64) -> f64 {
         self.steps.iter().fold(self.initial_mass, |m, &(t_step, dm)| if t >= t_step { m + dm } else { m })
@@ -109,18 +109,18 @@ impl Robot {
         Pose { trig: ArmTrig { c1: p1.cos_q, s1: p1.sin_q, c2: p2.cos_q, s2: p2.sin_q }, mounts: [p1, p2] }
     }
 
-    /// Kinetic plus potential energy of the arm [J] in state `x`.
+    /// Kinetic plus potential energy of the arm \[J\] in state `x`.
     pub fn mechanical_energy(&self, t: f64, x: &StateVec<ROBOT_STATES>) -> f64 {
         let pose = self.pose(x[0], x[1]);
         self.arm.energy(&pose.trig, Vec2::new(x[2], x[3]), self.payload.mass(t))
     }
 
-    /// Joint angles `[q1, q2]` [rad] of a state.
+    /// Joint angles `[q1, q2]` \[rad\] of a state.
     pub fn joint_angles(&self, x: &StateVec<ROBOT_STATES>) -> [f64; 2] {
         [0, 1].map(|i| self.joints[i].mount.joint_angle(x[i]))
     }
 
-    /// Static piston forces [N] that hold the arm at rest at piston positions
+    /// Static piston forces \[N\] that hold the arm at rest at piston positions
     /// `x` with payload `m_p`: `F_i = g_i(q) / r_i`.
     pub fn static_forces(&self, m_p: f64, x: [f64; 2]) -> [f64; 2] {
         let pose = self.pose(x[0], x[1]);
@@ -128,7 +128,7 @@ impl Robot {
         [g[0] / pose.mounts[0].moment_arm, g[1] / pose.mounts[1].moment_arm]
     }
 
-    /// Equivalent masses `M_eq,i = M_ii / r_i^2` [kg] seen by each piston at
+    /// Equivalent masses `M_eq,i = M_ii / r_i^2` \[kg\] seen by each piston at
     /// piston positions `x` with payload `m_p`.
     pub fn equivalent_masses(&self, m_p: f64, x: [f64; 2]) -> [f64; 2] {
         let pose = self.pose(x[0], x[1]);

@@ -11,9 +11,9 @@ use crate::signals::CylinderSignals;
 /// static force it holds, both seen at its piston.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisLoad {
-    /// Equivalent moving mass M_eq [kg].
+    /// Equivalent moving mass M_eq \[kg\].
     pub mass: f64,
-    /// Static load F_L [N], positive opposing extension.
+    /// Static load F_L \[N\], positive opposing extension.
     pub force: f64,
 }
 
@@ -56,7 +56,7 @@ pub trait Plant<const N: usize, const A: usize> {
     /// Typical magnitude of each state variable, for absolute tolerances.
     fn state_scales(&self) -> [f64; N];
 
-    /// The state at rest at piston `positions` [m], pressures in static
+    /// The state at rest at piston `positions` \[m\], pressures in static
     /// balance (`A_p p_L` carries the load, `p_A + p_B = p_S + p_T`) and the
     /// spool centred.
     fn rest_state(&self, t: f64, positions: &[f64; A]) -> Result<StateVec<N>, SimError>;
@@ -67,23 +67,23 @@ pub trait Plant<const N: usize, const A: usize> {
     /// The valve-controlled cylinder of axis `axis` (0-based, `< A`).
     fn actuator(&self, axis: usize) -> &Actuator;
 
-    /// Mass and static load each piston sees at rest at `positions` [m] at
+    /// Mass and static load each piston sees at rest at `positions` \[m\] at
     /// time `t` (the payload in effect then).
     fn axis_loads(&self, t: f64, positions: &[f64; A]) -> [AxisLoad; A];
 
-    /// Stroke of each cylinder [m].
+    /// Stroke of each cylinder \[m\].
     fn strokes(&self) -> [f64; A] {
         std::array::from_fn(|i| self.actuator(i).cylinder.stroke)
     }
 
-    /// Mid-stroke positions [m], the operating point of nominal designs.
+    /// Mid-stroke positions \[m\], the operating point of nominal designs.
     fn mid_stroke(&self) -> [f64; A] {
         self.strokes().map(|s| 0.5 * s)
     }
 }
 
 /// Something to do with a plant of any kind, generic over its state size:
-/// the static dispatch over [`AnyPlant`].
+/// the static dispatch over [`AnyPlant`](crate::plant::AnyPlant).
 pub trait PlantVisitor {
     /// What the visit returns.
     type Output;

@@ -39,20 +39,20 @@ use crate::error::{SimError, require_non_negative, require_positive};
 /// Hydraulic supply: the two pressures every valve port sees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Supply {
-    /// Supply pressure p_S [Pa, absolute]. Reference robot: 120 bar.
+    /// Supply pressure p_S \[Pa, absolute\]. Reference robot: 120 bar.
     pub supply_pressure: f64,
-    /// Tank (return) pressure p_T [Pa, absolute]. Reference robot: 1 bar.
+    /// Tank (return) pressure p_T \[Pa, absolute\]. Reference robot: 1 bar.
     pub tank_pressure: f64,
 }
 
 /// Parameters of the servo valve's flow law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ValveParams {
-    /// Rated flow Q_N [m^3/s] at full opening and the rated drop per land.
+    /// Rated flow Q_N \[m^3/s\] at full opening and the rated drop per land.
     pub rated_flow: f64,
-    /// Rated pressure drop per land dp_N [Pa]. 35 bar for most servo valves.
+    /// Rated pressure drop per land dp_N \[Pa\]. 35 bar for most servo valves.
     pub rated_drop: f64,
-    /// Laminar transition pressure dp_tr [Pa]. Reference robot: 1 bar.
+    /// Laminar transition pressure dp_tr \[Pa\]. Reference robot: 1 bar.
     pub transition_pressure: f64,
     /// Lap l as a fraction of spool travel, in (-0.5, 0.5): > 0 overlap,
     /// < 0 underlap, 0 the critically centred valve of Eq. 2.
@@ -64,9 +64,9 @@ pub struct ValveParams {
 /// Second-order spool dynamics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpoolParams {
-    /// Natural frequency w_v [rad/s]. Laboratory: 2 pi 100 Hz.
+    /// Natural frequency w_v \[rad/s\]. Laboratory: 2 pi 100 Hz.
     pub natural_frequency: f64,
-    /// Damping ratio zeta_v [-]. Laboratory: 0.7.
+    /// Damping ratio zeta_v \[-\]. Laboratory: 0.7.
     pub damping: f64,
 }
 
@@ -75,9 +75,9 @@ pub struct SpoolParams {
 /// (`p_T < p_A, p_B < p_S`) both are positive: they are the paper's `H` and `I`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlowGains {
-    /// `Q_A / u` [m^3/s].
+    /// `Q_A / u` \[m^3/s\].
     pub into_a: f64,
-    /// `Q_B / u` [m^3/s].
+    /// `Q_B / u` \[m^3/s\].
     pub out_of_b: f64,
 }
 
@@ -123,7 +123,7 @@ impl ValveParams {
         Ok(())
     }
 
-    /// Discharge coefficient `K_v = Q_N / sqrt(dp_N)` [m^3/(s sqrt(Pa))].
+    /// Discharge coefficient `K_v = Q_N / sqrt(dp_N)` \[m^3/(s sqrt(Pa))\].
     pub fn k_v(&self) -> f64 {
         self.rated_flow / self.rated_drop.sqrt()
     }
@@ -145,7 +145,7 @@ impl Valve {
         Valve { params, k_v: params.k_v(), sqrt_dp_tr: params.transition_pressure.sqrt() }
     }
 
-    /// Discharge coefficient `K_v` [m^3/(s sqrt(Pa))].
+    /// Discharge coefficient `K_v` \[m^3/(s sqrt(Pa))\].
     #[inline]
     pub fn k_v(&self) -> f64 {
         self.k_v
@@ -174,7 +174,7 @@ impl Valve {
         }
     }
 
-    /// Flows `(Q_A, Q_B)` [m^3/s] at spool position `u` (clamped to [-1, 1]).
+    /// Flows `(Q_A, Q_B)` \[m^3/s\] at spool position `u` (clamped to [-1, 1]).
     #[inline]
     pub fn flows(&self, u: f64, p_a: f64, p_b: f64, supply: &Supply) -> (f64, f64) {
         let u = u.clamp(-1.0, 1.0);

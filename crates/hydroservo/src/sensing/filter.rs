@@ -31,8 +31,8 @@ pub struct BiquadState {
 }
 
 impl Biquad {
-    /// Second-order Butterworth low-pass at `cutoff` [Hz] for sample rate
-    /// `sample_rate` [Hz]; the cutoff must lie below the Nyquist frequency.
+    /// Second-order Butterworth low-pass at `cutoff` \[Hz\] for sample rate
+    /// `sample_rate` \[Hz\]; the cutoff must lie below the Nyquist frequency.
     pub fn butterworth_lowpass(cutoff: f64, sample_rate: f64) -> Result<Self, SimError> {
         if !(cutoff > 0.0 && cutoff < 0.5 * sample_rate) {
             return Err(SimError::invalid(
@@ -64,7 +64,7 @@ impl Biquad {
         y
     }
 
-    /// Gain |H(e^{jw})| at frequency `f` [Hz].
+    /// Gain |H(e^{jw})| at frequency `f` \[Hz\].
     pub fn gain(&self, f: f64, sample_rate: f64) -> f64 {
         let w = 2.0 * PI * f / sample_rate;
         let z = |c: [f64; 3]| {

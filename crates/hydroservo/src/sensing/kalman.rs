@@ -9,7 +9,7 @@
 //! s_k = F s_{k-1} + K (z_k - [1 0 0] F s_{k-1})
 //! ```
 //!
-//! `q` [m^2/s^5] is the spectral density of the jerk. The gain `K` is the
+//! `q` \[m^2/s^5\] is the spectral density of the jerk. The gain `K` is the
 //! steady state of the Riccati recursion `P- = F P F' + Q`,
 //! `K = P- H' / (H P- H' + R)`, `P = (I - K H) P-`, iterated to convergence
 //! once, when the sensors are set up: the filter then costs one 3x3
@@ -26,7 +26,7 @@ use crate::error::SimError;
 pub struct KinematicKalman {
     /// F for the sample period.
     pub transition: Matrix3<f64>,
-    /// Steady-state gain K [-, 1/s, 1/s^2].
+    /// Steady-state gain K \[-, 1/s, 1/s^2\].
     pub gain: Vector3<f64>,
 }
 
@@ -34,9 +34,9 @@ pub struct KinematicKalman {
 const MAX_RICCATI_ITERATIONS: usize = 1_000_000;
 
 impl KinematicKalman {
-    /// The steady-state filter for jerk density `process_noise` [m^2/s^5],
-    /// measurement variance `measurement_variance` [m^2] and sample period
-    /// `period` [s].
+    /// The steady-state filter for jerk density `process_noise` \[m^2/s^5\],
+    /// measurement variance `measurement_variance` \[m^2\] and sample period
+    /// `period` \[s\].
     pub fn steady_state(process_noise: f64, measurement_variance: f64, period: f64) -> Result<Self, SimError> {
         let t = period;
         let transition = Matrix3::new(1.0, t, 0.5 * t * t, 0.0, 1.0, t, 0.0, 0.0, 1.0);
@@ -63,12 +63,12 @@ impl KinematicKalman {
         ))
     }
 
-    /// The state at rest at position `x` [m] moving at `v` [m/s].
+    /// The state at rest at position `x` \[m\] moving at `v` \[m/s\].
     pub fn settled(x: f64, v: f64) -> Vector3<f64> {
         Vector3::new(x, v, 0.0)
     }
 
-    /// One sample: predict, then correct with position sample `z` [m].
+    /// One sample: predict, then correct with position sample `z` \[m\].
     #[inline]
     pub fn step(&self, state: &mut Vector3<f64>, z: f64) {
         let predicted = self.transition * *state;

@@ -35,17 +35,17 @@ use nalgebra::Vector3;
 /// The laboratory's sensors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LabSensors {
-    /// Position noise, one standard deviation [m]. Lab: 5 um.
+    /// Position noise, one standard deviation \[m\]. Lab: 5 um.
     pub position_noise: f64,
-    /// Position quantisation step [m]; 0 for none. Lab: 1 um.
+    /// Position quantisation step \[m\]; 0 for none. Lab: 1 um.
     pub position_resolution: f64,
-    /// Pressure noise, one standard deviation [Pa]. Lab: 0.3 bar.
+    /// Pressure noise, one standard deviation \[Pa\]. Lab: 0.3 bar.
     pub pressure_noise: f64,
-    /// Cut-off of the position filter of the Butterworth chain [Hz]. Lab: 100 Hz.
+    /// Cut-off of the position filter of the Butterworth chain \[Hz\]. Lab: 100 Hz.
     pub filter_cutoff: f64,
-    /// Cut-off of the velocity filter of the Butterworth chain [Hz]. Lab: 100 Hz.
+    /// Cut-off of the velocity filter of the Butterworth chain \[Hz\]. Lab: 100 Hz.
     pub velocity_filter_cutoff: f64,
-    /// Cut-off of the pressure filters [Hz]; 0 passes the pressures raw. Lab: 100 Hz.
+    /// Cut-off of the pressure filters \[Hz\]; 0 passes the pressures raw. Lab: 100 Hz.
     pub pressure_filter_cutoff: f64,
     /// What turns the position samples into position, velocity (and acceleration).
     pub estimator: Estimator,
@@ -58,7 +58,7 @@ pub enum Estimator {
     Butterworth,
     /// The steady-state Kalman filter of a constant-acceleration model.
     Kalman {
-        /// Jerk spectral density q [m^2/s^5].
+        /// Jerk spectral density q \[m^2/s^5\].
         process_noise: f64,
     },
 }
@@ -78,7 +78,7 @@ impl LabSensors {
         }
     }
 
-    /// Variance of one position sample [m^2]: noise plus quantisation,
+    /// Variance of one position sample \[m^2\]: noise plus quantisation,
     /// `sigma^2 + Delta^2 / 12`.
     pub fn position_variance(&self) -> f64 {
         self.position_noise.powi(2) + self.position_resolution.powi(2) / 12.0

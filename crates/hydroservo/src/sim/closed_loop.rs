@@ -25,9 +25,9 @@ use crate::time_signal::Signal;
 /// Timing and numerics of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimConfig {
-    /// Control sample rate f_s [Hz].
+    /// Control sample rate f_s \[Hz\].
     pub sample_rate: f64,
-    /// Duration [s]; the run logs `round(duration f_s) + 1` samples.
+    /// Duration \[s\]; the run logs `round(duration f_s) + 1` samples.
     pub duration: f64,
     /// Integration method between samples.
     pub integrator: Integrator,
@@ -53,7 +53,7 @@ pub struct AxisRecord {
     pub measured: Measurement,
     /// The reference, when the axis has one.
     pub reference: Option<RefSample>,
-    /// Tracking error `e = x_p - x_d` of the true position [m].
+    /// Tracking error `e = x_p - x_d` of the true position \[m\].
     pub error: Option<f64>,
     /// The controller's output at this sample (held until the next), its
     /// command saturated.
@@ -63,7 +63,7 @@ pub struct AxisRecord {
 /// Everything logged at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Record<const A: usize> {
-    /// Sample time [s].
+    /// Sample time \[s\].
     pub t: f64,
     /// Per-axis data.
     pub axes: [AxisRecord; A],

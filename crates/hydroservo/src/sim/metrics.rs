@@ -9,21 +9,21 @@
 
 use crate::sim::closed_loop::Record;
 
-/// A closed time window `[start, end]` [s].
+/// A closed time window `[start, end]` \[s\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Window {
-    /// Start [s].
+    /// Start \[s\].
     pub start: f64,
-    /// End [s].
+    /// End \[s\].
     pub end: f64,
 }
 
 /// RMS and max |e| of one axis over one window.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ErrorStats {
-    /// Root mean square of `e = x_p - x_d` over the window's samples [m].
+    /// Root mean square of `e = x_p - x_d` over the window's samples \[m\].
     pub rms: f64,
-    /// Largest |e| in the window [m].
+    /// Largest |e| in the window \[m\].
     pub max_abs: f64,
     /// Number of samples in the window.
     pub samples: usize,
@@ -48,7 +48,7 @@ impl WindowAccumulator {
         WindowAccumulator { lo: window.start - slack, hi: window.end + slack, sum2: 0.0, max_abs: 0.0, n: 0 }
     }
 
-    /// Adds the sample `e` at time `t` [s] when `t` lies in the window.
+    /// Adds the sample `e` at time `t` \[s\] when `t` lies in the window.
     #[inline]
     pub fn push(&mut self, t: f64, e: f64) {
         if t >= self.lo && t <= self.hi {

@@ -30,7 +30,7 @@ pub fn warning_text(key: &str, w: &DesignWarning) -> String {
     }
 }
 
-/// The warnings of `controller` on its model at `sample_rate` [Hz]: the
+/// The warnings of `controller` on its model at `sample_rate` \[Hz\]: the
 /// sample rate's first, then the mode's.
 pub fn design_warnings(key: &str, controller: &Controller, model: &AxisModel, sample_rate: f64) -> Vec<String> {
     let Some(checks) = design_checks(controller, model, sample_rate) else { return Vec::new() };

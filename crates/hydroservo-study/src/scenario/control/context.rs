@@ -15,9 +15,9 @@ pub struct AxisContext<'a> {
     pub has_reference: bool,
     /// Directory that relative paths start from.
     pub base_dir: &'a Path,
-    /// Duration of the run [s].
+    /// Duration of the run \[s\].
     pub duration: f64,
-    /// Control sample rate [Hz].
+    /// Control sample rate \[Hz\].
     pub sample_rate: f64,
     /// Legal but suspicious choices, for stderr.
     pub warnings: &'a RefCell<Vec<String>>,

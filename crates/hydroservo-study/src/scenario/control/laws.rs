@@ -21,7 +21,7 @@ use crate::scenario::table::{Table, bad};
 /// Default poles: model.md section 6's simulation scenarios.
 const FLPC_POLES: [&str; 3] = ["-150", "-100+40i", "-100-40i"];
 const FLSC_POLES: [&str; 2] = ["-100+40i", "-100-40i"];
-/// Default pressure feedback lambda [m/(s Pa)] (model.md section 4).
+/// Default pressure feedback lambda \[m/(s Pa)\] (model.md section 4).
 const LAMBDA: f64 = 1e-8;
 /// Default adaptation gains (model.md section 6's starting point).
 const GAMMA: [f64; 3] = [10.0, 1000.0, 1000.0];
@@ -94,7 +94,7 @@ pub const PID: &[Key] = &[
 ];
 
 /// Parses the poles of table `t`, `default` when absent. A sampled law
-/// cannot place a pole above the Nyquist frequency `pi f_s` [rad/s]: such a
+/// cannot place a pole above the Nyquist frequency `pi f_s` \[rad/s\]: such a
 /// pole is refused. (The design rules, poles below the slowest mode and a
 /// tenth of the sample rate, are checked on the designed law.)
 fn poles(t: &mut Table, default: &[&str], ctx: &AxisContext) -> Res<Vec<Complex<f64>>> {

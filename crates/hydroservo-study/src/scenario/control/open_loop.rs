@@ -120,7 +120,7 @@ fn command_in(t: &mut Table, name: &str) -> Res<f64> {
     t.number_in(name, default, -1.0, 1.0, "(normalised spool command)")
 }
 
-/// Frequency `name` [Hz], >= 0 and below the Nyquist frequency of the
+/// Frequency `name` \[Hz\], >= 0 and below the Nyquist frequency of the
 /// sample rate: a signal above it is sampled as a slower one.
 fn below_nyquist(t: &mut Table, name: &str, default: f64, ctx: &AxisContext) -> Res<f64> {
     let f = t.number_unchecked(name, default);
