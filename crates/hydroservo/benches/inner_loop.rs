@@ -30,16 +30,16 @@ fn plant(c: &mut Criterion) {
     // The same robot with single-rod cylinders (alpha = 0.6), then also
     // with overlapped valves (four metering edges instead of two).
     let mut single_rod = robot.clone();
-    for j in &mut single_rod.joints {
-        j.actuator.cylinder.area_b = 0.6 * j.actuator.cylinder.area_a;
+    for a in &mut single_rod.axes {
+        a.cylinder.area_b = 0.6 * a.cylinder.area_a;
     }
     let xs = single_rod.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");
     c.bench_function("robot right-hand side, single-rod cylinders", |b| {
         b.iter(|| single_rod.derivatives(black_box(0.5), black_box(&xs), black_box(&u)))
     });
     let mut lapped = single_rod.clone();
-    for j in &mut lapped.joints {
-        j.actuator.valve.params.lap = 0.02;
+    for a in &mut lapped.axes {
+        a.valve.params.lap = 0.02;
     }
     c.bench_function("robot right-hand side, single-rod cylinders, lapped valves", |b| {
         b.iter(|| lapped.derivatives(black_box(0.5), black_box(&xs), black_box(&u)))
@@ -64,8 +64,7 @@ fn controllers(c: &mut Criterion) {
             velocity: 0.19,
             acceleration: Some(0.2),
             pressure_a: 65e5,
-            pressure_b: 55e5,
-        },
+            pressure_b: 55e5, supply_pressure: None },
     };
     let mut g = c.benchmark_group("controller step");
     for law in &laws {
@@ -80,8 +79,8 @@ fn sensors(c: &mut Criterion) {
     let x = robot.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");
     let truth = robot.signals(0.0, &x, &[0.0, 0.0]);
     let lab = SensorModel::Laboratory(LabSensors::paper());
-    let mut state = lab.initial_state(&truth, 1, 1000.0).expect("100 Hz is below Nyquist");
-    c.bench_function("laboratory sensors, both axes", |b| b.iter(|| lab.measure(&mut state, black_box(&truth), 1e-3)));
+    let mut state = lab.initial_state(&truth, None, 1, 1000.0).expect("100 Hz is below Nyquist");
+    c.bench_function("laboratory sensors, both axes", |b| b.iter(|| lab.measure(&mut state, black_box(&truth), None, 1e-3)));
 }
 
 criterion_group!(benches, plant, controllers, sensors);

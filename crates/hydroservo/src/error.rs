@@ -21,7 +21,7 @@ pub enum SimError {
         /// Time at which the state was found non-finite \[s\].
         t_s: f64,
         /// Name of the first non-finite state variable.
-        variable: &'static str,
+        variable: String,
         /// Its value (NaN or ±inf).
         value: f64,
     },

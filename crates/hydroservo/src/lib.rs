@@ -49,8 +49,7 @@ pub mod prelude {
     pub use crate::control::{AxisModel, ControlInput, ControlLaw, ControlOutput, Controller, Needs};
     pub use crate::error::SimError;
     pub use crate::plant::Plant;
-    pub use crate::plant::actuator::ActuatorOnMass;
-    pub use crate::plant::robot::Robot;
+    pub use crate::plant::assembly::{ActuatorOnMass, Robot};
     pub use crate::reference;
     pub use crate::sensing::SensorModel;
     pub use crate::signals::{CylinderSignals, Measurement, RefSample};

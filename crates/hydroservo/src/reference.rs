@@ -19,11 +19,14 @@ use std::f64::consts::FRAC_PI_2;
 use crate::math::{BAR, LITRE_PER_MINUTE, STANDARD_GRAVITY};
 use crate::plant::actuator::Actuator;
 use crate::plant::arm::ArmParams;
+use crate::plant::assembly::{Assembly, Robot};
 use crate::plant::cylinder::CylinderParams;
 use crate::plant::friction::{EndStopParams, FrictionParams};
 use crate::plant::mount::MountParams;
-use crate::plant::robot::{Payload, Robot};
-use crate::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
+use crate::plant::supply::{ConstantSupply, Supply};
+use crate::plant::three_link::{Link, ThreeLinkArm};
+use crate::plant::two_link::{Payload, TwoLinkArm};
+use crate::plant::valve::{SpoolParams, Valve, ValveParams};
 
 /// Tool payload of the reference robot \[kg\].
 pub const PAYLOAD: f64 = 20.0;
@@ -60,7 +63,6 @@ pub fn actuator(i: usize) -> Actuator {
             lap: 0.0,
             spool: None,
         }),
-        supply: supply(),
         friction: FrictionParams { viscous, coulomb: 0.0, coulomb_velocity: COULOMB_VELOCITY },
         end_stop: end_stop(),
     }
@@ -91,12 +93,62 @@ pub fn arm() -> ArmParams {
     }
 }
 
-/// The reference robot with its 20 kg payload and no payload step.
+/// The reference robot with its 20 kg payload and no payload step, fed at
+/// a constant 120 bar.
 pub fn robot() -> Robot {
-    Robot::new(
-        arm(),
-        Payload { initial_mass: PAYLOAD, steps: Vec::new() },
-        [(mount(0), actuator(0)), (mount(1), actuator(1))],
+    Assembly::of(
+        TwoLinkArm::new(arm(), Payload { initial_mass: PAYLOAD, steps: Vec::new() }, [mount(0), mount(1)]),
+        [actuator(0), actuator(1)],
+        ConstantSupply(supply()),
     )
     .expect("the reference geometry reaches its whole stroke")
+}
+
+/// Cylinder, valve and friction of the three-link arm's joint `i` (0 to 2):
+/// joints 1 and 2 as the reference robot's HSS 1 and 2, joint 3 a smaller
+/// cylinder (5 cm^2, 80 mm stroke, 5 L/min).
+pub fn three_link_actuator(i: usize) -> Actuator {
+    if i < 2 {
+        return actuator(i);
+    }
+    let mut a = actuator(1);
+    a.cylinder = CylinderParams::double_rod(5.0e-4, 0.08, 2.0e-5, 2.0e-5, 1.0e9, 1.0e-13);
+    a.valve = Valve::new(ValveParams { rated_flow: 5.0 * LITRE_PER_MINUTE, ..a.valve.params });
+    a.friction.viscous = 400.0;
+    a
+}
+
+/// Mount of the three-link arm's joint `i`: joints 1 and 2 as the reference
+/// robot's, joint 3 closer in (a = 80 mm, b = 100 mm, L_min = 85 mm).
+pub fn three_link_mount(i: usize) -> MountParams {
+    if i < 2 { mount(i) } else { MountParams { a: 0.08, b: 0.10, phi: FRAC_PI_2, l_min: 0.085 } }
+}
+
+/// Payload of the three-link arm \[kg\].
+pub const THREE_LINK_PAYLOAD: f64 = 5.0;
+
+/// The three links: 0.6, 0.45 and 0.25 m of 15, 8 and 3 kg, centres of
+/// mass at mid link, inertias of slender rods.
+pub fn three_links() -> [Link; 3] {
+    [(0.6, 15.0), (0.45, 8.0), (0.25, 3.0)].map(|(length, mass)| Link {
+        length,
+        mass,
+        centre: 0.5 * length,
+        inertia: mass * length * length / 12.0,
+    })
+}
+
+/// The three-link arm with its payload, fed at a constant 120 bar.
+pub fn three_link_robot() -> crate::plant::assembly::ThreeLinkRobot {
+    Assembly::of(
+        ThreeLinkArm::new(
+            three_links(),
+            STANDARD_GRAVITY,
+            Payload { initial_mass: THREE_LINK_PAYLOAD, steps: Vec::new() },
+            [three_link_mount(0), three_link_mount(1), three_link_mount(2)],
+        ),
+        [three_link_actuator(0), three_link_actuator(1), three_link_actuator(2)],
+        ConstantSupply(supply()),
+    )
+    .expect("the three-link geometry reaches its whole stroke")
 }

@@ -24,6 +24,11 @@ pub struct CylinderSignals {
     pub pressure_b: f64,
     /// Spool position the flow law sees, in [-1, 1].
     pub spool: f64,
+    /// Gas volume D_A in chamber A at the cavitation floor \[m^3\]: the oil
+    /// yet to flow back (0 above the floor).
+    pub deficit_a: f64,
+    /// Gas volume D_B in chamber B at the cavitation floor \[m^3\].
+    pub deficit_b: f64,
 }
 
 /// What the sensors deliver to a controller at one sample.
@@ -39,6 +44,8 @@ pub struct Measurement {
     pub pressure_a: f64,
     /// Chamber B pressure \[Pa\].
     pub pressure_b: f64,
+    /// Supply pressure p_S \[Pa\], where the supply has a state and a sensor.
+    pub supply_pressure: Option<f64>,
 }
 
 impl Measurement {

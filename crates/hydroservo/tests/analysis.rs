@@ -11,7 +11,7 @@ use hydroservo::analysis::sine_dwell::{DwellSettings, velocity_response};
 use hydroservo::control::AxisModel;
 use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::plant::Plant;
-use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::plant::arm::ArmTrig;
 use hydroservo::reference;
 
@@ -35,13 +35,13 @@ fn the_jacobian_is_the_analytic_axis_model() {
     for x in [0.05, 0.125, 0.2] {
         let op = operating_point(&p, &[x]).unwrap();
         let model = linearise(&p, &op);
-        let lin = LinearisedAxis::at(&AxisModel::nominal(&p.actuator, p.axis_loads(0.0, &[x])[0]), x);
+        let lin = LinearisedAxis::at(&AxisModel::nominal(&p.axes[0], p.supply.0, p.axis_loads(0.0, &[x])[0]), x);
         // Both in the same coordinates: (x, v, p_A / s, p_B / s) against the
         // model's states scaled by their typical magnitudes.
         let (a4, _) = lin.state_space();
         // Both in SI: the analytic model's pressures are in units of sc, the
         // linearisation's states in units of their typical magnitudes.
-        let sc = a4[(1, 2)] * p.mass / p.actuator.cylinder.area_a;
+        let sc = a4[(1, 2)] * p.body().mass / p.axes[0].cylinder.area_a;
         let d = |k: usize| if k >= 2 { sc } else { 1.0 };
         let s = &model.scales;
         for r in 0..4 {
@@ -62,9 +62,9 @@ fn the_single_actuator_mode_is_the_textbook_frequency() {
         let op = operating_point(&p, &[x]).unwrap();
         let modes = linearise(&p, &op).modes();
         assert_eq!(modes.len(), 1);
-        let c = &p.actuator.cylinder;
+        let c = &p.axes[0].cylinder;
         let (v_a, v_b) = c.volumes(x);
-        let formula = (c.bulk_modulus * c.area_a.powi(2) * (1.0 / v_a + 1.0 / v_b) / p.mass).sqrt();
+        let formula = (c.bulk_modulus * c.area_a.powi(2) * (1.0 / v_a + 1.0 / v_b) / p.body().mass).sqrt();
         let w = modes[0].natural_frequency;
         assert!((w - formula).abs() < 5e-3 * formula, "x = {x}: {w} vs {formula} rad/s");
         assert!(modes[0].damping > 0.0 && modes[0].damping < 0.05);
@@ -81,11 +81,11 @@ fn the_robots_coupled_modes_are_the_two_mass_modes() {
     let op = operating_point(&robot, &x).unwrap();
     let modes = linearise(&robot, &op).modes();
     assert_eq!(modes.len(), 2);
-    let poses = [0, 1].map(|i| robot.joints[i].mount.pose_from_piston(x[i]));
+    let poses = [0, 1].map(|i| robot.mechanism.mounts[i].pose_from_piston(x[i]));
     let trig = ArmTrig { c1: poses[0].cos_q, s1: poses[0].sin_q, c2: poses[1].cos_q, s2: poses[1].sin_q };
-    let m = robot.arm.mass_matrix(&trig, robot.payload.mass(0.0));
+    let m = robot.mechanism.arm.mass_matrix(&trig, robot.mechanism.payload.mass(0.0));
     let k = Matrix2::from_diagonal(&Vector2::from_fn(|i, _| {
-        poses[i].moment_arm.powi(2) * robot.joints[i].actuator.cylinder.hydraulic_stiffness(x[i])
+        poses[i].moment_arm.powi(2) * robot.axes[i].cylinder.hydraulic_stiffness(x[i])
     }));
     let mut expected: Vec<f64> =
         (m.try_inverse().unwrap() * k).complex_eigenvalues().iter().map(|l| l.re.sqrt()).collect();
@@ -95,7 +95,7 @@ fn the_robots_coupled_modes_are_the_two_mass_modes() {
     }
     // The coupling splits them far from the per-axis values (other axis locked).
     let loads = robot.axis_loads(0.0, &x);
-    let locked = LinearisedAxis::at(&AxisModel::nominal(&robot.joints[0].actuator, loads[0]), x[0]).natural_frequency();
+    let locked = LinearisedAxis::at(&AxisModel::nominal(&robot.axes[0], robot.supply.0, loads[0]), x[0]).natural_frequency();
     assert!(modes[0].natural_frequency < 0.9 * locked);
 }
 
@@ -195,7 +195,7 @@ fn the_linear_baselines_loop_law_is_its_gain() {
     use hydroservo::time_signal::Signal;
     use nalgebra::Complex;
 
-    let model = AxisModel::nominal(&reference::actuator(0), actuator().axis_loads(0.0, &[0.125])[0]);
+    let model = AxisModel::nominal(&reference::actuator(0), reference::supply(), actuator().axis_loads(0.0, &[0.125])[0]);
     let linear = Linear::design(&model, ProportionalGain::Fixed(3.5), true).unwrap();
     let law = LoopLaw::of(&Controller::Linear(linear)).expect("the baseline is linear");
     assert_eq!(law, LoopLaw::Proportional(3.5));
@@ -214,10 +214,10 @@ fn the_linear_models_response_is_the_textbook_transfer_function() {
     let p = unloaded_actuator();
     let op = operating_point(&p, &[0.125]).unwrap();
     let model = linearise(&p, &op);
-    let c = &p.actuator.cylinder;
+    let c = &p.axes[0].cylinder;
     let (v, _) = c.volumes(0.125);
-    let (a, k, m, b, c_l) = (c.area_a, 2.0 * c.bulk_modulus / v, p.mass, p.actuator.friction.viscous, c.leakage);
-    let k_q = p.actuator.valve.k_v() * (0.5 * (120.0e5 - 1.0e5f64)).sqrt();
+    let (a, k, m, b, c_l) = (c.area_a, 2.0 * c.bulk_modulus / v, p.body().mass, p.axes[0].friction.viscous, c.leakage);
+    let k_q = p.axes[0].valve.k_v() * (0.5 * (120.0e5 - 1.0e5f64)).sqrt();
     for w in [20.0, 150.0, 900.0] {
         let s = nalgebra::Complex::new(0.0, w);
         let textbook = a * k * k_q / (s * (s * s * m + s * (b + m * k * c_l) + k * (a * a + b * c_l)));
@@ -233,7 +233,7 @@ fn the_linear_models_response_is_the_textbook_transfer_function() {
 fn a_spool_adds_its_own_mode() {
     use hydroservo::plant::valve::{Valve, ValveParams};
     let mut p = actuator();
-    p.actuator.valve = Valve::new(ValveParams { spool: Some(reference::lab_spool()), ..p.actuator.valve.params });
+    p.axes[0].valve = Valve::new(ValveParams { spool: Some(reference::lab_spool()), ..p.axes[0].valve.params });
     let op = operating_point(&p, &[0.125]).unwrap();
     let model = linearise(&p, &op);
     assert_eq!(model.states.len(), 6);

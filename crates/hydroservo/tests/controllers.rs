@@ -14,7 +14,7 @@ use hydroservo::control::linear::{Linear, LinearGains};
 use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller, ControllerState};
 use hydroservo::math::BAR;
-use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::plant::{AxisLoad, Plant};
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
@@ -35,7 +35,7 @@ fn plant() -> ActuatorOnMass {
 }
 
 fn exact_model(p: &ActuatorOnMass) -> AxisModel {
-    AxisModel::nominal(&p.actuator, AxisLoad { mass: p.mass, force: p.load_force })
+    AxisModel::nominal(&p.axes[0], p.supply.0, AxisLoad { mass: p.body().mass, force: p.body().load_force })
 }
 
 /// A constant reference at mid stroke (a cosine of zero amplitude).
@@ -53,15 +53,15 @@ proptest! {
     ) {
         let p = plant();
         let flpc = Flpc::new(exact_model(&p), [350.0, 41600.0, 1.74e6]);
-        let a = &p.actuator;
-        let (dpa, dpb) = a.pressure_rates(x, v, pa, pb, u);
+        let a = &p.axes[0];
+        let (dpa, dpb) = a.pressure_rates(x, v, pa, pb, u, &p.supply.0);
         let force_rate = a.cylinder.area_a * (dpa - dpb);
         let lie = flpc.lie_derivatives(x, v, pa, pb, u >= 0.0);
         let split = lie.lf_h + lie.lg_h * u;
         let scale = lie.lf_h.abs() + (lie.lg_h * u).abs();
         prop_assert!((force_rate - split).abs() <= 1e-9 * scale, "{force_rate} vs {split}");
         // The drift alone is the force rate at u = 0.
-        let (dpa0, dpb0) = a.pressure_rates(x, v, pa, pb, 0.0);
+        let (dpa0, dpb0) = a.pressure_rates(x, v, pa, pb, 0.0, &p.supply.0);
         prop_assert!((a.cylinder.area_a * (dpa0 - dpb0) - lie.lf_h).abs() <= 1e-9 * lie.lf_h.abs().max(1.0));
         // L_g h > 0 on both branches inside (p_T, p_S).
         prop_assert!(lie.lg_h > 0.0);
@@ -86,7 +86,7 @@ fn second_order_error(k: [f64; 2], e0: Vector2<f64>, t: f64) -> f64 {
 /// largest |u|.
 fn flpc_deviation(viscous: f64) -> (f64, f64) {
     let mut p = plant();
-    p.actuator.friction.viscous = viscous;
+    p.axes[0].friction.viscous = viscous;
     let gains = [350.0, 41600.0, 1_740_000.0];
     let centre = 0.125;
     let axes = [Axis { controller: Controller::Flpc(Flpc::new(exact_model(&p), gains)), reference: hold(centre) }];
@@ -131,8 +131,8 @@ fn flsc_error_approaches_the_reduced_model_as_beta_grows() {
     let centre = 0.125;
     let deviation = |beta: f64| {
         let mut p = plant();
-        p.actuator.cylinder.bulk_modulus = beta;
-        p.actuator.cylinder.leakage = 0.0;
+        p.axes[0].cylinder.bulk_modulus = beta;
+        p.axes[0].cylinder.leakage = 0.0;
         let law = FlscLaw { model: exact_model(&p), gains, lambda: 1e-8 };
         let axes = [Axis { controller: Controller::Flsc(Flsc::new(law)), reference: hold(centre) }];
         let x0 = p.rest_state(0.0, &[centre + OFFSET]).unwrap();
@@ -206,7 +206,7 @@ proptest! {
             t,
             dt: 1e-3,
             reference: Some(RefSample { position: xd, velocity: vd, acceleration: ad, jerk: jd }),
-            measured: Measurement { position: x, velocity: v, acceleration: has_acc.then_some(acc), pressure_a: pa, pressure_b: pb },
+            measured: Measurement { position: x, velocity: v, acceleration: has_acc.then_some(acc), pressure_a: pa, pressure_b: pb, supply_pressure: None },
         };
         for c in controllers() {
             let state = match &c {

@@ -4,7 +4,7 @@
 
 use hydroservo::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput, Needs};
 use hydroservo::plant::Plant;
-use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::signals::SignalSet;

@@ -39,14 +39,15 @@ fn rk4_converges_with_fourth_order() {
     let reference = final_state(Integrator::Rk4 { substeps: 64 }, rate, duration);
     let runs: Vec<StateVec<12>> =
         [2, 4, 8].iter().map(|&n| final_state(Integrator::Rk4 { substeps: n }, rate, duration)).collect();
-    let names = reference::robot().state_names();
-    for i in 0..8 {
+    let robot = reference::robot();
+    // Positions, joint rates and pressures (the spools have no dynamics here).
+    for i in [0, 1, 2, 3, 4, 5, 8, 9] {
         let errors: Vec<f64> = runs.iter().map(|x| (x[i] - reference[i]).abs()).collect();
         for w in errors.windows(2) {
             let order = (w[0] / w[1]).log2();
             let pressure = i >= 4;
             let ok = if pressure { (3.6..4.4).contains(&order) } else { order >= 3.6 };
-            assert!(ok, "{}: observed order {order} from errors {errors:?}", names[i]);
+            assert!(ok, "{}: observed order {order} from errors {errors:?}", robot.state_name(i));
         }
     }
 }
@@ -85,14 +86,21 @@ impl Plant<1, 1> for Clock {
     fn signals(&self, _t: f64, x: &StateVec<1>, _u: &[f64; 1]) -> [hydroservo::signals::CylinderSignals; 1] {
         [hydroservo::signals::CylinderSignals { position: x[0], ..Default::default() }]
     }
-    fn state_names(&self) -> &'static [&'static str; 1] {
-        &["x [m]"]
+    fn state_name(&self, _k: usize) -> String {
+        "x [m]".into()
     }
     fn state_scales(&self) -> [f64; 1] {
         [1.0]
     }
-    fn rest_state(&self, _t: f64, _positions: &[f64; 1]) -> Result<StateVec<1>, hydroservo::error::SimError> {
+    fn start_state(
+        &self,
+        _t: f64,
+        _starts: &[hydroservo::plant::AxisStart; 1],
+    ) -> Result<StateVec<1>, hydroservo::error::SimError> {
         Ok(StateVec::<1>::zeros())
+    }
+    fn nominal_supply(&self) -> hydroservo::plant::supply::Supply {
+        hydroservo::reference::supply()
     }
     fn axis_states(&self, _axis: usize) -> hydroservo::plant::AxisStates {
         hydroservo::plant::AxisStates { position: 0, rate: 0, pressure_a: 0, pressure_b: 0, spool: 0 }
@@ -158,7 +166,7 @@ fn a_streamed_run_counts_its_samples_and_dates_its_divergence() {
     let err = simulate(&growth, StateVec::<1>::new(1e308), &axes, &SensorModel::Ideal, &config).unwrap_err();
     match err {
         hydroservo::error::SimError::NonFinite { t_s, variable, .. } => {
-            assert_eq!((t_s, variable), (0.1, "x [m]"));
+            assert_eq!((t_s, variable.as_str()), (0.1, "x [m]"));
         }
         other => panic!("{other}"),
     }

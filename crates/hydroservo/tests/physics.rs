@@ -5,9 +5,9 @@ use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
 use hydroservo::math::{StateVec, Vec2};
 use hydroservo::plant::Plant;
-use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::plant::arm::ArmTrig;
-use hydroservo::plant::robot::Robot;
+use hydroservo::plant::assembly::Robot;
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig, simulate};
@@ -60,7 +60,7 @@ fn robot_energy_changes_by_the_work_of_the_piston_forces() {
         let s = robot.signals(0.0, x, &u);
         (0..2)
             .map(|i| {
-                robot.joints[i].actuator.piston_force(s[i].position, s[i].velocity, s[i].pressure_a, s[i].pressure_b)
+                robot.axes[i].piston_force(s[i].position, s[i].velocity, s[i].pressure_a, s[i].pressure_b)
                     * s[i].velocity
             })
             .sum::<f64>()
@@ -86,8 +86,8 @@ fn robot_energy_changes_by_the_work_of_the_piston_forces() {
 fn static_balance_gives_zero_rates() {
     let leaky = reference::robot();
     let mut tight = leaky.clone();
-    for j in &mut tight.joints {
-        j.actuator.cylinder.leakage = 0.0;
+    for a in &mut tight.axes {
+        a.cylinder.leakage = 0.0;
     }
     for pos in [[0.125, 0.06], [0.02, 0.11], [0.24, 0.01]] {
         let x = tight.rest_state(0.0, &pos).unwrap();
@@ -97,18 +97,20 @@ fn static_balance_gives_zero_rates() {
             assert!(d.abs() < 1e-9, "state {i} rate {d} at {pos:?}");
         }
         // The balance is A_p p_L = g_i / r_i.
-        let f = tight.static_forces(reference::PAYLOAD, pos);
+        let f = tight.mechanism.static_forces(reference::PAYLOAD, pos);
         for i in 0..2 {
-            let a = tight.joints[i].actuator.cylinder.area_a;
-            assert!((a * (x[4 + 2 * i] - x[5 + 2 * i]) - f[i]).abs() < 1e-9 * f[i].abs());
+            let a = tight.axes[i].cylinder.area_a;
+            let s = tight.axis_states(i);
+            assert!((a * (x[s.pressure_a] - x[s.pressure_b]) - f[i]).abs() < 1e-9 * f[i].abs());
         }
         let dx = leaky.derivatives(0.0, &x, &[0.0, 0.0]);
         for i in 0..2 {
-            let c = &leaky.joints[i].actuator.cylinder;
+            let c = &leaky.axes[i].cylinder;
             let (v_a, v_b) = c.volumes(pos[i]);
-            let leak = c.leakage * (x[4 + 2 * i] - x[5 + 2 * i]);
+            let s = leaky.axis_states(i);
+            let leak = c.leakage * (x[s.pressure_a] - x[s.pressure_b]);
             let (ea, eb) = (-c.bulk_modulus * leak / v_a, c.bulk_modulus * leak / v_b);
-            assert!((dx[4 + 2 * i] - ea).abs() < 1e-9 * ea.abs() && (dx[5 + 2 * i] - eb).abs() < 1e-9 * eb.abs());
+            assert!((dx[s.pressure_a] - ea).abs() < 1e-9 * ea.abs() && (dx[s.pressure_b] - eb).abs() < 1e-9 * eb.abs());
         }
     }
 }
@@ -121,7 +123,7 @@ fn hydraulic_natural_frequency_of_the_single_actuator() {
     let x_p = 0.125;
     let mut x0 = plant.rest_state(0.0, &[x_p]).unwrap();
     x0[1] = 0.0;
-    plant.load_force = 1000.0; // the step, at t = 0
+    plant.body_mut().load_force = 1000.0; // the step, at t = 0
     let axes = [Axis {
         controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
         reference: None,
@@ -141,8 +143,8 @@ fn hydraulic_natural_frequency_of_the_single_actuator() {
     let n = crossings.len() - 1;
     let period = 2.0 * (crossings[n] - crossings[0]) / n as f64;
     let measured = std::f64::consts::TAU / period;
-    let c = &plant.actuator.cylinder;
-    let expected = c.hydraulic_stiffness(x_p) / plant.mass;
+    let c = &plant.axes[0].cylinder;
+    let expected = c.hydraulic_stiffness(x_p) / plant.body().mass;
     let expected = expected.sqrt();
     let rel = (measured - expected).abs() / expected;
     assert!(rel < 0.02, "measured {measured} rad/s, expected {expected} rad/s");

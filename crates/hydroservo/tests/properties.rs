@@ -6,7 +6,7 @@ use proptest::prelude::*;
 
 use hydroservo::math::{BAR, StateVec};
 use hydroservo::plant::Plant;
-use hydroservo::plant::actuator::ActuatorOnMass;
+use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::reference;
 
 /// Pressures from vacuum to above supply, spool inside and a little past its
@@ -27,13 +27,13 @@ proptest! {
         lab in any::<bool>(),
     ) {
         let mut robot = reference::robot();
-        robot.payload.steps.push((6.0, 50.0));
+        robot.mechanism.payload.steps.push((6.0, 50.0));
         if lab {
-            for j in &mut robot.joints {
-                let mut v = j.actuator.valve.params;
+            for a in &mut robot.axes {
+                let mut v = a.valve.params;
                 v.spool = Some(reference::lab_spool());
-                j.actuator.valve = hydroservo::plant::valve::Valve::new(v);
-                j.actuator.friction.coulomb = 200.0;
+                a.valve = hydroservo::plant::valve::Valve::new(v);
+                a.friction.coulomb = 200.0;
             }
         }
         let x = StateVec::<12>::from([x1, x2, w1, w2, p[0], p[1], p[2], p[3], s[0], s[1] * 100.0, s[2], s[3] * 100.0]);

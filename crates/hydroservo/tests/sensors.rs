@@ -22,12 +22,11 @@ fn truth(position: f64, velocity: f64) -> CylinderSignals {
         acceleration: 3.0,
         pressure_a: 70.0 * BAR,
         pressure_b: 40.0 * BAR,
-        spool: 0.0,
-    }
+        spool: 0.0, deficit_a: 0.0, deficit_b: 0.0 }
 }
 
 fn start(model: &SensorModel, s: CylinderSignals, seed: u64) -> SensorState<1> {
-    model.initial_state(&[s], seed, FS).unwrap()
+    model.initial_state(&[s], None, seed, FS).unwrap()
 }
 
 fn std_dev(v: &[f64]) -> (f64, f64) {
@@ -48,7 +47,7 @@ fn pressure_noise_has_the_configured_standard_deviation() {
     let n = 100_000;
     let (mut ea, mut eb) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for _ in 0..n {
-        let [m] = model.measure(&mut st, &[s], DT);
+        let [m] = model.measure(&mut st, &[s], None, DT);
         ea.push(m.pressure_a - s.pressure_a);
         eb.push(m.pressure_b - s.pressure_b);
     }
@@ -76,7 +75,7 @@ fn filtered_position_noise_has_the_butterworths_noise_gain() {
     let mut st = start(&model, s, 11);
     let errors: Vec<f64> = (0..100_000)
         .map(|_| {
-            let [m] = model.measure(&mut st, &[s], DT);
+            let [m] = model.measure(&mut st, &[s], None, DT);
             m.position - s.position
         })
         .collect();
@@ -96,7 +95,7 @@ fn position_is_quantised_to_the_resolution() {
         let mut st = start(&model, s, 0);
         let mut m = Measurement::default();
         for _ in 0..300 {
-            [m] = model.measure(&mut st, &[s], DT);
+            [m] = model.measure(&mut st, &[s], None, DT);
         }
         assert!((m.position - reads).abs() < 1e-12, "{x} m reads {} m, expected {reads} m", m.position);
     }
@@ -121,7 +120,7 @@ fn a_ramp_lags_by_the_group_delay_and_differentiates_to_its_slope() {
     for k in 0..400 {
         let t = k as f64 * DT;
         let s = truth(x0 + rate * t, rate);
-        let [m] = model.measure(&mut st, &[s], DT);
+        let [m] = model.measure(&mut st, &[s], None, DT);
         assert_eq!(m.acceleration, None, "the Butterworth chain gives no acceleration");
         if k >= 200 {
             assert!(
@@ -140,7 +139,7 @@ fn ideal_sensors_are_the_truth() {
     let model = SensorModel::Ideal;
     let s = truth(0.07, -0.3);
     let mut st = start(&model, s, 0);
-    let [m] = model.measure(&mut st, &[s], DT);
+    let [m] = model.measure(&mut st, &[s], None, DT);
     assert_eq!(
         m,
         Measurement {
@@ -148,8 +147,7 @@ fn ideal_sensors_are_the_truth() {
             velocity: -0.3,
             acceleration: Some(3.0),
             pressure_a: 70.0 * BAR,
-            pressure_b: 40.0 * BAR
-        }
+            pressure_b: 40.0 * BAR, supply_pressure: None }
     );
     assert!(model.provides().acceleration && model.provides().pressures && !model.estimates_state());
     let lab = SensorModel::Laboratory(LabSensors::paper());
@@ -165,8 +163,8 @@ fn the_seed_determines_the_noise() {
     let model = SensorModel::Laboratory(LabSensors::paper());
     let s = [truth(0.1, 0.0), truth(0.1, 0.0)];
     let run = |seed: u64| {
-        let mut st = model.initial_state(&s, seed, FS).unwrap();
-        (0..50).map(|_| model.measure(&mut st, &s, DT)).collect::<Vec<[Measurement; 2]>>()
+        let mut st = model.initial_state(&s, None, seed, FS).unwrap();
+        (0..50).map(|_| model.measure(&mut st, &s, None, DT)).collect::<Vec<[Measurement; 2]>>()
     };
     let (a, b, c) = (run(42), run(42), run(43));
     assert_eq!(a, b);
@@ -178,9 +176,9 @@ fn the_seed_determines_the_noise() {
 #[test]
 fn filters_above_nyquist_are_refused() {
     let model = SensorModel::Laboratory(LabSensors { filter_cutoff: 600.0, ..quiet() });
-    assert!(model.initial_state(&[truth(0.1, 0.0)], 0, FS).is_err());
+    assert!(model.initial_state(&[truth(0.1, 0.0)], None, 0, FS).is_err());
     let model = SensorModel::Laboratory(LabSensors { pressure_filter_cutoff: 500.0, ..quiet() });
-    assert!(model.initial_state(&[truth(0.1, 0.0)], 0, FS).is_err());
+    assert!(model.initial_state(&[truth(0.1, 0.0)], None, 0, FS).is_err());
 }
 
 /// The Kalman estimator propagates a constant acceleration exactly: on
@@ -196,7 +194,7 @@ fn the_kalman_estimator_tracks_a_parabola_without_lag() {
     for k in 0..1000 {
         let t = k as f64 * DT;
         let s = truth(x0 + v0 * t + 0.5 * a * t * t, v0 + a * t);
-        let [m] = model.measure(&mut st, &[s], DT);
+        let [m] = model.measure(&mut st, &[s], None, DT);
         if k >= 500 {
             assert!((m.position - s.position).abs() < 1e-7, "t = {t}: x error {}", m.position - s.position);
             assert!((m.velocity - s.velocity).abs() < 1e-4, "t = {t}: v error {}", m.velocity - s.velocity);

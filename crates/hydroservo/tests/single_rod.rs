@@ -13,8 +13,8 @@ use hydroservo::control::pid::Pid;
 use hydroservo::control::{AxisModel, Controller};
 use hydroservo::math::{BAR, StateVec};
 use hydroservo::plant::Plant;
-use hydroservo::plant::actuator::ActuatorOnMass;
-use hydroservo::plant::valve::Supply;
+use hydroservo::plant::assembly::ActuatorOnMass;
+use hydroservo::plant::supply::{ConstantSupply, Supply};
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig, SimOutput, simulate};
@@ -28,8 +28,9 @@ fn single_rod() -> ActuatorOnMass {
     a.cylinder.area_a = std::f64::consts::PI * d * d / 4.0;
     a.cylinder.area_b = std::f64::consts::PI * (d * d - r * r) / 4.0;
     (a.cylinder.stroke, a.cylinder.dead_volume_a, a.cylinder.dead_volume_b) = (0.5, 1e-4, 1e-4);
-    a.supply = Supply { supply_pressure: 160.0 * BAR, tank_pressure: BAR };
-    ActuatorOnMass::new(a, 500.0, 5000.0)
+    let mut p = ActuatorOnMass::new(a, 500.0, 5000.0);
+    p.supply = ConstantSupply(Supply { supply_pressure: 160.0 * BAR, tank_pressure: BAR });
+    p
 }
 
 fn exact_model(p: &ActuatorOnMass) -> AxisModel {
@@ -42,7 +43,7 @@ fn hold(centre: f64) -> Option<Signal> {
 
 #[test]
 fn areas_volumes_and_force_are_consistent() {
-    let c = single_rod().actuator.cylinder;
+    let c = single_rod().axes[0].cylinder;
     assert!((c.area_ratio() - 0.673_469_387_755_102).abs() < 1e-12);
     let (v_a, v_b) = c.volumes(0.2);
     assert!((v_a - (1e-4 + c.area_a * 0.2)).abs() < 1e-18 && (v_b - (1e-4 + c.area_b * 0.3)).abs() < 1e-18);
@@ -55,13 +56,13 @@ fn areas_volumes_and_force_are_consistent() {
 #[test]
 fn the_rest_state_is_at_rest() {
     let mut p = single_rod();
-    p.spring_stiffness = 2e4;
-    p.spring_preload = -800.0;
+    p.body_mut().spring_stiffness = 2e4;
+    p.body_mut().spring_preload = -800.0;
     let x0 = p.rest_state(0.0, &[0.3]).unwrap();
     let dx = p.derivatives(0.0, &x0, &[0.0]);
     // Force balance A_A p_A - A_B p_B = F_L + k_s x + F_s0: no acceleration.
     assert!(dx[1].abs() < 1e-9, "acceleration {}", dx[1]);
-    let c = p.actuator.cylinder;
+    let c = p.axes[0].cylinder;
     assert!((c.hydraulic_force(x0[2], x0[3]) - (5000.0 + 2e4 * 0.3 - 800.0)).abs() < 1e-6);
 }
 
@@ -72,12 +73,13 @@ fn the_rest_state_is_at_rest() {
 #[test]
 fn chamber_a_balances_its_mass_over_an_open_loop_run() {
     let p = single_rod();
-    let a = &p.actuator;
+    let a = &p.axes[0];
+    let supply = p.supply.0;
     let c = a.cylinder;
     let mut x = p.rest_state(0.0, &[0.25]).unwrap();
     let h = 2e-5;
     let integrand = |x: &StateVec<6>, u: f64| {
-        let (q_a, _) = a.valve.flows(u, x[2], x[3], &a.supply);
+        let (q_a, _) = a.valve.flows(u, x[2], x[3], &supply);
         let dp_a = p.derivatives(0.0, x, &[u])[2];
         let (v_a, _) = c.volumes(x[0]);
         (q_a - c.leakage * (x[2] - x[3]), v_a * dp_a / c.bulk_modulus)
@@ -103,32 +105,33 @@ fn chamber_a_balances_its_mass_over_an_open_loop_run() {
 #[test]
 fn an_overlapped_valve_moves_oil_only_by_leakage_inside_its_lap() {
     let mut p = single_rod();
-    p.actuator.valve.params.lap = 0.08;
-    let a = &p.actuator;
+    p.axes[0].valve.params.lap = 0.08;
+    let a = &p.axes[0];
     for u in [-0.08, -0.05, 0.0, 0.02, 0.079] {
         for &(x, v, pa, pb) in &[(0.1, 0.0, 60e5, 40e5), (0.4, 0.02, 90e5, 110e5)] {
-            let with_valve = a.pressure_rates(x, v, pa, pb, u);
+            let with_valve = a.pressure_rates(x, v, pa, pb, u, &p.supply.0);
             let leakage_only = a.cylinder.pressure_rates(x, v, pa, pb, 0.0, 0.0);
             assert_eq!(with_valve, leakage_only, "u = {u}");
         }
     }
     // Past the lap it passes flow.
-    assert_ne!(a.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.2), a.cylinder.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.0, 0.0));
+    assert_ne!(a.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.2, &p.supply.0), a.cylinder.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.0, 0.0));
 }
 
 #[test]
 fn zero_lap_is_the_lapped_formula_at_l_0() {
     // The general four-edge formula of section 9 evaluated at l = 0 by hand.
-    let a = single_rod().actuator;
+    let p = single_rod();
+    let (a, supply) = (p.axes[0], p.supply.0);
     let v = a.valve;
     let root = |dp: f64| if dp.abs() < BAR { dp / BAR.sqrt() } else { dp.abs().sqrt().copysign(dp) };
-    let (ps, pt) = (a.supply.supply_pressure, a.supply.tank_pressure);
+    let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
     for u in [-1.0, -0.37, -1e-3, 0.0, 2e-4, 0.5, 1.0] {
         for &(pa, pb) in &[(60e5, 40e5), (150e5, 5e5), (1.5e5, 159e5), (80.3e5, 80.0e5)] {
             let (o_ext, o_ret) = (f64::max(0.0, u), f64::max(0.0, -u));
             let q_a = v.k_v() * (o_ext * root(ps - pa) - o_ret * root(pa - pt));
             let q_b = v.k_v() * (o_ext * root(pb - pt) - o_ret * root(ps - pb));
-            let (qa, qb) = v.flows(u, pa, pb, &a.supply);
+            let (qa, qb) = v.flows(u, pa, pb, &supply);
             assert!((qa - q_a).abs() <= 1e-12 * q_a.abs().max(1e-12), "{u} {pa} {pb}: {qa} vs {q_a}");
             assert!((qb - q_b).abs() <= 1e-12 * q_b.abs().max(1e-12));
         }
@@ -146,8 +149,8 @@ proptest! {
     ) {
         let p = single_rod();
         let flpc = Flpc::new(exact_model(&p), [350.0, 41600.0, 1.74e6]);
-        let a = &p.actuator;
-        let (dpa, dpb) = a.pressure_rates(x, v, pa, pb, u);
+        let a = &p.axes[0];
+        let (dpa, dpb) = a.pressure_rates(x, v, pa, pb, u, &p.supply.0);
         let force_rate = a.cylinder.area_a * dpa - a.cylinder.area_b * dpb;
         let lie = flpc.lie_derivatives(x, v, pa, pb, u >= 0.0);
         let split = lie.lf_h + lie.lg_h * u;
@@ -192,8 +195,8 @@ fn single_rod_flsc_approaches_the_reduced_model_as_beta_grows() {
     for offset in [1e-3, -1e-3] {
         let deviation = |beta: f64| {
             let mut p = single_rod();
-            p.actuator.cylinder.bulk_modulus = beta;
-            p.actuator.cylinder.leakage = 0.0;
+            p.axes[0].cylinder.bulk_modulus = beta;
+            p.axes[0].cylinder.leakage = 0.0;
             let law = FlscLaw { model: exact_model(&p), gains, lambda: 1e-8 };
             let axes = [Axis { controller: Controller::Flsc(Flsc::new(law)), reference: hold(0.25) }];
             let x0 = p.rest_state(0.0, &[0.25 + offset]).unwrap();

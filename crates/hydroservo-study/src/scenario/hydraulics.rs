@@ -9,7 +9,9 @@ use hydroservo::plant::actuator::Actuator;
 use hydroservo::plant::cylinder::CylinderParams;
 use hydroservo::plant::friction::{EndStopParams, FrictionParams};
 use hydroservo::plant::mount::MountParams;
-use hydroservo::plant::valve::{SpoolParams, Supply, Valve, ValveParams};
+use hydroservo::plant::cylinder::{Cavitation, CavitationModel};
+use hydroservo::plant::supply::Supply;
+use hydroservo::plant::valve::{SpoolParams, Valve, ValveParams};
 use hydroservo::reference;
 
 use super::keys::{DefaultValue::*, IN_BAR, IN_HZ_AS_RAD, IN_LPM, Key, Range::*, TableSpec, si};
@@ -55,6 +57,29 @@ pub const CYLINDER_GEOMETRY: &[Key] = &[
         NonNegative,
         REFERENCE_AXIS,
         "internal leakage coefficient C_L, A to B per p_L",
+    ),
+];
+
+/// What the chambers do at low pressure (docs/model.md section 11).
+const CAVITATION: &[Key] = &[
+    Key::text(
+        "cavitation",
+        Text("deficit"),
+        "\"deficit\": a chamber at the floor keeps its gas until the oil has refilled it; \"soft\": the earlier softened bulk modulus below 10 bar",
+    ),
+    Key::number(
+        "cavitation_pressure_bar",
+        IN_BAR,
+        NonNegative,
+        Si(0.0),
+        "cavitation floor p_f, absolute: the chambers hold no lower pressure",
+    ),
+    Key::number(
+        "air_fraction",
+        si(""),
+        Depends("in [0, 0.5)"),
+        Si(0.0),
+        "free air at atmospheric pressure per volume of oil, softening it isothermally",
     ),
 ];
 
@@ -135,7 +160,7 @@ pub const CYLINDER: TableSpec = TableSpec {
     path: "hssN.cylinder",
     defaults: None,
     doc: "the cylinder: geometry, fluid, friction and end stops",
-    groups: &[CYLINDER_GEOMETRY, FRICTION_AND_STOPS],
+    groups: &[CYLINDER_GEOMETRY, FRICTION_AND_STOPS, CAVITATION],
 };
 
 /// `[hssN.valve]`.
@@ -261,12 +286,28 @@ pub fn valve_flow(t: &mut Table, d: &ValveParams, supply: &Supply) -> Res<ValveP
     })
 }
 
+/// The chambers' low-pressure behaviour of table `t`.
+fn cavitation(t: &mut Table) -> Res<Cavitation> {
+    let model = match t.text_or("cavitation", "deficit").as_str() {
+        "deficit" => CavitationModel::Deficit,
+        "soft" => CavitationModel::Soft,
+        other => return Err(bad(&t.key_name("cavitation"), format!("{other:?}"), "one of \"deficit\", \"soft\"")),
+    };
+    let floor = t.number("cavitation_pressure_bar")?;
+    let air = t.number_unchecked("air_fraction", 0.0);
+    if !(air.is_finite() && (0.0..0.5).contains(&air)) {
+        return Err(bad(&t.key_name("air_fraction"), air, "in [0, 0.5) (a volume fraction at atmospheric pressure)"));
+    }
+    Ok(Cavitation { model, floor, air_fraction: air })
+}
+
 /// Axis `i`'s actuator from its `[hssN.cylinder]` and `[hssN.valve]`
-/// tables in the axis table `axis`, on `supply`.
-pub fn actuator(axis: &mut Table, i: usize, supply: Supply) -> Res<Actuator> {
-    let d = reference::actuator(i);
+/// tables in the axis table `axis`, on `supply` (its nominal pressures).
+/// Axes past the reference robot's two take HSS 2's values by default.
+pub fn actuator(axis: &mut Table, i: usize, supply: &Supply) -> Res<Actuator> {
+    let d = reference::actuator(i.min(1));
     let mut t = axis.table("cylinder")?;
-    let cylinder = cylinder(&mut t, &d.cylinder)?;
+    let mut cylinder = cylinder(&mut t, &d.cylinder)?;
     let friction = FrictionParams {
         viscous: t.number_or("viscous_friction", d.friction.viscous)?,
         coulomb: t.number_or("coulomb_friction", d.friction.coulomb)?,
@@ -276,21 +317,22 @@ pub fn actuator(axis: &mut Table, i: usize, supply: Supply) -> Res<Actuator> {
         stiffness: t.number_or("end_stop_stiffness", d.end_stop.stiffness)?,
         damping: t.number_or("end_stop_damping", d.end_stop.damping)?,
     };
+    cylinder.cavitation = cavitation(&mut t)?;
     axis.put_table("cylinder", t);
     let mut t = axis.table("valve")?;
     let spool = reference::lab_spool();
     let dynamics = t.flag("spool_dynamics");
     let natural_frequency = t.number_or("spool_frequency_hz", spool.natural_frequency)?;
     let damping = t.number_or("spool_damping", spool.damping)?;
-    let flow = valve_flow(&mut t, &d.valve.params, &supply)?;
+    let flow = valve_flow(&mut t, &d.valve.params, supply)?;
     let valve = ValveParams { spool: dynamics.then_some(SpoolParams { natural_frequency, damping }), ..flow };
     axis.put_table("valve", t);
-    Ok(Actuator { cylinder, valve: Valve::new(valve), supply, friction, end_stop })
+    Ok(Actuator { cylinder, valve: Valve::new(valve), friction, end_stop })
 }
 
-/// Axis `i`'s mount from its `[hssN.mount]` table in the axis table `axis`.
-pub fn mount(axis: &mut Table, i: usize) -> Res<MountParams> {
-    let d = reference::mount(i);
+/// Axis `i`'s mount from its `[hssN.mount]` table in the axis table `axis`;
+/// `d` its default.
+pub fn mount(axis: &mut Table, d: MountParams) -> Res<MountParams> {
     let mut t = axis.table("mount")?;
     let m = MountParams {
         a: t.number_or("a", d.a)?,

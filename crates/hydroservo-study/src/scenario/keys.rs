@@ -67,6 +67,8 @@ pub enum Type {
     Kind(&'static dyn Registry),
     /// An array of tables (`[[plant.payload_steps]]`), each with these keys.
     Tables(&'static TableSpec),
+    /// A table of tables named by the user (`[axis.NAME]`), each with these keys.
+    Named(&'static TableSpec),
 }
 
 /// The values a key allows, checked in the file's unit.
@@ -170,6 +172,11 @@ impl Key {
         Key { name, kind: Type::Tables(spec), unit: si(""), range: Range::Any, default: DefaultValue::Absent(""), doc }
     }
 
+    /// A table of named tables.
+    pub const fn named(name: &'static str, spec: &'static TableSpec, doc: &'static str) -> Key {
+        Key { name, kind: Type::Named(spec), unit: si(""), range: Range::Any, default: DefaultValue::Absent(""), doc }
+    }
+
     /// The first clause of its description, for a table's row label:
     /// `stroke S` of `stroke S, x_p from 0 (retracted) to S`.
     pub fn label(&self) -> &'static str {
@@ -179,7 +186,7 @@ impl Key {
 
     /// Whether the key holds a table or tables (written after the values).
     pub fn is_table(&self) -> bool {
-        matches!(self.kind, Type::Table(_) | Type::Kind(_) | Type::Tables(_))
+        matches!(self.kind, Type::Table(_) | Type::Kind(_) | Type::Tables(_) | Type::Named(_))
     }
 }
 

@@ -1,105 +1,73 @@
-//! `[plant]`: the plant kinds, each with its keys and how its table and
-//! the axes' tables become the library's plant. `robot` is the paper's
-//! two-link arm with two cylinders, `actuator` one cylinder on a mass.
+//! `[plant]`: the mechanism the axes drive, each kind with its keys and how
+//! its table, the axes' tables and the supply become the library's plant.
+//!
+//! - `robot`: the paper's two-link arm, exactly two axes;
+//! - `three-link`: a three-link arm, exactly three axes;
+//! - `masses`: a mass per axis (`[axis.NAME.load]`), 1 to 4 axes;
+//! - `actuator`: one cylinder on a mass whose keys sit in `[plant]`, as
+//!   the earlier single-actuator files have them.
 
 use hydroservo::control::AxisModel;
-use hydroservo::error::{SimError, require_finite, require_in, short};
+use hydroservo::error::SimError;
 use hydroservo::plant::AnyPlant;
-use hydroservo::plant::actuator::ActuatorOnMass;
-use hydroservo::plant::arm::ArmParams;
-use hydroservo::plant::robot::{Payload, Robot};
+use hydroservo::plant::actuator::Actuator;
+use hydroservo::plant::assembly::Assembly;
+use hydroservo::plant::kinds::MAX_MASS_AXES;
+use hydroservo::plant::masses::{Body, Masses};
+use hydroservo::plant::mechanism::Mechanism;
+use hydroservo::plant::mount::MountParams;
+use hydroservo::plant::supply::{ConstantSupply, PumpSupply};
+use hydroservo::plant::three_link::ThreeLinkArm;
+use hydroservo::plant::two_link::TwoLinkArm;
 use hydroservo::reference;
 
+use super::arms::{self, ARM, ARM3, PAYLOAD_STEP};
 use super::hydraulics::{self, SUPPLY};
 use super::keys::{DefaultValue::*, Key, KindSpec, Kinds, Range::*, TableSpec, si};
-use super::table::{Table, bad};
+use super::supply::SupplyChoice;
+use super::table::Table;
 use crate::error::{InputError, Res};
 
-/// The names of the axes' tables, in the plant's order.
+/// The legacy names of the axes' tables, `[hss1]` and `[hss2]`.
 pub const AXIS_NAMES: [&str; 2] = ["hss1", "hss2"];
 
-/// How a plant kind is built: its number of axes, and the plant from its
-/// `[plant]` table, the axes' tables and the run's duration \[s\].
+/// How a plant kind is built.
 #[derive(Debug, Clone, Copy)]
 pub struct PlantKind {
-    /// Cylinders, one table `[hssN]` each.
-    pub axes: usize,
-    /// Builds the plant.
-    pub build: fn(&mut Table, &mut [Table], f64) -> Res<AnyPlant>,
-    /// Names the plant's fields in an error by the file's keys
-    /// (`joints[0]` is `hss1`, `arm` is `plant.arm`).
-    pub keys: fn(SimError) -> SimError,
+    /// Its number of axes; `None` for any from 1 to [`MAX_MASS_AXES`].
+    pub axes: Option<usize>,
+    /// Whether its `[plant]` table holds a constant supply's pressures.
+    pub legacy_supply: bool,
+    /// Builds the plant from its `[plant]` table, the axes' tables (their
+    /// names beside), the supply and the run's duration \[s\].
+    pub build: fn(&mut Table, &mut [(String, Table)], &SupplyChoice, f64) -> Res<AnyPlant>,
+    /// Names the plant's fields in an error by the file's keys (`joints[0]`
+    /// is the first axis, `arm` is `plant.arm`), the axes' names given.
+    pub keys: fn(SimError, &[String]) -> SimError,
 }
 
-/// The robot's fields by the file's keys: joint `i` is axis `hss{i+1}`,
-/// the arm is `[plant.arm]`.
-fn robot_keys(e: SimError) -> SimError {
-    match e {
-        SimError::InvalidParameter { key, value, allowed } => {
-            let mut key = key.replace("(from arm:", "(from plant.arm:");
-            for (i, name) in AXIS_NAMES.iter().enumerate() {
-                key = key.replace(&format!("joints[{i}]"), name);
-            }
-            SimError::InvalidParameter { key, value, allowed }
-        }
-        other => other,
-    }
-}
-
-/// The reference robot's value.
-const REFERENCE_ARM: super::keys::DefaultValue = Computed("the reference robot's");
-
-/// `[plant.arm]`.
-pub const ARM: TableSpec = TableSpec {
-    path: "plant.arm",
+/// `[axis.NAME.load]`: what a mass-per-axis plant's body is.
+pub const LOAD: TableSpec = TableSpec {
+    path: "axis.NAME.load",
     defaults: None,
-    doc: "the two-link arm (docs/model.md section 1.4)",
+    doc: "the body the axis moves, on a `masses` plant",
     groups: &[&[
-        Key::number("l1", si("m"), Positive, REFERENCE_ARM, "length l_1 of link 1"),
-        Key::number("l2", si("m"), Positive, REFERENCE_ARM, "length l_2 of link 2"),
-        Key::number("m1", si("kg"), Positive, REFERENCE_ARM, "mass m_1 of link 1"),
-        Key::number("m2", si("kg"), Positive, REFERENCE_ARM, "mass m_2 of link 2"),
-        Key::number("lc1", si("m"), Depends("in [0, l1]"), REFERENCE_ARM, "joint to centre of mass of link 1"),
-        Key::number("lc2", si("m"), Depends("in [0, l2]"), REFERENCE_ARM, "joint to centre of mass of link 2"),
         Key::number(
-            "i1",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m1 l1^2 / 12"),
-            "inertia of link 1 about its centre of mass",
-        ),
-        Key::number(
-            "i2",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m2 l2^2 / 12"),
-            "inertia of link 2 about its centre of mass",
-        ),
-        Key::number("gravity", si("m/s^2"), NonNegative, REFERENCE_ARM, "gravity g"),
-        Key::number(
-            "payload",
+            "mass",
             si("kg"),
-            NonNegative,
-            Si(reference::PAYLOAD),
-            "payload at the tool centre point from t = 0",
+            Positive,
+            Computed("HSS 1's equivalent mass on the reference robot at mid stroke"),
+            "moving mass M_eq",
         ),
-    ]],
-};
-
-/// `[[plant.payload_steps]]`.
-pub const PAYLOAD_STEP: TableSpec = TableSpec {
-    path: "plant.payload_steps",
-    defaults: None,
-    doc: "a step of the payload: mass added from a time on (any number)",
-    groups: &[&[
-        Key::number("time", si("s"), Depends("in [0, duration]"), Required, "time of the step"),
-        Key::number("mass", si("kg"), Finite, Required, "mass added (negative removes), the payload staying >= 0"),
+        Key::number("load_force", si("N"), Finite, Si(0.0), "constant load F_L, opposing extension when positive"),
+        Key::number("spring_stiffness", si("N/m"), NonNegative, Si(0.0), "spring stiffness k_s, relaxed at x_p = 0"),
+        Key::number("spring_preload", si("N"), Finite, Si(0.0), "spring preload F_s0 at x_p = 0, opposing extension when positive"),
     ]],
 };
 
 /// The plant kinds.
 pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
-    choose: Key::text("kind", Text("robot"), "the plant: the two-link arm or one cylinder on a mass"),
+    choose: Key::text("kind", Text("robot"), "the mechanism the cylinders drive"),
     what: "plant kind",
     kinds: &[
         KindSpec {
@@ -107,7 +75,7 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
             spec: TableSpec {
                 path: "plant",
                 defaults: None,
-                doc: "the reference robot: a two-link arm driven by two cylinders, hss1 and hss2",
+                doc: "the reference robot: a two-link arm driven by two cylinders",
                 groups: &[
                     SUPPLY,
                     &[
@@ -117,14 +85,39 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                 ],
             },
             sub: None,
-            resolve: PlantKind { axes: 2, build: robot, keys: robot_keys },
+            resolve: PlantKind { axes: Some(2), legacy_supply: true, build: robot, keys: joint_keys },
+        },
+        KindSpec {
+            name: "three-link",
+            spec: TableSpec {
+                path: "plant",
+                defaults: None,
+                doc: "a three-link arm in a vertical plane, each joint driven by a cylinder",
+                groups: &[&[
+                    Key::table("arm", &ARM3, "the arm's links"),
+                    Key::tables("payload_steps", &PAYLOAD_STEP, "steps of the payload"),
+                ]],
+            },
+            sub: None,
+            resolve: PlantKind { axes: Some(3), legacy_supply: false, build: three_link, keys: joint_keys },
+        },
+        KindSpec {
+            name: "masses",
+            spec: TableSpec {
+                path: "plant",
+                defaults: None,
+                doc: "a mass per axis, each in its [axis.NAME.load]; the axes meet only through the supply",
+                groups: &[],
+            },
+            sub: None,
+            resolve: PlantKind { axes: None, legacy_supply: false, build: masses, keys: body_keys },
         },
         KindSpec {
             name: "actuator",
             spec: TableSpec {
                 path: "plant",
                 defaults: None,
-                doc: "one cylinder, hss1, on a mass against a load and a spring",
+                doc: "one cylinder on a mass against a load and a spring, the mass's keys here",
                 groups: &[
                     SUPPLY,
                     &[
@@ -135,20 +128,8 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                             Computed("HSS 1's equivalent mass on the reference robot at mid stroke"),
                             "moving mass M_eq",
                         ),
-                        Key::number(
-                            "load_force",
-                            si("N"),
-                            Finite,
-                            Si(0.0),
-                            "constant load F_L, opposing extension when positive",
-                        ),
-                        Key::number(
-                            "spring_stiffness",
-                            si("N/m"),
-                            NonNegative,
-                            Si(0.0),
-                            "spring stiffness k_s, relaxed at x_p = 0",
-                        ),
+                        Key::number("load_force", si("N"), Finite, Si(0.0), "constant load F_L, opposing extension when positive"),
+                        Key::number("spring_stiffness", si("N/m"), NonNegative, Si(0.0), "spring stiffness k_s, relaxed at x_p = 0"),
                         Key::number(
                             "spring_preload",
                             si("N"),
@@ -160,104 +141,180 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                 ],
             },
             sub: None,
-            resolve: PlantKind { axes: 1, build: actuator, keys: |e| e.within("plant") },
+            resolve: PlantKind { axes: Some(1), legacy_supply: true, build: actuator, keys: |e, _| actuator_keys(e) },
         },
     ],
 };
 
-fn robot(p: &mut Table, axes: &mut [Table], duration: f64) -> Res<AnyPlant> {
-    let supply = hydraulics::supply(p, &reference::supply())?;
-    let mut joints = Vec::new();
-    for (i, a) in axes.iter_mut().enumerate() {
-        let actuator = hydraulics::actuator(a, i, supply)?;
-        let mount = hydraulics::mount(a, i)?;
-        mount.validate(actuator.cylinder.stroke).map_err(|e| e.within(&a.key_name("mount")))?;
-        joints.push((mount, actuator));
+/// A key in an error with `from` replaced by `to`.
+fn renamed_key(e: SimError, rename: impl Fn(String) -> String) -> SimError {
+    match e {
+        SimError::InvalidParameter { key, value, allowed } => SimError::InvalidParameter { key: rename(key), value, allowed },
+        other => other,
     }
-    let (arm, payload) = arm(p, duration)?;
-    let [j1, j2]: [_; 2] = joints.try_into().expect("the robot has two joints");
-    Ok(AnyPlant::Robot(Box::new(Robot::new(arm, payload, [j1, j2]).map_err(robot_keys)?)))
 }
 
-fn actuator(p: &mut Table, axes: &mut [Table], _duration: f64) -> Res<AnyPlant> {
-    let supply = hydraulics::supply(p, &reference::supply())?;
-    let axis = &mut axes[0];
-    let actuator = hydraulics::actuator(axis, 0, supply)?;
-    if axis.has("mount") {
-        return Err(InputError::Message(format!(
-            "{}: the actuator plant has no mount; remove the [{}] section",
-            axis.key_name("mount"),
-            axis.key_name("mount")
-        )));
+/// An arm's fields by the file's keys: joint `i` is the `i`-th axis, the
+/// arm is `[plant.arm]`.
+fn joint_keys(e: SimError, names: &[String]) -> SimError {
+    renamed_key(e, |key| {
+        let mut key = key.replace("(from arm:", "(from plant.arm:");
+        for (i, name) in names.iter().enumerate() {
+            key = key.replace(&format!("joints[{i}]"), name);
+        }
+        key
+    })
+}
+
+/// The masses' fields by the file's keys: body `i` is `[axis.NAME.load]`.
+fn body_keys(e: SimError, names: &[String]) -> SimError {
+    renamed_key(e, |key| {
+        let mut key = key;
+        for (i, name) in names.iter().enumerate() {
+            key = key.replace(&format!("bodies[{i}]"), &format!("axis.{name}.load"));
+        }
+        key
+    })
+}
+
+/// The single actuator's body is `[plant]`.
+fn actuator_keys(e: SimError) -> SimError {
+    renamed_key(e, |key| key.replace("bodies[0]", "plant"))
+}
+
+/// Each axis's actuator from its tables, on the nominal supply.
+fn actuators(axes: &mut [(String, Table)], supply: &SupplyChoice, defaults: fn(usize) -> Actuator) -> Res<Vec<Actuator>> {
+    let nominal = supply.nominal();
+    axes.iter_mut().enumerate().map(|(i, (_, a))| hydraulics::actuator_from(a, &defaults(i), &nominal)).collect()
+}
+
+/// Each axis's mount, checked against its stroke.
+fn mounts(axes: &mut [(String, Table)], actuators: &[Actuator], defaults: fn(usize) -> MountParams) -> Res<Vec<MountParams>> {
+    axes.iter_mut()
+        .enumerate()
+        .map(|(i, (_, a))| {
+            let m = hydraulics::mount(a, defaults(i))?;
+            m.validate(actuators[i].cylinder.stroke).map_err(|e| e.within(&a.key_name("mount")))?;
+            Ok(m)
+        })
+        .collect()
+}
+
+/// Refuses a `[axis.NAME.load]` on a plant whose mechanism is not a mass per axis.
+fn no_load(axes: &mut [(String, Table)], kind: &str) -> Res<()> {
+    for (_, a) in axes.iter_mut() {
+        if a.has("load") {
+            return Err(InputError::Message(format!(
+                "{}: the {kind} plant's loads come from its mechanism; remove the [{}] section",
+                a.key_name("load"),
+                a.key_name("load")
+            )));
+        }
     }
-    // HSS 1's equivalent mass on the reference robot at mid stroke.
-    let default_mass = AxisModel::nominal_models(&reference::robot())[0].mass;
-    let plant = ActuatorOnMass {
-        actuator,
-        mass: p.number_or("mass", default_mass)?,
+    Ok(())
+}
+
+/// Refuses a `[axis.NAME.mount]` on a plant without mounts.
+fn no_mount(axes: &mut [(String, Table)], kind: &str) -> Res<()> {
+    for (_, a) in axes.iter_mut() {
+        if a.has("mount") {
+            return Err(InputError::Message(format!(
+                "{}: the {kind} plant has no mount; remove the [{}] section",
+                a.key_name("mount"),
+                a.key_name("mount")
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The plant of mechanism `m`, `axes` and `supply`, as its variant: `N0`
+/// states at constant supply, `NP` fed by a pump.
+fn assemble<M: Mechanism<A>, const A: usize, const N0: usize, const NP: usize>(
+    m: M,
+    axes: Vec<Actuator>,
+    supply: &SupplyChoice,
+) -> Res<AnyPlant>
+where
+    AnyPlant: From<Assembly<M, ConstantSupply, A, N0>> + From<Assembly<M, PumpSupply, A, NP>>,
+{
+    let axes: [Actuator; A] = axes.try_into().map_err(|_| InputError::Message("the plant's axes".into()))?;
+    Ok(match supply {
+        SupplyChoice::Constant(s) => Assembly::<M, ConstantSupply, A, N0>::of(m, axes, ConstantSupply(*s))?.into(),
+        SupplyChoice::Pump(p) => Assembly::<M, PumpSupply, A, NP>::of(m, axes, *p)?.into(),
+    })
+}
+
+fn robot(p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, duration: f64) -> Res<AnyPlant> {
+    no_load(axes, "robot")?;
+    let actuators = actuators(axes, supply, reference::actuator)?;
+    let mounts = mounts(axes, &actuators, reference::mount)?;
+    let (arm, payload) = arms::arm(p, duration)?;
+    let names: Vec<String> = axes.iter().map(|(n, _)| n.clone()).collect();
+    let arm = TwoLinkArm::new(arm, payload, [mounts[0], mounts[1]]);
+    assemble::<TwoLinkArm, 2, 12, 14>(arm, actuators, supply).map_err(|e| map_invalid(e, |e| joint_keys(e, &names)))
+}
+
+fn three_link(p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, duration: f64) -> Res<AnyPlant> {
+    no_load(axes, "three-link")?;
+    let actuators = actuators(axes, supply, reference::three_link_actuator)?;
+    let mounts = mounts(axes, &actuators, reference::three_link_mount)?;
+    let (links, gravity, payload) = arms::arm3(p, duration)?;
+    let names: Vec<String> = axes.iter().map(|(n, _)| n.clone()).collect();
+    let arm = ThreeLinkArm::new(links, gravity, payload, [mounts[0], mounts[1], mounts[2]]);
+    assemble::<ThreeLinkArm, 3, 18, 20>(arm, actuators, supply).map_err(|e| map_invalid(e, |e| joint_keys(e, &names)))
+}
+
+/// HSS 1's equivalent mass on the reference robot at mid stroke \[kg\].
+fn default_mass() -> f64 {
+    AxisModel::nominal_models(&reference::robot())[0].mass
+}
+
+fn masses(_p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, _duration: f64) -> Res<AnyPlant> {
+    no_mount(axes, "masses")?;
+    let actuators = actuators(axes, supply, |i| reference::actuator(i.min(1)))?;
+    let mut bodies = Vec::new();
+    for (_, a) in axes.iter_mut() {
+        let mut t = a.table("load")?;
+        bodies.push(Body {
+            mass: t.number_or("mass", default_mass())?,
+            load_force: t.number("load_force")?,
+            spring_stiffness: t.number("spring_stiffness")?,
+            spring_preload: t.number("spring_preload")?,
+        });
+        a.put_table("load", t);
+    }
+    macro_rules! of {
+        ($a:literal, $n0:literal, $np:literal) => {
+            assemble::<Masses<$a>, $a, $n0, $np>(Masses { bodies: bodies.try_into().expect("one body per axis") }, actuators, supply)
+        };
+    }
+    match axes.len() {
+        1 => of!(1, 6, 8),
+        2 => of!(2, 12, 14),
+        3 => of!(3, 18, 20),
+        4 => of!(4, 24, 26),
+        n => Err(InputError::Message(format!("the masses plant has {n} axes: it takes 1 to {MAX_MASS_AXES}"))),
+    }
+}
+
+fn actuator(p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, _duration: f64) -> Res<AnyPlant> {
+    let actuators = actuators(axes, supply, reference::actuator)?;
+    no_mount(axes, "actuator")?;
+    no_load(axes, "actuator")?;
+    let body = Body {
+        mass: p.number_or("mass", default_mass())?,
         load_force: p.number("load_force")?,
         spring_stiffness: p.number("spring_stiffness")?,
         spring_preload: p.number("spring_preload")?,
     };
-    Ok(AnyPlant::Actuator(Box::new(plant)))
+    assemble::<Masses<1>, 1, 6, 8>(Masses { bodies: [body] }, actuators, supply).map_err(|e| map_invalid(e, actuator_keys))
 }
 
-fn arm(p: &mut Table, duration: f64) -> Res<(ArmParams, Payload)> {
-    let d = reference::arm();
-    let mut a = p.table("arm")?;
-    let l1 = a.number_or("l1", d.l1)?;
-    let l2 = a.number_or("l2", d.l2)?;
-    let m1 = a.number_or("m1", d.m1)?;
-    let m2 = a.number_or("m2", d.m2)?;
-    // The default inertias are those of slender rods, m l^2 / 12: when one
-    // overflows, the keys to change are the length and the mass.
-    for (i, (l, m), key) in [(1, (l1, m1), "i1"), (2, (l2, m2), "i2")] {
-        if !a.has(key) && !(m * l * l / 12.0).is_finite() {
-            return Err(bad(
-                &a.key_name(&format!("l{i}")),
-                l,
-                format!(
-                    "small enough that the default i{i} = m{i} l{i}^2 / 12 is finite (m{i} = {} kg); or give plant.arm.i{i}",
-                    short(m)
-                ),
-            ));
-        }
+/// An input error with its invalid parameter renamed by `f`.
+fn map_invalid(e: InputError, f: impl Fn(SimError) -> SimError) -> InputError {
+    match e {
+        InputError::Invalid(e) => InputError::Invalid(f(e)),
+        other => other,
     }
-    let arm = ArmParams {
-        l1,
-        l2,
-        m1,
-        m2,
-        lc1: a.number_in("lc1", d.lc1, 0.0, l1, "m (along link 1: 0 to plant.arm.l1)")?,
-        lc2: a.number_in("lc2", d.lc2, 0.0, l2, "m (along link 2: 0 to plant.arm.l2)")?,
-        i1: a.number_or("i1", m1 * l1 * l1 / 12.0)?,
-        i2: a.number_or("i2", m2 * l2 * l2 / 12.0)?,
-        gravity: a.number_or("gravity", d.gravity)?,
-    };
-    let initial_mass = a.number("payload")?;
-    p.put_table("arm", a);
-    let mut steps = Vec::new();
-    let mut total = initial_mass;
-    let mut tables = p.tables("payload_steps")?;
-    for s in &mut tables {
-        let key = s.path().to_string();
-        let time = s
-            .optional_number("time")?
-            .ok_or_else(|| InputError::Message(format!("{key}.time is missing (the time of the step, s)")))?;
-        let mass = s
-            .optional_number("mass")?
-            .ok_or_else(|| InputError::Message(format!("{key}.mass is missing (the mass added, kg)")))?;
-        require_in(&format!("{key}.time"), time, 0.0, duration, "s (the run)")?;
-        total += require_finite(&format!("{key}.mass"), mass, "kg")?;
-        if total < 0.0 {
-            return Err(bad(
-                &format!("{key}.mass"),
-                mass,
-                format!(">= {} kg, so that the payload stays >= 0", mass - total),
-            ));
-        }
-        steps.push((time, mass));
-    }
-    p.put_tables("payload_steps", tables);
-    Ok((arm, Payload { initial_mass, steps }))
 }

@@ -50,6 +50,7 @@ fn expected(t: Type, v: &toml::Value) -> Option<&'static str> {
         Type::Texts => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_str)),
         Type::Numbers => v.as_array().is_some_and(|a| a.iter().all(number)),
         Type::Table(_) | Type::Kind(_) => v.is_table(),
+        Type::Named(_) => v.as_table().is_some_and(|t| t.values().all(toml::Value::is_table)),
         Type::Tables(_) => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_table)),
     };
     if ok {
@@ -63,6 +64,7 @@ fn expected(t: Type, v: &toml::Value) -> Option<&'static str> {
         Type::Texts => "an array of strings",
         Type::Numbers => "an array of numbers",
         Type::Table(_) | Type::Kind(_) => "a table",
+        Type::Named(_) => "a table of named tables",
         Type::Tables(_) => "an array of tables",
     })
 }
@@ -363,6 +365,37 @@ impl<'d> Table<'d> {
         };
         self.put(key.name, toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect()));
         Some(v)
+    }
+
+    /// Writes `value` (in the key's unit) as the resolved value of number `name`.
+    pub fn set_number(&mut self, name: &str, value: f64) {
+        let key = self.key(name);
+        self.put(key.name, toml::Value::Float(value));
+    }
+
+    /// The named tables under `name` (`[axis.NAME]`), in the file's order,
+    /// each to read and then give back to [`Table::put_named`].
+    pub fn named(&mut self, name: &str) -> Res<Vec<(String, Table<'d>)>> {
+        let key = self.key(name);
+        let Type::Named(spec) = key.kind else { panic!("{name} is not declared as named tables") };
+        let names: Vec<String> =
+            self.given(name).and_then(toml::Value::as_table).map_or(Vec::new(), |t| t.keys().cloned().collect());
+        let path = self.path.key(name);
+        names.into_iter().map(|n| {
+            let p = path.key(&n);
+            let what = format!("[{p}]");
+            Ok((n, Table::of(self.doc, p, spec, &what)?))
+        }).collect()
+    }
+
+    /// Puts read named tables back, resolved, in their order.
+    pub fn put_named(&mut self, name: &str, tables: Vec<(String, Table<'_>)>) {
+        let key = self.key(name);
+        let mut out = toml::Table::new();
+        for (n, t) in tables {
+            out.insert(n, toml::Value::Table(t.finish()));
+        }
+        self.put(key.name, toml::Value::Table(out));
     }
 
     /// Writes `values` as the resolved value of list `name`.

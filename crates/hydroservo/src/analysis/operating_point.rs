@@ -92,7 +92,7 @@ mod tests {
         let op = operating_point(&robot, &[0.125, 0.06]).unwrap();
         let dx = robot.derivatives(0.0, &op.state, &op.commands);
         for i in 0..2 {
-            let c = robot.joints[i].actuator.cylinder;
+            let c = robot.axes[i].cylinder;
             let s = robot.axis_states(i);
             // Without the command the force would drift at C_L p_L * beta A (1/V_A + 1/V_B).
             let p_l = op.state[s.pressure_a] - op.state[s.pressure_b];
@@ -111,10 +111,10 @@ mod tests {
     /// negative, on the valve's other branch.
     #[test]
     fn a_pulling_load_is_held_on_the_other_branch() {
-        use crate::plant::actuator::ActuatorOnMass;
+        use crate::plant::assembly::ActuatorOnMass;
         let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, -5000.0);
         let op = operating_point(&plant, &[0.1]).unwrap();
-        let c = plant.actuator.cylinder;
+        let c = plant.axes[0].cylinder;
         let p_l = op.state[2] - op.state[3];
         assert!(p_l < 0.0 && (c.area_a * p_l + 5000.0).abs() < 1e-6, "p_L = {p_l} Pa");
         let dx = plant.derivatives(0.0, &op.state, &op.commands);
@@ -129,7 +129,7 @@ mod tests {
     /// the holding command is named.
     #[test]
     fn a_leakage_beyond_the_valve_is_refused() {
-        use crate::plant::actuator::ActuatorOnMass;
+        use crate::plant::assembly::ActuatorOnMass;
         let mut actuator = reference::actuator(0);
         actuator.cylinder.leakage = 1e-8;
         let plant = ActuatorOnMass::new(actuator, 680.0, 20_000.0);

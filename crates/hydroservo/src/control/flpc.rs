@@ -43,6 +43,7 @@
 
 use nalgebra::Complex;
 
+use crate::plant::supply::Supply;
 use crate::control::poles::gains_from_poles;
 use crate::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
 use crate::error::SimError;
@@ -91,6 +92,19 @@ impl Flpc {
     /// `L_f h` and `L_g h` (unguarded) at a state, `L_g h` on the branch
     /// `extending` (`u >= 0`) or not.
     pub fn lie_derivatives(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, extending: bool) -> LieDerivatives {
+        self.lie_derivatives_at(x_p, v, p_a, p_b, extending, &self.model.supply)
+    }
+
+    /// [`Flpc::lie_derivatives`] with the valve fed from `supply`.
+    pub fn lie_derivatives_at(
+        &self,
+        x_p: f64,
+        v: f64,
+        p_a: f64,
+        p_b: f64,
+        extending: bool,
+        supply: &Supply,
+    ) -> LieDerivatives {
         let m = &self.model;
         let c = &m.cylinder;
         let (v_a, v_b) = c.volumes(x_p.clamp(0.0, c.stroke));
@@ -99,7 +113,7 @@ impl Flpc {
         let p_l = p_a - p_b;
         let lf_h = -ba * (1.0 / v_a + alpha / v_b) * (c.area_a * v + c.leakage * p_l)
             - ba * alpha * (c.area_b - c.area_a) * v / v_b;
-        let (h, i) = m.valve.edge_roots(extending, p_a, p_b, &m.supply);
+        let (h, i) = m.valve.edge_roots(extending, p_a, p_b, supply);
         LieDerivatives { lf_h, lg_h: ba * m.valve.k_v() * (h / v_a + alpha * i / v_b) }
     }
 
@@ -120,13 +134,12 @@ impl Flpc {
     #[inline]
     pub fn command(&self, meas: &Measurement, r: &RefSample) -> (f64, f64) {
         let nu = self.virtual_input(meas, r);
-        let drift = self.lie_derivatives(meas.position, meas.velocity, meas.pressure_a, meas.pressure_b, true).lf_h;
+        let supply = self.model.supply_for(meas);
+        let (x, v, p_a, p_b) = (meas.position, meas.velocity, meas.pressure_a, meas.pressure_b);
+        let drift = self.lie_derivatives_at(x, v, p_a, p_b, true, &supply).lf_h;
         let demand = nu - drift;
         let extending = demand >= 0.0;
-        let lg_h = self
-            .lie_derivatives(meas.position, meas.velocity, meas.pressure_a, meas.pressure_b, extending)
-            .lg_h
-            .max(self.lgh_floor);
+        let lg_h = self.lie_derivatives_at(x, v, p_a, p_b, extending, &supply).lg_h.max(self.lgh_floor);
         (self.model.valve.command_for_opening(demand / lg_h).clamp(-1.0, 1.0), nu)
     }
 }

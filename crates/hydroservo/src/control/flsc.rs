@@ -111,11 +111,12 @@ impl FlscLaw {
     pub fn command(&self, a_hat: &[f64; 3], w: &[f64; 3], meas: &Measurement) -> (f64, f64) {
         let m = &self.model;
         let alpha = m.cylinder.area_ratio();
-        let (ps, pt) = (m.supply.supply_pressure, m.supply.tank_pressure);
+        let supply = m.supply_for(meas);
+        let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
         let p_f = meas.pressure_a - alpha * meas.pressure_b;
         let nu = a_hat[0] * w[0] + a_hat[1] * w[1] + a_hat[2] * w[2];
         let demand = nu - self.lambda * p_f;
-        let span = m.pressure_span();
+        let span = ps - pt;
         let radicand = if sign_nonneg(demand) > 0.0 { (ps - alpha * pt) - p_f } else { (alpha * ps - pt) + p_f };
         let radicand = radicand.max(RADICAND_FLOOR_FRACTION * span);
         let opening =

@@ -133,7 +133,7 @@ impl LinearGains {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plant::actuator::ActuatorOnMass;
+    use crate::plant::assembly::ActuatorOnMass;
     use crate::reference;
 
     #[test]

@@ -8,8 +8,20 @@
 
 use crate::plant::actuator::Actuator;
 use crate::plant::cylinder::CylinderParams;
-use crate::plant::valve::{Supply, Valve};
+use crate::plant::supply::Supply;
+use crate::plant::valve::Valve;
 use crate::plant::{AxisLoad, Plant};
+use crate::signals::Measurement;
+
+/// Where a law takes the supply pressure p_S from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SupplySource {
+    /// The measured p_S, where the supply has a sensor; else the model's.
+    #[default]
+    Measured,
+    /// The model's nominal constant, always.
+    Model,
+}
 
 /// The controller's model of one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,18 +39,21 @@ pub struct AxisModel {
     pub viscous: f64,
     /// Static load F^_L \[N\] (positive opposes extension).
     pub load_force: f64,
+    /// Where the law takes p_S from.
+    pub supply_source: SupplySource,
 }
 
 impl AxisModel {
-    /// The nominal model of `actuator` carrying `load`.
-    pub fn nominal(actuator: &Actuator, load: AxisLoad) -> Self {
+    /// The nominal model of `actuator` fed by `supply`, carrying `load`.
+    pub fn nominal(actuator: &Actuator, supply: Supply, load: AxisLoad) -> Self {
         AxisModel {
             cylinder: actuator.cylinder,
             valve: actuator.valve,
-            supply: actuator.supply,
+            supply,
             mass: load.mass,
             viscous: actuator.friction.viscous,
             load_force: load.force,
+            supply_source: SupplySource::Measured,
         }
     }
 
@@ -46,7 +61,18 @@ impl AxisModel {
     /// stroke, the payload of t = 0.
     pub fn nominal_models<P: Plant<N, A>, const N: usize, const A: usize>(plant: &P) -> [AxisModel; A] {
         let loads = plant.axis_loads(0.0, &plant.mid_stroke());
-        std::array::from_fn(|i| AxisModel::nominal(plant.actuator(i), loads[i]))
+        let supply = plant.nominal_supply();
+        std::array::from_fn(|i| AxisModel::nominal(plant.actuator(i), supply, loads[i]))
+    }
+
+    /// The supply the law computes with at a sample: the measured p_S
+    /// where there is one and the model takes it, else the model's.
+    #[inline]
+    pub fn supply_for(&self, meas: &Measurement) -> Supply {
+        match (self.supply_source, meas.supply_pressure) {
+            (SupplySource::Measured, Some(p)) => Supply { supply_pressure: p, tank_pressure: self.supply.tank_pressure },
+            _ => self.supply,
+        }
     }
 
     /// Supply minus tank pressure `p_S - p_T` \[Pa\].

@@ -11,16 +11,33 @@
 //! double-rod cylinder has `A_A = A_B = A_p` ([`CylinderParams::double_rod`]).
 //! `x_p` in [0, S] from the fully retracted end, absolute pressures.
 //!
-//! **Cavitation.** Real oil does not hold a negative absolute pressure: below
-//! a few bar dissolved air comes out and the mixture turns soft. The
-//! effective bulk modulus of a chamber whose pressure is *falling* is
-//! `beta_A = beta * phi(p_A)`, with `phi` the C1 smoothstep that is 0 at
-//! 0 Pa and exactly 1 from [`CAVITATION_PRESSURE`] (10 bar) up:
-//! `phi = 3 z^2 - 2 z^3`, `z = p / p_cav`. A rising pressure always sees the
-//! full `beta` (released gas is re-compressed at once), so a chamber at 0 Pa
-//! refills instead of sticking. Near 0 Pa a falling pressure obeys
-//! `p' ~ -c p^2`, which approaches zero without crossing it; above 10 bar the
-//! model is the paper's, unchanged.
+//! **Cavitation** (docs/model.md section 11). Oil does not hold a pressure
+//! below its cavitation floor `p_f`: there vapour and released air fill
+//! what the oil leaves. A chamber's state is an *extended* pressure `p`:
+//! above the floor it is the pressure, below it the chamber sits at `p_f`
+//! with a deficit volume `D = (p_f - p) V / beta` of gas. The deficit stays
+//! until net inflow has refilled it:
+//!
+//! ```text
+//! p >= p_f:  p' = beta / V (Q - V')                      the oil compressed (Eqs. 3-4)
+//! p <  p_f:  p' = beta / V (Q - V') - (p - p_f) V' / V   that is, D' = -(Q - V')
+//! ```
+//!
+//! with `Q` the valve's and the leakage's inflow and `V'` the chamber's
+//! volume rate. The oil a chamber holds, `M = V exp((p - p_f) / beta)` above
+//! the floor and `V - D` below it, changes by exactly `exp((p - p_f) /
+//! beta) Q` (oil-mass conservation, `Q` at the chamber's density): the
+//! deficit is oil that has yet to come back. The rate is continuous at the
+//! floor. Optional entrained air (`air_fraction`, the volume of free air at
+//! atmospheric pressure per volume of mixture) softens the oil
+//! isothermally above the floor: `beta_e = beta (1 + eps) / (1 + eps beta / p)`,
+//! `eps = x_0 / (1 - x_0) p_atm / p`.
+//!
+//! The earlier model ([`CavitationModel::Soft`]) is kept for comparison: a
+//! falling pressure sees `beta phi(p)`, `phi` the C1 smoothstep from 0 at
+//! 0 Pa to exactly 1 from [`CAVITATION_PRESSURE`] (10 bar) up; a rising one
+//! the full `beta`, so a chamber at 0 Pa refills at once, as if the missing
+//! volume had come back.
 
 use crate::error::{SimError, require_non_negative, require_positive};
 
@@ -32,6 +49,37 @@ pub const CAVITATION_PRESSURE: f64 = 10.0e5;
 /// Only reached when an end stop is penetrated far beyond any physical
 /// contact; it keeps `beta / V` finite.
 pub const MIN_VOLUME_FRACTION: f64 = 0.01;
+
+/// Atmospheric pressure, where an air fraction is measured \[Pa\].
+pub const ATMOSPHERIC_PRESSURE: f64 = 1.013e5;
+
+/// How a chamber behaves at low pressure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CavitationModel {
+    /// The floor holds a deficit volume until the oil has refilled it.
+    #[default]
+    Deficit,
+    /// The earlier model: a softened bulk modulus on falling pressure
+    /// below 10 bar, no memory of a deficit.
+    Soft,
+}
+
+/// A chamber's low-pressure behaviour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cavitation {
+    /// The model.
+    pub model: CavitationModel,
+    /// Cavitation floor p_f \[Pa, absolute\] (deficit model).
+    pub floor: f64,
+    /// Free air at atmospheric pressure per volume of mixture, x_0 \[-\] (deficit model).
+    pub air_fraction: f64,
+}
+
+impl Default for Cavitation {
+    fn default() -> Self {
+        Cavitation { model: CavitationModel::Deficit, floor: 0.0, air_fraction: 0.0 }
+    }
+}
 
 /// Geometry and fluid of one cylinder.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +98,8 @@ pub struct CylinderParams {
     pub bulk_modulus: f64,
     /// Internal leakage coefficient C_L \[m^3/(s Pa)\], flow A -> B per p_L.
     pub leakage: f64,
+    /// What the chambers do at low pressure.
+    pub cavitation: Cavitation,
 }
 
 /// Effective-bulk-modulus factor `phi(p)` in [0, 1] for a falling pressure.
@@ -65,12 +115,75 @@ pub fn cavitation_factor(p: f64) -> f64 {
     }
 }
 
-/// Pressure rate `beta_eff / V * q_net` of one chamber, with the cavitation
-/// softening applied only while the pressure falls.
+/// The entrained air's softening `beta_e / beta = (1 + eps) / (1 + eps beta /
+/// p)` at pressure `p`, air fraction `x0` at atmospheric pressure.
 #[inline]
-fn chamber_rate(beta_over_volume: f64, p: f64, q_net: f64) -> f64 {
-    let softening = if q_net < 0.0 { cavitation_factor(p) } else { 1.0 };
-    softening * beta_over_volume * q_net
+pub fn air_softening(p: f64, x0: f64, beta: f64) -> f64 {
+    let p = p.max(1.0);
+    let eps = x0 / (1.0 - x0) * ATMOSPHERIC_PRESSURE / p;
+    (1.0 + eps) / (1.0 + eps * beta / p)
+}
+
+impl Cavitation {
+    /// The pressure a chamber at state `p` holds: the floor while it has a deficit.
+    #[inline]
+    pub fn seen(&self, p: f64) -> f64 {
+        match self.model {
+            CavitationModel::Deficit => p.max(self.floor),
+            CavitationModel::Soft => p,
+        }
+    }
+
+    /// Rate of a chamber's state `p` \[Pa/s\]: `beta_over_volume` is
+    /// `beta / V`, `q_net` the net inflow `Q - V'` \[m^3/s\], `volume_rate`
+    /// `V' / V` \[1/s\].
+    #[inline]
+    pub fn rate(&self, beta_over_volume: f64, p: f64, q_net: f64, volume_rate: f64, beta: f64) -> f64 {
+        match self.model {
+            CavitationModel::Deficit if p < self.floor => {
+                beta_over_volume * q_net - (p - self.floor) * volume_rate
+            }
+            CavitationModel::Deficit if self.air_fraction > 0.0 => {
+                air_softening(p, self.air_fraction, beta) * beta_over_volume * q_net
+            }
+            CavitationModel::Deficit => beta_over_volume * q_net,
+            CavitationModel::Soft => {
+                let softening = if q_net < 0.0 { cavitation_factor(p) } else { 1.0 };
+                softening * beta_over_volume * q_net
+            }
+        }
+    }
+
+    /// The deficit volume \[m^3\] of a chamber of volume `volume` at state `p`
+    /// and bulk modulus `beta`: `(p_f - p) V / beta` below the floor, else 0.
+    #[inline]
+    pub fn deficit(&self, p: f64, volume: f64, beta: f64) -> f64 {
+        match self.model {
+            CavitationModel::Deficit if p < self.floor => (self.floor - p) * volume / beta,
+            _ => 0.0,
+        }
+    }
+
+    /// The oil a chamber holds \[m^3 at the floor's density\]: `V exp((p -
+    /// p_f) / beta)` above the floor, `V - D` below it (deficit model, no air).
+    pub fn oil(&self, p: f64, volume: f64, beta: f64) -> f64 {
+        if p >= self.floor { volume * ((p - self.floor) / beta).exp() } else { volume * (1.0 + (p - self.floor) / beta) }
+    }
+
+    /// The density of the oil at state `p` relative to the floor's,
+    /// `exp((p - p_f) / beta)` above it, 1 below.
+    pub fn density(&self, p: f64, beta: f64) -> f64 {
+        if p >= self.floor { ((p - self.floor) / beta).exp() } else { 1.0 }
+    }
+
+    /// Checks the parameters; errors name the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        require_non_negative("floor", self.floor, "Pa")?;
+        if !(self.air_fraction.is_finite() && (0.0..0.5).contains(&self.air_fraction)) {
+            return Err(SimError::invalid("air_fraction", self.air_fraction, "in [0, 0.5)"));
+        }
+        Ok(())
+    }
 }
 
 impl CylinderParams {
@@ -91,12 +204,15 @@ impl CylinderParams {
             dead_volume_b,
             bulk_modulus,
             leakage,
+            cavitation: Cavitation::default(),
         }
     }
 
     /// Checks the parameters: areas > 0 with `A_B <= A_A` (B is the rod
-    /// side), stroke, dead volumes and bulk modulus > 0, leakage >= 0.
+    /// side), stroke, dead volumes and bulk modulus > 0, leakage >= 0, the
+    /// cavitation floor >= 0.
     pub fn validate(&self) -> Result<(), SimError> {
+        self.cavitation.validate().map_err(|e| e.within("cavitation"))?;
         require_positive("area_a", self.area_a, "m^2")?;
         require_positive("area_b", self.area_b, "m^2")?;
         if self.area_b > self.area_a {
@@ -131,18 +247,32 @@ impl CylinderParams {
         (v_a, v_b)
     }
 
-    /// Pressure rates `(p_A', p_B')` \[Pa/s\] (Eqs. 3-4) for valve flows
-    /// `q_a` (into A) and `q_b` (out of B) at piston position `x_p` and
-    /// velocity `v`.
+    /// The pressures `(p_A, p_B)` \[Pa\] chamber states `(p_a, p_b)` hold.
+    #[inline]
+    pub fn seen_pressures(&self, p_a: f64, p_b: f64) -> (f64, f64) {
+        (self.cavitation.seen(p_a), self.cavitation.seen(p_b))
+    }
+
+    /// Rates `(p_A', p_B')` \[Pa/s\] of the chamber states `p_a`, `p_b`
+    /// (Eqs. 3-4 with the cavitation floor) for valve flows `q_a` (into A)
+    /// and `q_b` (out of B) at piston position `x_p` and velocity `v`.
     #[inline]
     pub fn pressure_rates(&self, x_p: f64, v: f64, p_a: f64, p_b: f64, q_a: f64, q_b: f64) -> (f64, f64) {
         let (v_a, v_b) = self.volumes(x_p);
         // One division for both chambers: 1/V_A = V_B / (V_A V_B).
         let beta_over = self.bulk_modulus / (v_a * v_b);
-        let leak = self.leakage * (p_a - p_b);
+        let (seen_a, seen_b) = self.seen_pressures(p_a, p_b);
+        let leak = self.leakage * (seen_a - seen_b);
+        let cav = &self.cavitation;
+        // V'/V of each chamber, needed only below the floor.
+        let (rate_a, rate_b) = if p_a < cav.floor || p_b < cav.floor {
+            (self.area_a * v / v_a, -self.area_b * v / v_b)
+        } else {
+            (0.0, 0.0)
+        };
         (
-            chamber_rate(beta_over * v_b, p_a, q_a - self.area_a * v - leak),
-            chamber_rate(beta_over * v_a, p_b, self.area_b * v - q_b + leak),
+            cav.rate(beta_over * v_b, p_a, q_a - self.area_a * v - leak, rate_a, self.bulk_modulus),
+            cav.rate(beta_over * v_a, p_b, self.area_b * v - q_b + leak, rate_b, self.bulk_modulus),
         )
     }
 
@@ -267,11 +397,31 @@ mod tests {
     }
 
     #[test]
-    fn an_empty_chamber_refills() {
+    fn a_chamber_at_the_floor_keeps_its_deficit_until_refilled() {
+        // Chamber A at the floor (0 Pa) with the piston at rest: inflow
+        // raises the pressure as in the compressed oil, p' = beta Q / V_A.
         let c = cylinder();
+        let (v_a, _) = c.volumes(0.1);
         let (dpa, _) = c.pressure_rates(0.1, 0.0, 0.0, 50e5, 1e-5, 0.0);
-        assert!(dpa > 0.0);
+        assert!((dpa - 1e9 * 1e-5 / v_a).abs() < 1e-9 * dpa);
+        // Outflow takes the state below the floor: the chamber holds the
+        // floor and a deficit that grows at the outflow, D' = -Q.
         let (dpa, _) = c.pressure_rates(0.1, 0.0, 0.0, 50e5, -1e-5, 0.0);
-        assert_eq!(dpa, 0.0);
+        let deficit_rate = -dpa * v_a / c.bulk_modulus;
+        assert!((deficit_rate - 1e-5).abs() < 1e-15, "D' = {deficit_rate}");
+        let below = -2.0e5;
+        assert_eq!(c.seen_pressures(below, 50e5), (0.0, 50e5));
+        assert!((c.cavitation.deficit(below, v_a, c.bulk_modulus) - 2.0e5 * v_a / 1e9).abs() < 1e-18);
+        // Moving with a deficit, D' = -(Q - V'): the piston drawing A_A v
+        // out of an unfed chamber grows the deficit by A_A v.
+        let v = 0.05;
+        let (dpa, _) = c.pressure_rates(0.1, v, below, 50e5, 0.0, 0.0);
+        let (v_a, _) = c.volumes(0.1);
+        let d_rate = -(dpa * v_a + (below - 0.0) * c.area_a * v) / c.bulk_modulus;
+        assert!((d_rate - c.area_a * v).abs() < 1e-12 * c.area_a * v, "D' = {d_rate}");
+        // The earlier model: a falling pressure at 0 Pa stops; nothing is kept.
+        let mut soft = c;
+        soft.cavitation.model = CavitationModel::Soft;
+        assert_eq!(soft.pressure_rates(0.1, 0.0, 0.0, 50e5, -1e-5, 0.0).0, 0.0);
     }
 }

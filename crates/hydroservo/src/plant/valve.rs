@@ -34,16 +34,8 @@
 //! `u'' = w_v^2 (u_c - u) - 2 zeta_v w_v u'`. The spool saturates at
 //! `|u| <= 1`: the flow law only ever sees the clamped position.
 
-use crate::error::{SimError, require_non_negative, require_positive};
-
-/// Hydraulic supply: the two pressures every valve port sees.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Supply {
-    /// Supply pressure p_S \[Pa, absolute\]. Reference robot: 120 bar.
-    pub supply_pressure: f64,
-    /// Tank (return) pressure p_T \[Pa, absolute\]. Reference robot: 1 bar.
-    pub tank_pressure: f64,
-}
+use crate::error::{SimError, require_positive};
+pub use crate::plant::supply::Supply;
 
 /// Parameters of the servo valve's flow law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,22 +80,6 @@ pub struct FlowGains {
 pub fn signed_sqrt(dp: f64, dp_tr: f64, sqrt_dp_tr: f64) -> f64 {
     let a = dp.abs();
     if a < dp_tr { dp / sqrt_dp_tr } else { a.sqrt().copysign(dp) }
-}
-
-impl Supply {
-    /// Checks the pressures: `p_S > p_T >= 0`.
-    pub fn validate(&self) -> Result<(), SimError> {
-        require_non_negative("tank_pressure", self.tank_pressure, "Pa")?;
-        require_positive("supply_pressure", self.supply_pressure, "Pa")?;
-        if self.supply_pressure <= self.tank_pressure {
-            return Err(SimError::invalid(
-                "supply_pressure",
-                self.supply_pressure,
-                format!("> tank_pressure = {} Pa", self.tank_pressure),
-            ));
-        }
-        Ok(())
-    }
 }
 
 impl ValveParams {
@@ -195,6 +171,31 @@ impl Valve {
             (q_a, q_b) = (q_a - retract * s_at, q_b - retract * s_pb);
         }
         (self.k_v * q_a, self.k_v * q_b)
+    }
+
+    /// Flows `(Q_A, Q_B, Q_P)` \[m^3/s\] at spool position `u`: those of
+    /// [`Valve::flows`] and the flow `Q_P` drawn from the supply port (into
+    /// A when extending, into B when retracting, both inside an underlap).
+    #[inline]
+    pub fn flows_drawn(&self, u: f64, p_a: f64, p_b: f64, supply: &Supply) -> (f64, f64, f64) {
+        let u = u.clamp(-1.0, 1.0);
+        let lap = self.params.lap;
+        if lap == 0.0 {
+            let g = self.flow_gains(u >= 0.0, p_a, p_b, supply);
+            let (q_a, q_b) = (u * g.into_a, u * g.out_of_b);
+            return (q_a, q_b, if u >= 0.0 { q_a } else { -q_b });
+        }
+        let (extend, retract) = ((u - lap).max(0.0), (-u - lap).max(0.0));
+        let (mut q_a, mut q_b, mut q_p) = (0.0, 0.0, 0.0);
+        if extend > 0.0 {
+            let (s_pa, s_bt) = self.edge_roots(true, p_a, p_b, supply);
+            (q_a, q_b, q_p) = (extend * s_pa, extend * s_bt, extend * s_pa);
+        }
+        if retract > 0.0 {
+            let (s_at, s_pb) = self.edge_roots(false, p_a, p_b, supply);
+            (q_a, q_b, q_p) = (q_a - retract * s_at, q_b - retract * s_pb, q_p + retract * s_pb);
+        }
+        (self.k_v * q_a, self.k_v * q_b, self.k_v * q_p)
     }
 
     /// The spool command that opens the metering edges by `opening` (the

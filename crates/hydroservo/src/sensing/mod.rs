@@ -114,6 +114,8 @@ pub struct SensorState<const A: usize> {
     pressure_filter: Option<Biquad>,
     kalman: Option<KinematicKalman>,
     axes: [AxisFilters; A],
+    /// The supply pressure sensor's filter memory.
+    supply: BiquadState,
 }
 
 impl SensorModel {
@@ -138,6 +140,7 @@ impl SensorModel {
     pub fn initial_state<const A: usize>(
         &self,
         truth: &[CylinderSignals; A],
+        supply: Option<f64>,
         seed: u64,
         sample_rate: f64,
     ) -> Result<SensorState<A>, SimError> {
@@ -173,14 +176,20 @@ impl SensorModel {
             pressure_filter,
             kalman,
             axes,
+            supply: pressure.settled(supply.unwrap_or(0.0)),
         })
     }
 
-    /// Measurements at one sample, `dt` after the previous one. Allocation-free.
+    /// Measurements at one sample, `dt` after the previous one; `supply`
+    /// is the true supply pressure where the supply has a state (its sensor
+    /// then adds noise and filtering like the chamber pressures', drawn
+    /// after the axes', so that a constant supply leaves the noise of the
+    /// axes as it was). Allocation-free.
     pub fn measure<const A: usize>(
         &self,
         state: &mut SensorState<A>,
         truth: &[CylinderSignals; A],
+        supply: Option<f64>,
         dt: f64,
     ) -> [Measurement; A] {
         match self {
@@ -190,6 +199,7 @@ impl SensorModel {
                 acceleration: Some(s.acceleration),
                 pressure_a: s.pressure_a,
                 pressure_b: s.pressure_b,
+                supply_pressure: supply,
             }),
             SensorModel::Laboratory(lab) => {
                 let mut out = [Measurement::default(); A];
@@ -220,7 +230,18 @@ impl SensorModel {
                         Some(pf) => (pf.step(&mut f.pressure_a, p_a), pf.step(&mut f.pressure_b, p_b)),
                         None => (p_a, p_b),
                     };
-                    out[i] = Measurement { position, velocity, acceleration, pressure_a, pressure_b };
+                    out[i] = Measurement { position, velocity, acceleration, pressure_a, pressure_b, supply_pressure: None };
+                }
+                if let Some(p) = supply {
+                    let noise: f64 = state.rng.sample(StandardNormal);
+                    let p = p + lab.pressure_noise * noise;
+                    let measured = match &state.pressure_filter {
+                        Some(pf) => pf.step(&mut state.supply, p),
+                        None => p,
+                    };
+                    for m in &mut out {
+                        m.supply_pressure = Some(measured);
+                    }
                 }
                 out
             }

@@ -67,6 +67,9 @@ pub struct Record<const A: usize> {
     pub t: f64,
     /// Per-axis data.
     pub axes: [AxisRecord; A],
+    /// The true supply pressure p_S \[Pa\], where the supply has a state
+    /// (each axis's measurement holds what its sensor read).
+    pub supply_pressure: Option<f64>,
 }
 
 /// The result of a run.
@@ -198,7 +201,8 @@ where
     let mut x = x0;
     check_finite(plant, 0.0, &x)?;
     let mut u = [0.0; A];
-    let mut sensor_state = sensors.initial_state(&plant.signals(0.0, &x, &u), config.seed, config.sample_rate)?;
+    let mut sensor_state =
+        sensors.initial_state(&plant.signals(0.0, &x, &u), plant.supply_pressure(&x), config.seed, config.sample_rate)?;
     for (i, axis) in axes.iter().enumerate() {
         let key = format!("axis {} controller", i + 1);
         check_pairing(&key, &axis.controller, axis.reference.is_some(), sensors.provides())?;
@@ -209,7 +213,8 @@ where
         // Acceleration depends on the state only, so the held command of the
         // previous interval gives the right signals here.
         let truth = plant.signals(t, &x, &u);
-        let measured = sensors.measure(&mut sensor_state, &truth, dt);
+        let supply = plant.supply_pressure(&x);
+        let measured = sensors.measure(&mut sensor_state, &truth, supply, dt);
         let mut axis_records = [AxisRecord::default(); A];
         for i in 0..A {
             let reference = axes[i].reference.as_ref().map(|r| r.sample(t));
@@ -226,7 +231,7 @@ where
                 control: out,
             };
         }
-        sink.record(&Record { t, axes: axis_records })?;
+        sink.record(&Record { t, axes: axis_records, supply_pressure: supply })?;
         if k == n {
             break;
         }
@@ -242,6 +247,6 @@ where
 {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(i) => Err(SimError::NonFinite { t_s: t, variable: plant.state_names()[i], value: x[i] }),
+        Some(i) => Err(SimError::NonFinite { t_s: t, variable: plant.state_name(i), value: x[i] }),
     }
 }

@@ -132,6 +132,7 @@ mod tests {
                 AxisRecord { error: Some(10.0), ..Default::default() },
                 AxisRecord { error: e, ..Default::default() },
             ],
+            supply_pressure: None,
         };
         let records = [rec(0.0, Some(1.0)), rec(0.5, Some(-1.0)), rec(1.0, Some(7.0))];
         let s = error_stats(&records, 1, Window { start: 0.0, end: 0.6 }).unwrap();
