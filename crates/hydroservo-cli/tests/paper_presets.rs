@@ -29,11 +29,13 @@ fn run_preset(name: &str, dir: &std::path::Path) -> serde_json::Value {
 /// physics, the law or the sensors, not with the solver's rounding: a lost
 /// term in a model or a controller changes the error by far more (FLPC's is
 /// set by holding `u` over the sample, FLSC's by the neglected pressure
-/// dynamics, the lab's by the noise through the filters).
+/// dynamics, the lab's by the noise through the filters). FLSC in the lab
+/// chatters and drives chambers to the cavitation floor, where the deficit
+/// holds them until the oil has refilled it (docs/model.md section 11).
 const SETTLED_RMS_MM: [(&str, [f64; 2]); 6] = [
     ("fig2-flpc-sim", [0.00408, 0.00660]),
     ("fig3-flsc-sim", [0.04626, 0.10383]),
-    ("fig4-flsc-lab", [5.13466, 5.40396]),
+    ("fig4-flsc-lab", [16.94325, 20.03219]),
     ("fig6-aflsc-sim", [0.00638, 0.01559]),
     ("fig7-aflsc-lab", [0.35990, 0.29467]),
     ("linear-sim", [2.67329, 1.23958]),

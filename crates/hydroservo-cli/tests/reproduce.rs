@@ -104,7 +104,7 @@ fn reproduce_check_passes_and_writes_a_complete_report() {
     assert!(html.contains("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"));
     assert!(html.contains("@media print") && html.contains("<thead>"));
     assert_eq!(html.matches("<table").count(), html.matches("<div class=\"scroll\"><table").count());
-    for w in ["thin: 1.0 % to spare", "<b>111×</b>", "<b>52×</b>", "rad/s", "RK4, 2 substeps per sample"] {
+    for w in ["thin: 1.0 % to spare", "<b>366×</b>", "<b>193×</b>", "rad/s", "RK4, 2 substeps per sample"] {
         assert!(html.contains(w), "the report lacks {w:?}");
     }
     let linked = links(&html);

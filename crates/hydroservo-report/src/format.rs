@@ -122,6 +122,15 @@ pub fn superscript(k: i32) -> String {
         .collect()
 }
 
+/// An axis's name as figures label it: `HSS 1` for the paper's `hss1`,
+/// the name itself otherwise (`boom`).
+pub fn axis_label(name: &str) -> String {
+    match name.strip_prefix("hss") {
+        Some(n) if !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) => format!("HSS {n}"),
+        _ => name.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

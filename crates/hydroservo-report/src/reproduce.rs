@@ -166,7 +166,10 @@ pub fn reproduce(opts: &Options, progress: &dyn Progress) -> Result<Vec<Claim>, 
         }
         let json = serde_json::to_string_pretty(&ClaimsFile { claims: all.clone() })?;
         staged.write(&opts.out.join("claims.json"), format!("{json}\n").as_bytes())?;
-        let robot_svg = scenarios.get("fig3-flsc-sim").and_then(|s| s.plant.robot()).map(schematic::robot_svg);
+        let robot_svg = scenarios
+            .get("fig3-flsc-sim")
+            .and_then(|s| s.plant.robot())
+            .map(|r| schematic::robot_svg(&r.mechanism, hydroservo::plant::Plant::strokes(r)));
         let links = if opts.single_file { Links::SingleFile(std::mem::take(&mut images)) } else { Links::Files };
         let html = reproduction::render(&reproduction::Inputs {
             scenarios: &scenarios,

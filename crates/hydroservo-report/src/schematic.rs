@@ -10,7 +10,7 @@
 
 use std::fmt::Write;
 
-use hydroservo::plant::assembly::Robot;
+use hydroservo::plant::two_link::TwoLinkArm;
 
 type P = (f64, f64);
 
@@ -27,10 +27,10 @@ struct Pose {
     pins: [(P, P); 2],
 }
 
-fn pose(r: &Robot, x: [f64; 2]) -> Pose {
-    let q1 = r.mechanism.mounts[0].joint_angle(x[0]);
-    let q2 = r.mechanism.mounts[1].joint_angle(x[1]);
-    let [m1, m2] = [r.mechanism.mounts[0].params, r.mechanism.mounts[1].params];
+fn pose(r: &TwoLinkArm, x: [f64; 2]) -> Pose {
+    let q1 = r.mounts[0].joint_angle(x[0]);
+    let q2 = r.mounts[1].joint_angle(x[1]);
+    let [m1, m2] = [r.mounts[0].params, r.mounts[1].params];
     let base = (0.0, 0.0);
     let elbow = add(base, r.arm.l1, q1);
     let tcp = add(elbow, r.arm.l2, q1 + q2);
@@ -73,8 +73,7 @@ fn text(svg: &mut String, v: &View, p: P, dx: f64, dy: f64, s: &str) {
 }
 
 /// The reference robot to scale, as an SVG document.
-pub fn robot_svg(r: &Robot) -> String {
-    let strokes = [r.axes[0].cylinder.stroke, r.axes[1].cylinder.stroke];
+pub fn robot_svg(r: &TwoLinkArm, strokes: [f64; 2]) -> String {
     let mid = [0.5 * strokes[0], 0.5 * strokes[1]];
     let poses = [pose(r, mid), pose(r, [0.0, mid[1]]), pose(r, [strokes[0], mid[1]])];
     let pts: Vec<P> = poses
@@ -107,7 +106,7 @@ pub fn robot_svg(r: &Robot) -> String {
         g.0, g.1
     );
     for (i, (inner, outer)) in p.pins.iter().enumerate() {
-        let l_min = r.mechanism.mounts[i].params.l_min;
+        let l_min = r.mounts[i].params.l_min;
         let d = ((outer.0 - inner.0).powi(2) + (outer.1 - inner.1).powi(2)).sqrt();
         let dir = ((outer.0 - inner.0) / d, (outer.1 - inner.1) / d);
         // Barrel a little shorter than L_min so the rod shows at x_p = 0 too.
@@ -117,7 +116,7 @@ pub fn robot_svg(r: &Robot) -> String {
         let mid_c = (0.5 * (inner.0 + barrel_end.0), 0.5 * (inner.1 + barrel_end.1));
         text(&mut svg, &v, mid_c, 14.0, 20.0, &format!("HSS {}", i + 1));
         let base = if i == 0 { p.base } else { p.elbow };
-        let m = r.mechanism.mounts[i].params;
+        let m = r.mounts[i].params;
         line(&mut svg, &v, base, *inner, r##"stroke="#555" stroke-width="2""##);
         text(&mut svg, &v, *inner, -8.0, 22.0, &format!("a{} = {} m", i + 1, m.a));
         text(&mut svg, &v, *outer, 8.0, 24.0, &format!("b{} = {} m", i + 1, m.b));
@@ -219,19 +218,20 @@ pub fn aflsc_block_svg() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hydroservo::plant::Plant;
     use hydroservo::reference;
 
     #[test]
     fn pins_sit_at_the_mount_distance() {
         let robot = reference::robot();
         let x = [0.1, 0.05];
-        let p = pose(&robot, x);
+        let p = pose(&robot.mechanism, x);
         for (i, (inner, outer)) in p.pins.iter().enumerate() {
             let l = ((outer.0 - inner.0).powi(2) + (outer.1 - inner.1).powi(2)).sqrt();
             let expected = robot.mechanism.mounts[i].params.l_min + x[i];
             assert!((l - expected).abs() < 1e-9, "cylinder {i}: pin distance {l} against L_min + x_p {expected}");
         }
-        let svg = robot_svg(&robot);
+        let svg = robot_svg(&robot.mechanism, robot.strokes());
         assert!(svg.starts_with("<svg") && svg.contains("HSS 2") && svg.contains("0.1 m"));
         let block = aflsc_block_svg();
         assert!(block.contains("Eq. 32") && block.contains("marker-end"));

@@ -237,7 +237,10 @@ impl PlantVisitor for Analyzer<'_> {
             let loads = plant.axis_loads(0.0, positions);
             let axes = (0..A)
                 .map(|i| {
-                    let lin = LinearisedAxis::at(&AxisModel::nominal(plant.actuator(i), loads[i]), positions[i]);
+                    let lin = LinearisedAxis::at(
+                        &AxisModel::nominal(plant.actuator(i), plant.nominal_supply(), loads[i]),
+                        positions[i],
+                    );
                     let controller = &s.axes[i].axis.controller;
                     let law = LoopLaw::of(controller);
                     let sampled = SampledAxis::new(&lin, s.config.sample_rate);
@@ -306,7 +309,10 @@ impl PlantVisitor for Analyzer<'_> {
         let loads = plant.axis_loads(0.0, &mid);
         let bode = (0..A)
             .map(|i| {
-                let lin = LinearisedAxis::at(&AxisModel::nominal(plant.actuator(i), loads[i]), mid[i]);
+                let lin = LinearisedAxis::at(
+                    &AxisModel::nominal(plant.actuator(i), plant.nominal_supply(), loads[i]),
+                    mid[i],
+                );
                 let sampled = SampledAxis::new(&lin, s.config.sample_rate);
                 let w0 = lin.textbook_frequency();
                 let top = (0.999 * sampled.nyquist()).min(100.0 * w0);

@@ -39,6 +39,15 @@ pub enum Quantity {
     EstimatedVelocity,
     /// Estimated acceleration `a_est` \[m/s^2\].
     EstimatedAcceleration,
+    /// Supply pressure `pS` \[Pa\], on a supply with a state of its own.
+    SupplyPressure,
+    /// Measured supply pressure `pS_meas` \[Pa\].
+    MeasuredSupplyPressure,
+    /// Gas volume in chamber A below the cavitation floor, the oil it
+    /// lacks, `cavA` \[m^3\].
+    DeficitA,
+    /// Gas volume in chamber B below the cavitation floor `cavB` \[m^3\].
+    DeficitB,
     /// A controller's channel, by its name.
     Channel(&'static str),
 }
@@ -67,6 +76,10 @@ impl Quantity {
             Quantity::EstimatedPosition => format!("x{n}_est"),
             Quantity::EstimatedVelocity => format!("v{n}_est"),
             Quantity::EstimatedAcceleration => format!("a{n}_est"),
+            Quantity::SupplyPressure => "pS".into(),
+            Quantity::MeasuredSupplyPressure => "pS_meas".into(),
+            Quantity::DeficitA => format!("cavA{n}"),
+            Quantity::DeficitB => format!("cavB{n}"),
             Quantity::Channel(name) if name.ends_with(|c: char| c.is_ascii_digit()) => format!("{name}_{n}"),
             Quantity::Channel(name) => format!("{name}{n}"),
         }

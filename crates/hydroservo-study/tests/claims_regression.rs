@@ -4,14 +4,17 @@
 //!
 //! The values are `claims.json`'s `measured` [mm] as the reproduction first
 //! computed them; a change beyond 1e-9 relative is a change of the physics
-//! or the controllers and must be explained, not re-pinned.
+//! or the controllers and must be explained, not re-pinned. The earlier
+//! cavitation model (`cavitation = "soft"`) still gives them all; with the
+//! deficit model, the default, the claims of the laboratory runs move,
+//! whose chambers reach the floor (docs/model.md section 11).
 
 use std::collections::BTreeMap;
 
 use hydroservo_study::paper::SCENARIOS;
 use hydroservo_study::paper::claims;
 use hydroservo_study::run::run;
-use hydroservo_study::scenario::load_preset;
+use hydroservo_study::scenario::{from_text, load_preset, to_toml};
 
 const MEASURED_MM: [(&str, f64); 16] = [
     ("1a-hss1", 0.004079978196898954),
@@ -32,15 +35,49 @@ const MEASURED_MM: [(&str, f64); 16] = [
     ("6-hss2", 1.2395816869376435),
 ];
 
+/// What the deficit model moves, [mm]: the laboratory runs, whose chambers
+/// reach the floor. Every other claim keeps its value above.
+const MOVED_BY_THE_DEFICIT_MM: [(&str, f64); 6] = [
+    ("3-hss1", 16.94325227600112),
+    ("3-hss2", 20.032194048118637),
+    ("4a-hss1", 0.49494986724274437),
+    ("4a-hss2", 0.2532958741769259),
+    ("4b-hss1", 0.3599043021593754),
+    ("4b-hss2", 0.29474961360956226),
+];
+
+/// The preset `id` with every chamber on the earlier cavitation model.
+fn with_soft_cavitation(id: &str) -> hydroservo_study::scenario::Scenario {
+    let mut resolved = load_preset(id).unwrap().resolved;
+    for axis in ["hss1", "hss2"] {
+        let cylinder = resolved.get_mut(axis).and_then(|a| a.get_mut("cylinder")).and_then(|c| c.as_table_mut());
+        cylinder.unwrap().insert("cavitation".into(), "soft".into());
+    }
+    from_text(&to_toml(&resolved), id, id, std::path::Path::new(".")).unwrap()
+}
+
+fn check(runs: &BTreeMap<String, hydroservo_study::run::RunOutput>, pinned: &[(&str, f64)]) {
+    let claims = claims::evaluate(runs).unwrap();
+    assert_eq!(claims.len(), MEASURED_MM.len());
+    for &(id, value) in pinned {
+        let c = claims.iter().find(|c| c.id == id).unwrap();
+        let rel = (c.measured - value).abs() / value;
+        assert!(rel <= 1e-9, "{id}: {} mm, pinned {value} mm ({rel:e} relative)", c.measured);
+    }
+}
+
+#[test]
+fn the_earlier_cavitation_model_gives_the_pinned_claims() {
+    let runs = SCENARIOS.iter().map(|p| (p.id.to_string(), run(&with_soft_cavitation(p.id)).unwrap())).collect();
+    check(&runs, &MEASURED_MM);
+}
+
 #[test]
 fn the_paper_presets_give_the_pinned_claims() {
-    let runs: BTreeMap<String, _> =
-        SCENARIOS.iter().map(|p| (p.id.to_string(), run(&load_preset(p.id).unwrap()).unwrap())).collect();
-    let claims = claims::evaluate(&runs).unwrap();
-    assert_eq!(claims.len(), MEASURED_MM.len());
-    for (id, pinned) in MEASURED_MM {
-        let c = claims.iter().find(|c| c.id == id).unwrap();
-        let rel = (c.measured - pinned).abs() / pinned;
-        assert!(rel <= 1e-9, "{id}: {} mm, pinned {pinned} mm ({rel:e} relative)", c.measured);
-    }
+    let runs = SCENARIOS.iter().map(|p| (p.id.to_string(), run(&load_preset(p.id).unwrap()).unwrap())).collect();
+    let pinned: Vec<(&str, f64)> = MEASURED_MM
+        .iter()
+        .map(|&(id, v)| MOVED_BY_THE_DEFICIT_MM.iter().copied().find(|m| m.0 == id).unwrap_or((id, v)))
+        .collect();
+    check(&runs, &pinned);
 }

@@ -10,6 +10,7 @@ use hydroservo_study::scenario::plant::PLANT_KINDS;
 use hydroservo_study::scenario::reference_page::markdown;
 use hydroservo_study::scenario::references::REFERENCE_KINDS;
 use hydroservo_study::scenario::sensors::{ESTIMATOR_KINDS, MEASUREMENT_KINDS};
+use hydroservo_study::scenario::supply::SUPPLY_KINDS;
 
 /// `docs/scenario-reference.md` as checked in is the page the declarations
 /// write today; `UPDATE_SCENARIO_REFERENCE=1` rewrites it.
@@ -40,7 +41,16 @@ fn resolves(text: &str) {
 #[test]
 fn every_registered_kind_resolves_with_its_defaults() {
     for k in PLANT_KINDS.kinds {
-        resolves(&format!("[plant]\nkind = \"{}\"\n", k.name));
+        let axes = match k.name {
+            "three-link" => "[axis.shoulder]\n[axis.elbow]\n[axis.wrist]\n",
+            "masses" => "[axis.a]\n[axis.b]\n[axis.c]\n",
+            _ => "",
+        };
+        resolves(&format!("[plant]\nkind = \"{}\"\n{axes}", k.name));
+    }
+    for k in SUPPLY_KINDS.kinds {
+        let flow = if k.name == "pump" { "flow_lpm = 20.0\n" } else { "" };
+        resolves(&format!("[supply]\nkind = \"{}\"\n{flow}", k.name));
     }
     for k in INTEGRATOR_KINDS.kinds {
         resolves(&format!("[integrator]\nmethod = \"{}\"\n", k.name));

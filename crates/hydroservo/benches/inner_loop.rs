@@ -64,7 +64,9 @@ fn controllers(c: &mut Criterion) {
             velocity: 0.19,
             acceleration: Some(0.2),
             pressure_a: 65e5,
-            pressure_b: 55e5, supply_pressure: None },
+            pressure_b: 55e5,
+            supply_pressure: None,
+        },
     };
     let mut g = c.benchmark_group("controller step");
     for law in &laws {
@@ -80,7 +82,9 @@ fn sensors(c: &mut Criterion) {
     let truth = robot.signals(0.0, &x, &[0.0, 0.0]);
     let lab = SensorModel::Laboratory(LabSensors::paper());
     let mut state = lab.initial_state(&truth, None, 1, 1000.0).expect("100 Hz is below Nyquist");
-    c.bench_function("laboratory sensors, both axes", |b| b.iter(|| lab.measure(&mut state, black_box(&truth), None, 1e-3)));
+    c.bench_function("laboratory sensors, both axes", |b| {
+        b.iter(|| lab.measure(&mut state, black_box(&truth), None, 1e-3))
+    });
 }
 
 criterion_group!(benches, plant, controllers, sensors);

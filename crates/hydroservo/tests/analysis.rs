@@ -11,8 +11,8 @@ use hydroservo::analysis::sine_dwell::{DwellSettings, velocity_response};
 use hydroservo::control::AxisModel;
 use hydroservo::control::linearised::LinearisedAxis;
 use hydroservo::plant::Plant;
-use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::plant::arm::ArmTrig;
+use hydroservo::plant::assembly::ActuatorOnMass;
 use hydroservo::reference;
 
 fn actuator() -> ActuatorOnMass {
@@ -95,7 +95,8 @@ fn the_robots_coupled_modes_are_the_two_mass_modes() {
     }
     // The coupling splits them far from the per-axis values (other axis locked).
     let loads = robot.axis_loads(0.0, &x);
-    let locked = LinearisedAxis::at(&AxisModel::nominal(&robot.axes[0], robot.supply.0, loads[0]), x[0]).natural_frequency();
+    let locked =
+        LinearisedAxis::at(&AxisModel::nominal(&robot.axes[0], robot.supply.0, loads[0]), x[0]).natural_frequency();
     assert!(modes[0].natural_frequency < 0.9 * locked);
 }
 
@@ -195,7 +196,8 @@ fn the_linear_baselines_loop_law_is_its_gain() {
     use hydroservo::time_signal::Signal;
     use nalgebra::Complex;
 
-    let model = AxisModel::nominal(&reference::actuator(0), reference::supply(), actuator().axis_loads(0.0, &[0.125])[0]);
+    let model =
+        AxisModel::nominal(&reference::actuator(0), reference::supply(), actuator().axis_loads(0.0, &[0.125])[0]);
     let linear = Linear::design(&model, ProportionalGain::Fixed(3.5), true).unwrap();
     let law = LoopLaw::of(&Controller::Linear(linear)).expect("the baseline is linear");
     assert_eq!(law, LoopLaw::Proportional(3.5));

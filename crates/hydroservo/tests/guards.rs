@@ -279,7 +279,14 @@ fn flpc_is_eq_22_by_hand() {
         assert!(u.abs() < 1.0, "a case inside the valve's range: {u}");
         branches = (branches.0 || extending, branches.1 || !extending);
         let r = RefSample { position: xd, velocity: vd, acceleration: ad, jerk: jd };
-        let measured = Measurement { position: x, velocity: v, acceleration: Some(a), pressure_a: pa, pressure_b: pb, supply_pressure: None };
+        let measured = Measurement {
+            position: x,
+            velocity: v,
+            acceleration: Some(a),
+            pressure_a: pa,
+            pressure_b: pb,
+            supply_pressure: None,
+        };
         let (got, got_nu) = flpc.command(&measured, &r);
         assert!((got_nu - nu).abs() < 1e-9 * nu.abs(), "nu {got_nu} vs {nu}");
         assert!((got - u).abs() < 1e-9 * u.abs(), "u {got} vs {u}");

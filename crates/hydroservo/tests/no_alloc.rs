@@ -80,7 +80,9 @@ fn inner_loop_allocates_nothing() {
             velocity: 0.19,
             acceleration: Some(0.2),
             pressure_a: 65e5,
-            pressure_b: 55e5, supply_pressure: None },
+            pressure_b: 55e5,
+            supply_pressure: None,
+        },
     };
     for kind in 0..4 {
         let [axis, _] = axes(kind);

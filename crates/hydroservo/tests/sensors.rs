@@ -22,7 +22,10 @@ fn truth(position: f64, velocity: f64) -> CylinderSignals {
         acceleration: 3.0,
         pressure_a: 70.0 * BAR,
         pressure_b: 40.0 * BAR,
-        spool: 0.0, deficit_a: 0.0, deficit_b: 0.0 }
+        spool: 0.0,
+        deficit_a: 0.0,
+        deficit_b: 0.0,
+    }
 }
 
 fn start(model: &SensorModel, s: CylinderSignals, seed: u64) -> SensorState<1> {
@@ -147,7 +150,9 @@ fn ideal_sensors_are_the_truth() {
             velocity: -0.3,
             acceleration: Some(3.0),
             pressure_a: 70.0 * BAR,
-            pressure_b: 40.0 * BAR, supply_pressure: None }
+            pressure_b: 40.0 * BAR,
+            supply_pressure: None
+        }
     );
     assert!(model.provides().acceleration && model.provides().pressures && !model.estimates_state());
     let lab = SensorModel::Laboratory(LabSensors::paper());

@@ -115,7 +115,10 @@ fn an_overlapped_valve_moves_oil_only_by_leakage_inside_its_lap() {
         }
     }
     // Past the lap it passes flow.
-    assert_ne!(a.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.2, &p.supply.0), a.cylinder.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.0, 0.0));
+    assert_ne!(
+        a.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.2, &p.supply.0),
+        a.cylinder.pressure_rates(0.1, 0.0, 60e5, 40e5, 0.0, 0.0)
+    );
 }
 
 #[test]

@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 
 use hydroservo::math::BAR;
-use hydroservo::plant::cylinder::CAVITATION_PRESSURE;
+use hydroservo::plant::cylinder::{CAVITATION_PRESSURE, CavitationModel};
 use hydroservo::sim::metrics::{Window, window_stats};
 
 use hydroservo_study::paper::claims::stats_mm;
@@ -16,7 +16,7 @@ use hydroservo_study::run::RunOutput;
 use hydroservo_study::scenario::Scenario;
 use hydroservo_study::table::{Quantity, Table};
 
-use crate::format::typeset;
+use crate::format::{axis_label, typeset};
 use crate::plot::{COLORS, Dash, Figure, GREY, Level, Line, Panel, Span};
 
 /// Width of the windows of the error envelope \[s\].
@@ -102,18 +102,23 @@ pub fn error_figure(s: &Scenario, run: &RunOutput) -> Figure {
     let spans = claim_spans(&s.name);
     let mut panels = Vec::new();
     for i in 0..s.axes.len() {
-        let true_label = format!("true e = x_p − x_d, HSS {}{}", i + 1, stats_label(stats_mm(run, i, SETTLED)));
+        let true_label =
+            format!("true e = x_p − x_d, {}{}", axis_label(&s.axes[i].name), stats_label(stats_mm(run, i, SETTLED)));
         panels.push(Panel {
-            y_label: format!("e, HSS {} [mm]", i + 1),
+            y_label: format!("e, {} [mm]", axis_label(&s.axes[i].name)),
             lines: vec![Line::new(true_label, t.clone(), scaled(&run.table, Quantity::Error, i, 1e3), COLORS[0], 1)],
             marks: marks.clone(),
             spans: spans.clone(),
             ..Default::default()
         });
         if let Some(e) = measured_error_mm(&run.table, i) {
-            let label = format!("measured e = x_meas − x_d, HSS {}{}", i + 1, stats_label(stats_of(&t, &e, SETTLED)));
+            let label = format!(
+                "measured e = x_meas − x_d, {}{}",
+                axis_label(&s.axes[i].name),
+                stats_label(stats_of(&t, &e, SETTLED))
+            );
             panels.push(Panel {
-                y_label: format!("e_meas, HSS {} [mm]", i + 1),
+                y_label: format!("e_meas, {} [mm]", axis_label(&s.axes[i].name)),
                 lines: vec![Line::new(label, t.clone(), e, COLORS[1], 1)],
                 spans: spans.clone(),
                 ..Default::default()
@@ -137,7 +142,7 @@ pub fn position_figure(s: &Scenario, run: &RunOutput) -> Figure {
             }
             let stroke = s.plant.actuator(i).cylinder.stroke * 1e3;
             Panel {
-                y_label: format!("x, HSS {} [mm]", i + 1),
+                y_label: format!("x, {} [mm]", axis_label(&s.axes[i].name)),
                 lines,
                 levels: vec![
                     Level { y: 0.0, label: "end stops".into(), color: GREY, dash: Dash::Dotted },
@@ -161,33 +166,50 @@ pub fn pressure_figure(s: &Scenario, run: &RunOutput) -> Figure {
     let t = run.table.time().to_vec();
     let panels = (0..s.axes.len())
         .map(|i| {
-            let supply = s.plant.actuator(i).supply;
-            Panel {
-                y_label: format!("p, HSS {} [bar]", i + 1),
-                lines: vec![
-                    Line::new("p_A", t.clone(), scaled(&run.table, Quantity::PressureA, i, 1.0 / BAR), COLORS[0], 1),
-                    Line::new("p_B", t.clone(), scaled(&run.table, Quantity::PressureB, i, 1.0 / BAR), COLORS[1], 1),
-                ],
-                levels: vec![
-                    Level {
-                        y: supply.supply_pressure / BAR,
-                        label: format!("supply p_S = {} bar", supply.supply_pressure / BAR),
-                        color: COLORS[6],
-                        dash: Dash::Dashed,
-                    },
-                    Level {
+            let supply = s.plant.nominal_supply();
+            let cavitation = s.plant.actuator(i).cylinder.cavitation;
+            let mut lines = vec![
+                Line::new("p_A", t.clone(), scaled(&run.table, Quantity::PressureA, i, 1.0 / BAR), COLORS[0], 1),
+                Line::new("p_B", t.clone(), scaled(&run.table, Quantity::PressureB, i, 1.0 / BAR), COLORS[1], 1),
+            ];
+            let mut levels = Vec::new();
+            match run.table.get("pS") {
+                Some(p_s) => {
+                    lines.push(Line::new("supply p_S", t.clone(), p_s.iter().map(|p| p / BAR).collect(), COLORS[6], 1))
+                }
+                None => levels.push(Level {
+                    y: supply.supply_pressure / BAR,
+                    label: format!("supply p_S = {} bar", supply.supply_pressure / BAR),
+                    color: COLORS[6],
+                    dash: Dash::Dashed,
+                }),
+            }
+            match cavitation.model {
+                CavitationModel::Soft => {
+                    levels.push(Level {
                         y: CAVITATION_PRESSURE / BAR,
                         label: format!("cavitation softening below {} bar", CAVITATION_PRESSURE / BAR),
                         color: COLORS[4],
                         dash: Dash::Dotted,
-                    },
-                    Level {
+                    });
+                    levels.push(Level {
                         y: 0.0,
                         label: "cavitation floor 0 bar (absolute)".into(),
                         color: COLORS[4],
                         dash: Dash::Solid,
-                    },
-                ],
+                    });
+                }
+                CavitationModel::Deficit => levels.push(Level {
+                    y: cavitation.floor / BAR,
+                    label: format!("cavitation floor {} bar (absolute)", cavitation.floor / BAR),
+                    color: COLORS[4],
+                    dash: Dash::Solid,
+                }),
+            }
+            Panel {
+                y_label: format!("p, {} [bar]", axis_label(&s.axes[i].name)),
+                lines,
+                levels,
                 marks: payload_marks(s),
                 ..Default::default()
             }
@@ -216,7 +238,7 @@ pub fn command_figure(s: &Scenario, run: &RunOutput) -> Figure {
             let saturated = u.iter().filter(|v| v.abs() >= 1.0).count();
             let share = 100.0 * saturated as f64 / u.len().max(1) as f64;
             Panel {
-                y_label: format!("u, HSS {} [−]", i + 1),
+                y_label: format!("u, {} [−]", axis_label(&s.axes[i].name)),
                 lines: vec![Line::new(format!("u (saturated in {share:.1} % of samples)"), t.clone(), u, COLORS[0], 1)],
                 levels: saturation_levels(),
                 marks: payload_marks(s),

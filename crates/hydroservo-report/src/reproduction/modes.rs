@@ -27,7 +27,10 @@ pub fn section(h: &mut String, r: &Inputs) {
     let modes = linearise(robot, &op).modes();
     let loads = robot.axis_loads(0.0, &mid);
     let locked: Vec<f64> = (0..2)
-        .map(|i| LinearisedAxis::at(&AxisModel::nominal(robot.actuator(i), loads[i]), mid[i]).natural_frequency())
+        .map(|i| {
+            LinearisedAxis::at(&AxisModel::nominal(robot.actuator(i), robot.nominal_supply(), loads[i]), mid[i])
+                .natural_frequency()
+        })
         .collect();
     let slowest = modes.first().map_or(f64::INFINITY, |m| m.natural_frequency);
     let listed: Vec<String> = modes

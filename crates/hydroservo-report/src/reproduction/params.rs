@@ -78,13 +78,9 @@ pub fn robot(h: &mut String, s: &Scenario) {
     let plant = resolved(s, "plant");
     let supply = TableSpec { path: "plant", defaults: None, doc: "", groups: &[SUPPLY] };
     declared_rows(h, &supply, &[plant, plant]);
-    let j = &r.joints;
     let per = |f: &dyn Fn(usize) -> String| [f(0), f(1)];
     let q = |v: f64, u: &str| quantity("", v, u);
-    let m = r.equivalent_masses(
-        r.payload.initial_mass,
-        [0.5 * j[0].actuator.cylinder.stroke, 0.5 * j[1].actuator.cylinder.stroke],
-    );
+    let m = r.mechanism.equivalent_masses(r.mechanism.payload.initial_mass, r.mid_stroke());
     row(h, "equivalent mass at mid stroke M<sub>eq</sub>", &per(&|i| q(m[i], "kg")));
     let w = natural_frequencies(s);
     row(
@@ -93,7 +89,7 @@ pub fn robot(h: &mut String, s: &Scenario) {
         &per(&|i| w.get(i).map_or("&ndash;".into(), |w| format!("{} rad/s ({} Hz)", sig(*w, 3), sig(w / TAU, 3)))),
     );
     h.push_str("</tbody></table></div>\n");
-    let a = &r.arm;
+    let a = &r.mechanism.arm;
     let _ = writeln!(
         h,
         "<p>Arm: l<sub>1</sub> = {} m, l<sub>2</sub> = {} m, m<sub>1</sub> = {} kg, m<sub>2</sub> = {} kg, lc<sub>1</sub> = {} m, \
@@ -111,7 +107,7 @@ pub fn robot(h: &mut String, s: &Scenario) {
         sig(a.i1, 4),
         sig(a.i2, 4),
         sig(a.gravity, 4),
-        sig(r.payload.initial_mass, 4)
+        sig(r.mechanism.payload.initial_mass, 4)
     );
 }
 

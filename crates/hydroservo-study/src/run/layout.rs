@@ -20,13 +20,26 @@ impl<const A: usize> LayoutColumn<A> {
     }
 }
 
+/// What the plant adds to the columns: a supply pressure of its own, and
+/// which axes' chambers keep a cavitation deficit.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PlantColumns<const A: usize> {
+    pub(crate) supply_state: bool,
+    pub(crate) deficits: [bool; A],
+}
+
 /// The columns of `trajectory.csv`, in order: time; true positions,
-/// velocities, pressures (A and B per axis) and commands; reference and
-/// error of the axes that have one; spool and acceleration; with
-/// laboratory sensors what the controller saw (`_meas`, or `_est` for the
-/// Kalman estimator's position, velocity and acceleration); the controllers' channels,
-/// one channel at a time across the axes.
-pub(crate) fn layout<const A: usize>(axes: &[Axis; A], sensors: &SensorModel) -> Vec<LayoutColumn<A>> {
+/// velocities, pressures (A and B per axis) and commands; the supply
+/// pressure where the supply has a state; reference and error of the axes
+/// that have one; spool and acceleration; the chambers' cavitation
+/// deficits; with laboratory sensors what the controller saw (`_meas`, or
+/// `_est` for the Kalman estimator's position, velocity and acceleration);
+/// the controllers' channels, one channel at a time across the axes.
+pub(crate) fn layout<const A: usize>(
+    axes: &[Axis; A],
+    sensors: &SensorModel,
+    plant: PlantColumns<A>,
+) -> Vec<LayoutColumn<A>> {
     let mut cols: Vec<LayoutColumn<A>> = Vec::new();
     let mut add = |quantity, axis, value: Box<dyn Fn(&Record<A>) -> f64 + Send + Sync>| {
         cols.push(LayoutColumn { quantity, axis, value })
@@ -48,6 +61,9 @@ pub(crate) fn layout<const A: usize>(axes: &[Axis; A], sensors: &SensorModel) ->
         add(Quantity::PressureB, Some(i), Box::new(move |r| r.axes[i].truth.pressure_b));
     }
     per_axis(&mut add, Quantity::Command, |a| a.control.u);
+    if plant.supply_state {
+        add(Quantity::SupplyPressure, None, Box::new(|r| r.supply_pressure.unwrap_or(f64::NAN)));
+    }
     for (i, axis) in axes.iter().enumerate() {
         if axis.reference.is_some() {
             add(Quantity::Reference, Some(i), Box::new(move |r| r.axes[i].reference.map_or(f64::NAN, |x| x.position)));
@@ -56,6 +72,10 @@ pub(crate) fn layout<const A: usize>(axes: &[Axis; A], sensors: &SensorModel) ->
     }
     per_axis(&mut add, Quantity::Spool, |a| a.truth.spool);
     per_axis(&mut add, Quantity::Acceleration, |a| a.truth.acceleration);
+    for i in (0..A).filter(|&i| plant.deficits[i]) {
+        add(Quantity::DeficitA, Some(i), Box::new(move |r| r.axes[i].truth.deficit_a));
+        add(Quantity::DeficitB, Some(i), Box::new(move |r| r.axes[i].truth.deficit_b));
+    }
     if sensors.estimates_state() {
         per_axis(&mut add, Quantity::EstimatedPosition, |a| a.measured.position);
         per_axis(&mut add, Quantity::EstimatedVelocity, |a| a.measured.velocity);
@@ -67,6 +87,13 @@ pub(crate) fn layout<const A: usize>(axes: &[Axis; A], sensors: &SensorModel) ->
         per_axis(&mut add, Quantity::MeasuredVelocity, |a| a.measured.velocity);
         per_axis(&mut add, Quantity::MeasuredPressureA, |a| a.measured.pressure_a);
         per_axis(&mut add, Quantity::MeasuredPressureB, |a| a.measured.pressure_b);
+    }
+    if plant.supply_state && *sensors != SensorModel::Ideal {
+        add(
+            Quantity::MeasuredSupplyPressure,
+            None,
+            Box::new(|r| r.axes.first().and_then(|a| a.measured.supply_pressure).unwrap_or(f64::NAN)),
+        );
     }
     for name in channel_names(axes) {
         for (i, axis) in axes.iter().enumerate() {

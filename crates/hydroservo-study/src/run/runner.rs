@@ -4,11 +4,12 @@
 use std::io::Write;
 use std::time::{Duration, Instant};
 
-use hydroservo::plant::{Plant, PlantVisitor};
+use hydroservo::plant::cylinder::CavitationModel;
+use hydroservo::plant::{AxisStart, Plant, PlantVisitor};
 use hydroservo::sim::closed_loop::{Axis, simulate_into};
 
 use super::error::RunError;
-use super::layout::layout;
+use super::layout::{PlantColumns, layout};
 use super::metrics::Metrics;
 use super::recorder::Recorder;
 use super::rows::{Rows, stream_csv};
@@ -69,9 +70,13 @@ impl PlantVisitor for Runner<'_> {
     fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
         let s = self.s;
         let axes: [Axis; A] = std::array::from_fn(|i| s.axes[i].axis.clone());
-        let start: [f64; A] = std::array::from_fn(|i| s.axes[i].initial_position);
-        let x0 = plant.rest_state(0.0, &start)?;
-        let layout = layout(&axes, &s.sensors);
+        let start: [AxisStart; A] = std::array::from_fn(|i| s.axes[i].start);
+        let x0 = plant.start_state(0.0, &start)?;
+        let columns = PlantColumns {
+            supply_state: !plant.supply_states().is_empty(),
+            deficits: std::array::from_fn(|i| plant.actuator(i).cylinder.cavitation.model == CavitationModel::Deficit),
+        };
+        let layout = layout(&axes, &s.sensors, columns);
         let samples = s.config.intervals() + 1;
         let sim = |rows| {
             let mut rec = Recorder::new(s, &axes, samples, rows);

@@ -18,7 +18,7 @@ const REFERENCE_ARM: super::keys::DefaultValue = Computed("the reference robot's
 pub const ARM: TableSpec = TableSpec {
     path: "plant.arm",
     defaults: None,
-    doc: "the two-link arm (docs/model.md section 1.4)",
+    doc: "the two-link arm of plant kind \"robot\" (docs/model.md section 1.4)",
     groups: &[&[
         Key::number("l1", si("m"), Positive, REFERENCE_ARM, "length l_1 of link 1"),
         Key::number("l2", si("m"), Positive, REFERENCE_ARM, "length l_2 of link 2"),
@@ -69,7 +69,7 @@ const THREE_LINK: super::keys::DefaultValue = Computed("the three-link arm's (do
 pub const ARM3: TableSpec = TableSpec {
     path: "plant.arm",
     defaults: None,
-    doc: "the three-link arm's links (docs/model.md section 12)",
+    doc: "the three links of plant kind \"three-link\", joint 1 at the base (docs/model.md section 12)",
     groups: &[&[
         Key::number("l1", si("m"), Positive, THREE_LINK, "length of link 1"),
         Key::number("l2", si("m"), Positive, THREE_LINK, "length of link 2"),
@@ -80,11 +80,35 @@ pub const ARM3: TableSpec = TableSpec {
         Key::number("lc1", si("m"), Depends("in [0, l1]"), Computed("l1 / 2"), "joint to centre of mass of link 1"),
         Key::number("lc2", si("m"), Depends("in [0, l2]"), Computed("l2 / 2"), "joint to centre of mass of link 2"),
         Key::number("lc3", si("m"), Depends("in [0, l3]"), Computed("l3 / 2"), "joint to centre of mass of link 3"),
-        Key::number("i1", si("kg m^2"), NonNegative, Computed("m1 l1^2 / 12"), "inertia of link 1 about its centre of mass"),
-        Key::number("i2", si("kg m^2"), NonNegative, Computed("m2 l2^2 / 12"), "inertia of link 2 about its centre of mass"),
-        Key::number("i3", si("kg m^2"), NonNegative, Computed("m3 l3^2 / 12"), "inertia of link 3 about its centre of mass"),
+        Key::number(
+            "i1",
+            si("kg m^2"),
+            NonNegative,
+            Computed("m1 l1^2 / 12"),
+            "inertia of link 1 about its centre of mass",
+        ),
+        Key::number(
+            "i2",
+            si("kg m^2"),
+            NonNegative,
+            Computed("m2 l2^2 / 12"),
+            "inertia of link 2 about its centre of mass",
+        ),
+        Key::number(
+            "i3",
+            si("kg m^2"),
+            NonNegative,
+            Computed("m3 l3^2 / 12"),
+            "inertia of link 3 about its centre of mass",
+        ),
         Key::number("gravity", si("m/s^2"), NonNegative, Si(9.81), "gravity g"),
-        Key::number("payload", si("kg"), NonNegative, Si(reference::THREE_LINK_PAYLOAD), "payload at the tip of link 3 from t = 0"),
+        Key::number(
+            "payload",
+            si("kg"),
+            NonNegative,
+            Si(reference::THREE_LINK_PAYLOAD),
+            "payload at the tip of link 3 from t = 0",
+        ),
     ]],
 };
 
@@ -173,13 +197,18 @@ pub fn arm3(p: &mut Table, duration: f64) -> Res<([Link; 3], f64, Payload)> {
     for (i, link) in links.iter_mut().enumerate() {
         let n = i + 1;
         let l = link.length;
-        link.centre = a.number_in(&format!("lc{n}"), 0.5 * l, 0.0, l, &format!("m (along link {n}: 0 to plant.arm.l{n})"))?;
+        link.centre =
+            a.number_in(&format!("lc{n}"), 0.5 * l, 0.0, l, &format!("m (along link {n}: 0 to plant.arm.l{n})"))?;
     }
     for (i, link) in links.iter_mut().enumerate() {
         let n = i + 1;
         let (l, m) = (link.length, link.mass);
         if !a.has(&format!("i{n}")) && !(m * l * l / 12.0).is_finite() {
-            return Err(bad(&a.key_name(&format!("l{n}")), l, format!("small enough that the default i{n} = m{n} l{n}^2 / 12 is finite; or give plant.arm.i{n}")));
+            return Err(bad(
+                &a.key_name(&format!("l{n}")),
+                l,
+                format!("small enough that the default i{n} = m{n} l{n}^2 / 12 is finite; or give plant.arm.i{n}"),
+            ));
         }
         link.inertia = a.number_or(&format!("i{n}"), m * l * l / 12.0)?;
     }

@@ -1,25 +1,27 @@
-//! The hydraulic keys of an axis: the cylinder (`[hssN.cylinder]`), the
-//! valve (`[hssN.valve]`), the supply, and the mount on the arm
-//! (`[hssN.mount]`). The cylinder's geometry, the valve's flow law and the
-//! supply are groups that the controller's model (`[hssN.control.model]`)
+//! The hydraulic keys of an axis: the cylinder (`[axis.NAME.cylinder]`), the
+//! valve (`[axis.NAME.valve]`), the supply, and the mount on the arm
+//! (`[axis.NAME.mount]`). The cylinder's geometry, the valve's flow law and the
+//! supply are groups that the controller's model (`[axis.NAME.control.model]`)
 //! shares.
 
 use hydroservo::math::BAR;
 use hydroservo::plant::actuator::Actuator;
 use hydroservo::plant::cylinder::CylinderParams;
+use hydroservo::plant::cylinder::{Cavitation, CavitationModel};
 use hydroservo::plant::friction::{EndStopParams, FrictionParams};
 use hydroservo::plant::mount::MountParams;
-use hydroservo::plant::cylinder::{Cavitation, CavitationModel};
 use hydroservo::plant::supply::Supply;
 use hydroservo::plant::valve::{SpoolParams, Valve, ValveParams};
-use hydroservo::reference;
 
 use super::keys::{DefaultValue::*, IN_BAR, IN_HZ_AS_RAD, IN_LPM, Key, Range::*, TableSpec, si};
 use super::table::{Table, bad};
 use crate::error::{InputError, Res};
 
-/// The reference robot's value, for a key that has one per axis.
-const REFERENCE_AXIS: super::keys::DefaultValue = Computed("the reference robot's");
+/// The reference axis's value, for a key that has one per axis: the paper
+/// robot's HSS 1 and 2 (later axes of a masses plant take HSS 2's), the
+/// three-link arm's on that plant.
+const REFERENCE_AXIS: super::keys::DefaultValue =
+    Computed("the reference robot's (the three-link arm's on that plant)");
 
 /// The cylinder's geometry and fluid: the piston areas in one of three
 /// forms, the stroke, the dead volumes, the bulk modulus and the leakage.
@@ -155,27 +157,27 @@ pub const SUPPLY: &[Key] = &[
     Key::number("tank_pressure_bar", IN_BAR, NonNegative, Si(BAR), "tank pressure p_T (the return), absolute"),
 ];
 
-/// `[hssN.cylinder]`.
+/// `[axis.NAME.cylinder]`.
 pub const CYLINDER: TableSpec = TableSpec {
-    path: "hssN.cylinder",
+    path: "axis.NAME.cylinder",
     defaults: None,
     doc: "the cylinder: geometry, fluid, friction and end stops",
     groups: &[CYLINDER_GEOMETRY, FRICTION_AND_STOPS, CAVITATION],
 };
 
-/// `[hssN.valve]`.
+/// `[axis.NAME.valve]`.
 pub const VALVE: TableSpec = TableSpec {
-    path: "hssN.valve",
+    path: "axis.NAME.valve",
     defaults: None,
     doc: "the servo valve: flow law, lap and spool",
     groups: &[VALVE_FLOW, SPOOL],
 };
 
-/// `[hssN.mount]` (robot only).
+/// `[axis.NAME.mount]` (the arms).
 pub const MOUNT: TableSpec = TableSpec {
-    path: "hssN.mount",
+    path: "axis.NAME.mount",
     defaults: None,
-    doc: "the cylinder's mount on the arm's joint (robot only)",
+    doc: "the cylinder's mount on the arm's joint (robot and three-link)",
     groups: &[&[
         Key::number("a", si("m"), Positive, REFERENCE_AXIS, "distance a from the joint to the cylinder's pin"),
         Key::number("b", si("m"), Positive, REFERENCE_AXIS, "distance b from the joint to the rod's pin"),
@@ -301,11 +303,10 @@ fn cavitation(t: &mut Table) -> Res<Cavitation> {
     Ok(Cavitation { model, floor, air_fraction: air })
 }
 
-/// Axis `i`'s actuator from its `[hssN.cylinder]` and `[hssN.valve]`
-/// tables in the axis table `axis`, on `supply` (its nominal pressures).
-/// Axes past the reference robot's two take HSS 2's values by default.
-pub fn actuator(axis: &mut Table, i: usize, supply: &Supply) -> Res<Actuator> {
-    let d = reference::actuator(i.min(1));
+/// An axis's actuator from its `cylinder` and `valve` tables in the axis
+/// table `axis`, `d` for what they leave out, on `supply` (its nominal
+/// pressures).
+pub fn actuator_from(axis: &mut Table, d: &Actuator, supply: &Supply) -> Res<Actuator> {
     let mut t = axis.table("cylinder")?;
     let mut cylinder = cylinder(&mut t, &d.cylinder)?;
     let friction = FrictionParams {
@@ -320,7 +321,7 @@ pub fn actuator(axis: &mut Table, i: usize, supply: &Supply) -> Res<Actuator> {
     cylinder.cavitation = cavitation(&mut t)?;
     axis.put_table("cylinder", t);
     let mut t = axis.table("valve")?;
-    let spool = reference::lab_spool();
+    let spool = hydroservo::reference::lab_spool();
     let dynamics = t.flag("spool_dynamics");
     let natural_frequency = t.number_or("spool_frequency_hz", spool.natural_frequency)?;
     let damping = t.number_or("spool_damping", spool.damping)?;
@@ -330,7 +331,7 @@ pub fn actuator(axis: &mut Table, i: usize, supply: &Supply) -> Res<Actuator> {
     Ok(Actuator { cylinder, valve: Valve::new(valve), friction, end_stop })
 }
 
-/// Axis `i`'s mount from its `[hssN.mount]` table in the axis table `axis`;
+/// Axis `i`'s mount from its `[axis.NAME.mount]` table in the axis table `axis`;
 /// `d` its default.
 pub fn mount(axis: &mut Table, d: MountParams) -> Res<MountParams> {
     let mut t = axis.table("mount")?;

@@ -191,10 +191,10 @@ impl Key {
 }
 
 /// The keys of a table: its own, then those of shared groups (the
-/// cylinder's geometry in `[hssN.cylinder]` and `[hssN.control.model]`).
+/// cylinder's geometry in `[axis.NAME.cylinder]` and `[axis.NAME.control.model]`).
 #[derive(Debug, Clone, Copy)]
 pub struct TableSpec {
-    /// The table's path in the documentation (`hssN.cylinder`).
+    /// The table's path in the documentation (`axis.NAME.cylinder`).
     pub path: &'static str,
     /// Where every key of the table takes its default from, when that
     /// holds for all of them (the controller's model: the plant).

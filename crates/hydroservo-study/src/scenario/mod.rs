@@ -16,6 +16,7 @@
 //! Units are SI unless the key names another (`supply_pressure_bar`,
 //! `rated_flow_lpm`, `phi_deg`, `position_noise_um`, `filter_cutoff_hz`).
 
+pub mod arms;
 pub mod control;
 pub mod document;
 pub mod hydraulics;
@@ -27,6 +28,7 @@ pub mod reference_page;
 pub mod references;
 pub mod resolve;
 pub mod sensors;
+pub mod supply;
 pub mod table;
 pub mod validated;
 

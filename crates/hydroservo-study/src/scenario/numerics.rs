@@ -59,7 +59,15 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
 /// on the imaginary axis, 2.79 on the real one): a mode too fast for the
 /// step diverges in the first samples. Checked at mid stroke on the nominal
 /// models, with a little margin.
-pub fn check_rk4_step(nominal: &[AxisModel], robot: bool, sample_rate: f64, substeps: usize) -> Res<()> {
+/// `axes` are the axes' tables (`hss1`, `axis.boom`), `mass_from` the keys
+/// an axis's mass comes from (`AXIS` for the axis's table).
+pub fn check_rk4_step(
+    nominal: &[AxisModel],
+    axes: &[String],
+    mass_from: &str,
+    sample_rate: f64,
+    substeps: usize,
+) -> Res<()> {
     const STABLE: f64 = 2.5;
     for (i, model) in nominal.iter().enumerate() {
         let lin = LinearisedAxis::at(model, 0.5 * model.cylinder.stroke);
@@ -67,9 +75,9 @@ pub fn check_rk4_step(nominal: &[AxisModel], robot: bool, sample_rate: f64, subs
         let h = 1.0 / (sample_rate * substeps as f64);
         if !rate.is_finite() {
             return Err(InputError::Message(format!(
-                "hss{}: the plant linearised at mid stroke is not finite: {}; an input is far outside a drive's range",
-                i + 1,
-                model_inputs(i, model, robot)
+                "{}: the plant linearised at mid stroke is not finite: {}; an input is far outside a drive's range",
+                axes[i],
+                model_inputs(&axes[i], model, mass_from)
             )));
         }
         if rate * h >= STABLE {
@@ -78,16 +86,16 @@ pub fn check_rk4_step(nominal: &[AxisModel], robot: bool, sample_rate: f64, subs
                 "integrator.substeps",
                 substeps,
                 format!(
-                    "at least {} for hss{}'s fastest mode at mid stroke, {} 1/s ({}; {}): \
+                    "at least {} for {}'s fastest mode at mid stroke, {} 1/s ({}; {}): \
                      RK4 needs |lambda| h < {STABLE} with h = 1 / (sample_rate substeps); or use method \"dopri5\"",
                     short(needed),
-                    i + 1,
+                    axes[i],
                     short(rate.round()),
                     match lin.natural_frequency() {
                         0.0 => "real modes: friction over mass".to_string(),
                         w_h => format!("w_h = {} rad/s", short(w_h.round())),
                     },
-                    model_inputs(i, model, robot)
+                    model_inputs(&axes[i], model, mass_from)
                 ),
             ));
         }
@@ -96,14 +104,10 @@ pub fn check_rk4_step(nominal: &[AxisModel], robot: bool, sample_rate: f64, subs
 }
 
 /// The inputs a mode of axis `i` comes from, with the keys that set them.
-fn model_inputs(i: usize, m: &AxisModel, robot: bool) -> String {
+fn model_inputs(axis: &str, m: &AxisModel, mass_from: &str) -> String {
     let c = &m.cylinder;
-    let key = format!("hss{}.cylinder", i + 1);
-    let mass_from = if robot {
-        "plant.arm: l1, l2, lc1, lc2, m1, m2, i1, i2, payload, and the mounts".to_string()
-    } else {
-        "plant.mass".to_string()
-    };
+    let key = format!("{axis}.cylinder");
+    let mass_from = mass_from.replace("AXIS", axis);
     format!(
         "{key}: area_a = {} m², area_b = {} m², bulk_modulus = {} Pa, viscous_friction = {} N s/m, \
          leakage = {} m³/(s Pa); equivalent mass {} kg (from {mass_from})",

@@ -31,6 +31,10 @@ use crate::error::{InputError, Res};
 /// The legacy names of the axes' tables, `[hss1]` and `[hss2]`.
 pub const AXIS_NAMES: [&str; 2] = ["hss1", "hss2"];
 
+/// Builds a plant from its `[plant]` table, the axes' tables with their
+/// names, the supply and the run's duration \[s\].
+pub type BuildPlant = fn(&mut Table, &mut [(String, Table)], &SupplyChoice, f64) -> Res<AnyPlant>;
+
 /// How a plant kind is built.
 #[derive(Debug, Clone, Copy)]
 pub struct PlantKind {
@@ -40,10 +44,14 @@ pub struct PlantKind {
     pub legacy_supply: bool,
     /// Builds the plant from its `[plant]` table, the axes' tables (their
     /// names beside), the supply and the run's duration \[s\].
-    pub build: fn(&mut Table, &mut [(String, Table)], &SupplyChoice, f64) -> Res<AnyPlant>,
+    pub build: BuildPlant,
     /// Names the plant's fields in an error by the file's keys (`joints[0]`
-    /// is the first axis, `arm` is `plant.arm`), the axes' names given.
+    /// is the first axis's table, `arm` is `plant.arm`), given the axes'
+    /// tables (`hss1`, `axis.boom`).
     pub keys: fn(SimError, &[String]) -> SimError,
+    /// The keys an axis's moving mass comes from, for messages (`AXIS` the
+    /// axis's table).
+    pub mass_from: &'static str,
 }
 
 /// `[axis.NAME.load]`: what a mass-per-axis plant's body is.
@@ -61,7 +69,13 @@ pub const LOAD: TableSpec = TableSpec {
         ),
         Key::number("load_force", si("N"), Finite, Si(0.0), "constant load F_L, opposing extension when positive"),
         Key::number("spring_stiffness", si("N/m"), NonNegative, Si(0.0), "spring stiffness k_s, relaxed at x_p = 0"),
-        Key::number("spring_preload", si("N"), Finite, Si(0.0), "spring preload F_s0 at x_p = 0, opposing extension when positive"),
+        Key::number(
+            "spring_preload",
+            si("N"),
+            Finite,
+            Si(0.0),
+            "spring preload F_s0 at x_p = 0, opposing extension when positive",
+        ),
     ]],
 };
 
@@ -85,32 +99,13 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                 ],
             },
             sub: None,
-            resolve: PlantKind { axes: Some(2), legacy_supply: true, build: robot, keys: joint_keys },
-        },
-        KindSpec {
-            name: "three-link",
-            spec: TableSpec {
-                path: "plant",
-                defaults: None,
-                doc: "a three-link arm in a vertical plane, each joint driven by a cylinder",
-                groups: &[&[
-                    Key::table("arm", &ARM3, "the arm's links"),
-                    Key::tables("payload_steps", &PAYLOAD_STEP, "steps of the payload"),
-                ]],
+            resolve: PlantKind {
+                axes: Some(2),
+                legacy_supply: true,
+                build: robot,
+                keys: joint_keys,
+                mass_from: "plant.arm: l1, l2, lc1, lc2, m1, m2, i1, i2, payload, and the mounts",
             },
-            sub: None,
-            resolve: PlantKind { axes: Some(3), legacy_supply: false, build: three_link, keys: joint_keys },
-        },
-        KindSpec {
-            name: "masses",
-            spec: TableSpec {
-                path: "plant",
-                defaults: None,
-                doc: "a mass per axis, each in its [axis.NAME.load]; the axes meet only through the supply",
-                groups: &[],
-            },
-            sub: None,
-            resolve: PlantKind { axes: None, legacy_supply: false, build: masses, keys: body_keys },
         },
         KindSpec {
             name: "actuator",
@@ -128,8 +123,20 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                             Computed("HSS 1's equivalent mass on the reference robot at mid stroke"),
                             "moving mass M_eq",
                         ),
-                        Key::number("load_force", si("N"), Finite, Si(0.0), "constant load F_L, opposing extension when positive"),
-                        Key::number("spring_stiffness", si("N/m"), NonNegative, Si(0.0), "spring stiffness k_s, relaxed at x_p = 0"),
+                        Key::number(
+                            "load_force",
+                            si("N"),
+                            Finite,
+                            Si(0.0),
+                            "constant load F_L, opposing extension when positive",
+                        ),
+                        Key::number(
+                            "spring_stiffness",
+                            si("N/m"),
+                            NonNegative,
+                            Si(0.0),
+                            "spring stiffness k_s, relaxed at x_p = 0",
+                        ),
                         Key::number(
                             "spring_preload",
                             si("N"),
@@ -141,55 +148,112 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                 ],
             },
             sub: None,
-            resolve: PlantKind { axes: Some(1), legacy_supply: true, build: actuator, keys: |e, _| actuator_keys(e) },
+            resolve: PlantKind {
+                axes: Some(1),
+                legacy_supply: true,
+                build: actuator,
+                keys: actuator_keys,
+                mass_from: "plant.mass",
+            },
+        },
+        KindSpec {
+            name: "masses",
+            spec: TableSpec {
+                path: "plant",
+                defaults: None,
+                doc: "a mass per axis, each in its [axis.NAME.load]; the axes meet only through the supply",
+                groups: &[],
+            },
+            sub: None,
+            resolve: PlantKind {
+                axes: None,
+                legacy_supply: false,
+                build: masses,
+                keys: body_keys,
+                mass_from: "AXIS.load.mass",
+            },
+        },
+        KindSpec {
+            name: "three-link",
+            spec: TableSpec {
+                path: "plant",
+                defaults: None,
+                doc: "a three-link arm in a vertical plane, each joint driven by a cylinder",
+                groups: &[&[
+                    Key::table("arm", &ARM3, "the arm's links"),
+                    Key::tables("payload_steps", &PAYLOAD_STEP, "steps of the payload"),
+                ]],
+            },
+            sub: None,
+            resolve: PlantKind {
+                axes: Some(3),
+                legacy_supply: false,
+                build: three_link,
+                keys: joint_keys,
+                mass_from: "plant.arm: the links, payload and gravity, and the mounts",
+            },
         },
     ],
 };
 
-/// A key in an error with `from` replaced by `to`.
+/// An error's key renamed by `rename`.
 fn renamed_key(e: SimError, rename: impl Fn(String) -> String) -> SimError {
     match e {
-        SimError::InvalidParameter { key, value, allowed } => SimError::InvalidParameter { key: rename(key), value, allowed },
+        SimError::InvalidParameter { key, value, allowed } => {
+            SimError::InvalidParameter { key: rename(key), value, allowed }
+        }
         other => other,
     }
 }
 
-/// An arm's fields by the file's keys: joint `i` is the `i`-th axis, the
+/// The library's names of an assembly's parts by the file's keys: axis `i`
+/// (`axes[i]`, `joints[i]`) is its table, `bodies[i]` is `body(i)`, the
 /// arm is `[plant.arm]`.
-fn joint_keys(e: SimError, names: &[String]) -> SimError {
-    renamed_key(e, |key| {
-        let mut key = key.replace("(from arm:", "(from plant.arm:");
-        for (i, name) in names.iter().enumerate() {
-            key = key.replace(&format!("joints[{i}]"), name);
-        }
-        key
-    })
+fn file_keys(key: String, axes: &[String], body: impl Fn(usize) -> String) -> String {
+    let mut key = key.replace("(from arm:", "(from plant.arm:");
+    for (i, axis) in axes.iter().enumerate() {
+        key = key.replace(&format!("axes[{i}]"), axis).replace(&format!("joints[{i}]"), axis);
+        key = key.replace(&format!("bodies[{i}]"), &body(i));
+    }
+    key
+}
+
+/// An arm's fields by the file's keys.
+fn joint_keys(e: SimError, axes: &[String]) -> SimError {
+    renamed_key(e, |key| file_keys(key, axes, |i| axes[i].clone()))
 }
 
 /// The masses' fields by the file's keys: body `i` is `[axis.NAME.load]`.
-fn body_keys(e: SimError, names: &[String]) -> SimError {
-    renamed_key(e, |key| {
-        let mut key = key;
-        for (i, name) in names.iter().enumerate() {
-            key = key.replace(&format!("bodies[{i}]"), &format!("axis.{name}.load"));
-        }
-        key
-    })
+fn body_keys(e: SimError, axes: &[String]) -> SimError {
+    renamed_key(e, |key| file_keys(key, axes, |i| format!("{}.load", axes[i])))
 }
 
 /// The single actuator's body is `[plant]`.
-fn actuator_keys(e: SimError) -> SimError {
-    renamed_key(e, |key| key.replace("bodies[0]", "plant"))
+fn actuator_keys(e: SimError, axes: &[String]) -> SimError {
+    renamed_key(e, |key| file_keys(key, axes, |_| "plant".to_string()))
+}
+
+/// The tables of `axes`, as keys in messages begin.
+fn paths(axes: &[(String, Table)]) -> Vec<String> {
+    axes.iter().map(|(_, a)| a.path().to_string()).collect()
 }
 
 /// Each axis's actuator from its tables, on the nominal supply.
-fn actuators(axes: &mut [(String, Table)], supply: &SupplyChoice, defaults: fn(usize) -> Actuator) -> Res<Vec<Actuator>> {
+fn actuators(
+    axes: &mut [(String, Table)],
+    supply: &SupplyChoice,
+    defaults: fn(usize) -> Actuator,
+) -> Res<Vec<Actuator>> {
     let nominal = supply.nominal();
     axes.iter_mut().enumerate().map(|(i, (_, a))| hydraulics::actuator_from(a, &defaults(i), &nominal)).collect()
 }
 
 /// Each axis's mount, checked against its stroke.
-fn mounts(axes: &mut [(String, Table)], actuators: &[Actuator], defaults: fn(usize) -> MountParams) -> Res<Vec<MountParams>> {
+fn mounts(
+    axes: &mut [(String, Table)],
+    actuators: &[Actuator],
+    defaults: fn(usize) -> MountParams,
+) -> Res<Vec<MountParams>> {
     axes.iter_mut()
         .enumerate()
         .map(|(i, (_, a))| {
@@ -250,7 +314,7 @@ fn robot(p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, dur
     let actuators = actuators(axes, supply, reference::actuator)?;
     let mounts = mounts(axes, &actuators, reference::mount)?;
     let (arm, payload) = arms::arm(p, duration)?;
-    let names: Vec<String> = axes.iter().map(|(n, _)| n.clone()).collect();
+    let names = paths(axes);
     let arm = TwoLinkArm::new(arm, payload, [mounts[0], mounts[1]]);
     assemble::<TwoLinkArm, 2, 12, 14>(arm, actuators, supply).map_err(|e| map_invalid(e, |e| joint_keys(e, &names)))
 }
@@ -260,7 +324,7 @@ fn three_link(p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice
     let actuators = actuators(axes, supply, reference::three_link_actuator)?;
     let mounts = mounts(axes, &actuators, reference::three_link_mount)?;
     let (links, gravity, payload) = arms::arm3(p, duration)?;
-    let names: Vec<String> = axes.iter().map(|(n, _)| n.clone()).collect();
+    let names = paths(axes);
     let arm = ThreeLinkArm::new(links, gravity, payload, [mounts[0], mounts[1], mounts[2]]);
     assemble::<ThreeLinkArm, 3, 18, 20>(arm, actuators, supply).map_err(|e| map_invalid(e, |e| joint_keys(e, &names)))
 }
@@ -284,9 +348,15 @@ fn masses(_p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, _
         });
         a.put_table("load", t);
     }
+    let names = paths(axes);
     macro_rules! of {
         ($a:literal, $n0:literal, $np:literal) => {
-            assemble::<Masses<$a>, $a, $n0, $np>(Masses { bodies: bodies.try_into().expect("one body per axis") }, actuators, supply)
+            assemble::<Masses<$a>, $a, $n0, $np>(
+                Masses { bodies: bodies.try_into().expect("one body per axis") },
+                actuators,
+                supply,
+            )
+            .map_err(|e| map_invalid(e, |e| body_keys(e, &names)))
         };
     }
     match axes.len() {
@@ -308,7 +378,9 @@ fn actuator(p: &mut Table, axes: &mut [(String, Table)], supply: &SupplyChoice, 
         spring_stiffness: p.number("spring_stiffness")?,
         spring_preload: p.number("spring_preload")?,
     };
-    assemble::<Masses<1>, 1, 6, 8>(Masses { bodies: [body] }, actuators, supply).map_err(|e| map_invalid(e, actuator_keys))
+    let names = paths(axes);
+    assemble::<Masses<1>, 1, 6, 8>(Masses { bodies: [body] }, actuators, supply)
+        .map_err(|e| map_invalid(e, |e| actuator_keys(e, &names)))
 }
 
 /// An input error with its invalid parameter renamed by `f`.

@@ -25,11 +25,13 @@ pub fn markdown() -> String {
          - Every key is optional unless its default says *required*. Unknown keys, and keys that do not \
            belong to the table's kind, are refused with their line and column.\n\
          - A table with a `kind` (or `method`, `signal`, `estimator`) has the keys of the kind it names.\n\
-         - `hssN` stands for each axis: `hss1` and, on the robot, `hss2`.\n\
+         - `axis.NAME` stands for each axis, named as the file likes (`[axis.boom]`, `[axis.arm]`), in the \
+           plant's order: joint 1 first. The robot and actuator plants also take the earlier form, `[hss1]` and \
+           `[hss2]`, with the same keys (the paper's presets use it); a file uses one form or the other.\n\
          - `hydroservo show NAME` prints a built-in scenario; `scenario.toml` beside each run's outputs \
            is the scenario with every default written out.\n",
     );
-    table(&mut page, &SCENARIO, "", 2);
+    table(&mut page, &SCENARIO, "", 2, None);
     page
 }
 
@@ -41,24 +43,31 @@ fn heading(page: &mut String, depth: usize, text: &str) {
     }
 }
 
-/// A table's keys, then its sub-tables and kinds, each under its heading.
-fn table(page: &mut String, spec: &'static TableSpec, path: &str, depth: usize) {
+/// A table's keys, then its sub-tables and kinds, each under its heading;
+/// `example` is the scenario of the kind the table belongs to, for the
+/// values of its computed defaults (without one, the default scenario's).
+fn table(page: &mut String, spec: &'static TableSpec, path: &str, depth: usize, example: Option<&Example>) {
     let title = if path.is_empty() { "Top level".to_string() } else { format!("`[{path}]`") };
     heading(page, depth, &title);
     let _ = writeln!(page, "{}.", capitalised(spec.doc));
-    keys(page, spec, path, &Example::for_path(path, None, None));
-    let mut axes_shown = false;
+    let default;
+    let example = match example {
+        Some(e) => e,
+        None => {
+            default = Example::for_path(path, None, None);
+            &default
+        }
+    };
+    keys(page, spec, path, example);
     for key in spec.keys() {
         let sub = if path.is_empty() { key.name.to_string() } else { format!("{path}.{}", key.name) };
         match key.kind {
-            // The axes share one table, `[hssN]`, written once.
-            Type::Table(s) if s.path == "hssN" && !axes_shown => {
-                axes_shown = true;
-                table(page, s, s.path, depth + 1);
-            }
-            Type::Table(s) if s.path == "hssN" => {}
-            Type::Table(s) => table(page, s, &sub, depth + 1),
-            Type::Tables(s) => table(page, s, &format!("[{sub}]"), depth + 1),
+            // The axes share one table, `[axis.NAME]`; its earlier form,
+            // `[hss1]` and `[hss2]`, is the same table.
+            Type::Named(s) => table(page, s, s.path, depth + 1, None),
+            Type::Table(s) if s.path == "axis.NAME" => {}
+            Type::Table(s) => table(page, s, &sub, depth + 1, Some(example)),
+            Type::Tables(s) => table(page, s, &format!("[{sub}]"), depth + 1, Some(example)),
             Type::Kind(r) => kinds(page, r, &sub, depth + 1),
             _ => {}
         }
@@ -106,15 +115,16 @@ fn kinds(page: &mut String, r: &'static dyn Registry, path: &str, depth: usize) 
         }
     }
     // Tables that several kinds share (the controller's model), once.
-    let mut shown: Vec<&str> = Vec::new();
+    let mut shown: Vec<&TableSpec> = Vec::new();
     for name in r.names() {
         let Some((spec, _)) = r.kind(name) else { continue };
         for key in spec.keys() {
             if let Type::Table(s) = key.kind
-                && !shown.contains(&s.path)
+                && !shown.iter().any(|t| std::ptr::eq(*t, s))
             {
-                shown.push(s.path);
-                table(page, s, &format!("{path}.{}", key.name), depth + 1);
+                shown.push(s);
+                let example = Example::for_path(path, Some((choose.name, name)), None);
+                table(page, s, &format!("{path}.{}", key.name), depth + 1, Some(&example));
             }
         }
     }
@@ -137,7 +147,8 @@ fn keys(page: &mut String, spec: &'static TableSpec, path: &str, example: &Examp
             (None, DefaultValue::Si(v)) => rounded(in_unit(v, k.unit)),
             (_, other) => default_words(other),
         };
-        if (spec.defaults.is_some() || matches!(k.default, DefaultValue::Computed(_)))
+        if ((spec.defaults.is_some() && matches!(k.default, DefaultValue::Si(_)))
+            || matches!(k.default, DefaultValue::Computed(_)))
             && let Some(values) = example.values(path, k.name)
         {
             default = format!("{default}: {values}");
@@ -160,8 +171,9 @@ fn cell(s: &str) -> String {
 
 /// `s` with a capital, unless it opens with a symbol (`x_d = ...`, `u = value`).
 fn capitalised(s: &str) -> String {
-    let first = s.split(' ').next().unwrap_or("");
-    if first.len() == 1 || first.contains('_') {
+    let mut words = s.split(' ');
+    let first = words.next().unwrap_or("");
+    if first.contains('_') || words.next() == Some("=") {
         return s.to_string();
     }
     let mut c = s.chars();
@@ -240,10 +252,20 @@ impl Example {
     /// kind `sub`), everything else default.
     fn for_path(path: &str, kind: Option<(&str, &str)>, sub: Option<(&str, &str)>) -> Example {
         let mut text = String::new();
-        let table = path.replace("hssN", "hss1");
+        let table = path.replace("axis.NAME", "hss1");
         if let Some((key, name)) = kind {
-            if table.starts_with("plant") && name == "actuator" {
-                text.push_str("[plant]\nkind = \"actuator\"\n");
+            if table.starts_with("plant") && name != "robot" {
+                let _ = writeln!(text, "[plant]\nkind = \"{name}\"");
+                text.push_str(match name {
+                    "three-link" => "[axis.shoulder]\n[axis.elbow]\n[axis.wrist]\n",
+                    "masses" => "[axis.hss1]\n",
+                    _ => "",
+                });
+            } else if table == "supply" {
+                let _ = writeln!(text, "[supply]\nkind = \"{name}\"");
+                if name == "pump" {
+                    text.push_str("flow_lpm = 20.0\n");
+                }
             } else if table == "hss1.control" {
                 if name == "open-loop" {
                     text.push_str("[hss1.reference]\nkind = \"none\"\n");
@@ -263,8 +285,8 @@ impl Example {
         Example { resolved }
     }
 
-    /// The values of key `name` of the table at `path` (each axis's, for a
-    /// `hssN` table), as the resolved scenario writes them.
+    /// The values of key `name` of the table at `path` (each axis's, for an
+    /// `axis.NAME` table), as the resolved scenario writes them.
     fn values(&self, path: &str, name: &str) -> Option<String> {
         let resolved = self.resolved.as_ref()?;
         let get = |p: &str| -> Option<String> {
@@ -278,10 +300,10 @@ impl Example {
                 other => other.to_string(),
             })
         };
-        if path.contains("hssN") {
+        if path.contains("axis.NAME") {
             let per: Vec<(String, String)> = ["hss1", "hss2"]
                 .iter()
-                .filter_map(|a| get(&path.replace("hssN", a)).map(|v| (a.to_string(), v)))
+                .filter_map(|a| get(&path.replace("axis.NAME", a)).map(|v| (a.to_string(), v)))
                 .collect();
             match per.as_slice() {
                 [] => None,

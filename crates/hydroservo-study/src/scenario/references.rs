@@ -1,4 +1,4 @@
-//! `[hssN.reference]`: the position an axis tracks. `sweep` is the paper's
+//! `[axis.NAME.reference]`: the position an axis tracks. `sweep` is the paper's
 //! end-to-end cosine; `step` a jump (for linear and PID loops);
 //! `smooth-step` a quintic with bounded jerk, for the feedback-linearising
 //! laws, which need `x_d'''`; `none` leaves the axis open loop.
@@ -35,7 +35,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
         KindSpec {
             name: "sweep",
             spec: TableSpec {
-                path: "hssN.reference",
+                path: "axis.NAME.reference",
                 defaults: None,
                 doc: "x_d = centre - amplitude cos(2 pi t / period): end to end and back (docs/model.md section 3)",
                 groups: &[&[
@@ -62,7 +62,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
         KindSpec {
             name: "step",
             spec: TableSpec {
-                path: "hssN.reference",
+                path: "axis.NAME.reference",
                 defaults: None,
                 doc: "a step from initial to final at time",
                 groups: &[STEP_KEYS],
@@ -79,7 +79,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
         KindSpec {
             name: "smooth-step",
             spec: TableSpec {
-                path: "hssN.reference",
+                path: "axis.NAME.reference",
                 defaults: None,
                 doc: "the quintic x_0 + (x_1 - x_0)(10 s^3 - 15 s^4 + 6 s^5), s = (t - t_0) / T_r, at rest at both ends",
                 groups: &[
@@ -100,7 +100,7 @@ pub static REFERENCE_KINDS: Kinds<ReferenceKind> = Kinds {
         KindSpec {
             name: "none",
             spec: TableSpec {
-                path: "hssN.reference",
+                path: "axis.NAME.reference",
                 defaults: None,
                 doc: "no reference: the axis runs open loop",
                 groups: &[],

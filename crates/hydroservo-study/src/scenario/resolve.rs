@@ -10,7 +10,9 @@ use std::path::Path;
 use hydroservo::control::{AxisModel, ControlLaw};
 use hydroservo::error::{require_in, require_positive, short};
 use hydroservo::math::UM;
-use hydroservo::plant::{Plant, PlantVisitor};
+use hydroservo::plant::kinds::MAX_MASS_AXES;
+use hydroservo::plant::{AxisStart, Plant, PlantVisitor};
+use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::integrator::Integrator;
@@ -18,32 +20,51 @@ use hydroservo::sim::metrics::Window;
 
 use super::control::{self, AxisContext, CONTROL_KINDS};
 use super::document::{Document, Path as KeyPath};
-use super::hydraulics::{CYLINDER, MOUNT, VALVE};
-use super::keys::{DefaultValue::*, Key, Range::*, TableSpec, si};
+use super::hydraulics::{self, CYLINDER, MOUNT, VALVE};
+use super::keys::{DefaultValue::*, IN_BAR, Key, Range::*, TableSpec, si};
 use super::numerics::{INTEGRATOR_KINDS, check_rk4_step};
-use super::plant::{AXIS_NAMES, PLANT_KINDS};
+use super::plant::{AXIS_NAMES, LOAD, PLANT_KINDS, PlantKind};
 use super::references::REFERENCE_KINDS;
 use super::sensors::MEASUREMENT_KINDS;
+use super::supply::{SUPPLY_KINDS, SupplyChoice};
 use super::table::{Table, bad};
 use super::validated::{AxisSpec, Scenario};
 use crate::error::{InputError, Res};
 
-/// `[hssN]`: one cylinder, its valve, mount, reference and controller.
+/// `[axis.NAME]` (or, in the earlier form, `[hss1]` and `[hss2]`): one
+/// cylinder, its valve, mount or load, how it starts, its reference and its
+/// controller.
 pub const AXIS: TableSpec = TableSpec {
-    path: "hssN",
+    path: "axis.NAME",
     defaults: None,
-    doc: "one axis: a valve-controlled cylinder, its reference and its controller",
+    doc: "one axis: a valve-controlled cylinder, how it starts, its reference and its controller",
     groups: &[&[
         Key::number(
             "initial_position",
             si("m"),
             Depends("in [0, S], the stroke"),
             Computed("the reference at t = 0, mid stroke without one"),
-            "piston position at t = 0, at rest in static balance",
+            "piston position at t = 0",
+        ),
+        Key::number("initial_velocity", si("m/s"), Finite, Si(0.0), "piston velocity at t = 0"),
+        Key::number(
+            "initial_pressure_a_bar",
+            IN_BAR,
+            NonNegative,
+            Absent("static balance: A_A p_A - A_B p_B carries the load, p_A + p_B = p_S + p_T"),
+            "chamber A pressure at t = 0, absolute",
+        ),
+        Key::number(
+            "initial_pressure_b_bar",
+            IN_BAR,
+            NonNegative,
+            Absent("static balance"),
+            "chamber B pressure at t = 0, absolute",
         ),
         Key::table("cylinder", &CYLINDER, "the cylinder"),
         Key::table("valve", &VALVE, "the servo valve"),
-        Key::table("mount", &MOUNT, "the mount on the arm (robot only)"),
+        Key::table("mount", &MOUNT, "the mount on the arm (robot and three-link)"),
+        Key::table("load", &LOAD, "the body the axis moves (masses plant only)"),
         Key::kinds("reference", &REFERENCE_KINDS, "the reference the axis tracks"),
         Key::kinds("control", &CONTROL_KINDS, "the axis's controller"),
     ]],
@@ -99,10 +120,12 @@ pub const SCENARIO: TableSpec = TableSpec {
         ),
         Key::kinds("integrator", &INTEGRATOR_KINDS, "how the plant is integrated between samples"),
         Key::kinds("plant", &PLANT_KINDS, "the plant"),
+        Key::kinds("supply", &SUPPLY_KINDS, "what feeds the valves"),
         Key::kinds("measurement", &MEASUREMENT_KINDS, "what the controllers see"),
         Key::table("metrics", &METRICS, "the error metrics"),
-        Key::table("hss1", &AXIS, "axis 1"),
-        Key::table("hss2", &AXIS, "axis 2 (robot only)"),
+        Key::named("axis", &AXIS, "the axes, one [axis.NAME] each, in the plant's order (joint 1 first)"),
+        Key::table("hss1", &AXIS, "axis 1 in the earlier form of the robot and actuator plants, for [axis.hss1]"),
+        Key::table("hss2", &AXIS, "axis 2 in the earlier form (robot), for [axis.hss2]"),
     ]],
 };
 
@@ -147,19 +170,12 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
     let config = SimConfig { sample_rate, duration, integrator, seed: seed as u64 };
 
     let (mut p, kind, _) = top.kind_table("plant", &PLANT_KINDS, "robot")?;
-    let n_axes = kind.resolve.axes;
-    if let Some(extra) = AXIS_NAMES[n_axes..].iter().find(|n| top.has(n)) {
-        return Err(InputError::Message(format!(
-            "{extra}: the {} plant has {} cylinder{}, {}; remove the [{extra}] section",
-            kind.name,
-            ["no", "one", "two"].get(n_axes).copied().unwrap_or("more"),
-            if n_axes == 1 { "" } else { "s" },
-            AXIS_NAMES[..n_axes].join(", ")
-        )));
-    }
-    let mut axes_t = AXIS_NAMES[..n_axes].iter().map(|n| top.table(n)).collect::<Res<Vec<_>>>()?;
-    let plant = (kind.resolve.build)(&mut p, &mut axes_t, duration)?;
+    let (mut axes_t, legacy) = axis_tables(&mut top, kind.name, &kind.resolve)?;
+    let paths: Vec<String> = axes_t.iter().map(|(_, a)| a.path().to_string()).collect();
+    let supply = resolve_supply(&mut top, &mut p, &kind.resolve, legacy)?;
+    let plant = (kind.resolve.build)(&mut p, &mut axes_t, &supply, duration)?;
     top.put_table("plant", p);
+    let n_axes = axes_t.len();
 
     let nominal = plant.visit(NominalModels);
     let (mut m, sensors_kind, estimator) = top.kind_table("measurement", &MEASUREMENT_KINDS, "ideal")?;
@@ -184,11 +200,11 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
 
     let warnings = RefCell::new(Vec::new());
     if let Integrator::Rk4 { substeps } = config.integrator {
-        check_rk4_step(&nominal, n_axes == 2, sample_rate, substeps)?;
+        check_rk4_step(&nominal, &paths, kind.resolve.mass_from, sample_rate, substeps)?;
     }
     let mut axes = Vec::new();
-    for (i, a) in axes_t.iter_mut().enumerate() {
-        let key = AXIS_NAMES[i].to_string();
+    for (i, (name, a)) in axes_t.iter_mut().enumerate() {
+        let key = a.path().to_string();
         let stroke = plant.actuator(i).cylinder.stroke;
         let (mut r, reference_kind, _) = a.kind_table("reference", &REFERENCE_KINDS, "sweep")?;
         let reference = (reference_kind.resolve)(&mut r, stroke, sample_rate)?;
@@ -208,24 +224,26 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
                 control_kind, sensors_kind.name
             )));
         }
-        let default_start = reference.as_ref().map_or(0.5 * stroke, |r| r.sample(0.0).position);
-        let start = a.number_unchecked("initial_position", default_start);
-        require_in(&a.key_name("initial_position"), start, 0.0, stroke, "m (the stroke)")?;
-        axes.push(AxisSpec { name: key, axis: Axis { controller, reference }, initial_position: start });
+        let start = axis_start(a, reference.as_ref().map_or(0.5 * stroke, |r| r.sample(0.0).position), stroke)?;
+        axes.push(AxisSpec { name: name.clone(), key, axis: Axis { controller, reference }, start });
     }
 
     // The initial state must exist (static balance within the supply).
-    let starts: Vec<f64> = axes.iter().map(|a| a.initial_position).collect();
-    plant.visit(RestState(&starts)).map_err(|e| match e {
-        InputError::Invalid(e) => InputError::Invalid((kind.resolve.keys)(e)),
+    let starts: Vec<AxisStart> = axes.iter().map(|a| a.start).collect();
+    plant.visit(StartState(&starts)).map_err(|e| match e {
+        InputError::Invalid(e) => InputError::Invalid((kind.resolve.keys)(e, &paths)),
         other => other,
     })?;
 
     let mut metrics = top.table("metrics")?;
     let windows = resolve_windows(&mut metrics, duration)?;
     top.put_table("metrics", metrics);
-    for (name, a) in AXIS_NAMES.iter().zip(axes_t) {
-        top.put_table(name, a);
+    if legacy {
+        for (name, a) in axes_t {
+            top.put_table(&name, a);
+        }
+    } else {
+        top.put_named("axis", axes_t);
     }
     Ok(Scenario {
         name,
@@ -251,16 +269,118 @@ impl PlantVisitor for NominalModels {
     }
 }
 
-/// Whether the plant can rest at the given piston positions.
-struct RestState<'a>(&'a [f64]);
+/// Whether the plant can start as the axes say.
+struct StartState<'a>(&'a [AxisStart]);
 
-impl PlantVisitor for RestState<'_> {
+impl PlantVisitor for StartState<'_> {
     type Output = Res<()>;
     fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Res<()> {
-        let positions: [f64; A] = std::array::from_fn(|i| self.0[i]);
-        plant.rest_state(0.0, &positions)?;
+        let starts: [AxisStart; A] = std::array::from_fn(|i| self.0[i]);
+        plant.start_state(0.0, &starts)?;
         Ok(())
     }
+}
+
+/// The longest name an axis takes.
+const MAX_AXIS_NAME: usize = 24;
+
+/// The axes' tables with their names, and whether the file names them in
+/// the earlier form (`[hss1]`, `[hss2]`).
+fn axis_tables<'d>(top: &mut Table<'d>, plant: &str, kind: &PlantKind) -> Res<(Vec<(String, Table<'d>)>, bool)> {
+    let named = top.has("axis");
+    let legacy: Vec<&str> = AXIS_NAMES.iter().copied().filter(|n| top.has(n)).collect();
+    if named && !legacy.is_empty() {
+        return Err(InputError::Message(format!(
+            "[{}] and [axis.*] both given: name the axes one way, [axis.NAME] ([{0}] is the earlier form of [axis.{0}])",
+            legacy[0]
+        )));
+    }
+    if named {
+        let axes = top.named("axis")?;
+        for (name, _) in &axes {
+            let ok = name.len() <= MAX_AXIS_NAME
+                && name.starts_with(|c: char| c.is_ascii_alphabetic())
+                && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            if !ok {
+                return Err(bad(
+                    &format!("axis.{name:?}"),
+                    format!("{name:?}"),
+                    format!(
+                        "an axis name: a letter, then letters, digits, '_' or '-', at most {MAX_AXIS_NAME} characters"
+                    ),
+                ));
+            }
+        }
+        let n = axes.len();
+        match kind.axes {
+            Some(want) if n != want => {
+                return Err(InputError::Message(format!(
+                    "plant.kind = {plant:?} drives {want} axes; the file gives {n}: {}",
+                    axes.iter().map(|(name, _)| format!("[axis.{name}]")).collect::<Vec<_>>().join(", ")
+                )));
+            }
+            None if !(1..=MAX_MASS_AXES).contains(&n) => {
+                return Err(InputError::Message(format!(
+                    "plant.kind = {plant:?} takes 1 to {MAX_MASS_AXES} axes; the file gives {n}"
+                )));
+            }
+            _ => {}
+        }
+        return Ok((axes, false));
+    }
+    let Some(want) = kind.axes.filter(|_| kind.legacy_supply) else {
+        return Err(InputError::Message(match legacy.first() {
+            Some(old) => format!("plant.kind = {plant:?} names its axes [axis.NAME]: write [{old}] as [axis.{old}]"),
+            None => format!(
+                "plant.kind = {plant:?} needs its axes: an [axis.NAME] table each ({}), in the plant's order",
+                kind.axes.map_or(format!("1 to {MAX_MASS_AXES}"), |n| n.to_string())
+            ),
+        }));
+    };
+    if let Some(extra) = AXIS_NAMES[want..].iter().find(|n| legacy.contains(n)) {
+        return Err(InputError::Message(format!(
+            "{extra}: the {plant} plant has {} cylinder{}, {}; remove the [{extra}] section",
+            ["no", "one", "two"].get(want).copied().unwrap_or("more"),
+            if want == 1 { "" } else { "s" },
+            AXIS_NAMES[..want].join(", ")
+        )));
+    }
+    let axes = AXIS_NAMES[..want].iter().map(|n| Ok((n.to_string(), top.table(n)?))).collect::<Res<Vec<_>>>()?;
+    Ok((axes, true))
+}
+
+/// The supply: `[supply]`, or the constant pressures in `[plant]` of the
+/// earlier form (the robot's and actuator's), not both.
+fn resolve_supply(top: &mut Table, p: &mut Table, kind: &PlantKind, legacy: bool) -> Res<SupplyChoice> {
+    let given = top.has("supply");
+    if kind.legacy_supply {
+        let in_plant: Vec<&str> =
+            ["supply_pressure_bar", "tank_pressure_bar"].into_iter().filter(|k| p.has(k)).collect();
+        if given && !in_plant.is_empty() {
+            return Err(InputError::Message(format!(
+                "{} and [supply] both given: give the supply once, in [supply] (kind = \"constant\", supply_pressure_bar, tank_pressure_bar)",
+                p.key_name(in_plant[0])
+            )));
+        }
+        if !in_plant.is_empty() || (legacy && !given) {
+            return Ok(SupplyChoice::Constant(hydraulics::supply(p, &reference::supply())?));
+        }
+    }
+    let (mut t, supply_kind, _) = top.kind_table("supply", &SUPPLY_KINDS, "constant")?;
+    let supply = (supply_kind.resolve)(&mut t)?;
+    top.put_table("supply", t);
+    Ok(supply)
+}
+
+/// How axis table `a` starts: `default_position` without an
+/// `initial_position`, at rest in static balance unless it says otherwise.
+fn axis_start(a: &mut Table, default_position: f64, stroke: f64) -> Res<AxisStart> {
+    let position = a.number_unchecked("initial_position", default_position);
+    require_in(&a.key_name("initial_position"), position, 0.0, stroke, "m (the stroke)")?;
+    let velocity = a.number("initial_velocity")?;
+    let pressure_a = a.optional_number("initial_pressure_a_bar")?;
+    let pressure_b = a.optional_number("initial_pressure_b_bar")?;
+    Ok(AxisStart { position, velocity, pressure_a, pressure_b })
 }
 
 fn resolve_windows(m: &mut Table, duration: f64) -> Res<Vec<(String, Window)>> {

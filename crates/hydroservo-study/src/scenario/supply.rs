@@ -53,7 +53,13 @@ pub const ACCUMULATOR: TableSpec = TableSpec {
     doc: "a gas-charged accumulator on the supply line; present, it is fitted",
     groups: &[&[
         Key::number("precharge_bar", IN_BAR, Positive, Required, "gas precharge pressure p_0, absolute"),
-        Key::number("gas_volume", si("m^3"), Positive, Required, "gas volume V_g0 at the precharge (the accumulator's size)"),
+        Key::number(
+            "gas_volume",
+            si("m^3"),
+            Positive,
+            Required,
+            "gas volume V_g0 at the precharge (the accumulator's size)",
+        ),
         Key::number(
             "polytropic_exponent",
             si(""),
@@ -71,7 +77,12 @@ pub static SUPPLY_KINDS: Kinds<SupplyKind> = Kinds {
     kinds: &[
         KindSpec {
             name: "constant",
-            spec: TableSpec { path: "supply", defaults: None, doc: "fixed supply and tank pressures", groups: &[SUPPLY] },
+            spec: TableSpec {
+                path: "supply",
+                defaults: None,
+                doc: "fixed supply and tank pressures",
+                groups: &[SUPPLY],
+            },
             sub: None,
             resolve: |t| Ok(SupplyChoice::Constant(hydraulics::supply(t, &reference::supply())?)),
         },
@@ -82,12 +93,42 @@ pub static SUPPLY_KINDS: Kinds<SupplyKind> = Kinds {
                 defaults: None,
                 doc: "a fixed-displacement pump into a supply volume, held by a relief valve; p_S is a state",
                 groups: &[&[
-                    Key::number("flow_lpm", IN_LPM, NonNegative, Absent("displacement_cc times speed_rpm"), "pump flow Q_pump"),
-                    Key::number("displacement_cc", IN_CC, Positive, Absent("flow_lpm"), "pump displacement, with speed_rpm"),
+                    Key::number(
+                        "flow_lpm",
+                        IN_LPM,
+                        NonNegative,
+                        Absent("displacement_cc times speed_rpm"),
+                        "pump flow Q_pump",
+                    ),
+                    Key::number(
+                        "displacement_cc",
+                        IN_CC,
+                        Positive,
+                        Absent("flow_lpm"),
+                        "pump displacement, with speed_rpm",
+                    ),
                     Key::number("speed_rpm", IN_RPM, Positive, Absent("flow_lpm"), "pump speed, with displacement_cc"),
-                    Key::number("volume", si("m^3"), Positive, Si(1e-3), "oil volume V_S of the supply line, hoses and manifold"),
-                    Key::number("bulk_modulus", si("Pa"), Positive, Si(1.0e9), "effective bulk modulus of the line's oil"),
-                    Key::number("tank_pressure_bar", IN_BAR, NonNegative, Si(BAR), "tank (return) pressure p_T, absolute"),
+                    Key::number(
+                        "volume",
+                        si("m^3"),
+                        Positive,
+                        Si(1e-3),
+                        "oil volume V_S of the supply line, hoses and manifold",
+                    ),
+                    Key::number(
+                        "bulk_modulus",
+                        si("Pa"),
+                        Positive,
+                        Si(1.0e9),
+                        "effective bulk modulus of the line's oil",
+                    ),
+                    Key::number(
+                        "tank_pressure_bar",
+                        IN_BAR,
+                        NonNegative,
+                        Si(BAR),
+                        "tank (return) pressure p_T, absolute",
+                    ),
                     Key::number(
                         "cracking_pressure_bar",
                         IN_BAR,
@@ -102,7 +143,13 @@ pub static SUPPLY_KINDS: Kinds<SupplyKind> = Kinds {
                         Computed("cracking_pressure_bar + 10 bar"),
                         "pressure at which the relief passes full_flow_lpm",
                     ),
-                    Key::number("full_flow_lpm", IN_LPM, Positive, Computed("the pump flow"), "relief flow at full_flow_pressure_bar"),
+                    Key::number(
+                        "full_flow_lpm",
+                        IN_LPM,
+                        Positive,
+                        Computed("the pump flow"),
+                        "relief flow at full_flow_pressure_bar",
+                    ),
                     Key::number(
                         "relief_time_constant",
                         si("s"),
@@ -174,12 +221,21 @@ fn pump(t: &mut Table) -> Res<SupplyChoice> {
     if let Some(p) = initial
         && p <= tank_pressure
     {
-        return Err(bad(&t.key_name("initial_pressure_bar"), p / BAR, format!("> tank_pressure_bar = {} bar", tank_pressure / BAR)));
+        return Err(bad(
+            &t.key_name("initial_pressure_bar"),
+            p / BAR,
+            format!("> tank_pressure_bar = {} bar", tank_pressure / BAR),
+        ));
     }
     let accumulator = if t.has("accumulator") {
         let mut a = t.table("accumulator")?;
         let key = a.path().to_string();
-        let missing = |k: &str| InputError::Message(format!("{key}.{k} is missing: the accumulator's {k} ({})", if k == "gas_volume" { "m^3" } else { "bar" }));
+        let missing = |k: &str| {
+            InputError::Message(format!(
+                "{key}.{k} is missing: the accumulator's {k} ({})",
+                if k == "gas_volume" { "m^3" } else { "bar" }
+            ))
+        };
         let precharge = a.optional_number("precharge_bar")?.ok_or_else(|| missing("precharge_bar"))?;
         let gas_volume = a.optional_number("gas_volume")?.ok_or_else(|| missing("gas_volume"))?;
         let polytropic_exponent = a.number("polytropic_exponent")?;
@@ -193,7 +249,12 @@ fn pump(t: &mut Table) -> Res<SupplyChoice> {
         volume,
         bulk_modulus,
         tank_pressure,
-        relief: ReliefValve { cracking_pressure: cracking, full_flow_pressure: full_pressure, full_flow, time_constant },
+        relief: ReliefValve {
+            cracking_pressure: cracking,
+            full_flow_pressure: full_pressure,
+            full_flow,
+            time_constant,
+        },
         accumulator,
         initial_pressure: initial,
     }))

@@ -381,11 +381,14 @@ impl<'d> Table<'d> {
         let names: Vec<String> =
             self.given(name).and_then(toml::Value::as_table).map_or(Vec::new(), |t| t.keys().cloned().collect());
         let path = self.path.key(name);
-        names.into_iter().map(|n| {
-            let p = path.key(&n);
-            let what = format!("[{p}]");
-            Ok((n, Table::of(self.doc, p, spec, &what)?))
-        }).collect()
+        names
+            .into_iter()
+            .map(|n| {
+                let p = path.key(&n);
+                let what = format!("[{p}]");
+                Ok((n, Table::of(self.doc, p, spec, &what)?))
+            })
+            .collect()
     }
 
     /// Puts read named tables back, resolved, in their order.

@@ -1,7 +1,7 @@
 //! A validated scenario, ready to run: the plant, the axes with their
 //! controllers and references, the sensors, the numerics and the windows.
 
-use hydroservo::plant::AnyPlant;
+use hydroservo::plant::{AnyPlant, AxisStart};
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::metrics::Window;
@@ -9,12 +9,14 @@ use hydroservo::sim::metrics::Window;
 /// One controlled cylinder of a scenario.
 #[derive(Debug, Clone)]
 pub struct AxisSpec {
-    /// Its name in the file and the outputs: `hss1`, `hss2`.
+    /// Its name in the file and the outputs: `hss1`, `boom`.
     pub name: String,
+    /// Its table in the file, as keys in messages begin: `hss1`, `axis.boom`.
+    pub key: String,
     /// Control law and reference.
     pub axis: Axis,
-    /// Piston position at t = 0 \[m\].
-    pub initial_position: f64,
+    /// How it starts: piston position and velocity, chamber pressures.
+    pub start: AxisStart,
 }
 
 /// A validated scenario, ready to run.

@@ -43,10 +43,10 @@
 
 use nalgebra::Complex;
 
-use crate::plant::supply::Supply;
 use crate::control::poles::gains_from_poles;
 use crate::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
 use crate::error::SimError;
+use crate::plant::supply::Supply;
 use crate::signals::{Measurement, RefSample, SignalSet};
 
 /// Fraction of the nominal `L_g h` below which it is not trusted.

@@ -29,7 +29,7 @@ pub mod poles;
 use crate::error::SimError;
 use crate::signals::{Measurement, RefSample, SignalSet};
 
-pub use model::AxisModel;
+pub use model::{AxisModel, SupplySource};
 
 /// Everything a controller may use at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -70,7 +70,9 @@ impl AxisModel {
     #[inline]
     pub fn supply_for(&self, meas: &Measurement) -> Supply {
         match (self.supply_source, meas.supply_pressure) {
-            (SupplySource::Measured, Some(p)) => Supply { supply_pressure: p, tank_pressure: self.supply.tank_pressure },
+            (SupplySource::Measured, Some(p)) => {
+                Supply { supply_pressure: p, tank_pressure: self.supply.tank_pressure }
+            }
             _ => self.supply,
         }
     }

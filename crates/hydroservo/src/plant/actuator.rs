@@ -99,4 +99,3 @@ impl Actuator {
         Ok((p_a, p_b))
     }
 }
-

@@ -229,11 +229,15 @@ impl<M: Mechanism<A>, S: SupplyModel, const A: usize, const N: usize> Plant<N, A
         self.supply.rest(0.0, &mut x.as_mut_slice()[Self::SUPPLY_AT..])?;
         let supply = self.supply_at(&x);
         for i in 0..A {
-            let key = self.mechanism.load_name(i, positions[i]);
-            let (p_a, p_b) = self.axes[i].balanced_pressures(&key, forces[i], &supply)?;
             let b = Self::axis_at(i);
-            x[b] = starts[i].pressure_a.unwrap_or(p_a);
-            x[b + 1] = starts[i].pressure_b.unwrap_or(p_b);
+            (x[b], x[b + 1]) = match (starts[i].pressure_a, starts[i].pressure_b) {
+                (Some(p_a), Some(p_b)) => (p_a, p_b),
+                (given_a, given_b) => {
+                    let key = self.mechanism.load_name(i, positions[i]);
+                    let (p_a, p_b) = self.axes[i].balanced_pressures(&key, forces[i], &supply)?;
+                    (given_a.unwrap_or(p_a), given_b.unwrap_or(p_b))
+                }
+            };
         }
         Ok(x)
     }

@@ -140,9 +140,7 @@ impl Cavitation {
     #[inline]
     pub fn rate(&self, beta_over_volume: f64, p: f64, q_net: f64, volume_rate: f64, beta: f64) -> f64 {
         match self.model {
-            CavitationModel::Deficit if p < self.floor => {
-                beta_over_volume * q_net - (p - self.floor) * volume_rate
-            }
+            CavitationModel::Deficit if p < self.floor => beta_over_volume * q_net - (p - self.floor) * volume_rate,
             CavitationModel::Deficit if self.air_fraction > 0.0 => {
                 air_softening(p, self.air_fraction, beta) * beta_over_volume * q_net
             }
@@ -167,7 +165,11 @@ impl Cavitation {
     /// The oil a chamber holds \[m^3 at the floor's density\]: `V exp((p -
     /// p_f) / beta)` above the floor, `V - D` below it (deficit model, no air).
     pub fn oil(&self, p: f64, volume: f64, beta: f64) -> f64 {
-        if p >= self.floor { volume * ((p - self.floor) / beta).exp() } else { volume * (1.0 + (p - self.floor) / beta) }
+        if p >= self.floor {
+            volume * ((p - self.floor) / beta).exp()
+        } else {
+            volume * (1.0 + (p - self.floor) / beta)
+        }
     }
 
     /// The density of the oil at state `p` relative to the floor's,

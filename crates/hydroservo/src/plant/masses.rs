@@ -86,7 +86,10 @@ impl<const A: usize> Mechanism<A> for Masses<A> {
     }
 
     fn loads(&self, _t: f64, positions: &[f64; A]) -> [AxisLoad; A] {
-        std::array::from_fn(|i| AxisLoad { mass: self.bodies[i].mass, force: self.bodies[i].external_force(positions[i]) })
+        std::array::from_fn(|i| AxisLoad {
+            mass: self.bodies[i].mass,
+            force: self.bodies[i].external_force(positions[i]),
+        })
     }
 
     fn axis_states(&self, i: usize) -> (usize, usize) {
@@ -95,7 +98,7 @@ impl<const A: usize> Mechanism<A> for Masses<A> {
 
     fn state_name(&self, k: usize) -> String {
         let n = k / 2 + 1;
-        if k % 2 == 0 { format!("x{n} [m]") } else { format!("v{n} [m/s]") }
+        if k.is_multiple_of(2) { format!("x{n} [m]") } else { format!("v{n} [m/s]") }
     }
 
     fn state_scale(&self, k: usize, strokes: &[f64; A]) -> f64 {

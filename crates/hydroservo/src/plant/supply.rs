@@ -140,7 +140,11 @@ impl Accumulator {
     /// the precharge, `V_g0` at or below it (no oil in the accumulator).
     #[inline]
     pub fn gas_volume_at(&self, p: f64) -> f64 {
-        if p > self.precharge { self.gas_volume * (self.precharge / p).powf(1.0 / self.polytropic_exponent) } else { self.gas_volume }
+        if p > self.precharge {
+            self.gas_volume * (self.precharge / p).powf(1.0 / self.polytropic_exponent)
+        } else {
+            self.gas_volume
+        }
     }
 
     /// Oil held at pressure `p` \[m^3\]: `V_g0 - V_g(p)`.
@@ -165,7 +169,11 @@ impl Accumulator {
         require_positive("precharge", self.precharge, "Pa")?;
         require_positive("gas_volume", self.gas_volume, "m^3")?;
         if !(self.polytropic_exponent.is_finite() && (1.0..=2.0).contains(&self.polytropic_exponent)) {
-            return Err(SimError::invalid("polytropic_exponent", self.polytropic_exponent, "in [1, 2] (1 isothermal, 1.4 adiabatic)"));
+            return Err(SimError::invalid(
+                "polytropic_exponent",
+                self.polytropic_exponent,
+                "in [1, 2] (1 isothermal, 1.4 adiabatic)",
+            ));
         }
         Ok(())
     }
@@ -331,7 +339,11 @@ impl SupplyModel for PumpSupply {
         if let Some(p) = self.initial_pressure {
             require_finite("initial_pressure", p, "Pa")?;
             if p <= self.tank_pressure {
-                return Err(SimError::invalid("initial_pressure", p, format!("> tank_pressure = {} Pa", self.tank_pressure)));
+                return Err(SimError::invalid(
+                    "initial_pressure",
+                    p,
+                    format!("> tank_pressure = {} Pa", self.tank_pressure),
+                ));
             }
         }
         Ok(())
@@ -344,7 +356,12 @@ mod tests {
     use crate::math::{BAR, LITRE_PER_MINUTE};
 
     fn relief() -> ReliefValve {
-        ReliefValve { cracking_pressure: 100.0 * BAR, full_flow_pressure: 110.0 * BAR, full_flow: 20.0 * LITRE_PER_MINUTE, time_constant: 0.0 }
+        ReliefValve {
+            cracking_pressure: 100.0 * BAR,
+            full_flow_pressure: 110.0 * BAR,
+            full_flow: 20.0 * LITRE_PER_MINUTE,
+            time_constant: 0.0,
+        }
     }
 
     /// Shut to the cracking pressure, then 20 L/min over 10 bar: 2 L/min per

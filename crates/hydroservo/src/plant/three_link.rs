@@ -106,7 +106,10 @@ impl ThreeLinkArm {
         // The acceleration of a point at distance d along link i from its joint.
         let along = |a_o: (f64, f64), i: usize, d: f64| {
             let (c, s) = e[i];
-            (a_o.0 + d * (-alpha[i] * s - omega[i] * omega[i] * c), a_o.1 + d * (alpha[i] * c - omega[i] * omega[i] * s))
+            (
+                a_o.0 + d * (-alpha[i] * s - omega[i] * omega[i] * c),
+                a_o.1 + d * (alpha[i] * c - omega[i] * omega[i] * s),
+            )
         };
         let mut a_joint = [(0.0, g); 3];
         let mut a_centre = [(0.0, 0.0); 3];
@@ -250,7 +253,10 @@ impl Mechanism<3> for ThreeLinkArm {
     }
 
     fn load_name(&self, i: usize, x_p: f64) -> String {
-        format!("joints[{i}] static load at x = {} m (from arm: the links' masses, payload, gravity)", crate::error::short(x_p))
+        format!(
+            "joints[{i}] static load at x = {} m (from arm: the links' masses, payload, gravity)",
+            crate::error::short(x_p)
+        )
     }
 
     fn validate(&self, strokes: &[f64; 3]) -> Result<(), SimError> {

@@ -230,7 +230,8 @@ impl SensorModel {
                         Some(pf) => (pf.step(&mut f.pressure_a, p_a), pf.step(&mut f.pressure_b, p_b)),
                         None => (p_a, p_b),
                     };
-                    out[i] = Measurement { position, velocity, acceleration, pressure_a, pressure_b, supply_pressure: None };
+                    out[i] =
+                        Measurement { position, velocity, acceleration, pressure_a, pressure_b, supply_pressure: None };
                 }
                 if let Some(p) = supply {
                     let noise: f64 = state.rng.sample(StandardNormal);

@@ -201,8 +201,12 @@ where
     let mut x = x0;
     check_finite(plant, 0.0, &x)?;
     let mut u = [0.0; A];
-    let mut sensor_state =
-        sensors.initial_state(&plant.signals(0.0, &x, &u), plant.supply_pressure(&x), config.seed, config.sample_rate)?;
+    let mut sensor_state = sensors.initial_state(
+        &plant.signals(0.0, &x, &u),
+        plant.supply_pressure(&x),
+        config.seed,
+        config.sample_rate,
+    )?;
     for (i, axis) in axes.iter().enumerate() {
         let key = format!("axis {} controller", i + 1);
         check_pairing(&key, &axis.controller, axis.reference.is_some(), sensors.provides())?;

@@ -1,4 +1,4 @@
-//! `[hssN.control]`: the control kinds, one registry entry each, and what
+//! `[axis.NAME.control]`: the control kinds, one registry entry each, and what
 //! every design must give (finite gains, a reference to track).
 //!
 //! Adding a kind: its keys and its resolve function (in [`super::laws`] or
@@ -22,7 +22,7 @@ macro_rules! kind {
     ($name:expr, $doc:expr, $keys:expr, $resolve:expr $(,)?) => {
         KindSpec {
             name: $name,
-            spec: TableSpec { path: "hssN.control", defaults: None, doc: $doc, groups: &[$keys] },
+            spec: TableSpec { path: "axis.NAME.control", defaults: None, doc: $doc, groups: &[$keys] },
             sub: None,
             resolve: $resolve,
         }
@@ -37,7 +37,7 @@ pub static CONTROL_KINDS: Kinds<ControlKind> = Kinds {
         KindSpec {
             name: "open-loop",
             spec: TableSpec {
-                path: "hssN.control",
+                path: "axis.NAME.control",
                 defaults: None,
                 doc: "a valve command u(t) of time alone",
                 groups: &[],
@@ -63,7 +63,7 @@ pub static CONTROL_KINDS: Kinds<ControlKind> = Kinds {
     ],
 };
 
-/// The controller of one axis from its table `[hssN.control]` in the axis
+/// The controller of one axis from its table `[axis.NAME.control]` in the axis
 /// table `axis`, and its kind; the resolved table goes back into `axis`.
 pub fn resolve(axis: &mut Table, ctx: &AxisContext) -> Res<(Controller, &'static str)> {
     let default_kind = if ctx.has_reference { "linear" } else { "open-loop" };

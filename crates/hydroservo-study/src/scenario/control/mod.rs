@@ -1,4 +1,4 @@
-//! `[hssN.control]` and `[hssN.control.model]`: each control kind's keys,
+//! `[axis.NAME.control]` and `[axis.NAME.control.model]`: each control kind's keys,
 //! and how its table becomes a library controller.
 //!
 //! - [`kinds`]: the registry of control kinds, and the checks every design passes;

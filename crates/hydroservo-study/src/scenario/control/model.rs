@@ -1,19 +1,19 @@
-//! `[hssN.control.model]`: the controller's own estimates of its axis, not
+//! `[axis.NAME.control.model]`: the controller's own estimates of its axis, not
 //! the truth. Every key defaults to the nominal plant: the plant's own
 //! cylinder, valve and supply, the mass and static load the axis sees with
 //! every piston at mid stroke and the payload of t = 0.
 
-use hydroservo::control::AxisModel;
+use hydroservo::control::{AxisModel, SupplySource};
 use hydroservo::plant::valve::Valve;
 
 use super::super::hydraulics::{self, CYLINDER_GEOMETRY, SUPPLY, VALVE_FLOW};
 use super::super::keys::{DefaultValue::*, Key, Range::*, TableSpec, si};
-use super::super::table::Table;
+use super::super::table::{Table, bad};
 use crate::error::Res;
 
-/// `[hssN.control.model]`.
+/// `[axis.NAME.control.model]`.
 pub const MODEL: TableSpec = TableSpec {
-    path: "hssN.control.model",
+    path: "axis.NAME.control.model",
     defaults: Some("the nominal plant's"),
     doc: "the controller's model of its axis; every key defaults to the nominal plant's value",
     groups: &[
@@ -37,6 +37,11 @@ pub const MODEL: TableSpec = TableSpec {
         CYLINDER_GEOMETRY,
         VALVE_FLOW,
         SUPPLY,
+        &[Key::text(
+            "supply_source",
+            Text("measured"),
+            "where the law takes p_S from: \"measured\" (the supply's pressure sensor, on a supply with a state of its own), \"model\" (supply_pressure_bar, always)",
+        )],
     ],
 };
 
@@ -56,5 +61,12 @@ pub fn model(t: &mut Table, nominal: &AxisModel) -> Res<AxisModel> {
         mass: t.number_or("mass", nominal.mass)?,
         viscous: t.number_or("viscous_friction", nominal.viscous)?,
         load_force: t.number_or("load_force", nominal.load_force)?,
+        supply_source: match t.text_or("supply_source", "measured").as_str() {
+            "measured" => SupplySource::Measured,
+            "model" => SupplySource::Model,
+            other => {
+                return Err(bad(&t.key_name("supply_source"), format!("{other:?}"), "one of \"measured\", \"model\""));
+            }
+        },
     })
 }

@@ -21,7 +21,7 @@ macro_rules! signal {
     ($name:expr, $doc:expr, $keys:expr, $resolve:expr $(,)?) => {
         KindSpec {
             name: $name,
-            spec: TableSpec { path: "hssN.control", defaults: None, doc: $doc, groups: &[$keys] },
+            spec: TableSpec { path: "axis.NAME.control", defaults: None, doc: $doc, groups: &[$keys] },
             sub: None,
             resolve: $resolve,
         }
