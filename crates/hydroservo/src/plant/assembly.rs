@@ -83,17 +83,15 @@ impl<M: Mechanism<A>, S: SupplyModel, const A: usize, const N: usize> Assembly<M
 
     /// What the valves draw from the supply port at state `x` under
     /// `u_cmd`, in all \[m^3/s\].
-    pub fn supply_draw(&self, t: f64, x: &StateVec<N>, u_cmd: &[f64; A]) -> f64 {
+    pub fn supply_draw(&self, x: &StateVec<N>, u_cmd: &[f64; A]) -> f64 {
         let xs = x.as_slice();
         let supply = self.supply_at(x);
-        let pose = self.mechanism.pose(t, xs);
         (0..A)
             .map(|i| {
                 let a = &self.axes[i];
                 let b = Self::axis_at(i);
                 let (u, _, _) = a.spool(xs[b + 2], xs[b + 3], u_cmd[i]);
                 let (p_a, p_b) = a.cylinder.seen_pressures(xs[b], xs[b + 1]);
-                let _ = self.mechanism.piston(xs, &pose, i);
                 a.valve.flows_drawn(u, p_a, p_b, &supply).2
             })
             .sum()
