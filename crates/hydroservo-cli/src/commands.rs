@@ -140,11 +140,17 @@ fn print_run(s: &Scenario, m: &Metrics, elapsed: Duration, out: &Path) {
         s.config.duration / secs.max(1e-12),
         m.rhs_evaluations
     );
-    println!("{:<6} {:<12} {:<14} {:>12} {:>14}", "axis", "controller", "window", "RMS e [mm]", "max |e| [mm]");
+    // The columns as wide as their longest entry (axis and window names are the file's).
+    let axis_w = m.axes.iter().map(|a| a.axis.len()).chain([6]).max().unwrap_or(6);
+    let window_w = m.windows.iter().map(|w| w.name.len()).chain([14]).max().unwrap_or(14);
+    println!(
+        "{:<axis_w$} {:<12} {:<window_w$} {:>12} {:>14}",
+        "axis", "controller", "window", "RMS e [mm]", "max |e| [mm]"
+    );
     for w in &m.windows {
         for (i, a) in w.axes.iter().enumerate() {
             println!(
-                "{:<6} {:<12} {:<14} {:>12} {:>14}",
+                "{:<axis_w$} {:<12} {:<window_w$} {:>12} {:>14}",
                 a.axis,
                 m.axes[i].controller,
                 w.name,

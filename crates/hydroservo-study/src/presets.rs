@@ -15,6 +15,9 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("single-rod-open-loop", include_str!("../presets/single-rod-open-loop.toml")),
     ("single-rod-flsc-sim", include_str!("../presets/single-rod-flsc-sim.toml")),
     ("single-rod-pid-step", include_str!("../presets/single-rod-pid-step.toml")),
+    ("pump-servo-step", include_str!("../presets/pump-servo-step.toml")),
+    ("pump-servo-flsc-lab", include_str!("../presets/pump-servo-flsc-lab.toml")),
+    ("three-link-flsc-sim", include_str!("../presets/three-link-flsc-sim.toml")),
 ];
 
 /// The TOML text of preset `name`.
