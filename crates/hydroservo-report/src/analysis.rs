@@ -34,16 +34,19 @@ pub fn summary(a: &Analysis) -> String {
     let modes: Vec<String> =
         mid.modes.iter().map(|m| format!("{:.1} Hz (zeta {:.3})", m.natural_frequency_hz, m.damping)).collect();
     let _ = writeln!(s, "coupled hydraulic modes at mid stroke: {}", modes.join(", "));
+    // The axis column as wide as the longest name (the file names the axes).
+    let w =
+        a.operating_points.iter().flat_map(|op| op.axes.iter().map(|ax| ax.axis.len())).chain([6]).max().unwrap_or(6);
     let _ = writeln!(
         s,
-        "{:<6} {:>10} {:>10} {:>10} {:>8} {:>10} {:<10} {:>8} {:>8} {:>10} {:>10}",
+        "{:<w$} {:>10} {:>10} {:>10} {:>8} {:>10} {:<10} {:>8} {:>8} {:>10} {:>10}",
         "axis", "x_p [m]", "M_eq [kg]", "w_h [r/s]", "zeta", "formula", "law", "GM", "GM [dB]", "PM [deg]", "BW [r/s]"
     );
     for op in &a.operating_points {
         for ax in &op.axes {
             let _ = writeln!(
                 s,
-                "{:<6} {:>10.4} {:>10.1} {:>10.1} {:>8.4} {:>10.1} {:<10} {:>8} {:>8} {:>10} {:>10}",
+                "{:<w$} {:>10.4} {:>10.1} {:>10.1} {:>8.4} {:>10.1} {:<10} {:>8} {:>8} {:>10} {:>10}",
                 ax.axis,
                 ax.position_m,
                 ax.equivalent_mass_kg,
@@ -89,17 +92,17 @@ fn modes_figure(a: &Analysis) -> Figure {
             format!("{name}, other axes locked"),
             x.clone(),
             per_axis(&|ax| ax.natural_frequency_rad_s, k),
-            COLORS[k],
+            COLORS[k % COLORS.len()],
             2,
         ));
         freq.push(Line::new(
             format!("{name}, textbook formula"),
             x.clone(),
             per_axis(&|ax| ax.formula_rad_s, k),
-            COLORS[k],
+            COLORS[k % COLORS.len()],
             1,
         ));
-        damp.push(Line::new(name.to_string(), x.clone(), per_axis(&|ax| ax.damping, k), COLORS[k], 2));
+        damp.push(Line::new(name.to_string(), x.clone(), per_axis(&|ax| ax.damping, k), COLORS[k % COLORS.len()], 2));
         dashes.extend([Dash::Solid, Dash::nth(1)]);
     }
     let modes = a.operating_points[1..].first().map_or(0, |op| op.modes.len());
@@ -108,7 +111,7 @@ fn modes_figure(a: &Analysis) -> Figure {
             .iter()
             .map(|op| op.modes.get(m).map_or(f64::NAN, |x| x.natural_frequency_rad_s))
             .collect();
-        freq.push(Line::new(format!("coupled mode {}", m + 1), x.clone(), y, COLORS[axes + m], 2));
+        freq.push(Line::new(format!("coupled mode {}", m + 1), x.clone(), y, COLORS[(axes + m) % COLORS.len()], 2));
         dashes.push(Dash::nth(2));
     }
     Figure {
@@ -187,7 +190,7 @@ fn step_figure(a: &Analysis) -> Option<Figure> {
                 format!("{} with {}", b.axis, a.operating_points[0].axes[k].controller),
                 b.step.iter().map(|p| p.0).collect(),
                 b.step.iter().map(|p| p.1).collect(),
-                COLORS[k],
+                COLORS[k % COLORS.len()],
                 2,
             )
         })

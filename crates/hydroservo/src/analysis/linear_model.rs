@@ -6,7 +6,11 @@
 //!
 //! by central differences of [`Plant::derivatives`] and [`Plant::signals`],
 //! each state perturbed by `1e-6` of its typical magnitude. Spool states
-//! are kept only where the valve has spool dynamics. The valve's gain at
+//! are kept only where the valve has spool dynamics; the supply's states
+//! where it has them (p_S of a pump, which couples every axis through the
+//! flows they draw), except a state that neither moves nor moves anything
+//! (the relief valve's flow when it follows its characteristic at once).
+//! The valve's gain at
 //! null differs between its branches under load (`sqrt(p_S - p_A)` against
 //! `sqrt(p_A - p_T)`); `B` takes the mean of the two (a central difference
 //! across null), which is the gain a small sine around null sees.
@@ -63,6 +67,7 @@ pub fn linearise<P: Plant<N, A>, const N: usize, const A: usize>(plant: &P, op: 
         }
     }
     states.sort_unstable();
+    states.extend(plant.supply_states());
     let scales: Vec<f64> = states.iter().map(|&k| all_scales[k]).collect();
     let n = states.len();
     let outputs = |x: &crate::math::StateVec<N>, u: &[f64; A]| {
@@ -93,7 +98,22 @@ pub fn linearise<P: Plant<N, A>, const N: usize, const A: usize>(plant: &P, op: 
         um[i] -= COMMAND_STEP;
         b.set_column(i, &((rates(&op.state, &up) - rates(&op.state, &um)) / (2.0 * COMMAND_STEP)));
     }
-    LinearModel { states, scales, a, b, c }
+    let mut model = LinearModel { states, scales, a, b, c };
+    // A supply state with no row, column or input is no dynamics: drop it.
+    let supply = plant.supply_states();
+    for j in (0..n).rev() {
+        let dead = |m: &DMatrix<f64>, row: bool| {
+            if row { m.row(j).iter().all(|v| *v == 0.0) } else { m.column(j).iter().all(|v| *v == 0.0) }
+        };
+        if supply.contains(&model.states[j]) && dead(&model.a, true) && dead(&model.a, false) && dead(&model.b, true) {
+            model.a = model.a.remove_row(j).remove_column(j);
+            model.b = model.b.remove_row(j);
+            model.c = model.c.remove_column(j);
+            model.states.remove(j);
+            model.scales.remove(j);
+        }
+    }
+    model
 }
 
 impl LinearModel {

@@ -14,7 +14,11 @@
 //! chamber pressure at null (any level holds), which is why the level comes
 //! from the static balance rather than from `p_A' = p_B' = 0`; for a
 //! single-rod cylinder the holding command leaves the mean pressure a slow
-//! drift of order `(1 - alpha) C_L p_L`, which the analysis neglects.
+//! drift of order `(1 - alpha) C_L p_L`, which the analysis neglects. A
+//! supply with a state of its own then rests where it makes up what the
+//! holding commands draw; the holding commands are solved at the supply's
+//! null-flow rest, a difference of the order of the leakage over the
+//! relief's gradient (hundredths of a bar).
 
 use crate::error::SimError;
 use crate::math::StateVec;
@@ -42,9 +46,28 @@ pub fn operating_point<P: Plant<N, A>, const N: usize, const A: usize>(
 ) -> Result<OperatingPoint<N, A>, SimError> {
     for (i, &x) in positions.iter().enumerate() {
         let stroke = plant.actuator(i).cylinder.stroke;
-        crate::error::require_in(&format!("hss{} operating position", i + 1), x, 0.0, stroke, "m (the stroke)")?;
+        crate::error::require_in(&format!("axis {} operating position", i + 1), x, 0.0, stroke, "m (the stroke)")?;
     }
     let mut state = plant.rest_state(0.0, positions)?;
+    let mut commands = [0.0; A];
+    // A supply with a state of its own rests where it makes up what the
+    // holding commands draw (the leakage), which moves p_S and with it the
+    // commands a little: a few rounds settle both.
+    let rounds = if plant.supply_states().is_empty() { 1 } else { 4 };
+    for _ in 0..rounds {
+        commands = holding_commands(plant, positions, &mut state)?;
+        plant.rest_supply(&mut state, &commands)?;
+    }
+    Ok(OperatingPoint { positions: *positions, state, commands })
+}
+
+/// Each valve's command that holds its piston's force at `state` (the
+/// spools set to it, where they have dynamics), axis by axis.
+fn holding_commands<P: Plant<N, A>, const N: usize, const A: usize>(
+    plant: &P,
+    positions: &[f64; A],
+    state: &mut StateVec<N>,
+) -> Result<[f64; A], SimError> {
     let mut commands = [0.0; A];
     for i in 0..A {
         let s = plant.axis_states(i);
@@ -52,7 +75,7 @@ pub fn operating_point<P: Plant<N, A>, const N: usize, const A: usize>(
         let force_rate = |u: f64| {
             let mut cmd = commands;
             cmd[i] = u;
-            let mut x = state;
+            let mut x = *state;
             if plant.actuator(i).valve.params.spool.is_some() {
                 x[s.spool] = u;
             }
@@ -68,7 +91,7 @@ pub fn operating_point<P: Plant<N, A>, const N: usize, const A: usize>(
         let u = if g0 == 0.0 { 0.0 } else { -g0 / slope };
         if !(u.is_finite() && u.abs() <= 1.0) {
             return Err(SimError::invalid(
-                format!("hss{} holding command at x = {} m", i + 1, positions[i]),
+                format!("axis {} holding command at x = {} m", i + 1, positions[i]),
                 u,
                 "in [-1, 1]: the valve cannot make up the leakage there",
             ));
@@ -78,7 +101,7 @@ pub fn operating_point<P: Plant<N, A>, const N: usize, const A: usize>(
             state[s.spool] = u;
         }
     }
-    Ok(OperatingPoint { positions: *positions, state, commands })
+    Ok(commands)
 }
 
 #[cfg(test)]
@@ -134,6 +157,6 @@ mod tests {
         actuator.cylinder.leakage = 1e-8;
         let plant = ActuatorOnMass::new(actuator, 680.0, 20_000.0);
         let e = operating_point(&plant, &[0.1]).unwrap_err().to_string();
-        assert!(e.contains("hss1 holding command") && e.contains("cannot make up the leakage"), "{e}");
+        assert!(e.contains("axis 1 holding command") && e.contains("cannot make up the leakage"), "{e}");
     }
 }

@@ -224,7 +224,7 @@ impl<M: Mechanism<A>, S: SupplyModel, const A: usize, const N: usize> Plant<N, A
         let velocities = starts.map(|s| s.velocity);
         let forces = self.mechanism.start(t, &positions, &velocities, &mut x.as_mut_slice()[..M::STATES]);
         // The valves sit at null: a zero-lap valve draws nothing there.
-        self.supply.rest(0.0, &mut x.as_mut_slice()[Self::SUPPLY_AT..])?;
+        self.supply.start(0.0, &mut x.as_mut_slice()[Self::SUPPLY_AT..])?;
         let supply = self.supply_at(&x);
         for i in 0..A {
             let b = Self::axis_at(i);
@@ -238,6 +238,11 @@ impl<M: Mechanism<A>, S: SupplyModel, const A: usize, const N: usize> Plant<N, A
             };
         }
         Ok(x)
+    }
+
+    fn rest_supply(&self, x: &mut StateVec<N>, u_cmd: &[f64; A]) -> Result<(), SimError> {
+        let draw = self.supply_draw(x, u_cmd);
+        self.supply.rest(draw, &mut x.as_mut_slice()[Self::SUPPLY_AT..])
     }
 
     fn axis_states(&self, axis: usize) -> AxisStates {

@@ -77,6 +77,12 @@ pub trait SupplyModel: Clone + std::fmt::Debug {
     /// relief.
     fn rest(&self, draw: f64, x: &mut [f64]) -> Result<(), SimError>;
 
+    /// Writes the state at t = 0 into `x`: [`SupplyModel::rest`] unless the
+    /// supply is told to start elsewhere.
+    fn start(&self, draw: f64, x: &mut [f64]) -> Result<(), SimError> {
+        self.rest(draw, x)
+    }
+
     /// Name and unit of state `k`.
     fn state_name(&self, k: usize) -> String;
 
@@ -242,7 +248,8 @@ pub struct PumpSupply {
     /// An accumulator on the line, if any.
     pub accumulator: Option<Accumulator>,
     /// p_S at t = 0 \[Pa\]; `None` for the rest state, where the relief
-    /// passes what the valves do not draw.
+    /// passes what the valves do not draw. The design's nominal p_S is the
+    /// rest state's either way.
     pub initial_pressure: Option<f64>,
 }
 
@@ -293,8 +300,7 @@ impl SupplyModel for PumpSupply {
     }
 
     fn nominal(&self) -> Supply {
-        let p = self.initial_pressure.unwrap_or_else(|| self.relief.pressure_for(self.pump_flow));
-        Supply { supply_pressure: p, tank_pressure: self.tank_pressure }
+        Supply { supply_pressure: self.relief.pressure_for(self.pump_flow), tank_pressure: self.tank_pressure }
     }
 
     fn rest(&self, draw: f64, x: &mut [f64]) -> Result<(), SimError> {
@@ -306,9 +312,17 @@ impl SupplyModel for PumpSupply {
                 format!(">= {draw} m^3/s, the leakage the valves make up at rest"),
             ));
         }
-        let p = self.initial_pressure.unwrap_or_else(|| self.relief.pressure_for(spare));
-        x[0] = p;
-        x[1] = self.relief.static_flow(p);
+        x[0] = self.relief.pressure_for(spare);
+        x[1] = spare;
+        Ok(())
+    }
+
+    fn start(&self, draw: f64, x: &mut [f64]) -> Result<(), SimError> {
+        self.rest(draw, x)?;
+        if let Some(p) = self.initial_pressure {
+            x[0] = p;
+            x[1] = self.relief.static_flow(p);
+        }
         Ok(())
     }
 

@@ -105,6 +105,13 @@ pub trait Plant<const N: usize, const A: usize> {
         N..N
     }
 
+    /// Puts the supply's states of `x` at rest under the valve commands
+    /// `u_cmd` (the supply making up what the valves draw); nothing for a
+    /// constant supply.
+    fn rest_supply(&self, _x: &mut StateVec<N>, _u_cmd: &[f64; A]) -> Result<(), SimError> {
+        Ok(())
+    }
+
     /// The valve-controlled cylinder of axis `axis` (0-based, `< A`).
     fn actuator(&self, axis: usize) -> &Actuator;
 
