@@ -22,7 +22,9 @@ def read_csv(path: Path) -> dict[str, list[float]]:
     return {name: [float(r[k]) for r in body] for k, name in enumerate(header)}
 
 
-@pytest.mark.parametrize("preset", ["fig7-aflsc-lab", "fig2-flpc-sim", "fig7-aflsc-lab-kalman"])
+@pytest.mark.parametrize(
+    "preset", ["fig7-aflsc-lab", "fig2-flpc-sim", "fig7-aflsc-lab-kalman", "pump-servo-flsc-lab", "three-link-flsc-sim"]
+)
 def test_a_preset_gives_the_cli_files(cli, tmp_path, preset):
     out = tmp_path / "out"
     done = run_cli(cli, "run", "--preset", preset, "--out", str(out), "--quiet")
@@ -125,3 +127,11 @@ def test_to_pandas():
     assert isinstance(df, pd.DataFrame)
     assert list(df.columns) == list(r.trajectory)
     assert np.array_equal(df["x1"].to_numpy(), r.trajectory["x1"])
+
+
+def test_a_pump_supply_gives_its_pressure_and_named_axes_their_names():
+    r = hydroservo.run(preset="pump-servo-step")
+    p_s = r.trajectory["pS"]
+    assert p_s.min() < 0.9 * p_s[0] and abs(p_s[-1] - p_s[0]) < 0.05 * p_s[0]
+    assert [a["axis"] for a in r.metrics["axes"]] == ["slide"]
+    assert "cavA1" in r.trajectory and "[axis.slide.load]" in r.scenario

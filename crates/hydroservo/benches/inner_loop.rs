@@ -1,5 +1,6 @@
-//! Inner-loop benchmarks: one right-hand side of the robot, one RK4 step,
-//! one step of each controller, one laboratory sensor sample.
+//! Inner-loop benchmarks: one right-hand side of the robot (also with
+//! single-rod cylinders, lap, a pump supply) and of the three-link arm, one
+//! RK4 step, one step of each controller, one laboratory sensor sample.
 
 use std::hint::black_box;
 
@@ -9,7 +10,11 @@ use hydroservo::control::flpc::Flpc;
 use hydroservo::control::flsc::{Flsc, FlscLaw};
 use hydroservo::control::linear::{Linear, ProportionalGain};
 use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller};
+use hydroservo::math::{BAR, LITRE_PER_MINUTE};
 use hydroservo::plant::Plant;
+use hydroservo::plant::assembly::Assembly;
+use hydroservo::plant::supply::{Accumulator, PumpSupply, ReliefValve};
+use hydroservo::plant::two_link::TwoLinkArm;
 use hydroservo::reference;
 use hydroservo::sensing::{LabSensors, SensorModel};
 use hydroservo::signals::{Measurement, RefSample};
@@ -43,6 +48,32 @@ fn plant(c: &mut Criterion) {
     }
     c.bench_function("robot right-hand side, single-rod cylinders, lapped valves", |b| {
         b.iter(|| lapped.derivatives(black_box(0.5), black_box(&xs), black_box(&u)))
+    });
+    // The robot fed by a pump (p_S a state), and the three-link arm.
+    let pump = PumpSupply {
+        pump_flow: 30.0 * LITRE_PER_MINUTE,
+        volume: 1e-3,
+        bulk_modulus: 1e9,
+        tank_pressure: BAR,
+        relief: ReliefValve {
+            cracking_pressure: 120.0 * BAR,
+            full_flow_pressure: 130.0 * BAR,
+            full_flow: 30.0 * LITRE_PER_MINUTE,
+            time_constant: 0.0,
+        },
+        accumulator: Some(Accumulator { precharge: 60.0 * BAR, gas_volume: 1e-3, polytropic_exponent: 1.4 }),
+        initial_pressure: None,
+    };
+    let pumped: Assembly<TwoLinkArm, PumpSupply, 2, 14> =
+        Assembly::of(robot.mechanism.clone(), robot.axes, pump).expect("the robot on a pump");
+    let xp = pumped.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");
+    c.bench_function("robot right-hand side, pump supply", |b| {
+        b.iter(|| pumped.derivatives(black_box(0.5), black_box(&xp), black_box(&u)))
+    });
+    let three = reference::three_link_robot();
+    let x3 = three.rest_state(0.0, &three.mid_stroke()).expect("mid stroke is reachable");
+    c.bench_function("three-link right-hand side", |b| {
+        b.iter(|| three.derivatives(black_box(0.5), black_box(&x3), black_box(&[0.2, -0.1, 0.1])))
     });
 }
 

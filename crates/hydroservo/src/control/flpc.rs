@@ -96,6 +96,7 @@ impl Flpc {
     }
 
     /// [`Flpc::lie_derivatives`] with the valve fed from `supply`.
+    #[inline]
     pub fn lie_derivatives_at(
         &self,
         x_p: f64,
@@ -105,16 +106,30 @@ impl Flpc {
         extending: bool,
         supply: &Supply,
     ) -> LieDerivatives {
-        let m = &self.model;
-        let c = &m.cylinder;
+        let d = self.drift(x_p, v, p_a, p_b);
+        LieDerivatives { lf_h: d.lf_h, lg_h: self.gain(&d, p_a, p_b, extending, supply) }
+    }
+
+    /// `L_f h` and the chamber volumes it was computed at.
+    #[inline]
+    fn drift(&self, x_p: f64, v: f64, p_a: f64, p_b: f64) -> Drift {
+        let c = &self.model.cylinder;
         let (v_a, v_b) = c.volumes(x_p.clamp(0.0, c.stroke));
         let ba = c.bulk_modulus * c.area_a;
         let alpha = c.area_ratio();
         let p_l = p_a - p_b;
         let lf_h = -ba * (1.0 / v_a + alpha / v_b) * (c.area_a * v + c.leakage * p_l)
             - ba * alpha * (c.area_b - c.area_a) * v / v_b;
+        Drift { lf_h, v_a, v_b }
+    }
+
+    /// `L_g h` on the valve's branch `extending`, at the volumes of `d`.
+    #[inline]
+    fn gain(&self, d: &Drift, p_a: f64, p_b: f64, extending: bool, supply: &Supply) -> f64 {
+        let m = &self.model;
+        let c = &m.cylinder;
         let (h, i) = m.valve.edge_roots(extending, p_a, p_b, supply);
-        LieDerivatives { lf_h, lg_h: ba * m.valve.k_v() * (h / v_a + alpha * i / v_b) }
+        c.bulk_modulus * c.area_a * m.valve.k_v() * (h / d.v_a + c.area_ratio() * i / d.v_b)
     }
 
     /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` \[N/s\].
@@ -136,12 +151,20 @@ impl Flpc {
         let nu = self.virtual_input(meas, r);
         let supply = self.model.supply_for(meas);
         let (x, v, p_a, p_b) = (meas.position, meas.velocity, meas.pressure_a, meas.pressure_b);
-        let drift = self.lie_derivatives_at(x, v, p_a, p_b, true, &supply).lf_h;
-        let demand = nu - drift;
-        let extending = demand >= 0.0;
-        let lg_h = self.lie_derivatives_at(x, v, p_a, p_b, extending, &supply).lg_h.max(self.lgh_floor);
+        // The drift first: its sign with nu chooses the valve's branch.
+        let drift = self.drift(x, v, p_a, p_b);
+        let demand = nu - drift.lf_h;
+        let lg_h = self.gain(&drift, p_a, p_b, demand >= 0.0, &supply).max(self.lgh_floor);
         (self.model.valve.command_for_opening(demand / lg_h).clamp(-1.0, 1.0), nu)
     }
+}
+
+/// `L_f h` at a state and the chamber volumes there, which `L_g h` shares.
+#[derive(Debug, Clone, Copy)]
+struct Drift {
+    lf_h: f64,
+    v_a: f64,
+    v_b: f64,
 }
 
 /// The channels of [`Flpc`].

@@ -265,16 +265,18 @@ impl CylinderParams {
         let beta_over = self.bulk_modulus / (v_a * v_b);
         let (seen_a, seen_b) = self.seen_pressures(p_a, p_b);
         let leak = self.leakage * (seen_a - seen_b);
+        let (net_a, net_b) = (q_a - self.area_a * v - leak, self.area_b * v - q_b + leak);
         let cav = &self.cavitation;
+        // The common case first, in one test: both chambers above the
+        // floor, oil without air (Eqs. 3-4 as they stand).
+        if p_a >= cav.floor && p_b >= cav.floor && cav.model == CavitationModel::Deficit && cav.air_fraction == 0.0 {
+            return (beta_over * v_b * net_a, beta_over * v_a * net_b);
+        }
         // V'/V of each chamber, needed only below the floor.
-        let (rate_a, rate_b) = if p_a < cav.floor || p_b < cav.floor {
-            (self.area_a * v / v_a, -self.area_b * v / v_b)
-        } else {
-            (0.0, 0.0)
-        };
+        let (rate_a, rate_b) = (self.area_a * v / v_a, -self.area_b * v / v_b);
         (
-            cav.rate(beta_over * v_b, p_a, q_a - self.area_a * v - leak, rate_a, self.bulk_modulus),
-            cav.rate(beta_over * v_a, p_b, self.area_b * v - q_b + leak, rate_b, self.bulk_modulus),
+            cav.rate(beta_over * v_b, p_a, net_a, rate_a, self.bulk_modulus),
+            cav.rate(beta_over * v_a, p_b, net_b, rate_b, self.bulk_modulus),
         )
     }
 
