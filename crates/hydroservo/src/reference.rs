@@ -19,9 +19,10 @@ use std::f64::consts::FRAC_PI_2;
 use crate::math::{BAR, LITRE_PER_MINUTE, STANDARD_GRAVITY};
 use crate::plant::actuator::Actuator;
 use crate::plant::arm::ArmParams;
-use crate::plant::assembly::{Assembly, Robot};
+use crate::plant::assembly::{ActuatorOnMass, Assembly, Robot};
 use crate::plant::cylinder::CylinderParams;
 use crate::plant::friction::{EndStopParams, FrictionParams};
+use crate::plant::masses::{Body, Masses};
 use crate::plant::mount::MountParams;
 use crate::plant::supply::{ConstantSupply, Supply};
 use crate::plant::three_link::{Link, ThreeLinkArm};
@@ -151,4 +152,16 @@ pub fn three_link_robot() -> crate::plant::assembly::ThreeLinkRobot {
         ConstantSupply(supply()),
     )
     .expect("the three-link geometry reaches its whole stroke")
+}
+
+impl ActuatorOnMass {
+    /// `actuator` on `mass` \[kg\] against `load_force` \[N\], no spring, fed
+    /// at the reference robot's constant 120 bar.
+    pub fn new(actuator: Actuator, mass: f64, load_force: f64) -> Self {
+        Assembly {
+            mechanism: Masses { bodies: [Body::new(mass, load_force)] },
+            axes: [actuator],
+            supply: ConstantSupply(supply()),
+        }
+    }
 }

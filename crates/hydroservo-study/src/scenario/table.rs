@@ -128,9 +128,6 @@ impl<'d> Table<'d> {
 
     /// Opens the table at `path` whose keys depend on its kind (and on its
     /// second kind, if the kind has one); `default` is the kind when the
-    /// table names none. Returns the table and the kinds chosen.
-    /// Opens the table at `path` whose keys depend on its kind (and on its
-    /// second kind, if the kind has one); `default` is the kind when the
     /// table names none. Returns the table, the kind, and the name of the
     /// second kind chosen.
     pub fn of_kind<R>(
@@ -399,12 +396,6 @@ impl<'d> Table<'d> {
             out.insert(n, toml::Value::Table(t.finish()));
         }
         self.put(key.name, toml::Value::Table(out));
-    }
-
-    /// Writes `values` as the resolved value of list `name`.
-    pub fn set_numbers(&mut self, name: &str, values: &[f64]) {
-        let key = self.key(name);
-        self.put(key.name, toml::Value::Array(values.iter().map(|x| toml::Value::Float(*x)).collect()));
     }
 
     /// The sub-table `name` (declared as a table), to read and then

@@ -272,18 +272,6 @@ impl<M: Mechanism<A>, S: SupplyModel, const A: usize, const N: usize> Plant<N, A
     }
 }
 
-impl ActuatorOnMass {
-    /// `actuator` on `mass` \[kg\] against `load_force` \[N\], no spring, fed
-    /// at the reference robot's constant 120 bar.
-    pub fn new(actuator: Actuator, mass: f64, load_force: f64) -> Self {
-        Assembly {
-            mechanism: Masses { bodies: [Body::new(mass, load_force)] },
-            axes: [actuator],
-            supply: ConstantSupply(crate::reference::supply()),
-        }
-    }
-}
-
 impl<S: SupplyModel, const N: usize> Assembly<TwoLinkArm, S, 2, N> {
     /// Kinetic plus potential energy of the arm \[J\] in state `x`.
     pub fn mechanical_energy(&self, t: f64, x: &StateVec<N>) -> f64 {
