@@ -14,41 +14,50 @@ use crate::error::{InputError, Res};
 /// The reference robot's value.
 const REFERENCE_ARM: super::keys::DefaultValue = Computed("the reference robot's");
 
+/// The inertias of links 1 and 2, slender rods by default: both arms have them.
+const FIRST_INERTIAS: &[Key] = &[
+    Key::number(
+        "i1",
+        si("kg m^2"),
+        NonNegative,
+        Computed("m1 l1^2 / 12"),
+        "inertia of link 1 about its centre of mass",
+    ),
+    Key::number(
+        "i2",
+        si("kg m^2"),
+        NonNegative,
+        Computed("m2 l2^2 / 12"),
+        "inertia of link 2 about its centre of mass",
+    ),
+];
+
 /// `[plant.arm]`.
 pub const ARM: TableSpec = TableSpec {
     path: "plant.arm",
     defaults: None,
     doc: "the two-link arm of plant kind \"robot\" (docs/model.md section 1.4)",
-    groups: &[&[
-        Key::number("l1", si("m"), Positive, REFERENCE_ARM, "length l_1 of link 1"),
-        Key::number("l2", si("m"), Positive, REFERENCE_ARM, "length l_2 of link 2"),
-        Key::number("m1", si("kg"), Positive, REFERENCE_ARM, "mass m_1 of link 1"),
-        Key::number("m2", si("kg"), Positive, REFERENCE_ARM, "mass m_2 of link 2"),
-        Key::number("lc1", si("m"), Depends("in [0, l1]"), REFERENCE_ARM, "joint to centre of mass of link 1"),
-        Key::number("lc2", si("m"), Depends("in [0, l2]"), REFERENCE_ARM, "joint to centre of mass of link 2"),
-        Key::number(
-            "i1",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m1 l1^2 / 12"),
-            "inertia of link 1 about its centre of mass",
-        ),
-        Key::number(
-            "i2",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m2 l2^2 / 12"),
-            "inertia of link 2 about its centre of mass",
-        ),
-        Key::number("gravity", si("m/s^2"), NonNegative, REFERENCE_ARM, "gravity g"),
-        Key::number(
-            "payload",
-            si("kg"),
-            NonNegative,
-            Si(reference::PAYLOAD),
-            "payload at the tool centre point from t = 0",
-        ),
-    ]],
+    groups: &[
+        &[
+            Key::number("l1", si("m"), Positive, REFERENCE_ARM, "length l_1 of link 1"),
+            Key::number("l2", si("m"), Positive, REFERENCE_ARM, "length l_2 of link 2"),
+            Key::number("m1", si("kg"), Positive, REFERENCE_ARM, "mass m_1 of link 1"),
+            Key::number("m2", si("kg"), Positive, REFERENCE_ARM, "mass m_2 of link 2"),
+            Key::number("lc1", si("m"), Depends("in [0, l1]"), REFERENCE_ARM, "joint to centre of mass of link 1"),
+            Key::number("lc2", si("m"), Depends("in [0, l2]"), REFERENCE_ARM, "joint to centre of mass of link 2"),
+        ],
+        FIRST_INERTIAS,
+        &[
+            Key::number("gravity", si("m/s^2"), NonNegative, REFERENCE_ARM, "gravity g"),
+            Key::number(
+                "payload",
+                si("kg"),
+                NonNegative,
+                Si(reference::PAYLOAD),
+                "payload at the tool centre point from t = 0",
+            ),
+        ],
+    ],
 };
 
 /// `[[plant.payload_steps]]`.
@@ -70,46 +79,37 @@ pub const ARM3: TableSpec = TableSpec {
     path: "plant.arm",
     defaults: None,
     doc: "the three links of plant kind \"three-link\", joint 1 at the base (docs/model.md section 12)",
-    groups: &[&[
-        Key::number("l1", si("m"), Positive, THREE_LINK, "length of link 1"),
-        Key::number("l2", si("m"), Positive, THREE_LINK, "length of link 2"),
-        Key::number("l3", si("m"), Positive, THREE_LINK, "length of link 3"),
-        Key::number("m1", si("kg"), Positive, THREE_LINK, "mass of link 1"),
-        Key::number("m2", si("kg"), Positive, THREE_LINK, "mass of link 2"),
-        Key::number("m3", si("kg"), Positive, THREE_LINK, "mass of link 3"),
-        Key::number("lc1", si("m"), Depends("in [0, l1]"), Computed("l1 / 2"), "joint to centre of mass of link 1"),
-        Key::number("lc2", si("m"), Depends("in [0, l2]"), Computed("l2 / 2"), "joint to centre of mass of link 2"),
-        Key::number("lc3", si("m"), Depends("in [0, l3]"), Computed("l3 / 2"), "joint to centre of mass of link 3"),
-        Key::number(
-            "i1",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m1 l1^2 / 12"),
-            "inertia of link 1 about its centre of mass",
-        ),
-        Key::number(
-            "i2",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m2 l2^2 / 12"),
-            "inertia of link 2 about its centre of mass",
-        ),
-        Key::number(
-            "i3",
-            si("kg m^2"),
-            NonNegative,
-            Computed("m3 l3^2 / 12"),
-            "inertia of link 3 about its centre of mass",
-        ),
-        Key::number("gravity", si("m/s^2"), NonNegative, Si(9.81), "gravity g"),
-        Key::number(
-            "payload",
-            si("kg"),
-            NonNegative,
-            Si(reference::THREE_LINK_PAYLOAD),
-            "payload at the tip of link 3 from t = 0",
-        ),
-    ]],
+    groups: &[
+        &[
+            Key::number("l1", si("m"), Positive, THREE_LINK, "length of link 1"),
+            Key::number("l2", si("m"), Positive, THREE_LINK, "length of link 2"),
+            Key::number("l3", si("m"), Positive, THREE_LINK, "length of link 3"),
+            Key::number("m1", si("kg"), Positive, THREE_LINK, "mass of link 1"),
+            Key::number("m2", si("kg"), Positive, THREE_LINK, "mass of link 2"),
+            Key::number("m3", si("kg"), Positive, THREE_LINK, "mass of link 3"),
+            Key::number("lc1", si("m"), Depends("in [0, l1]"), Computed("l1 / 2"), "joint to centre of mass of link 1"),
+            Key::number("lc2", si("m"), Depends("in [0, l2]"), Computed("l2 / 2"), "joint to centre of mass of link 2"),
+            Key::number("lc3", si("m"), Depends("in [0, l3]"), Computed("l3 / 2"), "joint to centre of mass of link 3"),
+        ],
+        FIRST_INERTIAS,
+        &[
+            Key::number(
+                "i3",
+                si("kg m^2"),
+                NonNegative,
+                Computed("m3 l3^2 / 12"),
+                "inertia of link 3 about its centre of mass",
+            ),
+            Key::number("gravity", si("m/s^2"), NonNegative, Si(9.81), "gravity g"),
+            Key::number(
+                "payload",
+                si("kg"),
+                NonNegative,
+                Si(reference::THREE_LINK_PAYLOAD),
+                "payload at the tip of link 3 from t = 0",
+            ),
+        ],
+    ],
 };
 
 /// The two-link arm and its payload from `[plant.arm]` and

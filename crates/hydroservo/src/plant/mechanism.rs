@@ -63,3 +63,23 @@ pub trait Mechanism<const A: usize>: Clone + std::fmt::Debug {
         &[]
     }
 }
+
+/// The state of an arm of `A` joints, `[x_1 .. x_A, q_1' .. q_A']`: each
+/// piston's position, then each joint's rate.
+pub(crate) mod joint_space {
+    /// Indices of axis `i`'s position and rate states.
+    pub(crate) const fn axis_states<const A: usize>(i: usize) -> (usize, usize) {
+        (i, A + i)
+    }
+
+    /// Name and unit of state `k`.
+    pub(crate) fn state_name<const A: usize>(k: usize) -> String {
+        if k < A { format!("x{} [m]", k + 1) } else { format!("q{}_rate [rad/s]", k - A + 1) }
+    }
+
+    /// Typical magnitude of state `k`: the stroke, or 1 rad/s for a joint
+    /// rate (the reference sweep peaks near it).
+    pub(crate) fn state_scale<const A: usize>(k: usize, strokes: &[f64; A]) -> f64 {
+        if k < A { strokes[k] } else { 1.0 }
+    }
+}

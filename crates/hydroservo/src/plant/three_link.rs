@@ -26,7 +26,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::SimError;
-use crate::plant::mechanism::Mechanism;
+use crate::plant::mechanism::{Mechanism, joint_space};
 use crate::plant::mount::{Mount, MountParams, MountPose};
 use crate::plant::traits::AxisLoad;
 use crate::plant::two_link::Payload;
@@ -241,15 +241,15 @@ impl Mechanism<3> for ThreeLinkArm {
     }
 
     fn axis_states(&self, i: usize) -> (usize, usize) {
-        (i, 3 + i)
+        joint_space::axis_states::<3>(i)
     }
 
     fn state_name(&self, k: usize) -> String {
-        if k < 3 { format!("x{} [m]", k + 1) } else { format!("q{}_rate [rad/s]", k - 2) }
+        joint_space::state_name::<3>(k)
     }
 
     fn state_scale(&self, k: usize, strokes: &[f64; 3]) -> f64 {
-        if k < 3 { strokes[k] } else { 1.0 }
+        joint_space::state_scale(k, strokes)
     }
 
     fn load_name(&self, i: usize, x_p: f64) -> String {

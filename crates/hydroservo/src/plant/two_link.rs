@@ -17,7 +17,7 @@
 use crate::error::SimError;
 use crate::math::Vec2;
 use crate::plant::arm::{ArmParams, ArmTrig};
-use crate::plant::mechanism::Mechanism;
+use crate::plant::mechanism::{Mechanism, joint_space};
 use crate::plant::mount::{Mount, MountParams, MountPose};
 use crate::plant::traits::AxisLoad;
 
@@ -162,16 +162,15 @@ impl Mechanism<2> for TwoLinkArm {
     }
 
     fn axis_states(&self, i: usize) -> (usize, usize) {
-        (i, 2 + i)
+        joint_space::axis_states::<2>(i)
     }
 
     fn state_name(&self, k: usize) -> String {
-        if k < 2 { format!("x{} [m]", k + 1) } else { format!("q{}_rate [rad/s]", k - 1) }
+        joint_space::state_name::<2>(k)
     }
 
     fn state_scale(&self, k: usize, strokes: &[f64; 2]) -> f64 {
-        // Joint rates: the reference sweep peaks near 1 rad/s.
-        if k < 2 { strokes[k] } else { 1.0 }
+        joint_space::state_scale(k, strokes)
     }
 
     fn load_name(&self, i: usize, x_p: f64) -> String {
