@@ -203,7 +203,10 @@ fn the_linear_baselines_loop_law_is_its_gain() {
     assert_eq!(law, LoopLaw::Proportional(3.5));
     assert_eq!(law.name(), "linear P");
     assert_eq!(law.response(Complex::from_polar(1.0, 0.7), 1e-3), Complex::new(3.5, 0.0));
-    assert_eq!(LoopLaw::of(&Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } })), None);
+    assert_eq!(
+        LoopLaw::of(&Controller::OpenLoop(OpenLoop { lap_compensation: 0.0, signal: Signal::Constant { value: 0.0 } })),
+        None
+    );
 }
 
 /// Equal areas, at mid stroke without load: the linearised model's
@@ -326,8 +329,8 @@ fn the_sampled_pid_loop_follows_its_closed_loop_response() {
 /// the gain margin is the factor on all three gains at which a pole of the
 /// closed loop's own state-space matrix (plant, integral, filtered
 /// derivative, last error) reaches the unit circle; at the bandwidth the
-/// loop run sample by sample follows a sine at `1 / sqrt 2` of its
-/// amplitude. Its phase starts near -180 deg (two integrators) and rises
+/// loop run sample by sample follows a sine at 3 dB below its amplitude
+/// (`10^(-3/20)`, the loop of type 1 following at `z = 1` exactly). Its phase starts near -180 deg (two integrators) and rises
 /// before it falls through -180 deg at the resonance.
 #[test]
 fn the_sampled_pid_loops_margins_are_what_defines_them() {
@@ -391,18 +394,19 @@ fn the_sampled_pid_loops_margins_are_what_defines_them() {
     // The period rounded to whole samples moves the frequency by < 0.05 %.
     assert!((w_run / w_bw - 1.0).abs() < 5e-4);
     let amplitude = amplitude.norm();
-    assert!((amplitude - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-3, "{amplitude} at {w_run} rad/s");
+    assert!((amplitude - 10f64.powf(-3.0 / 20.0)).abs() < 1e-3, "{amplitude} at {w_run} rad/s");
 }
 
 /// The PID's step response: the loop's own recursion, sample by sample,
-/// and no error left at the end (the integral).
+/// from rest (the previous error 0, so the derivative kicks at the step as
+/// at a reference step during a run), and no error left at the end (the
+/// integral).
 #[test]
 fn the_sampled_pid_step_response_is_the_loop_run_sample_by_sample() {
     let (axis, pid) = sampled_pid_loop();
     let step = axis.step_response(&LoopLaw::Pid(pid), 30_000);
     let t = axis.period;
-    // No derivative kick at the step: the previous error starts at 1.
-    let by_hand = closed_loop_positions(&axis, &pid, step.len(), 1.0, |_| 1.0);
+    let by_hand = closed_loop_positions(&axis, &pid, step.len(), 0.0, |_| 1.0);
     for (k, (&(t_k, x_k), x)) in step.iter().zip(&by_hand).enumerate() {
         assert_eq!(t_k, k as f64 * t);
         assert!((x_k - x).abs() < 1e-12, "sample {k}: {x_k} against {x}");

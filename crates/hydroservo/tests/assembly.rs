@@ -82,7 +82,7 @@ fn a_non_finite_state_is_named_with_its_unit() {
     let mut x0 = p.rest_state(0.0, &[0.1]).unwrap();
     x0[3] = f64::INFINITY;
     let axes = [Axis {
-        controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
+        controller: Controller::OpenLoop(OpenLoop { lap_compensation: 0.0, signal: Signal::Constant { value: 0.0 } }),
         reference: None,
     }];
     let config =

@@ -14,6 +14,7 @@ use hydroservo::time_signal::Signal;
 fn open_loop_axes() -> [Axis; 2] {
     let sine = |phase| Axis {
         controller: Controller::OpenLoop(OpenLoop {
+            lap_compensation: 0.0,
             signal: Signal::Sine { amplitude: 0.2, frequency: 0.5, phase, offset: 0.0 },
         }),
         reference: None,
@@ -152,7 +153,7 @@ fn a_streamed_run_counts_its_samples_and_dates_its_divergence() {
     use hydroservo::sim::closed_loop::simulate_into;
     let clock = clock(false);
     let axes = [Axis {
-        controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
+        controller: Controller::OpenLoop(OpenLoop { lap_compensation: 0.0, signal: Signal::Constant { value: 0.0 } }),
         reference: None,
     }];
     let config = SimConfig { sample_rate: 10.0, duration: 1.0, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };

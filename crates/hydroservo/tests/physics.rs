@@ -125,7 +125,7 @@ fn hydraulic_natural_frequency_of_the_single_actuator() {
     x0[1] = 0.0;
     plant.body_mut().load_force = 1000.0; // the step, at t = 0
     let axes = [Axis {
-        controller: Controller::OpenLoop(OpenLoop { signal: Signal::Constant { value: 0.0 } }),
+        controller: Controller::OpenLoop(OpenLoop { lap_compensation: 0.0, signal: Signal::Constant { value: 0.0 } }),
         reference: None,
     }];
     let config =
@@ -160,12 +160,14 @@ fn pressures_stay_non_negative_under_cavitation() {
         let axes = [
             Axis {
                 controller: Controller::OpenLoop(OpenLoop {
+                    lap_compensation: 0.0,
                     signal: Signal::Step { time: 0.0, initial: 0.0, final_value: u1 },
                 }),
                 reference: None,
             },
             Axis {
                 controller: Controller::OpenLoop(OpenLoop {
+                    lap_compensation: 0.0,
                     signal: Signal::Step { time: 0.5, initial: 0.0, final_value: u2 },
                 }),
                 reference: None,

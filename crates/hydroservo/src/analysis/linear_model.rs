@@ -13,7 +13,15 @@
 //! The valve's gain at
 //! null differs between its branches under load (`sqrt(p_S - p_A)` against
 //! `sqrt(p_A - p_T)`); `B` takes the mean of the two (a central difference
-//! across null), which is the gain a small sine around null sees.
+//! across null), which is the gain a small sine around null sees. An
+//! overlapped valve has no gain inside its overlap; `B` is taken per unit
+//! of the metering edges' opening, the command compensated for the lap as
+//! the feedback-linearising laws compensate it
+//! ([`Valve::command_for_opening`]), so the two edges' slopes are averaged
+//! as a zero-lap valve's branches are. A law that does not compensate the
+//! lap sees this gain only beyond the overlap, and none inside it.
+//!
+//! [`Valve::command_for_opening`]: crate::plant::valve::Valve::command_for_opening
 //!
 //! Modes are the eigenvalues of `A` computed on the states scaled by their
 //! typical magnitudes (a similarity transform: the raw entries span twenty
@@ -93,9 +101,11 @@ pub fn linearise<P: Plant<N, A>, const N: usize, const A: usize>(plant: &P, op: 
     }
     let mut b = DMatrix::zeros(n, A);
     for i in 0..A {
+        let valve = &plant.actuator(i).valve;
+        let opening = valve.opening_of_command(op.commands[i]);
         let (mut up, mut um) = (op.commands, op.commands);
-        up[i] += COMMAND_STEP;
-        um[i] -= COMMAND_STEP;
+        up[i] = valve.command_for_opening(opening + COMMAND_STEP);
+        um[i] = valve.command_for_opening(opening - COMMAND_STEP);
         b.set_column(i, &((rates(&op.state, &up) - rates(&op.state, &um)) / (2.0 * COMMAND_STEP)));
     }
     let mut model = LinearModel { states, scales, a, b, c };

@@ -14,14 +14,26 @@
 //! feed-forward acts on the reference only and does not change the loop),
 //! and for PID `K_p + K_i T / (1 - z^-1) + K_d (1 - z^-1) / (T_f + T - T_f z^-1)`,
 //! the discretisation [`Pid`] runs. The open loop is
-//! `L(z) = C(z) G(z)` up to the Nyquist frequency `pi / T`; the margins are
-//! read where `|L| = 1` (gain crossover, phase margin) and where the phase
-//! of `L` passes -180 deg (phase crossover, gain margin), or reaches it at
-//! Nyquist itself, where `z = -1` and `L` is real (an axis sampled below its
-//! resonance); the bandwidth is where the closed loop `L / (1 + L)` falls
-//! to -3 dB.
+//! `L(z) = C(z) G(z)` up to the Nyquist frequency `pi / T`, written as one
+//! [`StateSpace`] from the error `e = r - x_p` to `x_p`: the plant's four
+//! states and the law's own (the PID's integral `I_{k-1}`, filtered
+//! derivative `D_{k-1}` and previous error `e_{k-1}`, each only where its
+//! gain is not zero),
+//!
+//! ```text
+//! u_k = C_c s_k + D_c e_k,   s_{k+1} = A_c s_k + B_c e_k
+//! A_c = [[1, 0, 0], [0, T_f / (T_f + T), -K_d / (T_f + T)], [0, 0, 0]]
+//! B_c = [K_i T, K_d / (T_f + T), 1],   C_c = [1, T_f / (T_f + T), -K_d / (T_f + T)]
+//! D_c = K_p + K_i T + K_d / (T_f + T)
+//! ```
+//!
+//! so that the closed loop's poles are the eigenvalues of `A_L - B_L C_L`
+//! and the margins ([`margins`](crate::analysis::margins)) and step come
+//! from the same four matrices `analysis.json` gives.
 
-use nalgebra::{Complex, Matrix4, Matrix5, Vector4};
+use nalgebra::{Complex, DMatrix, DVector, Matrix4, Matrix5, Vector4};
+
+use crate::analysis::state_space::StateSpace;
 
 use crate::control::linearised::LinearisedAxis;
 use crate::control::pid::Pid;
@@ -72,6 +84,42 @@ impl LoopLaw {
         }
     }
 
+    /// The law as a discrete state space from `e` to `u` at period `t`
+    /// \[s\], `(A_c, B_c, C_c, D_c)`: the states whose gains are zero left out.
+    pub fn state_space(&self, t: f64) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
+        match *self {
+            LoopLaw::Proportional(k_p) => (DMatrix::zeros(0, 0), DVector::zeros(0), DVector::zeros(0), k_p),
+            LoopLaw::Pid(p) => {
+                let (a_full, b_full, c_full) = {
+                    let f = p.derivative_filter + t;
+                    let a = DMatrix::from_row_slice(
+                        3,
+                        3,
+                        &[1.0, 0.0, 0.0, 0.0, p.derivative_filter / f, -p.k_d / f, 0.0, 0.0, 0.0],
+                    );
+                    (
+                        a,
+                        DVector::from_vec(vec![p.k_i * t, p.k_d / f, 1.0]),
+                        DVector::from_vec(vec![1.0, p.derivative_filter / f, -p.k_d / f]),
+                    )
+                };
+                let d = p.k_p + p.k_i * t + p.k_d / (p.derivative_filter + t);
+                // The integral where K_i acts; the derivative's two states where K_d does.
+                let keep: Vec<usize> = [(0, p.k_i != 0.0), (1, p.k_d != 0.0), (2, p.k_d != 0.0)]
+                    .iter()
+                    .filter_map(|&(k, on)| on.then_some(k))
+                    .collect();
+                let n = keep.len();
+                (
+                    DMatrix::from_fn(n, n, |r, k| a_full[(keep[r], keep[k])]),
+                    DVector::from_fn(n, |r, _| b_full[keep[r]]),
+                    DVector::from_fn(n, |r, _| c_full[keep[r]]),
+                    d,
+                )
+            }
+        }
+    }
+
     /// The law's name.
     pub fn name(&self) -> &'static str {
         match self {
@@ -79,21 +127,6 @@ impl LoopLaw {
             LoopLaw::Pid(p) => p.name(),
         }
     }
-}
-
-/// Margins and bandwidth of one loop.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Margins {
-    /// Gain margin \[-\] (a factor), infinite without a phase crossover up to Nyquist.
-    pub gain_margin: f64,
-    /// Phase margin \[deg\], `None` without a gain crossover.
-    pub phase_margin_deg: Option<f64>,
-    /// Gain crossover frequency \[rad/s\].
-    pub gain_crossover: Option<f64>,
-    /// Phase crossover frequency \[rad/s\].
-    pub phase_crossover: Option<f64>,
-    /// Closed-loop -3 dB bandwidth \[rad/s\].
-    pub bandwidth: Option<f64>,
 }
 
 impl SampledAxis {
@@ -125,105 +158,59 @@ impl SampledAxis {
         law.response(Complex::from_polar(1.0, w * self.period), self.period) * self.response(w)
     }
 
+    /// The open loop from `e` to `x_p` as one state space: the plant's
+    /// states first, then the law's.
+    pub fn open_loop_state_space(&self, law: &LoopLaw) -> StateSpace {
+        let (ac, bc, cc, dc) = law.state_space(self.period);
+        let m = ac.nrows();
+        let n = 4 + m;
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DVector::zeros(n);
+        for r in 0..4 {
+            for k in 0..4 {
+                a[(r, k)] = self.phi[(r, k)];
+            }
+            for k in 0..m {
+                a[(r, 4 + k)] = self.gamma[r] * cc[k];
+            }
+            b[r] = self.gamma[r] * dc;
+        }
+        for r in 0..m {
+            for k in 0..m {
+                a[(4 + r, 4 + k)] = ac[(r, k)];
+            }
+            b[4 + r] = bc[r];
+        }
+        let mut c = DVector::zeros(n);
+        c[0] = 1.0;
+        StateSpace { a, b, c, d: 0.0, period: self.period }
+    }
+
+    /// The plant's undamped resonances: its poles on the unit circle other
+    /// than the integrator's `z = 1`, as frequencies \[rad/s\]. At such a
+    /// pole `|L|` is infinite, and the Nyquist plot passes through the
+    /// critical point's neighbourhood at any gain.
+    pub fn undamped_resonances(&self) -> Vec<f64> {
+        let a = DMatrix::from_iterator(4, 4, self.phi.iter().copied());
+        let mut w: Vec<f64> = crate::math::eigenvalues(a)
+            .iter()
+            .filter(|z| (z.norm() - 1.0).abs() < 1e-9 && z.im > 1e-9)
+            .map(|z| z.arg() / self.period)
+            .collect();
+        w.sort_by(f64::total_cmp);
+        w
+    }
+
     /// The Nyquist frequency pi / T \[rad/s\].
     pub fn nyquist(&self) -> f64 {
         std::f64::consts::PI / self.period
     }
 
-    /// Margins and bandwidth of `law` around this axis; `w_low` \[rad/s\] is
-    /// where the search starts (well below every crossover).
-    pub fn margins(&self, law: &LoopLaw, w_low: f64) -> Margins {
-        let points = 4000;
-        let w_hi = 0.999 * self.nyquist();
-        let grid: Vec<f64> = (0..=points).map(|k| w_low * (w_hi / w_low).powf(k as f64 / points as f64)).collect();
-        // Unwrapped phase along the grid.
-        let mut phase = Vec::with_capacity(grid.len());
-        let mut last = 0.0;
-        for (k, &w) in grid.iter().enumerate() {
-            let p = self.open_loop(law, w).arg();
-            let mut unwrapped = p;
-            if k > 0 {
-                while unwrapped - last > std::f64::consts::PI {
-                    unwrapped -= std::f64::consts::TAU;
-                }
-                while unwrapped - last < -std::f64::consts::PI {
-                    unwrapped += std::f64::consts::TAU;
-                }
-            }
-            phase.push(unwrapped);
-            last = unwrapped;
-        }
-        let magnitude = |w: f64| self.open_loop(law, w).norm();
-        let closed = |w: f64| {
-            let l = self.open_loop(law, w);
-            (l / (l + 1.0)).norm()
-        };
-        let crossing = |f: &dyn Fn(usize) -> f64| (1..grid.len()).find(|&k| f(k - 1) > 0.0 && f(k) <= 0.0);
-        let refine = |lo: f64, hi: f64, f: &dyn Fn(f64) -> f64| {
-            let (mut a, mut b) = (lo, hi);
-            for _ in 0..100 {
-                let m = (a * b).sqrt();
-                if f(m) > 0.0 { a = m } else { b = m }
-            }
-            (a * b).sqrt()
-        };
-        let gain_crossover =
-            crossing(&|k| magnitude(grid[k]) - 1.0).map(|k| refine(grid[k - 1], grid[k], &|w| magnitude(w) - 1.0));
-        let phase_at = |w: f64, near: f64| {
-            // Unwrap the phase at w against the grid's phase nearby.
-            let p = self.open_loop(law, w).arg();
-            p + std::f64::consts::TAU * ((near - p) / std::f64::consts::TAU).round()
-        };
-        let pi = std::f64::consts::PI;
-        let phase_crossover = crossing(&|k| phase[k] + pi)
-            .map(|k| {
-                let near = phase[k];
-                refine(grid[k - 1], grid[k], &|w| phase_at(w, near) + pi)
-            })
-            .or_else(|| {
-                // At Nyquist `z = -1` and the loop is real: a loop whose phase
-                // reaches -180 deg only there crosses the negative real axis
-                // at `z = -1` (an axis sampled below its resonance).
-                let l = self.open_loop(law, self.nyquist());
-                (l.re < 0.0).then(|| self.nyquist())
-            });
-        let bandwidth = crossing(&|k| closed(grid[k]) - std::f64::consts::FRAC_1_SQRT_2)
-            .map(|k| refine(grid[k - 1], grid[k], &|w| closed(w) - std::f64::consts::FRAC_1_SQRT_2));
-        let phase_margin_deg = gain_crossover.map(|w| {
-            let k = grid.partition_point(|&g| g < w).min(grid.len() - 1);
-            (phase_at(w, phase[k]) + pi).to_degrees()
-        });
-        Margins {
-            gain_margin: phase_crossover.map_or(f64::INFINITY, |w| 1.0 / magnitude(w)),
-            phase_margin_deg,
-            gain_crossover,
-            phase_crossover,
-            bandwidth,
-        }
-    }
-
     /// Position response to a unit reference step at `t = 0`, `samples`
-    /// samples, through the discrete loop `u_k = C(z) (1 - x_k)`; the
-    /// feed-forward of a step is zero. Returns `(t_k, x_k)`.
+    /// samples: the closed loop from rest. A law with `K_d > 0` kicks at the
+    /// step, as the simulator's PID does at a reference step during a run.
+    /// Returns `(t_k, x_k)`.
     pub fn step_response(&self, law: &LoopLaw, samples: usize) -> Vec<(f64, f64)> {
-        let t = self.period;
-        let mut x = Vector4::zeros();
-        let (mut integral, mut derivative, mut last) = (0.0, 0.0, 1.0);
-        let mut out = Vec::with_capacity(samples);
-        for k in 0..samples {
-            out.push((k as f64 * t, x[0]));
-            let e = 1.0 - x[0];
-            let u = match law {
-                LoopLaw::Proportional(k_p) => k_p * e,
-                LoopLaw::Pid(p) => {
-                    integral += p.k_i * e * t;
-                    derivative = (p.derivative_filter * derivative + p.k_d * (e - last)) / (p.derivative_filter + t);
-                    last = e;
-                    p.k_p * e + integral + derivative
-                }
-            };
-            x = self.phi * x + self.gamma * u;
-        }
-        out
+        self.open_loop_state_space(law).closed().step(samples)
     }
 }

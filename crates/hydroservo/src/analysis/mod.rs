@@ -10,11 +10,17 @@
 //! - [`loop_response`]: one axis's loop in discrete time (the exact
 //!   zero-order-hold model of [`LinearisedAxis`](crate::control::linearised::LinearisedAxis)),
 //!   gain and phase margins, crossovers, bandwidth, step response, for the
-//!   linear laws (P with feed-forward, PID);
+//!   linear laws (P with feed-forward, PID), as one discrete state space;
+//! - [`margins`]: gain and phase margins, bandwidth and the closed loop's
+//!   poles of such a loop;
+//! - [`state_space`]: the discrete single-input system those loops are,
+//!   its response, poles, step and step characteristics;
 //! - [`sine_dwell`]: the frequency response of the nonlinear plant, measured
 //!   by simulation.
 
 pub mod linear_model;
 pub mod loop_response;
+pub mod margins;
 pub mod operating_point;
 pub mod sine_dwell;
+pub mod state_space;

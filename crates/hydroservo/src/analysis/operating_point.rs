@@ -10,7 +10,10 @@
 //! With leakage the valve must feed `C_L p_L` into the high-pressure side,
 //! so the holding command is small but not zero. The force rate is linear
 //! in `u` on each branch of the valve, so it is solved on the branch that
-//! opposes the leakage. A critically centred valve does not fix the mean
+//! opposes the leakage. An overlapped valve passes no flow inside its
+//! overlap `|u| <= l`: its branch starts at the flow edge `u = +-l`, and the
+//! slope is read there, beyond the edge (read at null it would be 0, and
+//! the command `-g0 / 0`). A critically centred valve does not fix the mean
 //! chamber pressure at null (any level holds), which is why the level comes
 //! from the static balance rather than from `p_A' = p_B' = 0`; for a
 //! single-rod cylinder the holding command leaves the mean pressure a slow
@@ -83,12 +86,12 @@ fn holding_commands<P: Plant<N, A>, const N: usize, const A: usize>(
             c.area_a * dx[s.pressure_a] - c.area_b * dx[s.pressure_b]
         };
         let g0 = force_rate(0.0);
-        let slope = if g0 <= 0.0 {
-            (force_rate(BRANCH_STEP) - g0) / BRANCH_STEP
-        } else {
-            (g0 - force_rate(-BRANCH_STEP)) / BRANCH_STEP
-        };
-        let u = if g0 == 0.0 { 0.0 } else { -g0 / slope };
+        // The branch that opposes the leakage starts at its flow edge.
+        let lap = plant.actuator(i).valve.params.lap.max(0.0);
+        let (edge, step) = if g0 <= 0.0 { (lap, BRANCH_STEP) } else { (-lap, -BRANCH_STEP) };
+        let g_edge = force_rate(edge);
+        let slope = (force_rate(edge + step) - g_edge) / step;
+        let u = if g0 == 0.0 { 0.0 } else { edge - g_edge / slope };
         if !(u.is_finite() && u.abs() <= 1.0) {
             return Err(SimError::invalid(
                 format!("axis {} holding command at x = {} m", i + 1, positions[i]),
@@ -146,6 +149,32 @@ mod tests {
         let rate = c.area_a * (dx[2] - dx[3]);
         assert!(rate.abs() < 1e-9 * drift.abs(), "{rate} N/s left of {drift} N/s");
         assert!(op.commands[0] < 0.0 && op.commands[0] > -1e-3, "u = {}", op.commands[0]);
+    }
+
+    /// An overlapped valve holds a leaking piston on its flow edge: the
+    /// command lies just beyond the overlap, on the branch that opposes the
+    /// leakage, and cancels the force drift there.
+    #[test]
+    fn an_overlapped_valve_holds_on_its_flow_edge() {
+        use crate::plant::assembly::ActuatorOnMass;
+        for (load, side) in [(5000.0, 1.0), (-5000.0, -1.0)] {
+            let mut actuator = reference::actuator(0);
+            actuator.valve = crate::plant::valve::Valve::new(crate::plant::valve::ValveParams {
+                lap: 0.02,
+                ..actuator.valve.params
+            });
+            let plant = ActuatorOnMass::new(actuator, 500.0, load);
+            let op = operating_point(&plant, &[0.1]).unwrap();
+            let u = op.commands[0];
+            assert!(side * u > 0.02 && side * u < 0.021, "load {load} N: u = {u}");
+            let c = plant.axes[0].cylinder;
+            let dx = plant.derivatives(0.0, &op.state, &op.commands);
+            let p_l = op.state[2] - op.state[3];
+            let (v_a, v_b) = c.volumes(0.1);
+            let drift = c.bulk_modulus * c.area_a * c.leakage * p_l * (1.0 / v_a + 1.0 / v_b);
+            let rate = c.area_a * dx[2] - c.area_b * dx[3];
+            assert!(rate.abs() < 1e-9 * drift.abs(), "load {load} N: {rate} N/s left of {drift} N/s");
+        }
     }
 
     /// A leakage the valve cannot make up at full opening is refused, and

@@ -9,7 +9,10 @@
 //!
 //! is the plant's `x_p' / u` at `w`, to compare with the linearisation.
 //! Velocity rather than position: the plant integrates, and the position
-//! would drift with any offset.
+//! would drift with any offset. An overlapped valve is driven on its
+//! opening `o = o* + delta sin(w t)`, the command compensated for the lap
+//! ([`OpenLoop::lap_compensation`]), as the linearisation's `B` is taken;
+//! `delta` is then the opening's amplitude.
 
 use std::f64::consts::TAU;
 
@@ -57,13 +60,16 @@ pub fn velocity_response<P: Plant<N, A>, const N: usize, const A: usize>(
     // Start and end on whole samples: the dwell is a whole number of periods
     // long only up to one sample, which the window below accounts for.
     let duration = settings.settle + periods * period;
+    let valve = plant.actuator(axis).valve;
+    let lap = valve.params.lap.max(0.0);
+    let opening = valve.opening_of_command(op.commands[axis]);
     let axes: [Axis; A] = std::array::from_fn(|i| {
-        let signal = if i == axis {
-            Signal::Sine { amplitude: settings.amplitude, frequency: w / TAU, phase: 0.0, offset: op.commands[i] }
+        let (signal, lap_compensation) = if i == axis {
+            (Signal::Sine { amplitude: settings.amplitude, frequency: w / TAU, phase: 0.0, offset: opening }, lap)
         } else {
-            Signal::Constant { value: op.commands[i] }
+            (Signal::Constant { value: op.commands[i] }, 0.0)
         };
-        Axis { controller: Controller::OpenLoop(OpenLoop { signal }), reference: None }
+        Axis { controller: Controller::OpenLoop(OpenLoop { signal, lap_compensation }), reference: None }
     });
     let config =
         SimConfig { sample_rate: settings.sample_rate, duration, integrator: Integrator::Rk4 { substeps: 2 }, seed: 0 };
@@ -79,7 +85,8 @@ pub fn velocity_response<P: Plant<N, A>, const N: usize, const A: usize>(
     for r in &samples {
         let rotor = Complex::from_polar(1.0, -w * r.t);
         v += rotor * r.axes[axis].truth.velocity;
-        u += Complex::from_polar(1.0, -w * (r.t + half)) * (r.axes[axis].control.u - op.commands[axis]);
+        let o = valve.opening_of_command(r.axes[axis].control.u);
+        u += Complex::from_polar(1.0, -w * (r.t + half)) * (o - opening);
     }
     Ok((v * (2.0 / k)) / (u * (2.0 / k)))
 }

@@ -208,6 +208,15 @@ impl Valve {
         let lap = self.params.lap;
         if lap > 0.0 && opening != 0.0 { opening + lap.copysign(opening) } else { opening }
     }
+
+    /// The opening of the metering edges at command `u`, the inverse of
+    /// [`Valve::command_for_opening`]: `u - l sign(u)` beyond an overlap, 0
+    /// inside it; `u` itself for zero lap or underlap.
+    #[inline]
+    pub fn opening_of_command(&self, u: f64) -> f64 {
+        let lap = self.params.lap;
+        if lap > 0.0 { (u.abs() - lap).max(0.0).copysign(u) } else { u }
+    }
 }
 
 impl SpoolParams {

@@ -111,7 +111,7 @@ pub static SIGNAL_KINDS: Kinds<SignalKind> = Kinds {
 /// `kind = "open-loop"`: the signal of its second kind.
 pub fn open_loop(t: &mut Table, ctx: &AxisContext, signal: Option<&str>) -> Res<Controller> {
     let kind = SIGNAL_KINDS.get(signal.unwrap_or("constant")).expect("the signal was chosen from its registry");
-    Ok(OpenLoop { signal: (kind.resolve)(t, ctx)? }.into())
+    Ok(OpenLoop { lap_compensation: 0.0, signal: (kind.resolve)(t, ctx)? }.into())
 }
 
 /// A normalised spool command in [-1, 1].
