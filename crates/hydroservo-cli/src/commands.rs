@@ -112,6 +112,16 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             for w in &scenario.warnings {
                 eprintln!("warning: {w}");
             }
+            // The loops' checks across the stroke, as analyze makes them: a
+            // loop the linearisation calls unstable is said before it runs.
+            match analyze::loop_findings(&scenario) {
+                Ok(findings) => {
+                    for f in findings {
+                        eprintln!("{}: {}", f.level, f.message);
+                    }
+                }
+                Err(e) => eprintln!("warning: the loops were not checked: {e}"),
+            }
             let (metrics, elapsed) =
                 run_into(&out, &scenario).map_err(|e| Error::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
             for w in run::warnings(&scenario, &metrics) {

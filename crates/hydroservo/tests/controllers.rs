@@ -184,7 +184,7 @@ fn controllers() -> Vec<Controller> {
     let law = FlscLaw { model: m, gains: [40.0, 800.0], lambda: 1e-8 };
     let plant = LinearisedAxis::at(&m, 0.125);
     vec![
-        Controller::Linear(Linear { gains: LinearGains { k_p: 4.0, k_ff: 2.3 }, plant }),
+        Controller::Linear(Linear { gains: LinearGains { k_p: 4.0, k_ff: 2.3 }, plant, design_gain_margin: None }),
         Controller::Flpc(Flpc::new(m, [350.0, 41600.0, 1.74e6])),
         Controller::Flsc(Flsc::new(law)),
         Controller::Aflsc(Aflsc::new(law, [10.0, 1000.0, 1000.0], [1.0, 1.0, 1.0])),

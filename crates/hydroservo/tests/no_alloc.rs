@@ -53,6 +53,7 @@ fn axes(kind: usize) -> [Axis; 2] {
             0 => Controller::Linear(Linear {
                 gains: LinearGains { k_p: 4.0, k_ff: 2.3 },
                 plant: LinearisedAxis::at(&models[i], 0.06),
+                design_gain_margin: None,
             }),
             1 => Controller::Flpc(Flpc::new(models[i], [350.0, 41600.0, 1.74e6])),
             2 => Controller::Flsc(Flsc::new(law)),

@@ -90,6 +90,9 @@ pub struct Panel {
     pub dashes: Vec<Dash>,
     /// The x range; `None` for the data's. The first panel's is the figure's.
     pub x_range: Option<(f64, f64)>,
+    /// The abscissae are log10 of the quantity: ticks are labelled at the
+    /// decades with the quantity itself (0.1, 1, 10, 100, 10³), the others left blank.
+    pub decade_x: bool,
 }
 
 impl Panel {

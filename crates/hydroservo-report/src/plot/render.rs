@@ -210,7 +210,8 @@ where
     }
     let x_step = tick_step(x1 - x0, layout.x_ticks());
     let y_step = tick_step(hi - lo, 6);
-    let fx = move |v: &f64| tick_label(*v, x_step, false);
+    let decade_x = panel.decade_x;
+    let fx = move |v: &f64| if decade_x { decade_label(*v) } else { tick_label(*v, x_step, false) };
     let fy = move |v: &f64| tick_label(*v, y_step, log);
     let mut m = chart.configure_mesh();
     m.y_desc(panel.y_label.as_str())
@@ -274,6 +275,18 @@ where
     }
 }
 
+/// The label of a tick at `v = log10(q)`: `q` at a decade, blank between.
+fn decade_label(v: f64) -> String {
+    let k = v.round();
+    if (v - k).abs() > 1e-6 {
+        return String::new();
+    }
+    match k as i32 {
+        k @ -3..=3 => crate::format::sig(10f64.powi(k), 1),
+        k => tick_label(10f64.powi(k), 1.0, true),
+    }
+}
+
 /// A round tick step for `ticks` ticks over `range` (1, 2 or 5 times a power of ten).
 fn tick_step(range: f64, ticks: usize) -> f64 {
     let raw = range.abs().max(f64::MIN_POSITIVE) / ticks.max(1) as f64;
@@ -298,6 +311,15 @@ mod tests {
         assert_eq!(min(&dy), min(&y));
         assert!(dx.windows(2).all(|w| w[0] < w[1]), "order kept");
         assert_eq!((dx[0], *dx.last().unwrap()), (0.0, 99_999.0));
+    }
+
+    #[test]
+    fn decades_are_labelled_with_the_quantity() {
+        assert_eq!(decade_label(2.0), "100");
+        assert_eq!(decade_label(-1.0), "0.1");
+        assert_eq!(decade_label(0.0), "1");
+        assert_eq!(decade_label(4.0), "10⁴");
+        assert_eq!(decade_label(2.5), "");
     }
 
     #[test]

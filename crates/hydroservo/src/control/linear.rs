@@ -43,6 +43,8 @@ pub struct Linear {
     pub gains: LinearGains,
     /// The controller's model linearised at mid stroke.
     pub plant: LinearisedAxis,
+    /// The gain margin the gain was designed for (a factor), `None` for a given `K_p`.
+    pub design_gain_margin: Option<f64>,
 }
 
 impl Linear {
@@ -87,7 +89,11 @@ impl Linear {
             }
         };
         let k_ff = if velocity_feedforward { plant.feedforward_gain() } else { 0.0 };
-        Ok(Linear { gains: LinearGains { k_p, k_ff }, plant })
+        let design_gain_margin = match gain {
+            ProportionalGain::GainMargin(gm) => Some(gm),
+            ProportionalGain::Fixed(_) => None,
+        };
+        Ok(Linear { gains: LinearGains { k_p, k_ff }, plant, design_gain_margin })
     }
 }
 
