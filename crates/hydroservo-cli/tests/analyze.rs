@@ -37,11 +37,35 @@ fn the_linear_baseline_has_its_design_margin_at_mid_stroke() {
     assert_eq!(modes.len(), 2);
     let hz: Vec<f64> = modes.iter().map(|m| m["natural_frequency_hz"].as_f64().unwrap()).collect();
     assert!((20.0..30.0).contains(&hz[0]) && (120.0..190.0).contains(&hz[1]), "{hz:?}");
+    // The sine-dwell runs past the slowest mode; up to half of it the
+    // 0.02 sine is a small signal, and the plant follows its linearisation.
+    let slowest = modes[0]["natural_frequency_rad_s"].as_f64().unwrap();
     for c in a["cross_check"].as_array().unwrap() {
-        assert_eq!(c["points"].as_array().unwrap().len(), 8);
-        assert!(c["max_error_db"].as_f64().unwrap() < 1.0 && c["max_error_deg"].as_f64().unwrap() < 5.0, "{c}");
+        let points = c["points"].as_array().unwrap();
+        assert_eq!(points.len(), 12);
+        assert!(points.last().unwrap()["frequency_rad_s"].as_f64().unwrap() > 1.8 * slowest);
+        let below: Vec<_> = points.iter().filter(|p| p["frequency_rad_s"].as_f64().unwrap() <= 0.5 * slowest).collect();
+        assert_eq!(below.len(), 8);
+        for p in below {
+            let db = (p["simulated_db"].as_f64().unwrap() - p["linearised_db"].as_f64().unwrap()).abs();
+            let deg = (p["simulated_deg"].as_f64().unwrap() - p["linearised_deg"].as_f64().unwrap()).rem_euclid(360.0);
+            assert!(db < 1.0 && deg.min(360.0 - deg) < 5.0, "{p}");
+        }
     }
-    for f in ["analysis.html", "modes.png", "bode.png", "step.png", "bode.svg"] {
+    // Designed for 6 dB at mid stroke, the baseline keeps less towards the
+    // ends of the stroke: flagged, with the position and the frequency.
+    let findings = a["findings"].as_array().unwrap();
+    let hss1 = findings.iter().find(|f| f["axis"] == "hss1").expect("hss1's margin is flagged");
+    let text = hss1["message"].as_str().unwrap();
+    assert_eq!(hss1["level"], "warning");
+    assert!(
+        text.contains("gain margin 3.51 dB at x_p = 0.2094 m") && text.contains("below the design's 6.02 dB"),
+        "{text}"
+    );
+    assert!(stdout(&o).contains(text), "{}", stdout(&o));
+    for f in
+        ["analysis.html", "modes.png", "bode-1.png", "bode-2.svg", "stroke.png", "poles.png", "step.png", "dwell.png"]
+    {
         assert!(dir.path().join(f).is_file(), "{f}");
     }
     // The debug-profile test binary is slower than a release build (under 1 s).

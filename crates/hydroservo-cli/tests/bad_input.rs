@@ -238,7 +238,9 @@ fn suspicious_choices_run_with_a_warning() {
     );
     assert!(err.contains("faster than the slowest hydraulic mode of the model (w_h = 198 rad/s"), "{err}");
     assert!(err.contains("warning: hss1: the valve command was saturated for"), "{err}");
-    // The paper's own choices raise none.
+    // The paper's own choices raise one each: FLPC's 150 rad/s poles pass
+    // the slowest coupled mode near the ends of the stroke (139 rad/s),
+    // though not the mode of each axis alone (198 rad/s).
     let o = hydroservo(&[
         "run",
         "--preset",
@@ -246,7 +248,18 @@ fn suspicious_choices_run_with_a_warning() {
         "--out",
         tempfile::tempdir().unwrap().path().to_str().unwrap(),
     ]);
-    assert!(o.status.success() && !stderr(&o).contains("warning"), "{}", stderr(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<String> = stderr(&o).lines().map(str::to_string).collect();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    for (line, axis) in lines.iter().zip(["hss1", "hss2"]) {
+        assert!(
+            line.starts_with(&format!(
+                "warning: {axis}.control.poles: the fastest error pole, |p| = 150 rad/s, is faster than the slowest \
+                 coupled hydraulic mode"
+            )) && line.contains("(139.3 rad/s)"),
+            "{line}"
+        );
+    }
 }
 
 /// Numbers in short form, no trailing space after a unitless key.

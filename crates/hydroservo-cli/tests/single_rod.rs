@@ -38,20 +38,23 @@ fn single_rod_open_loop_matches_an_independent_implementation() {
     assert!(resolved.contains("bore_diameter = 0.063") && resolved.contains("rod_diameter = 0.036"));
 }
 
+/// FLSC tracks its reference within 0.5 mm RMS once settled; the PI axis
+/// stays within 1 % of its 400 mm step (4 mm) from 2.5 s after it.
 #[test]
 fn single_rod_closed_loop_presets_track() {
     let dir = tempfile::tempdir().unwrap();
-    for (preset, window, rms_max_mm) in
-        [("single-rod-flsc-sim", "settled", 0.5), ("single-rod-pid-step", "after the step", 2.0)]
-    {
+    for (preset, window, stat, max_mm) in [
+        ("single-rod-flsc-sim", "settled", "rms_mm", 0.5),
+        ("single-rod-pid-step", "after the step", "max_abs_mm", 4.0),
+    ] {
         let out = dir.path().join(preset);
         let o = hydroservo(&["run", "--preset", preset, "--out", out.to_str().unwrap(), "--quiet"]);
         assert!(o.status.success(), "{preset}: {}", stderr(&o));
         let m: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
         let w = m["windows"].as_array().unwrap().iter().find(|w| w["name"] == window).unwrap();
-        let rms = w["axes"][0]["rms_mm"].as_f64().unwrap();
-        assert!(rms > 0.0 && rms < rms_max_mm, "{preset}: RMS {rms} mm over {window}");
+        let value = w["axes"][0][stat].as_f64().unwrap();
+        assert!(value > 0.0 && value < max_mm, "{preset}: {stat} {value} over {window}");
     }
 }
 

@@ -197,8 +197,9 @@ impl PlantVisitor for Analyzer<'_> {
     }
 }
 
-/// The sine-dwell: twelve frequencies from a twentieth of the slowest mode
-/// at mid stroke to twice it, up to and past the hydraulic resonance.
+/// The sine-dwell: twelve frequencies a seventh of a decade apart from a
+/// twentieth of the slowest mode at mid stroke, the first eight up to half
+/// of it, the last at 1.86 times it: up to and past the hydraulic resonance.
 fn sine_dwell<P: Plant<N, A>, const N: usize, const A: usize>(
     s: &Scenario,
     plant: &P,
@@ -212,7 +213,7 @@ fn sine_dwell<P: Plant<N, A>, const N: usize, const A: usize>(
     for i in 0..A {
         let mut points = Vec::new();
         for k in 0..DWELL_FREQUENCIES {
-            let w = slowest / 20.0 * 40f64.powf(k as f64 / (DWELL_FREQUENCIES - 1) as f64);
+            let w = slowest / 20.0 * 10f64.powf(k as f64 / 7.0);
             let sim = velocity_response(plant, op, i, w, &settings)?;
             let lin = model.response(OUTPUTS_PER_AXIS * i + 1, i, w);
             points.push(DwellPoint {

@@ -188,9 +188,9 @@ pub struct DwellPoint {
 pub struct CrossCheck {
     /// The axis's name, `hss1` or `hss2`.
     pub axis: String,
-    /// Twelve frequencies, log-spaced from a twentieth of the plant's
-    /// slowest coupled mode at mid stroke to twice it: up to and past the
-    /// hydraulic resonance.
+    /// Twelve frequencies a seventh of a decade apart from a twentieth of
+    /// the plant's slowest coupled mode at mid stroke: eight up to half of
+    /// it, the last at 1.86 times it, past the hydraulic resonance.
     pub points: Vec<DwellPoint>,
     /// Largest |`simulated_db` - `linearised_db`| over the points \[dB\].
     pub max_error_db: f64,

@@ -109,7 +109,7 @@ impl StateSpace {
     /// the circle.
     pub fn settling_samples(&self, least: usize, most: usize) -> usize {
         let rho = self.spectral_radius();
-        if !(rho < 1.0) {
+        if rho.is_nan() || rho >= 1.0 {
             return most;
         }
         let tau = if rho > 0.0 { -1.0 / rho.ln() } else { 1.0 };

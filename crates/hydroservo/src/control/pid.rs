@@ -203,4 +203,27 @@ mod tests {
         let (s, _) = pid.step(&wound, &input(0.001, 0.0));
         assert!(s.integral < 2.0);
     }
+
+    /// Both rails, by hand (K_p = 100, K_i = 50, T = 1 ms): at e = +0.05 m
+    /// the command is +5 and the integral holds; at e = -0.05 m it is -5
+    /// and the integral holds too. Leaving either rail integrates at once:
+    /// from I = +2 (u = +2 - 0.1) an error of -1 mm gives I = 2 - 5e-5,
+    /// and from I = -2 an error of +1 mm gives I = -2 + 5e-5. A law that
+    /// clamped one rail only fails here.
+    #[test]
+    fn anti_windup_holds_at_both_rails_and_releases_at_both() {
+        let pid = Pid { k_p: 100.0, k_i: 50.0, k_d: 0.0, derivative_filter: 0.0, anti_windup: true };
+        for side in [1.0, -1.0] {
+            let (s, o) = pid.step(&pid.initial_state(), &input(0.0, side * 0.05));
+            assert_eq!((s.integral, o.u), (0.0, side * 5.0), "rail {side}");
+            let wound = PidState { integral: side * 2.0, started: true, last_error: 0.0, ..Default::default() };
+            let (s, o) = pid.step(&wound, &input(side * 0.001, 0.0));
+            assert!((s.integral - side * (2.0 - 5e-5)).abs() < 1e-15, "rail {side}: I = {}", s.integral);
+            assert!((o.u - side * (2.0 - 5e-5 - 0.1)).abs() < 1e-12, "rail {side}: u = {}", o.u);
+            // Still saturated but the error now opposes it: integrate (it unwinds).
+            let deep = PidState { integral: side * 3.0, started: true, ..Default::default() };
+            let (s, o) = pid.step(&deep, &input(side * 0.001, 0.0));
+            assert!(side * o.u > 1.0 && (s.integral - side * (3.0 - 5e-5)).abs() < 1e-15, "rail {side}");
+        }
+    }
 }
