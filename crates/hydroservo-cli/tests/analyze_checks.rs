@@ -89,6 +89,14 @@ fn a_gain_of_400_is_reported_unstable_by_analyze_and_run() {
     );
     assert!(stdout(&o).contains(&format!("error: {text}")), "{}", stdout(&o));
     assert!(axes(&a).iter().all(|ax| ax["stable"] == false && ax["verdict"] == "unstable"));
+    // |L| > 1 up to past the resonance: the one gain crossover lies beyond
+    // it, where the unwrapped phase is about -275 deg. The phase margin is
+    // that wrapped into (-180, 180], about -95 deg: negative, as an
+    // unstable loop's must be, not the +265 deg of the unwrapped reading.
+    for ax in axes(&a) {
+        let (pm, w) = (ax["phase_margin_deg"].as_f64().unwrap(), ax["gain_crossover_rad_s"].as_f64().unwrap());
+        assert!(pm > -180.0 && pm < -90.0 && w > ax["natural_frequency_rad_s"].as_f64().unwrap(), "PM {pm} at {w}");
+    }
     let run = dir.path().join("r");
     let o = hydroservo(&["run", file.to_str().unwrap(), "--out", run.to_str().unwrap(), "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -256,10 +256,11 @@ pub fn poles(a: &Analysis) -> Option<Figure> {
                 })
                 .collect();
             let n = sets.iter().map(Vec::len).min().unwrap_or(0);
+            let c = COLORS[k % COLORS.len()];
             let mut lines = Vec::new();
             for j in 0..n {
                 let label = if j == 0 {
-                    format!("{}: closed-loop poles, 5 % to 95 % of the stroke", ax0.axis)
+                    format!("{}: closed-loop poles (+), paths from 5 % to 95 % of the stroke", ax0.axis)
                 } else {
                     String::new()
                 };
@@ -267,9 +268,21 @@ pub fn poles(a: &Analysis) -> Option<Figure> {
                     label,
                     sets.iter().map(|s| s[j].0).collect(),
                     sets.iter().map(|s| s[j].1).collect(),
-                    COLORS[k % COLORS.len()],
-                    2,
+                    c,
+                    1,
                 ));
+            }
+            // A cross at every pole, sized from the spread of them all.
+            let all: Vec<(f64, f64)> = sets.iter().flatten().copied().collect();
+            let span = |f: &dyn Fn(&(f64, f64)) -> f64| {
+                let (lo, hi) =
+                    all.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+                (hi.max(0.0) - lo.min(0.0)).max(1e-9)
+            };
+            let (dx, dy) = (0.008 * span(&|p| p.0), 0.02 * span(&|p| p.1));
+            for &(re, im) in &all {
+                lines.push(Line::new("", vec![re - dx, re + dx], vec![im, im], c, 2));
+                lines.push(Line::new("", vec![re, re], vec![im - dy, im + dy], c, 2));
             }
             let hi = sets.iter().flatten().map(|p| p.1).fold(1.0, f64::max);
             lines.push(Line::new("stability boundary (Re = 0)", vec![0.0, 0.0], vec![0.0, hi], COLORS[3], 1));
@@ -313,6 +326,7 @@ pub fn poles(a: &Analysis) -> Option<Figure> {
 /// Closed-loop unit steps at mid stroke and at the worst point.
 pub fn step(a: &Analysis) -> Option<Figure> {
     let mut lines = Vec::new();
+    let mut marks = Vec::new();
     for k in 0..axes(a) {
         let worst = a.worst_points.get(k).copied().flatten();
         for (n, point) in [Some(0), worst.filter(|w| *w != 0)].into_iter().flatten().enumerate() {
@@ -320,6 +334,18 @@ pub fn step(a: &Analysis) -> Option<Figure> {
                 continue;
             };
             let ax = &a.operating_points[point].axes[k];
+            if let Some(i) = ax.step_info.as_ref().filter(|_| marks.is_empty()) {
+                marks.push((
+                    i.settling_time_s,
+                    format!(
+                        "{}: rise {} s, settles (2 %) at {} s, overshoot {} %",
+                        b.axis,
+                        sig(i.rise_time_s, 3),
+                        sig(i.settling_time_s, 3),
+                        sig(i.overshoot_percent, 3)
+                    ),
+                ));
+            }
             lines.push(Line::new(
                 format!(
                     "{} with {} at x_p = {} m{}",
@@ -341,6 +367,7 @@ pub fn step(a: &Analysis) -> Option<Figure> {
         panels: vec![Panel {
             y_label: "x_p / step [-]".into(),
             lines,
+            marks,
             levels: vec![Level { y: 1.0, label: String::new(), color: COLORS[7], dash: Dash::Dotted }],
             ..Default::default()
         }],
