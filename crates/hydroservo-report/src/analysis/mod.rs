@@ -159,7 +159,7 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
             "bandwidth [rad/s]",
             "closed-loop |z|<sub>max</sub>",
             "verdict",
-            "coupled modes [Hz]",
+            "coupled modes [rad/s]",
         ],
     );
     h.push_str("<tbody>\n");
@@ -167,7 +167,7 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
         let modes: Vec<String> = op
             .modes
             .iter()
-            .map(|m| format!("{} (&zeta; {})", sig(m.natural_frequency_hz, 4), sig(m.damping, 3)))
+            .map(|m| format!("{} (&zeta; {})", sig(m.natural_frequency_rad_s, 4), sig(m.damping, 3)))
             .collect();
         for ax in &op.axes {
             let _ = writeln!(
