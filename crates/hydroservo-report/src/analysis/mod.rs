@@ -1,4 +1,4 @@
-//! The outputs of `analyze`: `analysis.json`, the figures ([`figures`]),
+//! The outputs of `analyze`: `analysis.json`, the figures (its `figures` module),
 //! `analysis.html` in the report's style (the findings first, then the
 //! table across the stroke with a verdict per row, the steps'
 //! characteristics, the laws' checks, the sine-dwell), and the summary
