@@ -17,7 +17,8 @@ evaluation of the same system:
   conditioned that most roots are spurious (|L| = 0.09 at a "gain
   crossover") and the true gain crossover is missed. Its candidates are kept
   for the gain margin only after checking, with python-control's `L(z)`,
-  that each lies on the negative real axis. Its 'frd' fallback interpolates
+  that each lies on the negative real axis, and the margin is `1 / |L|`
+  evaluated there on the state space. Its 'frd' fallback interpolates
   the sharp resonance too coarsely (a gain margin of 2.80 for 2.14).
 - `bandwidth()` evaluates a discrete system at z = j w rather than at
   exp(j w T).
@@ -92,13 +93,17 @@ def test_python_control_computes_the_same_margins_poles_bandwidth_and_step(cli, 
         w_low = 1e-3 * ax["formula_rad_s"]
 
         # Gain margin: python-control's polynomial candidates on the negative real axis.
-        gms, _, _, wpcs, _, _ = control.stability_margins(sys, returnall=True, method="poly")
+        _, _, _, wpcs, _, _ = control.stability_margins(sys, returnall=True, method="poly")
         valid = []
-        for gm, w in zip(np.atleast_1d(gms), np.atleast_1d(wpcs)):
+        for w in np.atleast_1d(wpcs):
             if w <= 0:
                 continue
+            # The margin from the state space's own L at the crossing: the
+            # polynomial's value there carries the conversion's rounding
+            # (1e-6 on linear-sim), the frequency far less (3e-10).
             l_w = complex(evaluate(sys, w))
             if l_w.real < 0 and abs(l_w.imag) <= 1e-6 * abs(l_w):
+                gm = 1.0 / abs(l_w)
                 valid.append((abs(math.log(gm)), gm, w))
         if ax["undamped_resonance_rad_s"] is None:
             assert valid, f"{preset}: python-control found no phase crossover"
