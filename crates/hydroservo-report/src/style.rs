@@ -22,6 +22,9 @@ td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
 .nowrap{white-space:nowrap}
 .pass{color:#17662c;font-weight:bold}.fail{color:#b00020;font-weight:bold}
 .thin{background:#fff4d6}.flag{color:#8a5a00;font-weight:bold;white-space:nowrap}
+li.error{color:#b00020}
+li.warning{color:#8a5a00}
+p.ok{color:#17662c}
 figure{margin:1.2rem 0}
 figure img{display:block;max-width:100%;height:auto;border:1px solid #ddd}
 svg{display:block;max-width:100%;height:auto}
