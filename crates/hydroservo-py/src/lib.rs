@@ -107,6 +107,11 @@ struct RunResult {
     /// "simulated in").
     #[pyo3(get)]
     elapsed: f64,
+    /// What `hydroservo run` prints on stderr, each line as it prints it
+    /// (`warning: ...`, `error: ...` for a loop the checks call unstable);
+    /// each was also issued as a `HydroservoWarning`.
+    #[pyo3(get)]
+    warnings: Vec<String>,
 }
 
 #[pymethods]
@@ -152,17 +157,29 @@ fn json(value: &impl serde::Serialize) -> Result<String, Error> {
 /// `preset`, a name from `presets()`. Returns a `RunResult`.
 ///
 /// Raises `ScenarioError` for bad input and `SimulationDiverged` when the
-/// run stops. The simulation runs with the GIL released.
+/// run stops. What the command line prints as warnings (and the loop
+/// checks' errors) is issued as `HydroservoWarning` and kept in
+/// `RunResult.warnings`. The simulation runs with the GIL released.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, *, preset=None))]
 fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<String>) -> PyResult<RunResult> {
     let source = Source::from_python("scenario", scenario, preset).map_err(|e| e.into_py(py))?;
-    let (name, resolved, out, metrics) = detached(py, move || {
+    let (name, resolved, out, metrics, warnings) = detached(py, move || {
         let s = source.scenario()?;
+        let mut warnings: Vec<String> = s.warnings.iter().map(|w| format!("warning: {w}")).collect();
+        match study_analyze::loop_findings(&s) {
+            Ok(findings) => warnings.extend(findings.iter().map(|f| format!("{}: {}", f.level, f.message))),
+            Err(e) => warnings.push(format!("warning: the loops were not checked: {e}")),
+        }
         let out = study_run::run(&s).map_err(|e| Error::sim(&s.name, e))?;
+        warnings.extend(study_run::warnings(&s, &out.metrics).iter().map(|w| format!("warning: {w}")));
         let metrics = json(&out.metrics)?;
-        Ok((s.name.clone(), to_toml(&s.resolved), out, metrics))
+        Ok((s.name.clone(), to_toml(&s.resolved), out, metrics, warnings))
     })?;
+    let category = error::class(py, "HydroservoWarning")?;
+    for w in &warnings {
+        PyErr::warn(py, &category, &std::ffi::CString::new(w.as_str()).unwrap_or_default(), 1)?;
+    }
     let elapsed = out.elapsed.as_secs_f64();
     Ok(RunResult {
         name,
@@ -170,6 +187,7 @@ fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<Strin
         metrics: convert::json_to_py(py, &metrics)?.unbind(),
         scenario: resolved,
         elapsed,
+        warnings,
     })
 }
 

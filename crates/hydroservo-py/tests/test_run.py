@@ -6,6 +6,7 @@ import csv
 import json
 import math
 import tomllib
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -135,3 +136,19 @@ def test_a_pump_supply_gives_its_pressure_and_named_axes_their_names():
     assert p_s.min() < 0.9 * p_s[0] and abs(p_s[-1] - p_s[0]) < 0.05 * p_s[0]
     assert [a["axis"] for a in r.metrics["axes"]] == ["slide"]
     assert "cavA1" in r.trajectory and "[axis.slide.load]" in r.scenario
+
+
+def test_the_loop_checks_reach_python_as_warnings():
+    """A PI gain of 400 /m on the shipped single-rod axis: `run` issues the
+    command line's error line as a HydroservoWarning and keeps it in
+    `.warnings`; the shipped gains give none."""
+    text = hydroservo.show("single-rod-pid-step").replace("k_p = 5.0", "k_p = 400.0")
+    with pytest.warns(hydroservo.HydroservoWarning, match="the PID loop is unstable at x_p = 0.25 m") as caught:
+        r = hydroservo.run(text)
+    lines = [str(w.message) for w in caught]
+    assert r.warnings == lines
+    assert r.warnings[0].startswith("error: hss1.control: the PID loop is unstable")
+    assert any(w.startswith("warning: hss1: the valve command was saturated") for w in r.warnings)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", hydroservo.HydroservoWarning)
+        assert hydroservo.run(preset="single-rod-pid-step").warnings == []

@@ -18,6 +18,7 @@ import numpy as _numpy  # noqa: F401
 from ._errors import (
     ClaimsFailed,
     HydroservoError,
+    HydroservoWarning,
     InternalError,
     ScenarioError,
     SimulationDiverged,
@@ -37,6 +38,7 @@ from ._hydroservo import (
 __all__ = [
     "ClaimsFailed",
     "HydroservoError",
+    "HydroservoWarning",
     "InternalError",
     "RunResult",
     "ScenarioError",

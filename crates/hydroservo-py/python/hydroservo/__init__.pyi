@@ -52,6 +52,9 @@ class ClaimsFailed(HydroservoError):
 class InternalError(HydroservoError, RuntimeError):
     """A Rust panic, caught at the boundary: a bug in hydroservo."""
 
+class HydroservoWarning(UserWarning):
+    """What ``hydroservo run`` prints on stderr, issued by ``run``: the line as printed (``warning: ...``, ``error: ...``)."""
+
 class RunResult:
     """One run: the command line's trajectory.csv, metrics.json and scenario.toml."""
 
@@ -65,6 +68,8 @@ class RunResult:
     """The resolved scenario (every default written out) as TOML text; ``run`` accepts it as is."""
     elapsed: float
     """Time the simulation took [s], as ``hydroservo run`` reports it."""
+    warnings: list[str]
+    """What ``hydroservo run`` prints on stderr (``warning: ...``, ``error: ...``), each also issued as a ``HydroservoWarning``."""
     def to_pandas(self) -> Any:
         """The trajectory as a ``pandas.DataFrame`` (needs pandas)."""
 
@@ -125,6 +130,7 @@ def analyze(
 __all__ = [
     "ClaimsFailed",
     "HydroservoError",
+    "HydroservoWarning",
     "InternalError",
     "RunResult",
     "ScenarioError",

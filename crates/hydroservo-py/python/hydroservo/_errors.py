@@ -60,3 +60,11 @@ class ClaimsFailed(HydroservoError):
 class InternalError(HydroservoError, RuntimeError):
     """A bug in hydroservo: Rust code panicked. The panic is caught at the
     boundary, so the interpreter goes on; the message is the panic's."""
+
+
+class HydroservoWarning(UserWarning):
+    """What ``hydroservo run`` prints on stderr: a legal but suspicious
+    choice, a valve saturated for much of the run, or a finding of the loop
+    checks (an unstable linear loop, a margin below its design, error poles
+    above the coupled modes). The message is the command line's line,
+    starting with ``warning:`` or ``error:``."""
