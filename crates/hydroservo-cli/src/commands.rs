@@ -12,7 +12,7 @@ use hydroservo_report::{analysis as analysis_page, reproduce};
 use hydroservo_study::analyze::{self, Points};
 use hydroservo_study::paper::claims;
 use hydroservo_study::run::{self, Metrics, run_into};
-use hydroservo_study::scenario::{self, InputError, Scenario};
+use hydroservo_study::scenario::{self, Scenario};
 use hydroservo_study::staging::{Staged, prepare_out_dir};
 use hydroservo_study::sweep::results::{Meta, Shard, Summary};
 use hydroservo_study::sweep::{self, merge::merge};
@@ -35,10 +35,7 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             Ok(())
         }
         Command::Show { name } => {
-            let text = presets::get(&name).ok_or_else(|| {
-                InputError::Message(format!("no preset named {name:?} (presets: {})", presets::names()))
-            })?;
-            print!("{text}");
+            print!("{}", hydroservo_study::sweep::presets::show(&name)?);
             Ok(())
         }
         Command::Reproduce { out, check, jobs, quiet, single_file } => {

@@ -275,3 +275,28 @@ fn messages_are_short_and_clean() {
         assert_eq!(line, line.trim_end(), "trailing space in {line:?}");
     }
 }
+
+/// A PID with every gain 0 never opens the valve: refused with exit 2,
+/// naming the key, and nothing written.
+#[test]
+fn a_pid_without_gains_is_refused() {
+    let (code, err) = run_text("[hss1.control]\nkind = \"pid\"\nk_p = 0.0\nk_i = 0.0\nk_d = 0.0\n");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("hss1.control.k_p = 0") && err.contains("every gain 0"), "{err}");
+}
+
+/// `show` prints built-in sweeps as well as scenarios, and names both
+/// lists when it knows neither.
+#[test]
+fn show_prints_built_in_sweeps_too() {
+    let o = hydroservo(&["show", "fig7-robustness"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("[sweep]"), "{}", stdout(&o));
+    let o = hydroservo(&["show", "nope"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("scenarios: open-loop-sine") && stderr(&o).contains("sweeps: fig7-robustness"),
+        "{}",
+        stderr(&o)
+    );
+}

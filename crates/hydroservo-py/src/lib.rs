@@ -149,6 +149,15 @@ fn json(value: &impl serde::Serialize) -> Result<String, Error> {
     serde_json::to_string(value).map_err(|e| Error::Failed(format!("serialising: {e}")))
 }
 
+/// Issues each line as a `HydroservoWarning`, as the command line prints it.
+fn warn_all(py: Python<'_>, lines: &[String]) -> PyResult<()> {
+    let category = error::class(py, "HydroservoWarning")?;
+    for w in lines {
+        PyErr::warn(py, &category, &std::ffi::CString::new(w.as_str()).unwrap_or_default(), 1)?;
+    }
+    Ok(())
+}
+
 /// Runs one scenario, as `hydroservo run FILE` or `hydroservo run --preset NAME`.
 ///
 /// `scenario` is a dict (the keys of a scenario file, tables as nested
@@ -176,10 +185,7 @@ fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<Strin
         let metrics = json(&out.metrics)?;
         Ok((s.name.clone(), to_toml(&s.resolved), out, metrics, warnings))
     })?;
-    let category = error::class(py, "HydroservoWarning")?;
-    for w in &warnings {
-        PyErr::warn(py, &category, &std::ffi::CString::new(w.as_str()).unwrap_or_default(), 1)?;
-    }
+    warn_all(py, &warnings)?;
     let elapsed = out.elapsed.as_secs_f64();
     Ok(RunResult {
         name,
@@ -203,22 +209,20 @@ fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(dict)
 }
 
-fn no_preset(name: &str) -> Error {
-    Error::Input(InputError::Message(format!("no preset named {name:?} (presets: {})", study_presets::names())))
-}
-
-/// A built-in scenario's TOML text, as `hydroservo show NAME`: a starting
-/// point for your own (`tomllib.loads` gives the dict `run` accepts).
+/// A built-in scenario's (or sweep's) TOML text, as `hydroservo show NAME`:
+/// a starting point for your own (`tomllib.loads` gives the dict `run`
+/// accepts).
 #[pyfunction]
 fn show(py: Python<'_>, name: &str) -> PyResult<&'static str> {
-    study_presets::get(name).ok_or_else(|| no_preset(name).into_py(py))
+    study_sweep::presets::show(name).map_err(|e| Error::Input(e).into_py(py))
 }
 
 /// Linearises the scenario's plant at rest, as `hydroservo analyze`: at mid
 /// stroke and `positions` points across the stroke, or at `at` (one
 /// position per cylinder, m). Returns a dict shaped like `analysis.json`:
 /// the operating points with their coupled modes and per-axis frequencies
-/// and margins, the FL design checks and the sine-dwell cross-check.
+/// and margins, the FL design checks, the sine-dwell cross-check and the
+/// findings, each finding also issued as a `HydroservoWarning`.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, *, preset=None, positions=9, at=None))]
 fn analyze<'py>(
@@ -239,9 +243,11 @@ fn analyze<'py>(
             None => Points::Across(positions),
         };
         let a = study_analyze::analyze(&s, &points).map_err(|e| Error::sim(&s.name, e))?;
-        json(&a)
+        let findings: Vec<String> = a.findings.iter().map(|f| format!("{}: {}", f.level, f.message)).collect();
+        Ok((json(&a)?, findings))
     })?;
-    convert::json_to_py(py, &text)
+    warn_all(py, &text.1)?;
+    convert::json_to_py(py, &text.0)
 }
 
 /// Reruns the paper's scenarios and evaluates its claims, as

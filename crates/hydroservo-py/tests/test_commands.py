@@ -99,3 +99,19 @@ def test_sweep_arguments_are_checked(tmp_path):
         hydroservo.sweep(preset="fig7-robustness", keep_trajectories="all")
     with pytest.raises(hydroservo.ScenarioError, match="no built-in sweep"):
         hydroservo.sweep(preset="nope")
+
+
+def test_show_gives_built_in_sweeps_too():
+    assert "[sweep]" in hydroservo.show("fig7-robustness")
+    with pytest.raises(hydroservo.ScenarioError, match="sweeps: fig7-robustness"):
+        hydroservo.show("nope")
+
+
+def test_analyze_issues_its_findings_as_warnings():
+    """linear-sim's margins below design: in `findings`, and each issued as
+    a HydroservoWarning with the command line's line."""
+    with pytest.warns(hydroservo.HydroservoWarning) as caught:
+        a = hydroservo.analyze(preset="linear-sim", positions=3)
+    lines = [str(w.message) for w in caught]
+    assert lines == [f"{f['level']}: {f['message']}" for f in a["findings"]]
+    assert lines and all("below the design's 6.02 dB" in line for line in lines)

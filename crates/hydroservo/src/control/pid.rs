@@ -54,9 +54,17 @@ pub struct PidState {
 }
 
 impl Pid {
-    /// A PID law, the gains checked (finite, >= 0); errors name the
-    /// field (`k_p`, `derivative_filter`).
+    /// A PID law, the gains checked (finite, >= 0, not all three 0: such a
+    /// law never opens the valve); errors name the field (`k_p`,
+    /// `derivative_filter`).
     pub fn design(k_p: f64, k_i: f64, k_d: f64, derivative_filter: f64, anti_windup: bool) -> Result<Self, SimError> {
+        if k_p == 0.0 && k_i == 0.0 && k_d == 0.0 {
+            return Err(SimError::invalid(
+                "k_p",
+                k_p,
+                "> 0, or k_i or k_d > 0: with every gain 0 the law never opens the valve",
+            ));
+        }
         Ok(Pid {
             k_p: require_non_negative("k_p", k_p, "1/m")?,
             k_i: require_non_negative("k_i", k_i, "1/(m s)")?,
@@ -130,6 +138,16 @@ mod tests {
             dt: 1e-3,
             reference: Some(RefSample { position: xd, ..Default::default() }),
             measured: Measurement { position: x, ..Default::default() },
+        }
+    }
+
+    /// Every gain 0 is refused, naming `k_p`; any one gain alone is a law.
+    #[test]
+    fn a_pid_without_any_gain_is_refused() {
+        let e = Pid::design(0.0, 0.0, 0.0, 0.0, true).unwrap_err().to_string();
+        assert!(e.contains("k_p = 0") && e.contains("every gain 0"), "{e}");
+        for (p, i, d) in [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)] {
+            assert!(Pid::design(p, i, d, 0.0, true).is_ok());
         }
     }
 
