@@ -73,7 +73,7 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             if !quiet {
                 print_sweep(&done.meta, &done.summary, &out, start.elapsed().as_secs_f64());
             }
-            Ok(())
+            none_ran(&done.summary, &out)
         }
         Command::SweepMerge { shards, out, quiet } => {
             let start = Instant::now();
@@ -81,7 +81,7 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             if !quiet {
                 print_sweep(&meta, &summary, &out, start.elapsed().as_secs_f64());
             }
-            Ok(())
+            none_ran(&summary, &out)
         }
         Command::Analyze { file, preset, positions, at, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
@@ -130,6 +130,21 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             Ok(())
         }
     }
+}
+
+/// A sweep none of whose samples ran to the end fails (exit 1), its files
+/// written: a job scheduler's `afterok` then sees that nothing came of it.
+fn none_ran(summary: &hydroservo_study::sweep::results::Summary, out: &std::path::Path) -> Result<(), Error> {
+    if summary.samples > 0 && summary.ok == 0 {
+        return Err(Error::Run(anyhow!(
+            "no sample of the {} ran to the end ({} diverged, {} invalid): {}/samples.csv's detail column says why",
+            summary.samples,
+            summary.diverged,
+            summary.invalid,
+            out.display()
+        )));
+    }
+    Ok(())
 }
 
 fn fmt_mm(v: Option<f64>) -> String {

@@ -228,3 +228,18 @@ fn the_built_in_sweep_checks_out() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("fig7-robustness"), "{}", stderr(&o));
 }
+
+/// Every sample invalid (a mass drawn from [-2, -1] kg): the sweep writes
+/// its files, says why, and exits 1, so a scheduler's `afterok` sees it.
+#[test]
+fn a_sweep_in_which_no_sample_ran_fails() {
+    let t = tempfile::tempdir().unwrap();
+    write_base(t.path());
+    let body = "samples = 4\nseed = 1\n\
+        [[sweep.vary]]\nkey = \"plant.arm.payload\"\ndistribution = \"uniform\"\nlow = -2.0\nhigh = -1.0\n";
+    sweep_file(t.path(), "bad.toml", body);
+    let o = hydroservo_in(t.path(), &["sweep", "bad.toml", "--out", "o", "--quiet"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no sample of the 4 ran to the end (0 diverged, 4 invalid)"), "{}", stderr(&o));
+    assert!(t.path().join("o/samples.csv").is_file() && t.path().join("o/summary.json").is_file());
+}
