@@ -300,3 +300,23 @@ fn show_prints_built_in_sweeps_too() {
         stderr(&o)
     );
 }
+
+/// A reference step at or after the end of the run never happens: the run
+/// goes ahead with a warning naming the key, its value and the duration.
+#[test]
+fn a_step_after_the_end_warns() {
+    for kind in ["step", "smooth-step"] {
+        let (code, err) = run_text(&format!(
+            "duration = 1.0\n[hss1.reference]\nkind = \"{kind}\"\ninitial = 0.1\nfinal = 0.12\ntime = 1.5\n"
+        ));
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            err.contains("warning: hss1.reference.time = 1.5: at or after the end of the run (duration = 1 s)"),
+            "{kind}: {err}"
+        );
+    }
+    let (code, err) =
+        run_text("duration = 1.0\n[hss1.reference]\nkind = \"step\"\ninitial = 0.1\nfinal = 0.12\ntime = 0.5\n");
+    assert_eq!(code, 0);
+    assert!(!err.contains("hss1.reference.time"), "{err}");
+}

@@ -17,6 +17,7 @@ use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
 use hydroservo::sim::integrator::Integrator;
 use hydroservo::sim::metrics::Window;
+use hydroservo::time_signal::Signal;
 
 use super::control::{self, AxisContext, CONTROL_KINDS};
 use super::document::{Document, Path as KeyPath};
@@ -209,6 +210,16 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
         let (mut r, reference_kind, _) = a.kind_table("reference", &REFERENCE_KINDS, "sweep")?;
         let reference = (reference_kind.resolve)(&mut r, stroke, sample_rate)?;
         a.put_table("reference", r);
+        // A step the run never reaches is legal but surely not meant.
+        if let Some(Signal::Step { time, .. } | Signal::SmoothStep { time, .. }) = reference
+            && time >= duration
+        {
+            warnings.borrow_mut().push(format!(
+                "{key}.reference.time = {}: at or after the end of the run (duration = {} s), so the step never happens",
+                short(time),
+                short(duration)
+            ));
+        }
         let ctx = AxisContext {
             model: nominal[i],
             has_reference: reference.is_some(),
