@@ -92,9 +92,8 @@ pub fn stage(staged: &mut Staged, dir: &Path, a: &Analysis) -> Result<()> {
     let json = serde_json::to_string_pretty(a)?;
     staged.write(&dir.join("analysis.json"), format!("{json}\n").as_bytes())?;
     let mut figures: Vec<(String, Figure)> = vec![("modes".into(), figures::modes(a))];
-    for (k, ax) in a.operating_points[0].axes.iter().enumerate() {
+    for k in 0..a.operating_points[0].axes.len() {
         figures.push((format!("bode-{}", k + 1), figures::bode(a, k)));
-        let _ = ax;
     }
     let optional = [
         ("stroke", figures::stroke(a)),

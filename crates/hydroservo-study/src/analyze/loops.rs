@@ -89,6 +89,12 @@ pub fn design_gain_margin(controller: &Controller) -> Option<f64> {
     }
 }
 
+/// How bad a linear loop is, for picking the worst point: an unstable
+/// closed loop first (-1), then the lowest gain margin.
+pub fn severity(ax: &AxisInfo) -> f64 {
+    if ax.stable == Some(false) { -1.0 } else { ax.gain_margin.unwrap_or(f64::INFINITY) }
+}
+
 /// The verdict of a linear loop's margins.
 pub fn loop_verdict(m: &Margins, design_gm: f64) -> &'static str {
     if !m.stable || m.gain_margin <= 1.0 {
@@ -125,10 +131,7 @@ pub fn findings(s: &Scenario, i: usize, axes: &[&AxisInfo]) -> Vec<Finding> {
     let mut out = Vec::new();
     let finding = |level: &str, message: String| Finding { level: level.into(), axis: name.clone(), message };
     let linear = axes.iter().filter(|a| a.gain_margin.is_some()).collect::<Vec<_>>();
-    if let Some(worst) = linear.iter().min_by(|a, b| {
-        let key = |x: &AxisInfo| if x.stable == Some(false) { -1.0 } else { x.gain_margin.unwrap_or(f64::INFINITY) };
-        key(a).total_cmp(&key(b))
-    }) {
+    if let Some(worst) = linear.iter().min_by(|a, b| severity(a).total_cmp(&severity(b))) {
         let gm = worst.gain_margin.unwrap_or(f64::INFINITY);
         let law = &worst.controller;
         let x = sig4(worst.position_m);

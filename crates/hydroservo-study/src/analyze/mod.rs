@@ -172,15 +172,10 @@ impl PlantVisitor for Analyzer<'_> {
         findings.sort_by_key(|f| f.level != "error");
         let worst_points = (0..A)
             .map(|i| {
-                (0..operating_points.len()).filter(|&k| operating_points[k].axes[i].gain_margin.is_some()).min_by(
-                    |&a, &b| {
-                        let gm = |k: usize| {
-                            let ax = &operating_points[k].axes[i];
-                            if ax.stable == Some(false) { -1.0 } else { ax.gain_margin.unwrap_or(f64::INFINITY) }
-                        };
-                        gm(a).total_cmp(&gm(b))
-                    },
-                )
+                let severity = |k: usize| loops::severity(&operating_points[k].axes[i]);
+                (0..operating_points.len())
+                    .filter(|&k| operating_points[k].axes[i].gain_margin.is_some())
+                    .min_by(|&a, &b| severity(a).total_cmp(&severity(b)))
             })
             .collect();
         let cross_check = if self.full { sine_dwell(s, plant, &model, &op, &operating_points[0])? } else { Vec::new() };
