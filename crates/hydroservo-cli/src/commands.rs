@@ -93,7 +93,7 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
                 SimError::InvalidParameter { .. } => Error::Input(anyhow!("scenario {}: {e}", scenario.name)),
                 other => Error::Run(anyhow!("scenario {}: {other}", scenario.name)),
             })?;
-            prepare_out_dir(&out)?;
+            let _lock = prepare_out_dir(&out)?;
             let mut staged = Staged::default();
             analysis_page::stage(&mut staged, &out, &analysis).map_err(Error::Run)?;
             staged.commit().map_err(Error::Run)?;
@@ -105,7 +105,7 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
         }
         Command::Run { file, preset, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
-            prepare_out_dir(&out)?;
+            let _lock = prepare_out_dir(&out)?;
             for w in &scenario.warnings {
                 eprintln!("warning: {w}");
             }

@@ -9,6 +9,8 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
 
 use hydroservo::error::SimError;
+use hydroservo_study::interrupt;
+use hydroservo_study::run::RunError;
 use hydroservo_study::{Error as StudyError, InputError};
 
 /// A failed call, before it becomes a Python exception.
@@ -27,6 +29,8 @@ pub enum Error {
     Failed(String),
     /// A panic, caught at the boundary.
     Panic(String),
+    /// Stopped by an interruption (Ctrl-C on another thread of the process).
+    Interrupted,
 }
 
 impl From<InputError> for Error {
@@ -42,6 +46,7 @@ impl From<StudyError> for Error {
                 Ok(input) => Error::Input(input),
                 Err(e) => Error::Message(format!("{e:#}")),
             },
+            StudyError::Run(e) if interrupt::is_interrupted(&e) => Error::Interrupted,
             StudyError::Run(e) => Error::Failed(format!("{e:#}")),
         }
     }
@@ -51,6 +56,15 @@ impl Error {
     /// A run of `name` that returned `error`.
     pub fn sim(name: &str, error: SimError) -> Self {
         Error::Sim { name: name.to_string(), error }
+    }
+
+    /// A run of `name` that stopped with `error`.
+    pub fn run(name: &str, error: RunError) -> Self {
+        match error {
+            RunError::Sim(e) => Error::sim(name, e),
+            RunError::Write(e) => Error::Failed(format!("scenario {name}: {e:#}")),
+            RunError::Interrupted => Error::Interrupted,
+        }
     }
 
     /// The exception: `ScenarioError`, `SimulationDiverged`,
@@ -80,6 +94,9 @@ impl Error {
                     SimError::NonFinite { t_s, variable, .. } => {
                         class(py, "SimulationDiverged")?.call1((message, t_s, variable))?
                     }
+                    SimError::ControlNonFinite { t_s, channel, .. } => {
+                        class(py, "SimulationDiverged")?.call1((message, t_s, channel))?
+                    }
                     SimError::Integrator { t_s, .. } => {
                         class(py, "SimulationDiverged")?.call1((message, t_s, None::<&str>))?
                     }
@@ -87,6 +104,7 @@ impl Error {
             }
             Error::Failed(m) => class(py, "HydroservoError")?.call1((m,))?,
             Error::Panic(m) => class(py, "InternalError")?.call1((format!("hydroservo panicked: {m}"),))?,
+            Error::Interrupted => return Ok(pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted")),
         };
         Ok(PyErr::from_value(instance))
     }

@@ -9,6 +9,7 @@
 //! threads run scenarios in parallel; a panic is caught at the boundary
 //! and raised as `hydroservo.InternalError`.
 
+mod call;
 mod convert;
 mod error;
 
@@ -30,7 +31,23 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
-use error::{Error, guarded};
+use call::detached;
+use error::Error;
+
+/// Most operating points `analyze` takes, as the command line's `--positions`.
+const MAX_POSITIONS: usize = 1000;
+/// Most worker threads, as the command line's `--jobs`.
+const MAX_JOBS: usize = 1024;
+
+/// `jobs`, when given, in `[1, MAX_JOBS]`: each is a thread.
+fn check_jobs(jobs: Option<usize>) -> Result<(), Error> {
+    match jobs {
+        Some(j) if !(1..=MAX_JOBS).contains(&j) => Err(Error::Message(format!(
+            "jobs = {j}: must be in [1, {MAX_JOBS}] (as the command line's --jobs), or None for one per core"
+        ))),
+        _ => Ok(()),
+    }
+}
 
 /// Where a scenario (or a sweep) comes from.
 enum Source {
@@ -54,7 +71,12 @@ impl Source {
                     Ok(Source::Text { text, origin: format!("{what} dict") })
                 } else if let Ok(s) = v.cast::<PyString>() {
                     let s = s.to_str().map_err(|e| Error::Message(format!("{what}: {e}")))?;
-                    Ok(if s.contains('\n') {
+                    // One line that parses as TOML (`duration = 2.0`) is TOML,
+                    // not a path: no file name parses as a TOML table.
+                    let one_line_toml = !s.contains('\n')
+                        && !s.trim().is_empty()
+                        && s.parse::<toml::Table>().is_ok_and(|t| !t.is_empty());
+                    Ok(if s.contains('\n') || one_line_toml {
                         Source::Text { text: s.to_string(), origin: format!("{what} text") }
                     } else {
                         Source::File(PathBuf::from(s))
@@ -79,12 +101,6 @@ impl Source {
             Source::Preset(name) => scenario::load_preset(name)?,
         })
     }
-}
-
-/// Runs `f` with the GIL released and panics caught; errors become
-/// exceptions once the GIL is back.
-fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
-    py.detach(|| guarded(f)).map_err(|e| e.into_py(py))
 }
 
 /// The result of [`run`]: the command line's three files as Python values.
@@ -180,7 +196,7 @@ fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<Strin
             Ok(findings) => warnings.extend(findings.iter().map(|f| format!("{}: {}", f.level, f.message))),
             Err(e) => warnings.push(format!("warning: the loops were not checked: {e}")),
         }
-        let out = study_run::run(&s).map_err(|e| Error::sim(&s.name, e))?;
+        let out = study_run::run(&s).map_err(|e| Error::run(&s.name, e))?;
         warnings.extend(study_run::warnings(&s, &out.metrics).iter().map(|w| format!("warning: {w}")));
         let metrics = json(&out.metrics)?;
         Ok((s.name.clone(), to_toml(&s.resolved), out, metrics, warnings))
@@ -233,8 +249,11 @@ fn analyze<'py>(
     at: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let source = Source::from_python("scenario", scenario, preset).map_err(|e| e.into_py(py))?;
-    if positions == 0 {
-        return Err(Error::Input(InputError::Message("positions: must be at least 1".into())).into_py(py));
+    if !(1..=MAX_POSITIONS).contains(&positions) {
+        return Err(Error::Input(InputError::Message(format!(
+            "positions = {positions}: must be in [1, {MAX_POSITIONS}] (as hydroservo analyze --positions)"
+        )))
+        .into_py(py));
     }
     let text = detached(py, move || {
         let s = source.scenario()?;
@@ -267,9 +286,7 @@ fn reproduce<'py>(
     check: bool,
     jobs: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if jobs == Some(0) {
-        return Err(Error::Message("jobs: must be at least 1".into()).into_py(py));
-    }
+    check_jobs(jobs).map_err(|e| e.into_py(py))?;
     let text = detached(py, move || match out {
         Some(dir) => {
             let opts = report_reproduce::Options { out: dir, jobs, single_file: false };
@@ -373,9 +390,7 @@ fn sweep(
     keep_trajectories: &str,
 ) -> PyResult<SweepResult> {
     let prepared = (|| {
-        if jobs == Some(0) {
-            return Err(Error::Message("jobs: must be at least 1".into()));
-        }
+        check_jobs(jobs)?;
         let shard = Shard::parse(shard).map_err(|e| Error::Message(e.replace("--shard", "shard")))?;
         let keep = keep(keep_trajectories)?;
         if keep != Keep::None && out.is_none() {
@@ -424,5 +439,8 @@ fn _hydroservo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RunResult>()?;
     m.add_class::<SweepResult>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // numpy's C API now, not at the first array: loading it later can be
+    // cut short by a pending KeyboardInterrupt, which would panic there.
+    drop(numpy::PyArray1::<f64>::zeros(m.py(), 0, false));
     Ok(())
 }

@@ -117,7 +117,7 @@ fn write_run(s: &Scenario, result: RunOutput, out: &Path) -> anyhow::Result<Done
 /// The whole reproduction into `opts.out`; returns every claim, the
 /// paper's first, then those beyond it.
 pub fn reproduce(opts: &Options, progress: &dyn Progress) -> Result<Vec<Claim>, Error> {
-    prepare_out_dir(&opts.out)?;
+    let _lock = prepare_out_dir(&opts.out)?;
     let scenarios = claim_scenarios()?;
     progress.start(scenarios.len() as u64 + 1, "reproduce");
     let done = run_all(&scenarios, opts.jobs, progress, |s, run| write_run(s, run, &opts.out))?;

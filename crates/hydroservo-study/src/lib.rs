@@ -25,6 +25,7 @@
 pub mod analyze;
 pub mod csv;
 pub mod error;
+pub mod interrupt;
 pub mod paper;
 pub mod presets;
 pub mod progress;

@@ -10,9 +10,15 @@
 //! - [`Staged::commit`] checks every target first (a directory in the way is
 //!   named), moves the old files aside, moves the new ones in, and on any
 //!   failure puts the old set back.
+//! - A whole directory can be staged ([`Staged::dir`]: a sweep's kept
+//!   samples, its figures), and an old output that the new set does not
+//!   have can be removed with it ([`Staged::remove`]), so that after a
+//!   commit the directory holds one run's files and nothing of an earlier one.
+//! - [`prepare_out_dir`] locks the directory for the run ([`OutDirLock`]):
+//!   a second process writing into it is refused, naming the first.
 
 use std::fs;
-use std::io::Write;
+use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
@@ -37,27 +43,70 @@ const PARTIAL: &str = ".partial-";
 pub fn with_partials_removed<R>(f: impl FnOnce() -> R) -> R {
     let files = partials();
     for path in files.iter() {
-        let _ = fs::remove_file(path);
+        remove_any(path);
     }
     // `f` runs with the lock held: no other thread makes a new file.
     f()
 }
 
-/// Files staged under temporary names, renamed into place by [`Staged::commit`].
+/// Removes a file or a directory with everything in it; what is not there
+/// is no error.
+fn remove_any(path: &Path) {
+    match fs::symlink_metadata(path) {
+        Ok(meta) if meta.is_dir() => {
+            let _ = fs::remove_dir_all(path);
+        }
+        Ok(_) => {
+            let _ = fs::remove_file(path);
+        }
+        Err(_) => {}
+    }
+}
+
+/// Files and directories staged under temporary names, renamed into place
+/// by [`Staged::commit`], and old outputs that the commit removes.
 #[derive(Debug, Default)]
 pub struct Staged {
+    /// `(temporary, final)`: a file, or a directory staged whole.
     files: Vec<(PathBuf, PathBuf)>,
+    /// Old outputs the new set does not have.
+    removals: Vec<PathBuf>,
 }
 
 impl Staged {
     /// The temporary name beside `path`, registered for removal on a signal.
+    /// A target staged again replaces what was staged for it before: the
+    /// last write wins, and the commit moves one file into place.
     fn partial(&mut self, path: &Path) -> PathBuf {
         let dir = path.parent().unwrap_or(Path::new("."));
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("output");
         let tmp = dir.join(format!(".{name}{PARTIAL}{}", std::process::id()));
-        partials().push(tmp.clone());
+        let mut registry = partials();
+        if let Some(k) = self.files.iter().position(|(_, target)| target == path) {
+            let (old, _) = self.files.remove(k);
+            remove_any(&old);
+            registry.retain(|p| *p != old);
+        }
+        registry.push(tmp.clone());
         self.files.push((tmp.clone(), path.to_path_buf()));
         tmp
+    }
+
+    /// Stages the directory `path` whole: returns the empty temporary
+    /// directory to fill, which the commit puts in the place of `path` (an
+    /// old directory there goes, with every file in it).
+    pub fn dir(&mut self, path: &Path) -> Result<PathBuf> {
+        let tmp = self.partial(path);
+        remove_any(&tmp);
+        fs::create_dir_all(&tmp)
+            .with_context(|| format!("cannot create {} (for {})", tmp.display(), path.display()))?;
+        Ok(tmp)
+    }
+
+    /// Removes the old output `path` (a file or a directory) on commit,
+    /// unless something new is staged there; a failed commit keeps it.
+    pub fn remove(&mut self, path: &Path) {
+        self.removals.push(path.to_path_buf());
     }
 
     /// Writes `bytes` to a temporary file beside `path`.
@@ -84,53 +133,73 @@ impl Staged {
     pub fn commit(mut self) -> Result<()> {
         let mut registry = partials();
         let files = std::mem::take(&mut self.files);
-        let result = commit_all(&files);
+        let removals: Vec<PathBuf> = std::mem::take(&mut self.removals)
+            .into_iter()
+            .filter(|r| !files.iter().any(|(_, target)| target == r))
+            .collect();
+        let result = commit_all(&files, &removals);
         registry.retain(|p| !files.iter().any(|(tmp, _)| tmp == p));
         if result.is_err() {
             for (tmp, _) in &files {
-                let _ = fs::remove_file(tmp);
+                remove_any(tmp);
             }
         }
         result
     }
 }
 
-/// Moves `files` (temporary, final) into place: old files aside first, then
-/// the new ones in, then the old ones removed; on failure the old ones back.
-fn commit_all(files: &[(PathBuf, PathBuf)]) -> Result<()> {
-    for (_, path) in files {
+/// The name an old output has while a commit replaces it.
+fn aside_name(path: &Path) -> PathBuf {
+    path.with_file_name(format!(
+        ".{}.old-{}",
+        path.file_name().and_then(|n| n.to_str()).unwrap_or("output"),
+        std::process::id()
+    ))
+}
+
+/// Moves `files` (temporary, final) into place and `removals` out of it:
+/// old outputs aside first, then the new ones in, then the old ones
+/// removed; on failure the old ones back.
+fn commit_all(files: &[(PathBuf, PathBuf)], removals: &[PathBuf]) -> Result<()> {
+    for (tmp, path) in files {
+        let staged_dir = tmp.is_dir();
         if let Ok(meta) = fs::symlink_metadata(path)
-            && !meta.is_file()
+            && (meta.is_dir() != staged_dir || meta.file_type().is_symlink())
         {
-            let what = if meta.is_dir() { "a directory" } else { "not a regular file" };
+            let what = match (meta.is_dir(), staged_dir) {
+                (true, false) => "a directory",
+                (false, true) => "a file",
+                _ => "not a regular file",
+            };
             return Err(anyhow!("cannot write {}: {what} is in the way (nothing was written)", path.display()));
         }
     }
     let mut aside: Vec<(PathBuf, &Path)> = Vec::new();
     let mut placed: Vec<&Path> = Vec::new();
     let mut moves = || -> Result<()> {
-        for (tmp, path) in files {
+        let targets = files.iter().map(|(tmp, path)| (Some(tmp), path)).chain(removals.iter().map(|r| (None, r)));
+        for (tmp, path) in targets {
             // Renaming over an existing file makes ext4 write the new one out
             // first (auto_da_alloc), 1 to 4 ms per megabyte; moving the old
-            // file aside first avoids that.
-            if path.is_file() {
-                let old = path.with_file_name(format!(
-                    ".{}.old-{}",
-                    path.file_name().and_then(|n| n.to_str()).unwrap_or("output"),
-                    std::process::id()
-                ));
+            // file aside first avoids that. A directory cannot be renamed
+            // over a full one at all.
+            if fs::symlink_metadata(path).is_ok() {
+                let old = aside_name(path);
+                remove_any(&old);
                 fs::rename(path, &old).with_context(|| format!("cannot move the old {} aside", path.display()))?;
                 aside.push((old, path));
             }
-            fs::rename(tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-            placed.push(path);
+            if let Some(tmp) = tmp {
+                fs::rename(tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+                placed.push(path);
+            }
         }
         Ok(())
     };
     let result = moves();
     if result.is_err() {
         for path in &placed {
-            let _ = fs::remove_file(path);
+            remove_any(path);
         }
         for (old, path) in &aside {
             let _ = fs::rename(old, path);
@@ -138,7 +207,7 @@ fn commit_all(files: &[(PathBuf, PathBuf)]) -> Result<()> {
         return result.map_err(|e| e.context("nothing was written"));
     }
     for (old, _) in &aside {
-        let _ = fs::remove_file(old);
+        remove_any(old);
     }
     Ok(())
 }
@@ -150,17 +219,67 @@ impl Drop for Staged {
         }
         let mut registry = partials();
         for (tmp, _) in &self.files {
-            let _ = fs::remove_file(tmp);
+            remove_any(tmp);
         }
         registry.retain(|p| !self.files.iter().any(|(tmp, _)| tmp == p));
     }
 }
 
-/// Creates `dir` if needed; a path that exists and is not a directory is bad
-/// input, and so is one that cannot be written (probed now, not after the
-/// simulation). Partial files left there by processes that no longer run
-/// are removed.
-pub fn prepare_out_dir(dir: &Path) -> Result<(), Error> {
+/// The lock file of an output directory.
+const LOCK: &str = ".hydroservo.lock";
+
+/// An output directory locked for one process: a second run into it is
+/// refused until this is dropped (or the process ends, however it ends:
+/// the lock is the kernel's, on the open file).
+#[derive(Debug)]
+#[must_use = "the directory is locked only while this is held"]
+pub struct OutDirLock {
+    _file: fs::File,
+}
+
+/// Locks `dir` for this process, or names the process that holds it.
+fn lock(dir: &Path) -> Result<OutDirLock, Error> {
+    let path = dir.join(LOCK);
+    let mut file = fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .with_context(|| format!("--out {}: cannot create the lock file {LOCK}", dir.display()))
+        .map_err(Error::Input)?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(fs::TryLockError::WouldBlock) => {
+            let mut holder = String::new();
+            let _ = file.read_to_string(&mut holder);
+            let who = match holder.trim() {
+                "" => "another process".to_string(),
+                pid => format!("process {pid}"),
+            };
+            return Err(Error::Input(anyhow!(
+                "--out {}: {who} is writing there now; wait for it to finish, or write into another directory",
+                dir.display()
+            )));
+        }
+        Err(fs::TryLockError::Error(e)) => {
+            return Err(Error::Input(anyhow!("--out {}: cannot lock {LOCK}: {e}", dir.display())));
+        }
+    }
+    // Who holds it, for the message of the next one; the lock is what counts.
+    let _ = file.set_len(0);
+    let _ = file.rewind();
+    let _ = write!(file, "{}", std::process::id());
+    Ok(OutDirLock { _file: file })
+}
+
+/// Creates `dir` if needed and locks it for this process ([`OutDirLock`],
+/// held until the outputs are in place); a path that exists and is not a
+/// directory is bad input, and so is one that cannot be written (probed
+/// now, not after the simulation), or one that another process writes
+/// into. Partial files left there by processes that no longer run are
+/// removed.
+pub fn prepare_out_dir(dir: &Path) -> Result<OutDirLock, Error> {
     if dir.exists() && !dir.is_dir() {
         return Err(Error::Input(anyhow!("--out {}: exists and is not a directory", dir.display())));
     }
@@ -172,13 +291,14 @@ pub fn prepare_out_dir(dir: &Path) -> Result<(), Error> {
         .with_context(|| format!("--out {}: cannot write there", dir.display()))
         .map_err(Error::Input)?;
     let _ = fs::remove_file(&probe);
+    let lock = lock(dir)?;
     remove_stale_partials(dir, 3);
-    Ok(())
+    Ok(lock)
 }
 
-/// Removes `.NAME.partial-PID` and `.NAME.old-PID` files of dead processes
-/// in `dir` and its subdirectories, `depth` levels down. Only where
-/// `/proc` tells which processes run.
+/// Removes `.NAME.partial-PID` and `.NAME.old-PID` files and directories
+/// of dead processes in `dir` and its subdirectories, `depth` levels down.
+/// Only where `/proc` tells which processes run.
 fn remove_stale_partials(dir: &Path, depth: usize) {
     if !Path::new("/proc/self").exists() {
         return;
@@ -188,19 +308,21 @@ fn remove_stale_partials(dir: &Path, depth: usize) {
         let Ok(kind) = entry.file_type() else { continue };
         let name = entry.file_name();
         let Some(name) = name.to_str() else { continue };
-        if kind.is_dir() && depth > 0 {
-            remove_stale_partials(&entry.path(), depth - 1);
-        } else if kind.is_file() && name.starts_with('.') {
-            let pid = [PARTIAL, ".old-"]
-                .iter()
-                .find_map(|marker| name.rsplit_once(marker))
-                .and_then(|(_, pid)| pid.parse::<u32>().ok());
-            if let Some(pid) = pid
-                && pid != std::process::id()
-                && !Path::new("/proc").join(pid.to_string()).exists()
+        let pid = [PARTIAL, ".old-"]
+            .iter()
+            .find_map(|marker| name.strip_prefix('.')?.rsplit_once(marker))
+            .and_then(|(_, pid)| pid.parse::<u32>().ok());
+        match pid {
+            Some(pid)
+                if pid != std::process::id()
+                    && !Path::new("/proc").join(pid.to_string()).exists()
+                    && (kind.is_dir() || kind.is_file()) =>
             {
-                let _ = fs::remove_file(entry.path());
+                remove_any(&entry.path());
             }
+            Some(_) => {}
+            None if kind.is_dir() && depth > 0 => remove_stale_partials(&entry.path(), depth - 1),
+            None => {}
         }
     }
 }

@@ -25,6 +25,24 @@ pub enum SimError {
         /// Its value (NaN or ±inf).
         value: f64,
     },
+    /// A control law's command or one of its internal signals became NaN
+    /// or infinite: its gains or its adaptation are unstable as discretised.
+    #[error(
+        "axis {axis}'s {law} law became non-finite at t = {t_s} s ({channel} = {value}): \
+         its gains or its adaptation rates are too large for the sample rate"
+    )]
+    ControlNonFinite {
+        /// Time of the sample \[s\].
+        t_s: f64,
+        /// The axis, from 1.
+        axis: usize,
+        /// The law's short name (`PID`, `AFLSC`).
+        law: &'static str,
+        /// The command `u` or the name of the law's channel (`d_term`, `a2`).
+        channel: &'static str,
+        /// Its value (NaN or ±inf).
+        value: f64,
+    },
     /// The adaptive integrator gave up (step size collapsed, too many steps).
     #[error("the integrator failed at t = {t_s} s: {reason}")]
     Integrator {

@@ -29,11 +29,35 @@ pub struct SweepFigure {
     pub figure: Figure,
 }
 
-/// `text` in lower case, anything but letters and digits a dash.
+/// Longest slug, in characters: a figure's stem stays a short file name
+/// (255 bytes is the usual limit) whatever the window's name.
+const SLUG_CHARS: usize = 40;
+
+/// `text` in lower case, anything but ASCII letters and digits a dash, at
+/// most [`SLUG_CHARS`] long; `x` for text with no ASCII letter or digit.
+/// Different texts can give one slug: [`unique_stems`] tells them apart.
 fn slug(text: &str) -> String {
     let s: String =
         text.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
-    s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-")
+    let s: String = s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-");
+    let s = s.chars().take(SLUG_CHARS).collect::<String>().trim_end_matches('-').to_string();
+    if s.is_empty() { "x".into() } else { s }
+}
+
+/// Makes every stem unique, in the figures' order: a stem already taken
+/// gets `-2`, `-3`, … (the first free one), so that two windows whose names
+/// slug alike (`[1, 1.2] s` and `[1.1, 2] s`) write two files.
+fn unique_stems(figures: &mut [SweepFigure]) {
+    let mut taken = std::collections::HashSet::new();
+    for f in figures {
+        let mut stem = f.stem.clone();
+        let mut n = 2;
+        while !taken.insert(stem.clone()) {
+            stem = format!("{}-{n}", f.stem);
+            n += 1;
+        }
+        f.stem = stem;
+    }
 }
 
 /// Windows in the order of the metric columns, each once.
@@ -226,6 +250,7 @@ pub fn figures(meta: &Meta, rows: &[Row]) -> Vec<SweepFigure> {
             out.extend(sensitivity(meta, rows, j, w));
         }
     }
+    unique_stems(&mut out);
     out
 }
 
@@ -237,6 +262,20 @@ mod tests {
     fn slugs_are_file_names() {
         assert_eq!(slug("last period"), "last-period");
         assert_eq!(slug("hss1.cylinder.bulk_modulus"), "hss1-cylinder-bulk-modulus");
+        assert_eq!(slug("äö"), "x");
+        assert_eq!(slug(&"a".repeat(1000)).len(), SLUG_CHARS);
+    }
+
+    /// Windows whose names slug alike, and a name that is another's slug
+    /// with a suffix, still give one file each.
+    #[test]
+    fn stems_are_unique() {
+        let fig = |stem: &str| SweepFigure { stem: stem.into(), caption: String::new(), figure: Figure::default() };
+        let mut figs: Vec<SweepFigure> =
+            ["cdf-1-1-2-s", "cdf-1-1-2-s", "cdf-1-1-2-s-2", "cdf-x", "cdf-x"].into_iter().map(fig).collect();
+        unique_stems(&mut figs);
+        let stems: Vec<&str> = figs.iter().map(|f| f.stem.as_str()).collect();
+        assert_eq!(stems, ["cdf-1-1-2-s", "cdf-1-1-2-s-2", "cdf-1-1-2-s-2-2", "cdf-x", "cdf-x-2"]);
     }
 
     #[test]

@@ -29,14 +29,17 @@ impl SweepPages for Pages {
         rows: &[Row],
     ) -> anyhow::Result<()> {
         let figs = figures::figures(meta, rows);
-        let dir = out.join("figures");
-        std::fs::create_dir_all(&dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+        // A new `figures/` whole, so that no figure of an earlier sweep
+        // (of a key no longer varied) stays beside this one's.
+        let dir = staged.dir(&out.join("figures"))?;
         let rendered: Vec<anyhow::Result<(Vec<u8>, String)>> =
             figs.par_iter().map(|f| Ok((f.figure.png()?, f.figure.svg()?))).collect();
         for (f, r) in figs.iter().zip(rendered) {
             let (png, svg) = r?;
-            staged.write(&dir.join(format!("{}.png", f.stem)), &png)?;
-            staged.write(&dir.join(format!("{}.svg", f.stem)), svg.as_bytes())?;
+            for (ext, bytes) in [("png", png.as_slice()), ("svg", svg.as_bytes())] {
+                let path = dir.join(format!("{}.{ext}", f.stem));
+                std::fs::write(&path, bytes).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+            }
         }
         staged.write(&out.join("sweep.html"), page::render(meta, summary, rows, &figs).as_bytes())?;
         Ok(())

@@ -9,6 +9,8 @@ pub enum RunError {
     Sim(SimError),
     /// The rows could not be written.
     Write(anyhow::Error),
+    /// A host asked the run to stop ([`crate::interrupt`]).
+    Interrupted,
 }
 
 impl From<SimError> for RunError {
@@ -17,12 +19,12 @@ impl From<SimError> for RunError {
     }
 }
 
-impl RunError {
-    /// The simulation's error of a run that writes nothing.
-    pub(crate) fn into_sim(self) -> SimError {
-        match self {
-            RunError::Sim(e) => e,
-            RunError::Write(e) => unreachable!("a run into memory writes nothing: {e}"),
+impl From<RunError> for anyhow::Error {
+    fn from(e: RunError) -> Self {
+        match e {
+            RunError::Sim(e) => e.into(),
+            RunError::Write(e) => e,
+            RunError::Interrupted => crate::interrupt::Interrupted.into(),
         }
     }
 }
@@ -32,6 +34,7 @@ impl std::fmt::Display for RunError {
         match self {
             RunError::Sim(e) => write!(f, "{e}"),
             RunError::Write(e) => write!(f, "{e:#}"),
+            RunError::Interrupted => write!(f, "{}", crate::interrupt::Interrupted),
         }
     }
 }

@@ -7,6 +7,7 @@ use hydroservo::sim::metrics::WindowAccumulator;
 use super::error::RunError;
 use super::metrics::{AxisInfo, AxisStats, Metrics, WindowStats, axis_info};
 use super::rows::Rows;
+use crate::interrupt::{self, CHECK_EVERY};
 use crate::scenario::Scenario;
 
 /// The sink of a run: running metrics of every sample, rows of every
@@ -88,6 +89,9 @@ impl<const A: usize> RecordSink<A> for Recorder<'_, A> {
 
     #[inline]
     fn record(&mut self, r: &Record<A>) -> Result<(), RunError> {
+        if self.k.is_multiple_of(CHECK_EVERY) && interrupt::requested() {
+            return Err(RunError::Interrupted);
+        }
         for acc in &mut self.windows {
             for (acc, axis) in acc.iter_mut().zip(&r.axes) {
                 if let (Some(acc), Some(e)) = (acc, axis.error) {

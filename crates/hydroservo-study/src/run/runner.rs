@@ -15,7 +15,6 @@ use super::recorder::Recorder;
 use super::rows::{Rows, stream_csv};
 use crate::scenario::Scenario;
 use crate::table::Table;
-use hydroservo::error::SimError;
 
 /// A finished run.
 #[derive(Debug, Clone)]
@@ -30,15 +29,15 @@ pub struct RunOutput {
 
 /// Runs `s` to the end, or to the first failure, keeping its rows (every
 /// `record_every`-th sample and the last) in memory.
-pub fn run(s: &Scenario) -> Result<RunOutput, SimError> {
+pub fn run(s: &Scenario) -> Result<RunOutput, RunError> {
     let start = Instant::now();
-    let (metrics, table) = s.plant.visit(Runner { s, target: Target::Table }).map_err(RunError::into_sim)?;
+    let (metrics, table) = s.plant.visit(Runner { s, target: Target::Table })?;
     Ok(RunOutput { table: table.unwrap_or_default(), metrics, elapsed: start.elapsed() })
 }
 
 /// Runs `s` for its metrics alone: no rows are kept.
-pub fn run_metrics(s: &Scenario) -> Result<Metrics, SimError> {
-    s.plant.visit(Runner { s, target: Target::None }).map(|(m, _)| m).map_err(RunError::into_sim)
+pub fn run_metrics(s: &Scenario) -> Result<Metrics, RunError> {
+    s.plant.visit(Runner { s, target: Target::None }).map(|(m, _)| m)
 }
 
 /// Runs `s`, writing `trajectory.csv`'s bytes to `csv` as the samples are

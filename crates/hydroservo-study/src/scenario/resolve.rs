@@ -394,6 +394,28 @@ fn axis_start(a: &mut Table, default_position: f64, stroke: f64) -> Res<AxisStar
     Ok(AxisStart { position, velocity, pressure_a, pressure_b })
 }
 
+/// Longest window name, in characters.
+const WINDOW_NAME_CHARS: usize = 80;
+
+/// A window's name is part of the metric columns' names (`hss1/NAME/rms_mm`
+/// in `samples.csv`, a sweep limit's `metrics`) and of the sweep's figure
+/// names: one line of at most [`WINDOW_NAME_CHARS`] characters, with no `/`
+/// (which separates the parts of a metric's name). `run` and `sweep` read
+/// windows here, so both accept the same names.
+fn check_window_name(key: &str, name: &str) -> Res<()> {
+    let allowed = format!("1 to {WINDOW_NAME_CHARS} characters, no '/' and no control character such as a newline");
+    if name.is_empty()
+        || name.chars().count() > WINDOW_NAME_CHARS
+        || name.contains('/')
+        || name.chars().any(char::is_control)
+    {
+        let shown: String = name.chars().take(WINDOW_NAME_CHARS).collect();
+        let more = if shown.len() < name.len() { "…" } else { "" };
+        return Err(bad(key, format!("{shown:?}{more}"), allowed));
+    }
+    Ok(())
+}
+
 fn resolve_windows(m: &mut Table, duration: f64) -> Res<Vec<(String, Window)>> {
     let mut out = vec![("whole run".to_string(), Window { start: 0.0, end: duration })];
     let mut tables = m.tables("windows")?;
@@ -405,6 +427,7 @@ fn resolve_windows(m: &mut Table, duration: f64) -> Res<Vec<(String, Window)>> {
             return Err(bad(&w.key_name("end"), end, format!("> {key}.start = {start} s")));
         }
         let name = w.text_or("name", &format!("[{start}, {end}] s"));
+        check_window_name(&w.key_name("name"), &name)?;
         if let Some((_, other)) = out.iter().find(|(n, _)| *n == name) {
             let what = if name == out[0].0 {
                 "the built-in window of the whole run".to_string()

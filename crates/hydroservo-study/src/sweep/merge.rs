@@ -14,7 +14,7 @@ use super::results::Summary;
 use super::results::{self, Meta, Shard};
 use super::sample::Row;
 use crate::error::Error;
-use crate::staging::prepare_out_dir;
+use crate::staging::{Staged, prepare_out_dir};
 
 fn input(text: String) -> Error {
     Error::Input(anyhow!(text))
@@ -80,7 +80,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, pages: &dyn SweepPages) -> Result<(Me
         }
         rows.extend(part);
     }
-    prepare_out_dir(out)?;
-    let summary = write_outputs(out, &whole, &rows, pages).map_err(Error::Run)?;
+    let _lock = prepare_out_dir(out)?;
+    let summary = write_outputs(Staged::default(), out, &whole, &rows, pages).map_err(Error::Run)?;
     Ok((whole, summary))
 }

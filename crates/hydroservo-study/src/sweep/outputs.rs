@@ -2,11 +2,8 @@
 //! and, for a whole sweep, the pages that [`SweepPages`] draws (figures and
 //! `sweep.html`), all staged and moved into place together.
 
-use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::Path;
-
-use anyhow::Context;
 
 use super::results::{self, Meta, Shard, Summary};
 use super::sample::Row;
@@ -36,29 +33,31 @@ impl SweepPages for NoPages {
     }
 }
 
-/// Writes a sweep directory: `sweep.json`, `samples.csv`, `summary.json`,
-/// and for a whole sweep the pages.
-pub fn write_outputs(out: &Path, meta: &Meta, rows: &[Row], pages: &dyn SweepPages) -> anyhow::Result<Summary> {
+/// Writes a sweep directory with what `staged` already holds (the kept
+/// samples): `sweep.json`, `samples.csv`, `summary.json`, and for a whole
+/// sweep the pages. A shard's directory has no pages: an earlier sweep's
+/// `sweep.html` and `figures/` there go, so that the directory holds one
+/// sweep's files.
+pub fn write_outputs(
+    mut staged: Staged,
+    out: &Path,
+    meta: &Meta,
+    rows: &[Row],
+    pages: &dyn SweepPages,
+) -> anyhow::Result<Summary> {
     let summary = results::summarise(meta, rows);
-    let mut staged = Staged::default();
     if meta.shard == Shard::WHOLE {
         pages.stage(&mut staged, out, meta, &summary, rows)?;
+    } else {
+        staged.remove(&out.join("figures"));
+        staged.remove(&out.join("sweep.html"));
     }
     staged.write(&out.join("sweep.json"), meta.json()?.as_bytes())?;
     staged.write(&out.join("summary.json"), summary.json()?.as_bytes())?;
     // Streamed to its temporary name rather than built in memory: at
     // 100,000 samples it is the largest thing a sweep holds.
-    let csv = out.join("samples.csv");
-    let tmp = out.join(format!(".samples.csv.partial-{}", std::process::id()));
-    let written = File::create(&tmp)
-        .with_context(|| format!("cannot create {}", tmp.display()))
-        .and_then(|f| results::write_csv(meta, rows, BufWriter::new(f)))
-        .and_then(|()| staged.commit())
-        .and_then(|()| {
-            fs::rename(&tmp, &csv).with_context(|| format!("cannot move {} to {}", tmp.display(), csv.display()))
-        });
-    if written.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    written.map(|()| summary)
+    let csv = staged.create(&out.join("samples.csv"))?;
+    results::write_csv(meta, rows, BufWriter::new(csv))?;
+    staged.commit()?;
+    Ok(summary)
 }

@@ -13,8 +13,9 @@ use super::plan::{self, Plan};
 use super::results::{Meta, Shard, Summary, summarise};
 use super::sample::{Keep, Row, run_sample};
 use crate::error::Error;
+use crate::interrupt::{self, Interrupted};
 use crate::progress::Progress;
-use crate::staging::prepare_out_dir;
+use crate::staging::{Staged, prepare_out_dir};
 use crate::workers::pool;
 
 /// Samples collected at a time: large enough that the threads rarely wait
@@ -22,14 +23,14 @@ use crate::workers::pool;
 const ROWS_PER_BLOCK: u64 = 4096;
 
 /// Runs samples `[first, end)` of `plan` on `jobs` threads, in sample order;
-/// kept files go under `out`.
+/// kept samples go in directory `samples`, one directory each.
 pub fn run_samples(
     plan: &Plan,
     first: u64,
     end: u64,
     jobs: Option<usize>,
     keep: Keep,
-    out: &Path,
+    samples: &Path,
     progress: &dyn Progress,
 ) -> Result<Vec<Row>, Error> {
     let pool = pool(jobs)?;
@@ -45,7 +46,10 @@ pub fn run_samples(
             (block..block_end)
                 .into_par_iter()
                 .map(|i| {
-                    let row = run_sample(plan, i, keep, out)?;
+                    if interrupt::requested() {
+                        return Err(Interrupted.into());
+                    }
+                    let row = run_sample(plan, i, keep, samples)?;
                     if row.status.failed() {
                         let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
                         progress.message(&format!("{n} failed"));
@@ -103,15 +107,24 @@ pub fn sweep(opts: &Options, progress: &dyn Progress, pages: &dyn SweepPages) ->
         None => plan::load_text(opts.file.as_deref(), opts.preset.as_deref())?,
     };
     let plan = plan::prepare(&text, &origin, &name, &dir)?;
-    if let Some(out) = &opts.out {
-        prepare_out_dir(out)?;
-    }
     let meta = Meta::new(&plan, opts.shard);
-    let out = opts.out.as_deref().unwrap_or(Path::new("."));
-    let rows = run_samples(&plan, meta.first, meta.end, opts.jobs, opts.keep, out, progress)?;
-    let summary = match &opts.out {
-        Some(out) => write_outputs(out, &meta, &rows, pages).map_err(Error::Run)?,
-        None => summarise(&meta, &rows),
+    let Some(out) = &opts.out else {
+        let rows = run_samples(&plan, meta.first, meta.end, opts.jobs, Keep::None, Path::new("."), progress)?;
+        let summary = summarise(&meta, &rows);
+        return Ok(Outcome { meta, rows, summary });
     };
+    let _lock = prepare_out_dir(out)?;
+    // The kept samples go into a staged `samples/`, which replaces the old
+    // one only when the whole sweep is written: an interrupted or failed
+    // sweep leaves the earlier sweep's samples as they were.
+    let mut staged = Staged::default();
+    let samples = if opts.keep == Keep::None {
+        staged.remove(&out.join("samples"));
+        out.join("samples")
+    } else {
+        staged.dir(&out.join("samples")).map_err(Error::Run)?
+    };
+    let rows = run_samples(&plan, meta.first, meta.end, opts.jobs, opts.keep, &samples, progress)?;
+    let summary = write_outputs(staged, out, &meta, &rows, pages).map_err(Error::Run)?;
     Ok(Outcome { meta, rows, summary })
 }

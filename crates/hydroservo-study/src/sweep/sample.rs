@@ -99,9 +99,14 @@ pub struct Row {
     pub metrics: Vec<f64>,
 }
 
-/// The directory of a kept sample.
+/// The directory of a kept sample in the sweep directory `out`.
 pub fn sample_dir(out: &Path, i: u64) -> PathBuf {
-    out.join("samples").join(format!("{i:06}"))
+    out.join("samples").join(sample_name(i))
+}
+
+/// The name of sample `i`'s directory under `samples/`.
+fn sample_name(i: u64) -> String {
+    format!("{i:06}")
 }
 
 /// The metric columns from a run's `metrics.json`.
@@ -121,12 +126,13 @@ fn metric_values(plan: &Plan, run: &Metrics) -> Vec<f64> {
 
 /// The metric columns of a run of `s`, without its trajectory: the same
 /// running metrics as `metrics.json`'s, with no rows kept.
-pub fn run_metrics(plan: &Plan, s: &Scenario) -> Result<Vec<f64>, SimError> {
+pub fn run_metrics(plan: &Plan, s: &Scenario) -> Result<Vec<f64>, RunError> {
     run::run_metrics(s).map(|m| metric_values(plan, &m))
 }
 
-/// Runs sample `i`; errors are only those of writing kept files.
-pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
+/// Runs sample `i`; errors are only those of writing kept files, which go
+/// under `samples` (the staged `samples/` directory of the sweep).
+pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row> {
     let d = draw(&plan.spec, i);
     let nan = || vec![f64::NAN; plan.metrics.len()];
     let text = match plan.sample_text(&d) {
@@ -139,21 +145,24 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
         Err(e) => {
             let status = Status::Invalid(e.to_string());
             if keep != Keep::None {
-                keep_failed(out, i, &text, &status, None)?;
+                keep_failed(samples, i, &text, &status, None)?;
             }
             return Ok(Row { sample: i, status, values: d.values, metrics: nan() });
         }
     };
     let result = if keep == Keep::All {
-        let dir = sample_dir(out, i);
+        let dir = samples.join(sample_name(i));
         fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        match run_into(&dir, &s) {
-            Ok((m, _)) => Ok(metric_values(plan, &m)),
-            Err(RunError::Sim(e)) => Err(e),
-            Err(RunError::Write(e)) => return Err(e),
-        }
+        run_into(&dir, &s).map(|(m, _)| metric_values(plan, &m))
     } else {
         run_metrics(plan, &s)
+    };
+    // Only the simulation's failures make a failed sample; a write that
+    // failed or an interruption stops the sweep.
+    let result = match result {
+        Ok(metrics) => Ok(metrics),
+        Err(RunError::Sim(e)) => Err(e),
+        Err(other) => return Err(other.into()),
     };
     let (status, metrics) = match result {
         Ok(metrics) => (Status::Ok, metrics),
@@ -163,7 +172,7 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
                 _ => Status::Diverged(e.to_string()),
             };
             if keep != Keep::None {
-                keep_failed(out, i, &to_toml(&s.resolved), &status, stop_time(&e).map(|t| (&s, t)))?;
+                keep_failed(samples, i, &to_toml(&s.resolved), &status, stop_time(&e).map(|t| (&s, t)))?;
             }
             (status, nan())
         }
@@ -173,7 +182,9 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, out: &Path) -> Result<Row> {
 
 fn stop_time(e: &SimError) -> Option<f64> {
     match e {
-        SimError::NonFinite { t_s, .. } | SimError::Integrator { t_s, .. } => Some(*t_s),
+        SimError::NonFinite { t_s, .. } | SimError::ControlNonFinite { t_s, .. } | SimError::Integrator { t_s, .. } => {
+            Some(*t_s)
+        }
         SimError::InvalidParameter { .. } => None,
     }
 }
@@ -183,13 +194,13 @@ fn stop_time(e: &SimError) -> Option<f64> {
 /// stopped, the trajectory up to the last sample before the stop (the
 /// same run cut short: the noise and the states are the same up to there).
 fn keep_failed(
-    out: &Path,
+    samples: &Path,
     i: u64,
     scenario_text: &str,
     status: &Status,
     stopped: Option<(&Scenario, f64)>,
 ) -> Result<()> {
-    let dir = sample_dir(out, i);
+    let dir = samples.join(sample_name(i));
     fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut staged = Staged::default();
     staged.write(&dir.join("scenario.toml"), scenario_text.as_bytes())?;

@@ -143,11 +143,33 @@ impl SimConfig {
 const MAX_SAMPLES: f64 = 1e9;
 
 /// The command the valve gets: `u` saturated to [-1, 1]; a non-finite
-/// command (which only a non-finite measurement can cause) becomes 0, the
-/// valve's safe null.
+/// command becomes 0, the valve's safe null. The simulator never hands one
+/// on: [`law_output_finite`] ends the run first.
 #[inline]
 pub fn valve_command(u: f64) -> f64 {
     if u.is_finite() { u.clamp(-1.0, 1.0) } else { 0.0 }
+}
+
+/// Checks a law's output at time `t`: a NaN or infinite channel or command
+/// means that the law's internals have diverged (a derivative gain of
+/// 1e308, an adaptation whose discrete update is unstable). Holding the
+/// valve at its null from then on would make a run that looks fine and
+/// is not; the run ends instead, naming the law, the channel and the time.
+#[inline]
+fn law_output_finite<C: ControlLaw>(law: &C, axis: usize, t: f64, out: &ControlOutput) -> Result<(), SimError> {
+    let channels = law.channels();
+    let bad = channels
+        .iter()
+        .zip(&out.channels)
+        .find(|(_, v)| !v.is_finite())
+        .map(|(c, v)| (c.name, *v))
+        .or_else(|| (!out.u.is_finite()).then_some(("command u", out.u)));
+    match bad {
+        None => Ok(()),
+        Some((channel, value)) => {
+            Err(SimError::ControlNonFinite { t_s: t, axis: axis + 1, law: law.name(), channel, value })
+        }
+    }
 }
 
 /// Runs the closed loop from `x0`.
@@ -224,6 +246,7 @@ where
             let reference = axes[i].reference.as_ref().map(|r| r.sample(t));
             let input = ControlInput { t, dt, reference, measured: measured[i] };
             let (next, mut out) = axes[i].controller.step(&ctrl_state[i], &input);
+            law_output_finite(&axes[i].controller, i, t, &out)?;
             out.u = valve_command(out.u);
             ctrl_state[i] = next;
             u[i] = out.u;

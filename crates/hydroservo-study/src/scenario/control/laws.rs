@@ -187,6 +187,7 @@ pub fn aflsc(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controlle
     let gamma = triple(t, "gamma", GAMMA)?;
     let alpha = triple(t, "alpha", [0.0; 3])?;
     let sigma = triple(t, "sigma", [0.0; 3])?;
+    check_leakage(&t.key_name("sigma"), &sigma, ctx.sample_rate)?;
     let bounds = match (t.has("a_min"), t.has("a_max")) {
         (false, false) => None,
         (true, true) => Some((triple(t, "a_min", [0.0; 3])?, triple(t, "a_max", [0.0; 3])?)),
@@ -197,7 +198,7 @@ pub fn aflsc(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controlle
 }
 
 /// `kind = "pid"`.
-pub fn pid(t: &mut Table, _: &AxisContext, _: Option<&str>) -> Res<Controller> {
+pub fn pid(t: &mut Table, ctx: &AxisContext, _: Option<&str>) -> Res<Controller> {
     let key = t.path().to_string();
     // No default gain: a stable K_p depends on the axis (the linear
     // baseline's margin-2 gain is 4.2 /m on HSS 1, 40 /m suits the
@@ -212,5 +213,49 @@ pub fn pid(t: &mut Table, _: &AxisContext, _: Option<&str>) -> Res<Controller> {
     let k_d = t.number_unchecked("k_d", 0.0);
     let t_f = t.number_unchecked("derivative_filter", 0.0);
     let anti_windup = t.flag("anti_windup");
-    Ok(Pid::design(k_p, k_i, k_d, t_f, anti_windup).map_err(|e| e.within(&key))?.into())
+    let pid = Pid::design(k_p, k_i, k_d, t_f, anti_windup).map_err(|e| e.within(&key))?;
+    check_finite_terms(&key, &pid, 1.0 / ctx.sample_rate)?;
+    Ok(pid.into())
+}
+
+/// The sigma-modification's discrete update is `I_k+1 = (1 - sigma T) I_k
+/// + e w T`: with `sigma T >= 1` the leakage overshoots zero each sample
+/// (at `sigma T > 2` it diverges), so such a design is refused, not run.
+fn check_leakage(key: &str, sigma: &[f64; 3], sample_rate: f64) -> Res<()> {
+    for (j, s) in sigma.iter().enumerate() {
+        if s / sample_rate >= 1.0 {
+            return Err(bad(
+                key,
+                format!("{sigma:?}"),
+                format!(
+                    "each < the sample rate {sample_rate} Hz (sigma_{} T = {} >= 1 makes the discrete leakage \
+                     overshoot and diverge)",
+                    j + 1,
+                    short(s / sample_rate)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The PID's terms for an error of 1 m: `K_p`, `K_i T` per sample and the
+/// derivative's `K_d / (T_f + T)` must be finite numbers. A gain whose
+/// product with the sample period overflows (`k_d = 1e308` at 1 ms) makes
+/// the command infinite at the first movement.
+fn check_finite_terms(key: &str, pid: &Pid, dt: f64) -> Res<()> {
+    let terms = [
+        ("k_i", pid.k_i, pid.k_i * dt, "k_i T"),
+        ("k_d", pid.k_d, pid.k_d / (pid.derivative_filter + dt), "k_d / (derivative_filter + T)"),
+    ];
+    for (name, gain, term, what) in terms {
+        if !term.is_finite() {
+            return Err(bad(
+                &format!("{key}.{name}"),
+                short(gain),
+                format!("a gain whose term {what} is finite at T = {} s; it overflows", short(dt)),
+            ));
+        }
+    }
+    Ok(())
 }
