@@ -135,16 +135,10 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
 /// A sweep none of whose samples ran to the end fails (exit 1), its files
 /// written: a job scheduler's `afterok` then sees that nothing came of it.
 fn none_ran(summary: &hydroservo_study::sweep::results::Summary, out: &std::path::Path) -> Result<(), Error> {
-    if summary.samples > 0 && summary.ok == 0 {
-        return Err(Error::Run(anyhow!(
-            "no sample of the {} ran to the end ({} diverged, {} invalid): {}/samples.csv's detail column says why",
-            summary.samples,
-            summary.diverged,
-            summary.invalid,
-            out.display()
-        )));
+    match sweep::none_ran(summary, Some(out)) {
+        Some(message) => Err(Error::Run(anyhow!(message))),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn fmt_mm(v: Option<f64>) -> String {

@@ -5,6 +5,10 @@
 //! partial files are removed as on any failure, and the exception is
 //! raised.
 //!
+//! What remains to clean up after [`GRACE`] (the kept trajectories of a
+//! large sweep) goes on in the background; the next call and the
+//! interpreter's exit wait for it.
+//!
 //! SIGTERM, which Python leaves to the system by default (the process ends
 //! at once, leaving whatever a call was writing), is caught for the
 //! duration of a call on the main thread: the call stops and cleans up as
@@ -12,7 +16,8 @@
 //! again, so the process still ends by SIGTERM. A handler of the user's
 //! own is left alone.
 
-use std::sync::mpsc;
+use std::sync::{Mutex, mpsc};
+use std::thread::JoinHandle;
 use std::time::Duration;
 
 use hydroservo_study::interrupt;
@@ -23,47 +28,98 @@ use crate::error::{Error, guarded};
 /// How long the calling thread waits before it looks at Python's signals.
 const POLL: Duration = Duration::from_millis(20);
 
+/// How long an interrupted call waits for its worker to clean up before it
+/// raises: the runs stop within a millisecond, but removing the kept
+/// trajectories of a sweep (hundreds of megabytes still being written
+/// back) can take a second, and Ctrl-C should answer at once.
+const GRACE: Duration = Duration::from_millis(120);
+
 /// Stack of the worker thread: the main thread's usual 8 MiB, for deeply
 /// nested input.
 const STACK: usize = 8 << 20;
 
+/// Workers of interrupted calls still removing their partial files. The
+/// next call, and the interpreter's exit ([`join_pending`], registered
+/// with `atexit`), wait for them, so that no partial file outlives the
+/// process and no interruption reaches the next call.
+static PENDING: Mutex<Vec<JoinHandle<()>>> = Mutex::new(Vec::new());
+
+/// Waits, the GIL released, for the workers of interrupted calls.
+pub fn join_pending(py: Python<'_>) {
+    let pending = std::mem::take(&mut *PENDING.lock().unwrap_or_else(|p| p.into_inner()));
+    py.detach(move || {
+        for worker in pending {
+            let _ = worker.join();
+        }
+    });
+}
+
 /// Runs `f` on a worker thread, the GIL released and panics caught; a
 /// signal that Python turns into an exception stops it. Errors become
 /// exceptions once the GIL is back.
-pub fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
-    let _scope = interrupt::Scope::open();
+pub fn detached<T: Send + 'static>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, Error> + Send + 'static,
+) -> PyResult<T> {
+    join_pending(py);
+    // Opened here and closed by the worker when it is done: an interrupted
+    // call's request holds until its worker has stopped.
+    let scope = interrupt::Scope::open();
     let sigterm = SigtermGuard::install(py)?;
-    let result = std::thread::scope(|scope| {
-        let (tx, rx) = mpsc::channel();
-        let worker = std::thread::Builder::new().stack_size(STACK).spawn_scoped(scope, move || {
-            let _ = tx.send(guarded(f));
-        });
-        if let Err(e) = worker {
-            return Err(Error::Failed(format!("cannot start a thread: {e}")).into_py(py));
-        }
-        let mut rx = rx;
-        loop {
-            // The receiver moves through the detached closure and back: it
-            // is Send, not Sync.
-            let (received, back) = py.detach(move || (rx.recv_timeout(POLL), rx));
-            rx = back;
-            match received {
-                Ok(r) => return r.map_err(|e| e.into_py(py)),
-                Err(mpsc::RecvTimeoutError::Timeout) => {
-                    if let Err(signal) = py.check_signals() {
-                        interrupt::request();
-                        // The worker stops at its next check and cleans up.
-                        let _ = py.detach(move || rx.recv());
-                        return Err(signal);
-                    }
+    let (tx, rx) = mpsc::channel();
+    let worker = std::thread::Builder::new().stack_size(STACK).spawn(move || {
+        let result = guarded(f);
+        drop(scope);
+        let _ = tx.send(result);
+    });
+    let worker = match worker {
+        Ok(w) => w,
+        Err(e) => return sigterm.restore(py, Err(Error::Failed(format!("cannot start a thread: {e}")).into_py(py))),
+    };
+    let result = wait(py, rx, worker, &sigterm);
+    sigterm.restore(py, result)
+}
+
+/// The worker's result, or the exception of a signal that came first.
+fn wait<T: Send + 'static>(
+    py: Python<'_>,
+    mut rx: mpsc::Receiver<Result<T, Error>>,
+    worker: JoinHandle<()>,
+    sigterm: &SigtermGuard,
+) -> PyResult<T> {
+    loop {
+        // The receiver moves through the detached closure and back: it is
+        // Send, not Sync.
+        let (received, back) = py.detach(move || (rx.recv_timeout(POLL), rx));
+        rx = back;
+        match received {
+            Ok(r) => {
+                let _ = worker.join();
+                return r.map_err(|e| e.into_py(py));
+            }
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                let Err(signal) = py.check_signals() else { continue };
+                interrupt::request();
+                // SIGTERM ends the process right after: clean up first. Else
+                // answer within the grace time and let the rest go on.
+                let cleaned = if sigterm.is_terminated(py, &signal) {
+                    py.detach(move || rx.recv().is_ok())
+                } else {
+                    py.detach(move || rx.recv_timeout(GRACE).is_ok())
+                };
+                if cleaned {
+                    let _ = worker.join();
+                } else {
+                    PENDING.lock().unwrap_or_else(|p| p.into_inner()).push(worker);
                 }
-                Err(mpsc::RecvTimeoutError::Disconnected) => {
-                    return Err(Error::Panic("the worker thread ended without a result".into()).into_py(py));
-                }
+                return Err(signal);
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                let _ = worker.join();
+                return Err(Error::Panic("the worker thread ended without a result".into()).into_py(py));
             }
         }
-    });
-    sigterm.restore(py, result)
+    }
 }
 
 /// The SIGTERM handler of a call on the main thread, when Python has none.
@@ -89,6 +145,15 @@ impl SigtermGuard {
         Ok(SigtermGuard { installed: true })
     }
 
+    /// Whether `e` is the exception of this handler.
+    fn is_terminated(&self, py: Python<'_>, e: &PyErr) -> bool {
+        self.installed
+            && py
+                .import("hydroservo._signals")
+                .and_then(|m| m.getattr("Terminated"))
+                .is_ok_and(|terminated| e.get_type(py).is(&terminated))
+    }
+
     /// Puts the default back; a call that SIGTERM stopped then ends the
     /// process by SIGTERM, its files cleaned up.
     fn restore<T>(self, py: Python<'_>, result: PyResult<T>) -> PyResult<T> {
@@ -98,12 +163,11 @@ impl SigtermGuard {
         let signal = py.import("signal")?;
         let sigterm = signal.getattr("SIGTERM")?;
         signal.call_method1("signal", (&sigterm, signal.getattr("SIG_DFL")?))?;
-        if let Err(e) = &result {
-            let terminated = py.import("hydroservo._signals")?.getattr("Terminated")?;
-            if e.get_type(py).is(&terminated) {
-                let os = py.import("os")?;
-                os.call_method1("kill", (os.call_method0("getpid")?, &sigterm))?;
-            }
+        if let Err(e) = &result
+            && self.is_terminated(py, e)
+        {
+            let os = py.import("os")?;
+            os.call_method1("kill", (os.call_method0("getpid")?, &sigterm))?;
         }
         result
     }

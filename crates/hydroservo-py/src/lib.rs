@@ -332,6 +332,10 @@ struct SweepResult {
     /// `sweep.json`: what was run.
     #[pyo3(get)]
     meta: Py<PyAny>,
+    /// What the command line says on stderr of this sweep (none of its
+    /// samples ran to the end), each also issued as a `HydroservoWarning`.
+    #[pyo3(get)]
+    warnings: Vec<String>,
 }
 
 #[pymethods]
@@ -400,7 +404,7 @@ fn sweep(
         Ok((shard, keep, source))
     })();
     let (shard, keep, source) = prepared.map_err(|e| e.into_py(py))?;
-    let (meta, rows, summary_json, meta_json) = detached(py, move || {
+    let (meta, rows, summary_json, meta_json, warnings) = detached(py, move || {
         let (file, preset, text) = match source {
             Source::Text { text, origin } => (None, None, Some((text, origin))),
             Source::File(path) => (Some(path), None, None),
@@ -408,14 +412,20 @@ fn sweep(
         };
         let opts = study_sweep::Options { file, preset, text, out, jobs, shard, keep };
         let done = study_sweep::sweep(&opts, &Silent, &Pages)?;
+        let warnings: Vec<String> = study_sweep::none_ran(&done.summary, opts.out.as_deref())
+            .into_iter()
+            .map(|w| format!("warning: {w}"))
+            .collect();
         let (summary_json, meta_json) = (json(&done.summary)?, json(&done.meta)?);
-        Ok((done.meta, done.rows, summary_json, meta_json))
+        Ok((done.meta, done.rows, summary_json, meta_json, warnings))
     })?;
+    warn_all(py, &warnings)?;
     Ok(SweepResult {
         name: meta.name.clone(),
         samples: sample_columns(py, &meta, rows)?.unbind(),
         summary: convert::json_to_py(py, &summary_json)?.unbind(),
         meta: convert::json_to_py(py, &meta_json)?.unbind(),
+        warnings,
     })
 }
 
@@ -424,6 +434,12 @@ fn sweep(
 #[pyfunction]
 fn _panic(py: Python<'_>, message: String) -> PyResult<()> {
     detached(py, move || -> Result<(), Error> { panic!("{message}") })
+}
+
+/// Waits for the cleanup of interrupted calls (registered with `atexit`).
+#[pyfunction]
+fn _join_pending(py: Python<'_>) {
+    call::join_pending(py);
 }
 
 /// The extension module `hydroservo._hydroservo`; `hydroservo` re-exports it.
@@ -436,6 +452,10 @@ fn _hydroservo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
+    m.add_function(wrap_pyfunction!(_join_pending, m)?)?;
+    // No partial file outlives the interpreter: its exit waits for the
+    // cleanup of interrupted calls.
+    m.py().import("atexit")?.call_method1("register", (m.getattr("_join_pending")?,))?;
     m.add_class::<RunResult>()?;
     m.add_class::<SweepResult>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

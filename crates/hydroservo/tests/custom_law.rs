@@ -106,3 +106,56 @@ fn a_law_that_needs_the_acceleration_is_refused_with_laboratory_sensors() {
     assert!(err.to_string().contains("acceleration"), "{err}");
     assert!(simulate(&plant, x0, &axes, &SensorModel::Ideal, &config).is_ok());
 }
+
+/// A law whose internals blow up (a derivative term that overflows at
+/// t = 0.05 s, then its command) ends the run there, naming the law, the
+/// channel and the time, instead of the valve's null being held for the
+/// rest of a run that then looks fine.
+#[test]
+fn a_law_that_becomes_non_finite_ends_the_run_naming_it() {
+    struct BlowsUp {
+        channel: bool,
+    }
+    const TERM: [Channel; 1] = [Channel { name: "d_term", unit: "", description: "a derivative term" }];
+    impl ControlLaw for BlowsUp {
+        type State = ();
+        fn name(&self) -> &'static str {
+            "blows-up"
+        }
+        fn needs(&self) -> Needs {
+            Needs::default()
+        }
+        fn channels(&self) -> &'static [Channel] {
+            &TERM
+        }
+        fn initial_state(&self) {}
+        fn step(&self, _: &(), input: &ControlInput) -> ((), ControlOutput) {
+            let blown = input.t >= 0.05 - 1e-9;
+            let d = if blown && self.channel { f64::INFINITY } else { 0.0 };
+            let u = if !blown {
+                0.1
+            } else if self.channel {
+                d - d
+            } else {
+                f64::NAN
+            };
+            ((), ControlOutput::with_channels(u, &[d]))
+        }
+    }
+    let plant = ActuatorOnMass::new(reference::actuator(0), 680.0, 0.0);
+    let x0 = plant.rest_state(0.0, &[0.1]).unwrap();
+    let config = SimConfig { sample_rate: 1000.0, duration: 0.2, integrator: Integrator::Rk4 { substeps: 1 }, seed: 0 };
+    for (channel, named, value) in [(true, "d_term", f64::INFINITY), (false, "command u", f64::NAN)] {
+        let axes = [Axis { controller: BlowsUp { channel }, reference: None }];
+        let err = simulate(&plant, x0, &axes, &SensorModel::Ideal, &config).unwrap_err();
+        match &err {
+            hydroservo::error::SimError::ControlNonFinite { t_s, axis, law, channel, value: v } => {
+                assert_eq!((*axis, *law, *channel), (1, "blows-up", named));
+                assert!((t_s - 0.05).abs() < 1e-12, "{t_s}");
+                assert!(v.is_nan() == value.is_nan() && (v.is_nan() || *v == value));
+            }
+            other => panic!("{other}"),
+        }
+        assert!(err.to_string().contains(&format!("axis 1's blows-up law became non-finite at t = 0.05 s ({named} =")));
+    }
+}

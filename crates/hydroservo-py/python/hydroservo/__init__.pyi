@@ -83,6 +83,8 @@ class SweepResult:
     """summary.json."""
     meta: dict[str, Any]
     """sweep.json."""
+    warnings: list[str]
+    """What the command line prints on stderr of this sweep; each was also issued as a ``HydroservoWarning``."""
     def to_pandas(self) -> Any:
         """The samples as a ``pandas.DataFrame`` (needs pandas)."""
 

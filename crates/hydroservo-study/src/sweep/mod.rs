@@ -26,4 +26,4 @@ pub mod sample;
 pub mod spec;
 
 pub use outputs::{NoPages, SweepPages, write_outputs};
-pub use run::{Options, Outcome, run_samples, sweep};
+pub use run::{Options, Outcome, none_ran, run_samples, sweep};

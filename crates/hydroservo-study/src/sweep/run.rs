@@ -128,3 +128,18 @@ pub fn sweep(opts: &Options, progress: &dyn Progress, pages: &dyn SweepPages) ->
     let summary = write_outputs(staged, out, &meta, &rows, pages).map_err(Error::Run)?;
     Ok(Outcome { meta, rows, summary })
 }
+
+/// What to say of a sweep none of whose samples ran to the end, if so:
+/// the counts, and where the reasons are (`out`'s `samples.csv`).
+pub fn none_ran(summary: &Summary, out: Option<&Path>) -> Option<String> {
+    (summary.samples > 0 && summary.ok == 0).then(|| {
+        let why = match out {
+            Some(out) => format!("{}/samples.csv's detail column says why", out.display()),
+            None => "the detail column of the samples says why".into(),
+        };
+        format!(
+            "no sample of the {} ran to the end ({} diverged, {} invalid): {why}",
+            summary.samples, summary.diverged, summary.invalid
+        )
+    })
+}
