@@ -32,7 +32,7 @@ const POLL: Duration = Duration::from_millis(20);
 /// raises: the runs stop within a millisecond, but removing the kept
 /// trajectories of a sweep (hundreds of megabytes still being written
 /// back) can take a second, and Ctrl-C should answer at once.
-const GRACE: Duration = Duration::from_millis(120);
+const GRACE: Duration = Duration::from_millis(50);
 
 /// Stack of the worker thread: the main thread's usual 8 MiB, for deeply
 /// nested input.

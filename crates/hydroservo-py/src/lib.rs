@@ -169,7 +169,8 @@ fn json(value: &impl serde::Serialize) -> Result<String, Error> {
 fn warn_all(py: Python<'_>, lines: &[String]) -> PyResult<()> {
     let category = error::class(py, "HydroservoWarning")?;
     for w in lines {
-        PyErr::warn(py, &category, &std::ffi::CString::new(w.as_str()).unwrap_or_default(), 1)?;
+        // Level 2: the caller of the argument-checking wrapper, the user's line.
+        PyErr::warn(py, &category, &std::ffi::CString::new(w.as_str()).unwrap_or_default(), 2)?;
     }
     Ok(())
 }

@@ -23,17 +23,21 @@ from ._errors import (
     ScenarioError,
     SimulationDiverged,
 )
+from . import _hydroservo
+from ._arguments import checked as _checked
 from ._hydroservo import (
     RunResult,
     SweepResult,
     __version__,
-    analyze,
     presets,
-    reproduce,
-    run,
-    show,
-    sweep,
 )
+
+# The calls, their arguments' types checked so that a wrong one is named.
+analyze = _checked(_hydroservo.analyze)
+reproduce = _checked(_hydroservo.reproduce)
+run = _checked(_hydroservo.run)
+show = _checked(_hydroservo.show)
+sweep = _checked(_hydroservo.sweep)
 
 __all__ = [
     "ClaimsFailed",
