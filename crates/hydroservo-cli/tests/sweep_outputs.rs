@@ -194,3 +194,51 @@ fn every_sample_has_its_own_noise_stream() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(measured("a2", 1), a[1]);
 }
+
+/// SIGINT in the middle of a sweep that keeps its trajectories, into the
+/// directory of an earlier sweep: the process exits 130 and the directory
+/// holds the earlier sweep's files, byte for byte, and nothing else.
+#[test]
+fn an_interrupted_sweep_leaves_the_old_set_untouched() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let t = tempfile::tempdir().unwrap();
+    write_base(t.path(), "");
+    let long = fs::read_to_string(t.path().join("base.toml")).unwrap().replace("duration = 0.3", "duration = 2.0");
+    fs::write(t.path().join("long.toml"), long).unwrap();
+    sweep_file(t.path(), "first.toml", 3, 1, PAYLOAD);
+    fs::write(
+        t.path().join("second.toml"),
+        format!("[sweep]\nbase = \"long.toml\"\nsamples = 2000\nseed = 2\n{FRICTION}"),
+    )
+    .unwrap();
+    let o = sweep(t.path(), &["first.toml", "--out", "o", "--keep-trajectories", "all"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = t.path().join("o");
+    let read_all = || -> Vec<(String, Vec<u8>)> {
+        tree(&out).into_iter().map(|f| (f.clone(), fs::read(out.join(&f)).unwrap())).collect()
+    };
+    let before = read_all();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hydroservo"))
+        .current_dir(t.path())
+        .args(["sweep", "second.toml", "--out", "o", "--keep-trajectories", "all", "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let staged = out.join(format!(".samples.partial-{}", child.id()));
+    let start = Instant::now();
+    while fs::read_dir(&staged).map_or(0, |d| d.count()) < 20 {
+        assert!(start.elapsed() < Duration::from_secs(60), "no kept sample appeared");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    assert!(read_all() == before, "the earlier sweep's files as they were, and no new one");
+    let hidden: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.contains(".partial-") || n.contains(".old-"))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+}

@@ -32,7 +32,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
 use call::detached;
-use error::Error;
+use error::{Error, guarded_py};
 
 /// Most operating points `analyze` takes, as the command line's `--positions`.
 const MAX_POSITIONS: usize = 1000;
@@ -206,7 +206,7 @@ fn run(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>, preset: Option<Strin
     let elapsed = out.elapsed.as_secs_f64();
     Ok(RunResult {
         name,
-        trajectory: trajectory(py, out)?,
+        trajectory: guarded_py(py, || trajectory(py, out))?,
         metrics: convert::json_to_py(py, &metrics)?.unbind(),
         scenario: resolved,
         elapsed,
@@ -423,7 +423,7 @@ fn sweep(
     warn_all(py, &warnings)?;
     Ok(SweepResult {
         name: meta.name.clone(),
-        samples: sample_columns(py, &meta, rows)?.unbind(),
+        samples: guarded_py(py, || sample_columns(py, &meta, rows))?.unbind(),
         summary: convert::json_to_py(py, &summary_json)?.unbind(),
         meta: convert::json_to_py(py, &meta_json)?.unbind(),
         warnings,

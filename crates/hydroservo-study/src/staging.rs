@@ -326,3 +326,49 @@ fn remove_stale_partials(dir: &Path, depth: usize) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A target staged twice is written once, with the last bytes; a
+    /// staged directory replaces the old one whole; a removal takes an old
+    /// output that the new set lacks, and a failed commit keeps it.
+    #[test]
+    fn duplicates_directories_and_removals_commit_all_or_none() {
+        let t = tempfile::tempdir().unwrap();
+        let out = t.path();
+        fs::create_dir_all(out.join("figures")).unwrap();
+        fs::write(out.join("figures/stale.png"), b"old").unwrap();
+        fs::write(out.join("sweep.html"), b"old page").unwrap();
+
+        let mut staged = Staged::default();
+        staged.write(&out.join("a.txt"), b"first").unwrap();
+        staged.write(&out.join("a.txt"), b"second").unwrap();
+        let figures = staged.dir(&out.join("figures")).unwrap();
+        fs::write(figures.join("new.png"), b"new").unwrap();
+        staged.remove(&out.join("sweep.html"));
+        staged.remove(&out.join("a.txt")); // staged anew: not removed
+        staged.commit().unwrap();
+        assert_eq!(fs::read(out.join("a.txt")).unwrap(), b"second");
+        assert_eq!(fs::read(out.join("figures/new.png")).unwrap(), b"new");
+        assert!(!out.join("figures/stale.png").exists() && !out.join("sweep.html").exists());
+        let names: Vec<String> =
+            fs::read_dir(out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+        assert_eq!(names.len(), 2, "no partial or old file left: {names:?}");
+
+        // A file in the way of a staged directory: nothing changes.
+        fs::write(out.join("samples"), b"a file").unwrap();
+        let mut staged = Staged::default();
+        staged.write(&out.join("a.txt"), b"third").unwrap();
+        staged.dir(&out.join("samples")).unwrap();
+        staged.remove(&out.join("figures"));
+        let e = staged.commit().unwrap_err().to_string();
+        assert!(e.contains("samples: a file is in the way"), "{e}");
+        assert_eq!(fs::read(out.join("a.txt")).unwrap(), b"second");
+        assert!(out.join("figures/new.png").exists());
+        let names: Vec<String> =
+            fs::read_dir(out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+        assert_eq!(names.len(), 3, "{names:?}");
+    }
+}
