@@ -230,47 +230,86 @@ const LOCK: &str = ".hydroservo.lock";
 
 /// An output directory locked for one process: a second run into it is
 /// refused until this is dropped (or the process ends, however it ends:
-/// the lock is the kernel's, on the open file).
+/// the lock is the kernel's, on the open file). Dropped, it removes the
+/// lock file, so that a finished run leaves only its outputs.
 #[derive(Debug)]
 #[must_use = "the directory is locked only while this is held"]
 pub struct OutDirLock {
-    _file: fs::File,
+    file: fs::File,
+    path: PathBuf,
+}
+
+impl Drop for OutDirLock {
+    fn drop(&mut self) {
+        // Removed while still locked: one that opened it meanwhile finds,
+        // once it has the lock, that the name is no longer its file, and
+        // starts again (see `lock`).
+        let _ = fs::remove_file(&self.path);
+        let _ = self.file.unlock();
+    }
+}
+
+/// Whether `file` is still the one named `path` (not removed by the
+/// process that held it before).
+fn still_named(file: &fs::File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
+    }
 }
 
 /// Locks `dir` for this process, or names the process that holds it.
 fn lock(dir: &Path) -> Result<OutDirLock, Error> {
     let path = dir.join(LOCK);
-    let mut file = fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
-        .with_context(|| format!("--out {}: cannot create the lock file {LOCK}", dir.display()))
-        .map_err(Error::Input)?;
-    match file.try_lock() {
-        Ok(()) => {}
-        Err(fs::TryLockError::WouldBlock) => {
-            let mut holder = String::new();
-            let _ = file.read_to_string(&mut holder);
-            let who = match holder.trim() {
-                "" => "another process".to_string(),
-                pid => format!("process {pid}"),
-            };
-            return Err(Error::Input(anyhow!(
-                "--out {}: {who} is writing there now; wait for it to finish, or write into another directory",
-                dir.display()
-            )));
-        }
-        Err(fs::TryLockError::Error(e)) => {
-            return Err(Error::Input(anyhow!("--out {}: cannot lock {LOCK}: {e}", dir.display())));
+    for _ in 0..8 {
+        let mut file = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .with_context(|| format!("--out {}: cannot create the lock file {LOCK}", dir.display()))
+            .map_err(Error::Input)?;
+        match file.try_lock() {
+            Ok(()) if still_named(&file, &path) => {
+                // Who holds it, for the message of the next one; the lock is what counts.
+                let _ = file.set_len(0);
+                let _ = file.rewind();
+                let _ = write!(file, "{}", std::process::id());
+                return Ok(OutDirLock { file, path });
+            }
+            // The holder removed it as we opened it: take the new one.
+            Ok(()) => continue,
+            Err(fs::TryLockError::WouldBlock) => {
+                let mut holder = String::new();
+                let _ = file.read_to_string(&mut holder);
+                let who = match holder.trim() {
+                    "" => "another process".to_string(),
+                    pid => format!("process {pid}"),
+                };
+                return Err(Error::Input(anyhow!(
+                    "--out {}: {who} is writing there now; wait for it to finish, or write into another directory",
+                    dir.display()
+                )));
+            }
+            Err(fs::TryLockError::Error(e)) => {
+                return Err(Error::Input(anyhow!("--out {}: cannot lock {LOCK}: {e}", dir.display())));
+            }
         }
     }
-    // Who holds it, for the message of the next one; the lock is what counts.
-    let _ = file.set_len(0);
-    let _ = file.rewind();
-    let _ = write!(file, "{}", std::process::id());
-    Ok(OutDirLock { _file: file })
+    Err(Error::Input(anyhow!(
+        "--out {}: the lock file {LOCK} keeps changing; another process is starting there",
+        dir.display()
+    )))
 }
 
 /// Creates `dir` if needed and locks it for this process ([`OutDirLock`],
