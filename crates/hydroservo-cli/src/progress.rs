@@ -47,4 +47,9 @@ impl Progress for Bar {
     fn finish(&self) {
         self.0.finish_and_clear();
     }
+
+    // Shown even with --quiet, as `run` shows a scenario's warnings.
+    fn warn(&self, warning: &str) {
+        self.0.suspend(|| eprintln!("warning: {warning}"));
+    }
 }

@@ -65,10 +65,10 @@ fn physically_impossible_values_name_key_value_and_range() {
     assert_bad("[hss1.cylinder]\npiston_area = -0.002\n", &["hss1.cylinder.piston_area = -0.002", "> 0"]);
     assert_bad("[hss2.cylinder]\npiston_area = 0.0\n", &["hss2.cylinder.piston_area = 0", "> 0"]);
     assert_bad("[hss1.cylinder]\ndead_volume_a = 0.0\n", &["hss1.cylinder.dead_volume_a = 0", "> 0"]);
-    assert_bad("[hss1.cylinder]\nstroke = -0.1\n", &["hss1.cylinder.stroke = -0.1", "> 0"]);
+    assert_bad("[hss1.cylinder]\nstroke = -0.1\n", &["hss1.cylinder.stroke = -0.1", "in [0.001, 100] m"]);
     assert_bad("[hss2.cylinder]\nbulk_modulus = 0.0\n", &["hss2.cylinder.bulk_modulus = 0", "> 0"]);
-    assert_bad("[plant.arm]\nm1 = -15.0\n", &["plant.arm.m1 = -15", "> 0"]);
-    assert_bad("[plant]\nkind = \"actuator\"\nmass = 0.0\n", &["plant.mass = 0", "> 0"]);
+    assert_bad("[plant.arm]\nm1 = -15.0\n", &["plant.arm.m1 = -15", "in (0, 10000000] kg"]);
+    assert_bad("[plant]\nkind = \"actuator\"\nmass = 0.0\n", &["plant.mass = 0", "in (0, 10000000] kg"]);
     assert_bad(
         "[plant]\nsupply_pressure_bar = 1.0\ntank_pressure_bar = 2.0\n",
         &["plant.supply_pressure_bar = 1", "> plant.tank_pressure_bar = 2 bar"],
@@ -267,7 +267,7 @@ fn suspicious_choices_run_with_a_warning() {
 fn messages_are_short_and_clean() {
     let (code, err) = run_text("[plant]\nkind = \"actuator\"\nmass = -1e-300\n");
     assert_eq!(code, 2);
-    assert!(err.contains("plant.mass = -1e-300: must be finite and > 0 kg"), "{err}");
+    assert!(err.contains("plant.mass = -1e-300: must be in (0, 10000000] kg"), "{err}");
     let (code, err) = run_text("[hss1.valve]\nspool_dynamics = true\nspool_damping = -1e300\n");
     assert_eq!(code, 2);
     assert!(err.contains("hss1.valve.spool_damping = -1e300"), "{err}");

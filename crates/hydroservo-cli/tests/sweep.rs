@@ -121,37 +121,46 @@ fn missing_and_duplicated_shards_are_named() {
     assert!(stderr(&o).contains("nowhere"), "{}", stderr(&o));
 }
 
+/// Grids form their product; a normal friction centred on 0 N draws
+/// negative values half the time, and those samples are `invalid` rows
+/// (the sweep runs, having warned of it).
 #[test]
 fn grids_give_the_cartesian_product_and_bad_draws_are_invalid_samples() {
     let t = tempfile::tempdir().unwrap();
     write_base(t.path());
     let body = "samples = 2\nseed = 1\n\
-        [[sweep.vary]]\nkey = \"hss1.cylinder.bulk_modulus\"\ndistribution = \"grid\"\nvalues = [0.7e9, -1.0]\n\
-        [[sweep.vary]]\nkey = \"plant.arm.payload\"\ndistribution = \"grid\"\nvalues = [0.0, 10.0, 20.0]\n";
+        [[sweep.vary]]\nkey = \"hss1.cylinder.bulk_modulus\"\ndistribution = \"grid\"\nvalues = [0.7e9, 0.9e9]\n\
+        [[sweep.vary]]\nkey = \"plant.arm.payload\"\ndistribution = \"grid\"\nvalues = [0.0, 10.0, 20.0]\n\
+        [[sweep.vary]]\nkey = \"hss1.cylinder.coulomb_friction\"\ndistribution = \"normal\"\nmean = 0.0\nstd = 100.0\n";
     sweep_file(t.path(), "grid.toml", body);
-    ok(&hydroservo_in(t.path(), &["sweep", "grid.toml", "--out", "o", "--quiet"]));
+    let o = hydroservo_in(t.path(), &["sweep", "grid.toml", "--out", "o", "--quiet"]);
+    ok(&o);
+    assert!(stderr(&o).contains("warning: sweep.vary key hss1.cylinder.coulomb_friction: 1 % of the draws or more"));
     let mut r = csv::Reader::from_path(t.path().join("o/samples.csv")).unwrap();
     let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     let points: Vec<(f64, f64)> = rows.iter().map(|r| (r[2].parse().unwrap(), r[3].parse().unwrap())).collect();
     let mut expected = Vec::new();
-    for b in [0.7e9, -1.0] {
+    for b in [0.7e9, 0.9e9] {
         for p in [0.0, 10.0, 20.0] {
             expected.extend([(b, p), (b, p)]);
         }
     }
     assert_eq!(points, expected);
+    let mut invalid = 0;
     for r in &rows {
-        let invalid = r[2].starts_with('-');
-        assert_eq!(&r[1], if invalid { "invalid" } else { "ok" });
-        if invalid {
+        let negative = r[4].starts_with('-');
+        assert_eq!(&r[1], if negative { "invalid" } else { "ok" });
+        if negative {
+            invalid += 1;
             let detail = r.iter().next_back().unwrap();
-            assert!(detail.contains("hss1.cylinder.bulk_modulus = -1"), "{detail}");
+            assert!(detail.contains(&format!("hss1.cylinder.coulomb_friction = {}", &r[4])), "{detail}");
         }
     }
+    assert!(invalid > 0 && invalid < 12, "{invalid} of 12 drawn negative");
     let summary: serde_json::Value = serde_json::from_slice(&read(&t.path().join("o"), "summary.json")).unwrap();
     assert_eq!(
         (summary["samples"].as_u64(), summary["invalid"].as_u64(), summary["ok"].as_u64()),
-        (Some(12), Some(6), Some(6))
+        (Some(12), Some(invalid), Some(12 - invalid))
     );
 }
 
@@ -229,17 +238,19 @@ fn the_built_in_sweep_checks_out() {
     assert!(stderr(&o).contains("fig7-robustness"), "{}", stderr(&o));
 }
 
-/// Every sample invalid (a mass drawn from [-2, -1] kg): the sweep writes
-/// its files, says why, and exits 1, so a scheduler's `afterok` sees it.
+/// Every sample invalid (an oil as stiff as steel, 5e12 Pa, too fast a mode
+/// for the base's RK4 step): the sweep warns at its start, writes its
+/// files, says why, and exits 1, so a scheduler's `afterok` sees it.
 #[test]
 fn a_sweep_in_which_no_sample_ran_fails() {
     let t = tempfile::tempdir().unwrap();
     write_base(t.path());
     let body = "samples = 4\nseed = 1\n\
-        [[sweep.vary]]\nkey = \"plant.arm.payload\"\ndistribution = \"uniform\"\nlow = -2.0\nhigh = -1.0\n";
+        [[sweep.vary]]\nkey = \"hss1.cylinder.bulk_modulus\"\ndistribution = \"grid\"\nvalues = [5e12]\n";
     sweep_file(t.path(), "bad.toml", body);
     let o = hydroservo_in(t.path(), &["sweep", "bad.toml", "--out", "o", "--quiet"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("no sample of the 4 ran to the end (0 diverged, 4 invalid)"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("samples near it will be invalid"), "{}", stderr(&o));
     assert!(t.path().join("o/samples.csv").is_file() && t.path().join("o/summary.json").is_file());
 }

@@ -11,6 +11,8 @@ pub trait Progress: Sync {
     fn message(&self, _message: &str) {}
     /// The study is done: the counter goes away.
     fn finish(&self) {}
+    /// A legal but suspicious input, said before the work starts.
+    fn warn(&self, _warning: &str) {}
 }
 
 /// Reports nothing.

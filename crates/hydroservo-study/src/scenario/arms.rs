@@ -7,7 +7,7 @@ use hydroservo::plant::three_link::Link;
 use hydroservo::plant::two_link::Payload;
 use hydroservo::reference;
 
-use super::keys::{DefaultValue::*, Key, Range::*, TableSpec, si};
+use super::keys::{DefaultValue::*, Key, MASS, MAX_MASS_KG, PAYLOAD, Range::*, TableSpec, si};
 use super::table::{Table, bad};
 use crate::error::{InputError, Res};
 
@@ -41,8 +41,8 @@ pub const ARM: TableSpec = TableSpec {
         &[
             Key::number("l1", si("m"), Positive, REFERENCE_ARM, "length l_1 of link 1"),
             Key::number("l2", si("m"), Positive, REFERENCE_ARM, "length l_2 of link 2"),
-            Key::number("m1", si("kg"), Positive, REFERENCE_ARM, "mass m_1 of link 1"),
-            Key::number("m2", si("kg"), Positive, REFERENCE_ARM, "mass m_2 of link 2"),
+            Key::number("m1", si("kg"), MASS, REFERENCE_ARM, "mass m_1 of link 1"),
+            Key::number("m2", si("kg"), MASS, REFERENCE_ARM, "mass m_2 of link 2"),
             Key::number("lc1", si("m"), Depends("in [0, l1]"), REFERENCE_ARM, "joint to centre of mass of link 1"),
             Key::number("lc2", si("m"), Depends("in [0, l2]"), REFERENCE_ARM, "joint to centre of mass of link 2"),
         ],
@@ -52,7 +52,7 @@ pub const ARM: TableSpec = TableSpec {
             Key::number(
                 "payload",
                 si("kg"),
-                NonNegative,
+                PAYLOAD,
                 Si(reference::PAYLOAD),
                 "payload at the tool centre point from t = 0",
             ),
@@ -67,7 +67,13 @@ pub const PAYLOAD_STEP: TableSpec = TableSpec {
     doc: "a step of the payload: mass added from a time on (any number)",
     groups: &[&[
         Key::number("time", si("s"), Depends("in [0, duration]"), Required, "time of the step"),
-        Key::number("mass", si("kg"), Finite, Required, "mass added (negative removes), the payload staying >= 0"),
+        Key::number(
+            "mass",
+            si("kg"),
+            Closed(-MAX_MASS_KG, MAX_MASS_KG),
+            Required,
+            "mass added (negative removes), the payload staying >= 0",
+        ),
     ]],
 };
 
@@ -84,9 +90,9 @@ pub const ARM3: TableSpec = TableSpec {
             Key::number("l1", si("m"), Positive, THREE_LINK, "length of link 1"),
             Key::number("l2", si("m"), Positive, THREE_LINK, "length of link 2"),
             Key::number("l3", si("m"), Positive, THREE_LINK, "length of link 3"),
-            Key::number("m1", si("kg"), Positive, THREE_LINK, "mass of link 1"),
-            Key::number("m2", si("kg"), Positive, THREE_LINK, "mass of link 2"),
-            Key::number("m3", si("kg"), Positive, THREE_LINK, "mass of link 3"),
+            Key::number("m1", si("kg"), MASS, THREE_LINK, "mass of link 1"),
+            Key::number("m2", si("kg"), MASS, THREE_LINK, "mass of link 2"),
+            Key::number("m3", si("kg"), MASS, THREE_LINK, "mass of link 3"),
             Key::number("lc1", si("m"), Depends("in [0, l1]"), Computed("l1 / 2"), "joint to centre of mass of link 1"),
             Key::number("lc2", si("m"), Depends("in [0, l2]"), Computed("l2 / 2"), "joint to centre of mass of link 2"),
             Key::number("lc3", si("m"), Depends("in [0, l3]"), Computed("l3 / 2"), "joint to centre of mass of link 3"),
@@ -104,7 +110,7 @@ pub const ARM3: TableSpec = TableSpec {
             Key::number(
                 "payload",
                 si("kg"),
-                NonNegative,
+                PAYLOAD,
                 Si(reference::THREE_LINK_PAYLOAD),
                 "payload at the tip of link 3 from t = 0",
             ),

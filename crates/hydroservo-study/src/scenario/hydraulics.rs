@@ -23,6 +23,16 @@ use crate::error::{InputError, Res};
 const REFERENCE_AXIS: super::keys::DefaultValue =
     Computed("the reference robot's (the three-link arm's on that plant)");
 
+/// The shortest stroke a cylinder may have \[m\].
+pub const MIN_STROKE_M: f64 = 1e-3;
+/// The longest \[m\].
+pub const MAX_STROKE_M: f64 = 100.0;
+/// The smallest rod-side annulus as a fraction of the bore's area: below
+/// it the rod is as thick as the bore, chamber B holds next to no oil and
+/// its pressure rises without bound for the least flow (a real rod leaves
+/// a wall and a seal groove, several per cent of the area).
+pub const MIN_ANNULUS_FRACTION: f64 = 0.01;
+
 /// The cylinder's geometry and fluid: the piston areas in one of three
 /// forms, the stroke, the dead volumes, the bulk modulus and the leakage.
 pub const CYLINDER_GEOMETRY: &[Key] = &[
@@ -33,17 +43,32 @@ pub const CYLINDER_GEOMETRY: &[Key] = &[
         REFERENCE_AXIS,
         "piston area A_p of a double-rod cylinder (or area_a and area_b, or bore_diameter and rod_diameter)",
     ),
-    Key::number("area_a", si("m^2"), Positive, Absent("piston_area"), "cap-side piston area A_A"),
-    Key::number("area_b", si("m^2"), Positive, Absent("piston_area"), "rod-side annulus area A_B, at most area_a"),
+    Key::number("area_a", si("m^2"), Positive, Absent("piston_area"), "cap-side piston area A_A, given with area_b"),
+    Key::number(
+        "area_b",
+        si("m^2"),
+        Positive,
+        Absent("piston_area"),
+        "rod-side annulus area A_B, given with area_a: at most area_a, at least 1 % of it",
+    ),
     Key::number("bore_diameter", si("m"), Positive, Absent("piston_area"), "bore D: A_A = pi D^2 / 4"),
     Key::number(
         "rod_diameter",
         si("m"),
         NonNegative,
         Absent("piston_area"),
-        "rod d, below bore_diameter: A_B = pi (D^2 - d^2) / 4",
+        "rod d, thin enough that A_B = pi (D^2 - d^2) / 4 is at least 1 % of A_A",
     ),
-    Key::number("stroke", si("m"), Positive, REFERENCE_AXIS, "stroke S, x_p from 0 (retracted) to S"),
+    // From a 1 mm micro-positioner to a 100 m ship-lift ram: a shorter
+    // stroke is a unit slip (mm for m), and it leaves the end stops, the
+    // reference and the sensors' resolution nothing to work in.
+    Key::number(
+        "stroke",
+        si("m"),
+        Closed(MIN_STROKE_M, MAX_STROKE_M),
+        REFERENCE_AXIS,
+        "stroke S, x_p from 0 (retracted) to S",
+    ),
     Key::number(
         "dead_volume_a",
         si("m^3"),
@@ -227,12 +252,33 @@ pub fn cylinder(t: &mut Table, d: &CylinderParams) -> Res<CylinderParams> {
         }
         let bore = t.number_or("bore_diameter", 0.0)?;
         let rod = t.number_or("rod_diameter", 0.0)?;
-        if rod >= bore {
-            return Err(bad(&t.key_name("rod_diameter"), rod, format!("< {} = {bore} m", t.key_name("bore_diameter"))));
+        let thickest = bore * (1.0 - MIN_ANNULUS_FRACTION).sqrt();
+        if rod > thickest {
+            return Err(bad(
+                &t.key_name("rod_diameter"),
+                rod,
+                format!(
+                    "<= {thickest} m, sqrt(0.99) {} = {bore} m (the annulus at least 1 % of the bore's area)",
+                    t.key_name("bore_diameter")
+                ),
+            ));
         }
         let quarter_pi = 0.25 * std::f64::consts::PI;
         (quarter_pi * bore * bore, quarter_pi * (bore * bore - rod * rod))
-    } else if a || b || d.area_a != d.area_b {
+    } else if a || b || (!piston && d.area_a != d.area_b) {
+        // One area alone would take the other from the reference cylinder,
+        // a cylinder the user never described: both or neither.
+        if a != b {
+            let (given, missing) = if a { ("area_a", "area_b") } else { ("area_b", "area_a") };
+            return Err(InputError::Message(format!(
+                "{}: {} is given without {}; a single-rod cylinder takes both areas \
+                 (area_a the cap side, area_b the annulus), e.g. area_a = 0.0020 and area_b = 0.0012 (m^2), \
+                 or piston_area alone for a double rod",
+                t.path(),
+                t.key_name(given),
+                t.key_name(missing)
+            )));
+        }
         let a = t.number_or("area_a", d.area_a)?;
         let b = t.number_or("area_b", d.area_b)?;
         if b > a {
@@ -240,6 +286,17 @@ pub fn cylinder(t: &mut Table, d: &CylinderParams) -> Res<CylinderParams> {
                 &t.key_name("area_b"),
                 b,
                 format!("<= {} = {a} m^2 (chamber A is the cap side, B the rod side)", t.key_name("area_a")),
+            ));
+        }
+        if b < MIN_ANNULUS_FRACTION * a {
+            return Err(bad(
+                &t.key_name("area_b"),
+                b,
+                format!(
+                    ">= {} m^2, 1 % of {} = {a} m^2 (a rod as thick as the bore leaves chamber B no oil)",
+                    MIN_ANNULUS_FRACTION * a,
+                    t.key_name("area_a")
+                ),
             ));
         }
         (a, b)

@@ -12,6 +12,7 @@
 //! `kind` string goes through a registry; an unknown kind is refused with
 //! the list of known ones, never mapped to a default.
 
+use hydroservo::error::SimError;
 use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
 
 /// A unit at the edge of the scenario file: its name and its size in SI.
@@ -45,6 +46,17 @@ pub fn in_unit(si: f64, unit: Unit) -> f64 {
         .find(|&x| x * unit.1 == si)
         .unwrap_or(plain)
 }
+
+/// The largest mass a key accepts \[kg\]: ten thousand tonnes, beyond any
+/// load one servo cylinder moves (the heaviest hydraulic lifts share such
+/// loads among many cylinders). A larger value is a typo or a unit slip,
+/// and it makes the plant's dynamics stiff enough to stall the integrator.
+pub const MAX_MASS_KG: f64 = 1e7;
+
+/// A mass: above 0, at most [`MAX_MASS_KG`].
+pub const MASS: Range = Range::Above(0.0, MAX_MASS_KG);
+/// A payload: none, or at most [`MAX_MASS_KG`].
+pub const PAYLOAD: Range = Range::Closed(0.0, MAX_MASS_KG);
 
 /// What a key holds.
 #[derive(Debug, Clone, Copy)]
@@ -84,11 +96,22 @@ pub enum Range {
     NonNegative,
     /// In `[lo, hi]`.
     Closed(f64, f64),
+    /// In `(lo, hi]`: above `lo`, at most `hi` (a mass: > 0, and bounded).
+    Above(f64, f64),
     /// A whole number in `[lo, hi]`.
     Integers(i64, i64),
     /// A range that depends on other keys, in words (`"in [0, S] m, the
     /// stroke"`), checked where the key is resolved.
     Depends(&'static str),
+}
+
+/// `value` if it lies in `(lo, hi]`; `unit` completes the range in the error.
+pub fn require_above(key: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, SimError> {
+    if value > lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(key, value, format!("in ({lo}, {hi}] {unit}")))
+    }
 }
 
 /// The value a key takes when the file does not give it.

@@ -23,7 +23,7 @@ use hydroservo::reference;
 
 use super::arms::{self, ARM, ARM3, PAYLOAD_STEP};
 use super::hydraulics::{self, SUPPLY};
-use super::keys::{DefaultValue::*, Key, KindSpec, Kinds, Range::*, TableSpec, si};
+use super::keys::{DefaultValue::*, Key, KindSpec, Kinds, MASS, Range::*, TableSpec, si};
 use super::supply::SupplyChoice;
 use super::table::Table;
 use crate::error::{InputError, Res};
@@ -63,7 +63,7 @@ pub const LOAD: TableSpec = TableSpec {
         Key::number(
             "mass",
             si("kg"),
-            Positive,
+            MASS,
             Computed("HSS 1's equivalent mass on the reference robot at mid stroke"),
             "moving mass M_eq",
         ),
@@ -119,7 +119,7 @@ pub static PLANT_KINDS: Kinds<PlantKind> = Kinds {
                         Key::number(
                             "mass",
                             si("kg"),
-                            Positive,
+                            MASS,
                             Computed("HSS 1's equivalent mass on the reference robot at mid stroke"),
                             "moving mass M_eq",
                         ),

@@ -218,6 +218,7 @@ fn allowed(k: &Key) -> String {
         Range::Positive => "> 0".into(),
         Range::NonNegative => ">= 0".into(),
         Range::Closed(lo, hi) => format!("in [{}, {}]", number(lo), number(hi)),
+        Range::Above(lo, hi) => format!("in ({}, {}]", number(lo), number(hi)),
         Range::Integers(lo, hi) => format!("in [{lo}, {hi}]"),
         Range::Depends(words) => words.to_string(),
     };

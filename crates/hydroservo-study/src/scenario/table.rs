@@ -237,6 +237,7 @@ impl<'d> Table<'d> {
             Range::NonNegative => require_non_negative(&name, v, unit)?,
             Range::Finite => require_finite(&name, v, unit)?,
             Range::Closed(lo, hi) => require_in(&name, v, lo, hi, unit)?,
+            Range::Above(lo, hi) => super::keys::require_above(&name, v, lo, hi, unit)?,
             Range::Any | Range::Depends(_) | Range::Integers(..) => v,
         };
         Ok(v * key.unit.1)

@@ -2,10 +2,14 @@
 //! table, every varied key checked against the base, and the metric
 //! columns.
 //!
-//! A key is checked by setting it on the base and resolving: an unknown key
-//! or a wrong type fails there with the scenario's own message. It must
-//! then hold a number in the resolved scenario (every default is written
-//! out there), an integer key (`integrator.substeps`) taking rounded draws.
+//! A key is checked by setting it on the base and resolving ([`check`]):
+//! an unknown key or a wrong type fails there with the scenario's own
+//! message, a distribution reaching outside the key's range with that
+//! range. It must then hold a number in the resolved scenario (every
+//! default is written out there), an integer key (`integrator.substeps`)
+//! taking rounded draws.
+
+mod check;
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -13,7 +17,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::draw::{get_key, set_key, toml_value};
-use super::spec::{self, Base, Distribution, SweepSpec};
+use super::spec::{self, Base, SweepSpec};
 use crate::error::{InputError, Res};
 use crate::presets;
 use crate::scenario::{self, Scenario};
@@ -80,6 +84,9 @@ pub struct Plan {
     pub metrics: Vec<Metric>,
     /// Hash of the sweep and base texts: shards of one sweep share it.
     pub fingerprint: String,
+    /// Legal but suspicious choices (a key without effect, a distribution
+    /// partly outside its key's range), said when the sweep starts.
+    pub warnings: Vec<String>,
 }
 
 /// FNV-1a, 64 bits: a stable hash for telling sweeps apart.
@@ -141,11 +148,12 @@ pub fn prepare(text: &str, origin: &str, default_name: &str, dir: &Path) -> Res<
     let base = scenario::from_text(&base_text, &base_origin, &base_name, &base_dir)?;
     let base_table: toml::Table =
         toml::from_str(&base_text).map_err(|e| InputError::Syntax(format!("{base_origin}: {e}")))?;
-    let resolved = base.resolved.clone();
+    let checked = check::Base { table: &base_table, resolved: &base.resolved, name: &base_name, dir: &base_dir };
+    let mut warnings = Vec::new();
     for v in &mut spec.vary {
-        v.integer = matches!(get_key(&resolved, &v.key), Some(toml::Value::Integer(_)));
-        check_key(&v.key, &v.distribution, v.integer, &base_table, &resolved, &base_name, &base_dir)
-            .map_err(|e| bad(origin, format!("sweep.vary key {}: {e}", v.key)))?;
+        v.integer = matches!(get_key(&base.resolved, &v.key), Some(toml::Value::Integer(_)));
+        let found = check::vary_key(v, &checked).map_err(|e| bad(origin, format!("sweep.vary key {}: {e}", v.key)))?;
+        warnings.extend(found);
     }
     let metrics = metric_columns(&base);
     for l in &spec.limits {
@@ -158,34 +166,7 @@ pub fn prepare(text: &str, origin: &str, default_name: &str, dir: &Path) -> Res<
         }
     }
     let fingerprint = format!("{:016x}", fnv1a(&[text, &base_text]));
-    Ok(Plan { spec, base_table, base_name, base_dir, metrics, fingerprint })
-}
-
-/// Sets `key` on the base and resolves: the scenario must accept it, and
-/// hold a number there.
-fn check_key(
-    key: &str,
-    distribution: &Distribution,
-    integer: bool,
-    base: &toml::Table,
-    base_resolved: &toml::Table,
-    base_name: &str,
-    base_dir: &Path,
-) -> Result<(), String> {
-    let mut table = base.clone();
-    set_key(&mut table, key, toml_value(distribution.representative(), integer))?;
-    let text = toml::to_string(&table).map_err(|e| e.to_string())?;
-    let resolved = match scenario::from_text(&text, &format!("the base with {key} set"), base_name, base_dir) {
-        Ok(s) => s.resolved,
-        Err(e @ InputError::Syntax(_)) => return Err(format!("not accepted by the base scenario: {e}")),
-        // A value out of range says nothing about the key: look in the base.
-        Err(_) => base_resolved.clone(),
-    };
-    match get_key(&resolved, key) {
-        Some(toml::Value::Float(_) | toml::Value::Integer(_)) => Ok(()),
-        Some(other) => Err(format!("not numeric (the scenario holds {} there)", other.type_str())),
-        None => Err("not a numeric key of the resolved scenario".into()),
-    }
+    Ok(Plan { spec, base_table, base_name, base_dir, metrics, fingerprint, warnings })
 }
 
 /// The metric columns of a scenario, in `metrics.json`'s order.

@@ -103,6 +103,9 @@ pub fn sweep(opts: &Options, progress: &dyn Progress, pages: &dyn SweepPages) ->
         None => plan::load_text(opts.file.as_deref(), opts.preset.as_deref())?,
     };
     let plan = plan::prepare(&text, &origin, &name, &dir)?;
+    for w in &plan.warnings {
+        progress.warn(w);
+    }
     if let Some(out) = &opts.out {
         prepare_out_dir(out)?;
     }

@@ -13,6 +13,8 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use hydroservo::error::short;
+
 use crate::error::{InputError, Res};
 
 /// The file as written.
@@ -120,6 +122,40 @@ impl Distribution {
             Distribution::Normal { mean, .. } => *mean,
             Distribution::LogNormal { median, .. } => *median,
             Distribution::Choice { values } | Distribution::Grid { values } => values[0],
+        }
+    }
+
+    /// The values that bound its draws, checked up front against the key's
+    /// range, each with its name in the file: a uniform's ends, every value
+    /// of a choice or grid, the centre of a normal or log-normal (which
+    /// reach every value, so their ends cannot be checked).
+    pub fn bounds(&self) -> Vec<(String, f64)> {
+        match self {
+            Distribution::Uniform { low, high } => vec![("low".into(), *low), ("high".into(), *high)],
+            Distribution::Normal { mean, .. } => vec![("mean".into(), *mean)],
+            Distribution::LogNormal { median, .. } => vec![("median".into(), *median)],
+            Distribution::Choice { values } | Distribution::Grid { values } => {
+                values.iter().enumerate().map(|(i, v)| (format!("values[{i}]"), *v)).collect()
+            }
+        }
+    }
+
+    /// The 1 % and 99 % quantiles of an unbounded distribution (none for
+    /// a bounded one): a key's range being an interval, a quantile outside
+    /// it means that at least 1 % of the draws fall outside too.
+    pub fn tails(&self) -> Vec<(String, f64)> {
+        // The 99 % quantile of the standard normal.
+        const Z_99: f64 = 2.326_347_874_040_841;
+        match self {
+            Distribution::Normal { mean, std } if *std > 0.0 => vec![
+                ("the 1 % quantile mean - 2.33 std".into(), mean - Z_99 * std),
+                ("the 99 % quantile mean + 2.33 std".into(), mean + Z_99 * std),
+            ],
+            Distribution::LogNormal { median, sigma } if *sigma > 0.0 => vec![
+                ("the 1 % quantile median exp(-2.33 sigma)".into(), median * (-Z_99 * sigma).exp()),
+                ("the 99 % quantile median exp(2.33 sigma)".into(), median * (Z_99 * sigma).exp()),
+            ],
+            _ => Vec::new(),
         }
     }
 
@@ -232,6 +268,18 @@ fn parse_vary(j: usize, mut table: toml::Table, origin: &str) -> Res<Vary> {
             finite(origin, &what, "high", p.high)?;
             if p.low > p.high {
                 return Err(message(origin, format!("{what}: low = {} > high = {}", p.low, p.high)));
+            }
+            // A draw is low + (high - low) u: the width must be a number.
+            if !(p.high - p.low).is_finite() {
+                return Err(message(
+                    origin,
+                    format!(
+                        "{what}: low = {} and high = {} are too far apart (high - low overflows); \
+                         their difference must be below 1.8e308",
+                        short(p.low),
+                        short(p.high)
+                    ),
+                ));
             }
             Distribution::Uniform { low: p.low, high: p.high }
         }

@@ -7,7 +7,7 @@ use hydroservo::control::{AxisModel, SupplySource};
 use hydroservo::plant::valve::Valve;
 
 use super::super::hydraulics::{self, CYLINDER_GEOMETRY, SUPPLY, VALVE_FLOW};
-use super::super::keys::{DefaultValue::*, Key, Range::*, TableSpec, si};
+use super::super::keys::{DefaultValue::*, Key, MASS, Range::*, TableSpec, si};
 use super::super::table::{Table, bad};
 use crate::error::Res;
 
@@ -21,7 +21,7 @@ pub const MODEL: TableSpec = TableSpec {
             Key::number(
                 "mass",
                 si("kg"),
-                Positive,
+                MASS,
                 Computed("M_ii / r_i^2 at mid stroke (the robot), plant.mass (the actuator)"),
                 "equivalent moving mass M^_eq",
             ),
