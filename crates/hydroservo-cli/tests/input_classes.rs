@@ -161,7 +161,7 @@ fn document_classes_are_refused_with_line_or_key() {
         (csv("back.csv", "0,0\n2,0.5\n1,0.2\n"), &["back.csv, row 3", "strictly increasing"]),
         (csv("nan.csv", "0,0\n1,nan\n"), &["nan.csv, row 2", "u = NaN"]),
         (csv("big.csv", "0,0\n1,7\n"), &["big.csv, row 2", "u = 7: must be in [-1, 1]"]),
-        (csv("short.csv", "0\n1,0.5\n"), &["short.csv", "line: 2"]),
+        (csv("short.csv", "0\n1,0.5\n"), &["short.csv, row 1", "two numbers"]),
     ];
     let mut failures = Vec::new();
     for (text, needles) in &cases {

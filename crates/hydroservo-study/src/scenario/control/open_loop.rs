@@ -1,7 +1,7 @@
 //! `kind = "open-loop"`: a valve command of time alone, chosen by its
 //! `signal`, each signal with its own keys.
 
-use std::path::PathBuf;
+use std::path::Path;
 
 use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
@@ -97,7 +97,7 @@ pub static SIGNAL_KINDS: Kinds<SignalKind> = Kinds {
         ),
         signal!(
             "csv",
-            "rows t [s], u from a CSV file, linearly interpolated, the first and last held",
+            "rows t [s], u from a CSV file (two columns, an optional first row of names), linearly interpolated, the first and last held",
             &[Key::text(
                 "file",
                 Required,
@@ -153,44 +153,86 @@ fn csv_signal(t: &mut Table, ctx: &AxisContext) -> Res<Signal> {
     Ok(Signal::Table { t: times, u })
 }
 
-/// Reads a CSV of `(t [s], u [-])` rows; a header row is allowed.
-fn read_signal_csv(path: &PathBuf, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError::Message(format!("{key}: cannot read {}: {e}", path.display())))?;
+/// Reads the CSV file at `path` ([`parse_signal_csv`]); `key` names the
+/// scenario key that gives it.
+fn read_signal_csv(path: &Path, key: &str) -> Res<(Vec<f64>, Vec<f64>)> {
+    let bytes =
+        std::fs::read(path).map_err(|e| InputError::Message(format!("{key}: cannot read {}: {e}", path.display())))?;
+    let (t, u) = parse_signal_csv(&bytes, &path.display().to_string())?;
+    if t.is_empty() {
+        return Err(InputError::Message(format!("{key}: {} holds no (t, u) rows", path.display())));
+    }
+    Ok((t, u))
+}
+
+/// Whether CSV cell `cell` starts as a number does (a sign, a digit, a
+/// point and a digit, `nan`, `inf`): a row of such cells is data, however
+/// mistyped, never a header.
+fn looks_numeric(cell: &str) -> bool {
+    let body = cell.trim_start_matches(['+', '-']);
+    let lower = body.to_ascii_lowercase();
+    body.starts_with(|c: char| c.is_ascii_digit())
+        || (body.starts_with('.') && body[1..].starts_with(|c: char| c.is_ascii_digit()))
+        || lower.starts_with("nan")
+        || lower.starts_with("inf")
+}
+
+/// The `(t [s], u [-])` rows of CSV text `bytes`, from the file `origin`:
+/// two numbers a row, `#` comments, and at most one header of names (a
+/// first row whose cells start like numbers is data, so a typo there is
+/// an error, not a header). A UTF-8 byte-order mark is skipped. Times
+/// increase strictly and commands lie in [-1, 1]; every message names the
+/// file, the row and the column.
+pub fn parse_signal_csv(bytes: &[u8], origin: &str) -> Res<(Vec<f64>, Vec<f64>)> {
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| InputError::Message(format!("{origin}: not UTF-8 text ({e}): a CSV of (t, u) rows")))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
+        .flexible(true)
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
     let (mut t, mut u) = (Vec::new(), Vec::new());
-    for (line, rec) in reader.records().enumerate() {
-        let rec = rec.map_err(|e| InputError::Message(format!("{}: {e}", path.display())))?;
-        let at = |i: usize| rec.get(i).map(str::parse::<f64>);
-        match (at(0), at(1)) {
-            (Some(Ok(ti)), Some(Ok(ui))) => {
-                let loc = format!("{}, row {}", path.display(), line + 1);
-                require_finite(&format!("{loc}: t"), ti, "s")?;
-                require_in(&format!("{loc}: u"), ui, -1.0, 1.0, "")?;
-                if let Some(&last) = t.last()
-                    && ti <= last
-                {
-                    return Err(bad(&format!("{loc}: t"), ti, format!("> {last} s (times strictly increasing)")));
-                }
-                t.push(ti);
-                u.push(ui);
-            }
-            _ if line == 0 => {} // header
-            _ => {
-                return Err(InputError::Message(format!(
-                    "{}, row {}: expected two numbers `t, u`",
-                    path.display(),
-                    line + 1
-                )));
-            }
+    for (index, rec) in reader.records().enumerate() {
+        let rec = rec.map_err(|e| InputError::Message(format!("{origin}: {e}")))?;
+        let row = rec.position().map_or(index as u64 + 1, csv::Position::line);
+        let loc = format!("{origin}, row {row}");
+        let header = index == 0 && !rec.iter().any(looks_numeric);
+        if rec.len() > 2 {
+            let third = match rec.get(2).unwrap_or_default() {
+                "" => "an empty third column (a trailing comma?)".to_string(),
+                text => format!("`{text}`, a third column,"),
+            };
+            return Err(InputError::Message(format!(
+                "{loc}, column 3: {third} is not part of the format: two columns, t [s] and u [-]"
+            )));
         }
-    }
-    if t.is_empty() {
-        return Err(InputError::Message(format!("{key}: {} holds no (t, u) rows", path.display())));
+        if header {
+            continue;
+        }
+        if rec.len() < 2 {
+            return Err(InputError::Message(format!("{loc}: expected two numbers `t, u`, found {} column", rec.len())));
+        }
+        let cell = |column: usize| {
+            let text = rec.get(column).unwrap_or_default();
+            text.parse::<f64>().map_err(|_| {
+                InputError::Message(format!(
+                    "{loc}, column {}: `{text}` is not a number; rows are two numbers `t, u`",
+                    column + 1
+                ))
+            })
+        };
+        let (ti, ui) = (cell(0)?, cell(1)?);
+        require_finite(&format!("{loc}: t"), ti, "s")?;
+        require_in(&format!("{loc}: u"), ui, -1.0, 1.0, "")?;
+        if let Some(&last) = t.last()
+            && ti <= last
+        {
+            return Err(bad(&format!("{loc}: t"), ti, format!("> {last} s (times strictly increasing)")));
+        }
+        t.push(ti);
+        u.push(ui);
     }
     Ok((t, u))
 }
