@@ -78,14 +78,79 @@ pub fn shorten_numbers(text: &str) -> String {
             len -= 1;
         }
         let token = &tail[..len];
+        // Only a float written out in full (what `Display` makes of 1e300,
+        // with or without a point) is shortened: an integer that is not
+        // a float's digits, as the user wrote it, stays as written.
         match token.parse::<f64>() {
-            Ok(v) if token.len() > 17 => out.push_str(&hydroservo::error::short(v)),
+            Ok(v) if token.len() > 17 && (token.contains('.') || format!("{v}") == token) => {
+                out.push_str(&hydroservo::error::short(v))
+            }
             _ => out.push_str(token),
         }
         rest = &tail[len..];
     }
     out.push_str(rest);
     out
+}
+
+/// The widest source line a TOML error shows \[characters\]: the parser
+/// echoes the whole offending line (a megabyte for a generated one), and
+/// a terminal shows some 120 columns.
+const SNIPPET_WIDTH: usize = 120;
+
+/// `text` cut to `width` characters: the middle dropped for an ellipsis.
+fn cut_middle(text: &str, width: usize) -> String {
+    let n = text.chars().count();
+    if n <= width {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(width / 2).collect();
+    let tail: String = text.chars().skip(n - width / 2).collect();
+    format!("{head}…{tail}")
+}
+
+/// A TOML syntax error in `text` (from `origin`), in the parser's layout
+/// (line and column, the line with carets under the error, the message),
+/// with the line cut to [`SNIPPET_WIDTH`] characters around the error and
+/// `…` where it was cut.
+pub fn toml_syntax(origin: &str, text: &str, e: &toml::de::Error) -> InputError {
+    let message = cut_middle(e.message().trim_end(), 4 * SNIPPET_WIDTH);
+    let Some(span) = e.span() else { return InputError::Syntax(format!("{origin}: TOML parse error: {message}")) };
+    let boundary = |mut i: usize| {
+        i = i.min(text.len());
+        while !text.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let start = boundary(span.start);
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+    let line: Vec<char> = text[line_start..line_end].trim_end_matches('\r').chars().collect();
+    let number = text[..start].matches('\n').count() + 1;
+    let column = text[line_start..start].chars().count();
+    let width = text[start..boundary(span.end.max(start)).min(line_end)].chars().count().max(1);
+    let from = if line.len() <= SNIPPET_WIDTH {
+        0
+    } else {
+        column.saturating_sub(SNIPPET_WIDTH / 2).min(line.len() - SNIPPET_WIDTH)
+    };
+    let to = line.len().min(from + SNIPPET_WIDTH);
+    let mut shown: String = line[from..to].iter().collect();
+    if from > 0 {
+        shown.insert(0, '…');
+    }
+    if to < line.len() {
+        shown.push('…');
+    }
+    let caret_at = column - from.min(column) + usize::from(from > 0);
+    let carets = "^".repeat(width.min(to.saturating_sub(column).max(1)));
+    let gutter = " ".repeat(number.to_string().len());
+    InputError::Syntax(format!(
+        "{origin}: TOML parse error at line {number}, column {}\n{gutter} |\n{number} | {shown}\n{gutter} | {}{carets}\n{message}",
+        column + 1,
+        " ".repeat(caret_at)
+    ))
 }
 
 /// Result of reading input.

@@ -10,7 +10,7 @@ use std::fmt;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use crate::error::InputError;
+use crate::error::{InputError, toml_syntax};
 
 /// One step of a path into the document: a key, or an index into an
 /// array of tables.
@@ -77,9 +77,8 @@ impl<'t> Document<'t> {
     /// Parses `text`; `origin` (a path, `preset NAME`) starts every message.
     /// A syntax error names its line and column.
     pub fn parse(text: &'t str, origin: &str) -> Result<Self, InputError> {
-        let values: toml::Table =
-            toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")).shortened())?;
-        let spans = DeTable::parse(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")))?;
+        let values: toml::Table = toml::from_str(text).map_err(|e| toml_syntax(origin, text, &e).shortened())?;
+        let spans = DeTable::parse(text).map_err(|e| toml_syntax(origin, text, &e))?;
         Ok(Document { text, origin: origin.to_string(), values, spans })
     }
 

@@ -216,10 +216,10 @@ pub fn supply(t: &mut Table, d: &Supply) -> Res<Supply> {
     let ps = t.number_or("supply_pressure_bar", d.supply_pressure)?;
     let pt = t.number_or("tank_pressure_bar", d.tank_pressure)?;
     if ps <= pt {
-        return Err(bad(
-            &t.key_name("supply_pressure_bar"),
+        return Err(t.bad(
+            "supply_pressure_bar",
             ps / BAR,
-            format!("> {} = {} bar", t.key_name("tank_pressure_bar"), pt / BAR),
+            format!("> {} = {}", t.key_name("tank_pressure_bar"), t.shown("tank_pressure_bar", pt / BAR)),
         ));
     }
     Ok(Supply { supply_pressure: ps, tank_pressure: pt })
@@ -282,10 +282,14 @@ pub fn cylinder(t: &mut Table, d: &CylinderParams) -> Res<CylinderParams> {
         let a = t.number_or("area_a", d.area_a)?;
         let b = t.number_or("area_b", d.area_b)?;
         if b > a {
-            return Err(bad(
-                &t.key_name("area_b"),
+            return Err(t.bad(
+                "area_b",
                 b,
-                format!("<= {} = {a} m^2 (chamber A is the cap side, B the rod side)", t.key_name("area_a")),
+                format!(
+                    "<= {} = {} (chamber A is the cap side, B the rod side)",
+                    t.key_name("area_a"),
+                    t.shown("area_a", a)
+                ),
             ));
         }
         if b < MIN_ANNULUS_FRACTION * a {
@@ -322,19 +326,15 @@ pub fn valve_flow(t: &mut Table, d: &ValveParams, supply: &Supply) -> Res<ValveP
     let transition = t.number_or("transition_pressure_bar", d.transition_pressure)?;
     let span = supply.supply_pressure - supply.tank_pressure;
     if transition >= span {
-        return Err(bad(
-            &t.key_name("transition_pressure_bar"),
+        return Err(t.bad(
+            "transition_pressure_bar",
             transition / BAR,
             format!("< p_S - p_T = {} bar (the laminar region is a small part of the pressure range)", span / BAR),
         ));
     }
     let lap = t.number_unchecked("lap", d.lap);
     if !(lap.is_finite() && lap > -0.5 && lap < 0.5) {
-        return Err(bad(
-            &t.key_name("lap"),
-            lap,
-            "in (-0.5, 0.5) (a fraction of spool travel; > 0 overlap, < 0 underlap)",
-        ));
+        return Err(t.bad("lap", lap, "in (-0.5, 0.5) (a fraction of spool travel; > 0 overlap, < 0 underlap)"));
     }
     Ok(ValveParams {
         rated_flow: t.number_or("rated_flow_lpm", d.rated_flow)?,

@@ -83,6 +83,49 @@ pub enum Type {
     Named(&'static TableSpec),
 }
 
+/// What TOML calls the type of `v`, for messages.
+pub fn type_name(v: &toml::Value) -> &'static str {
+    match v {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a float",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+    }
+}
+
+/// Whether `v` is of type `t`, or what was expected.
+pub fn expected(t: Type, v: &toml::Value) -> Option<&'static str> {
+    let number = |v: &toml::Value| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_));
+    let ok = match t {
+        Type::Number => number(v),
+        Type::Integer => matches!(v, toml::Value::Integer(_)),
+        Type::Bool => matches!(v, toml::Value::Boolean(_)),
+        Type::Text => matches!(v, toml::Value::String(_)),
+        Type::Texts => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_str)),
+        Type::Numbers => v.as_array().is_some_and(|a| a.iter().all(number)),
+        Type::Table(_) | Type::Kind(_) => v.is_table(),
+        Type::Named(_) => v.as_table().is_some_and(|t| t.values().all(toml::Value::is_table)),
+        Type::Tables(_) => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_table)),
+    };
+    if ok {
+        return None;
+    }
+    Some(match t {
+        Type::Number => "a number",
+        Type::Integer => "an integer",
+        Type::Bool => "true or false",
+        Type::Text => "a string",
+        Type::Texts => "an array of strings",
+        Type::Numbers => "an array of numbers",
+        Type::Table(_) | Type::Kind(_) => "a table",
+        Type::Named(_) => "a table of named tables",
+        Type::Tables(_) => "an array of tables",
+    })
+}
+
 /// The values a key allows, checked in the file's unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {

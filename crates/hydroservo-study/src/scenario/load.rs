@@ -6,7 +6,7 @@ use std::path::Path;
 use super::document::Document;
 use super::resolve::resolve;
 use super::validated::Scenario;
-use crate::error::{InputError, Res};
+use crate::error::{InputError, Res, toml_syntax};
 use crate::presets;
 
 /// Parses and validates scenario `text`; `origin` names it in messages,
@@ -47,7 +47,7 @@ pub fn load(file: Option<&Path>, preset: Option<&str>) -> Res<Scenario> {
 
 /// The `description` of scenario text, without validating the rest.
 pub fn description(text: &str, origin: &str) -> Res<String> {
-    let raw: toml::Table = toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")))?;
+    let raw: toml::Table = toml::from_str(text).map_err(|e| toml_syntax(origin, text, &e))?;
     Ok(raw.get("description").and_then(toml::Value::as_str).unwrap_or_default().to_string())
 }
 

@@ -28,6 +28,7 @@ pub mod reference_page;
 pub mod references;
 pub mod resolve;
 pub mod sensors;
+pub mod spelling;
 pub mod supply;
 pub mod table;
 pub mod validated;

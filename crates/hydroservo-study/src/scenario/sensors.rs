@@ -3,6 +3,8 @@
 //! (noise, quantisation) with an estimator: the paper's Butterworth chain
 //! or a steady-state Kalman filter.
 
+use hydroservo::math::UM;
+use hydroservo::sensing::kalman::KinematicKalman;
 use hydroservo::sensing::{Estimator, LabSensors, SensorModel};
 
 use super::keys::{DefaultValue::*, IN_BAR, IN_UM, Key, KindSpec, Kinds, Range::*, TableSpec, si};
@@ -165,7 +167,7 @@ fn laboratory(t: &mut Table, sample_rate: f64, estimator: Option<&str>) -> Res<S
     } else {
         cutoff(&t.key_name("pressure_filter_cutoff_hz"), pressure_cutoff, sample_rate)?
     };
-    Ok(SensorModel::Laboratory(LabSensors {
+    let lab = LabSensors {
         position_noise,
         position_resolution,
         pressure_noise,
@@ -173,5 +175,25 @@ fn laboratory(t: &mut Table, sample_rate: f64, estimator: Option<&str>) -> Res<S
         velocity_filter_cutoff,
         pressure_filter_cutoff,
         estimator,
-    }))
+    };
+    // The run designs the Kalman gain before its first sample; designed
+    // here too, a process noise whose gain never settles is bad input,
+    // refused before anything is written.
+    if let Estimator::Kalman { process_noise } = lab.estimator
+        && KinematicKalman::steady_state(process_noise, lab.position_variance(), 1.0 / sample_rate).is_err()
+    {
+        return Err(t.bad(
+            "process_noise",
+            process_noise,
+            format!(
+                "a value for which the Kalman gain converges with {} = {}, {} = {} and sample_rate = {sample_rate} Hz \
+                 (the Riccati recursion did not settle)",
+                t.key_name("position_noise_um"),
+                t.shown("position_noise_um", position_noise / UM),
+                t.key_name("position_resolution_um"),
+                t.shown("position_resolution_um", position_resolution / UM),
+            ),
+        ));
+    }
+    Ok(SensorModel::Laboratory(lab))
 }

@@ -8,7 +8,8 @@
 use hydroservo::error::{SimError, require_finite, require_in, require_non_negative, require_positive};
 
 use super::document::{Document, Path};
-use super::keys::{DefaultValue, Key, KindSpec, Kinds, Range, TableSpec, Type, in_unit};
+use super::keys::{DefaultValue, Key, KindSpec, Kinds, Range, TableSpec, Type, expected, in_unit, type_name};
+use super::spelling::distance;
 use crate::error::{InputError, Res};
 
 /// A value outside its range, as an input error.
@@ -25,48 +26,10 @@ pub struct Table<'d> {
     given: Option<&'d toml::Table>,
     resolved: Vec<(&'static str, toml::Value)>,
     read: Vec<&'static str>,
-}
-
-fn type_name(v: &toml::Value) -> &'static str {
-    match v {
-        toml::Value::String(_) => "a string",
-        toml::Value::Integer(_) => "an integer",
-        toml::Value::Float(_) => "a float",
-        toml::Value::Boolean(_) => "a boolean",
-        toml::Value::Datetime(_) => "a date",
-        toml::Value::Array(_) => "an array",
-        toml::Value::Table(_) => "a table",
-    }
-}
-
-/// Whether `v` is of type `t`, or what was expected.
-fn expected(t: Type, v: &toml::Value) -> Option<&'static str> {
-    let number = |v: &toml::Value| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_));
-    let ok = match t {
-        Type::Number => number(v),
-        Type::Integer => matches!(v, toml::Value::Integer(_)),
-        Type::Bool => matches!(v, toml::Value::Boolean(_)),
-        Type::Text => matches!(v, toml::Value::String(_)),
-        Type::Texts => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_str)),
-        Type::Numbers => v.as_array().is_some_and(|a| a.iter().all(number)),
-        Type::Table(_) | Type::Kind(_) => v.is_table(),
-        Type::Named(_) => v.as_table().is_some_and(|t| t.values().all(toml::Value::is_table)),
-        Type::Tables(_) => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_table)),
-    };
-    if ok {
-        return None;
-    }
-    Some(match t {
-        Type::Number => "a number",
-        Type::Integer => "an integer",
-        Type::Bool => "true or false",
-        Type::Text => "a string",
-        Type::Texts => "an array of strings",
-        Type::Numbers => "an array of numbers",
-        Type::Table(_) | Type::Kind(_) => "a table",
-        Type::Named(_) => "a table of named tables",
-        Type::Tables(_) => "an array of tables",
-    })
+    /// The keys that took their default, for messages that show them.
+    defaulted: Vec<&'static str>,
+    /// Where every default of the table comes from, when one place gives all.
+    defaults: Option<&'static str>,
 }
 
 fn number(v: &toml::Value) -> f64 {
@@ -75,22 +38,6 @@ fn number(v: &toml::Value) -> f64 {
         toml::Value::Integer(n) => *n as f64,
         _ => f64::NAN,
     }
-}
-
-/// The edit distance of two key names, for "did you mean".
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(row[j + 1] + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
 }
 
 impl<'d> Table<'d> {
@@ -118,12 +65,22 @@ impl<'d> Table<'d> {
                 }
             }
         }
-        Ok(Table { doc, path, keys, given, resolved: Vec::new(), read: Vec::new() })
+        Ok(Table {
+            doc,
+            path,
+            keys,
+            given,
+            resolved: Vec::new(),
+            read: Vec::new(),
+            defaulted: Vec::new(),
+            defaults: None,
+        })
     }
 
     /// Opens the table at `path` with the keys of `spec`.
     pub fn of(doc: &'d Document<'d>, path: Path, spec: &'static TableSpec, what: &str) -> Res<Self> {
-        Table::open(doc, path, spec.keys().collect(), what)
+        let table = Table::open(doc, path, spec.keys().collect(), what)?;
+        Ok(Table { defaults: spec.defaults, ..table })
     }
 
     /// Opens the table at `path` whose keys depend on its kind (and on its
@@ -223,13 +180,53 @@ impl<'d> Table<'d> {
         let v = match (before, self.given(name)) {
             (Some(v), _) => v,
             (None, Some(v)) => number(v),
-            (None, None) => in_unit(default, key.unit),
+            (None, None) => {
+                self.defaulted.push(key.name);
+                in_unit(default, key.unit)
+            }
         };
         self.put(key.name, toml::Value::Float(v));
         (key, v)
     }
 
+    /// Value `v` of number `name` as a message shows it, with where it came
+    /// from when the file leaves the key out: a message never blames a
+    /// value as if the user had written it.
+    /// (`v` in the key's unit.)
+    pub fn shown(&self, name: &str, v: f64) -> String {
+        let unit = self.keys.iter().find(|k| k.name == name).map_or("", |k| k.unit.0);
+        format!("{}{}", format!("{v} {unit}").trim_end(), self.note(name))
+    }
+
+    /// ` (the default, from …)` when key `name` took its default, else nothing.
+    fn note(&self, name: &str) -> String {
+        match self.keys.iter().find(|k| k.name == name && self.defaulted.contains(&k.name)) {
+            None => String::new(),
+            Some(key) => match (self.defaults, key.default) {
+                (Some(from), _) | (None, DefaultValue::Computed(from)) => format!(" (the default, {from})"),
+                _ => " (the default)".into(),
+            },
+        }
+    }
+
+    /// Number `name` outside `allowed`, its value noted as [`Table::shown`] notes it.
+    pub fn bad(&self, name: &str, v: f64, allowed: impl std::fmt::Display) -> InputError {
+        match self.note(name) {
+            note if note.is_empty() => bad(&self.key_name(name), v, allowed),
+            note => bad(&self.key_name(name), format!("{}{note}", hydroservo::error::short(v)), allowed),
+        }
+    }
+
     fn checked(&self, key: &Key, v: f64) -> Res<f64> {
+        self.in_range(key, v).map_err(|e| match e {
+            SimError::InvalidParameter { allowed, .. } if self.defaulted.contains(&key.name) => {
+                self.bad(key.name, v, allowed)
+            }
+            other => other.into(),
+        })
+    }
+
+    fn in_range(&self, key: &Key, v: f64) -> Result<f64, SimError> {
         let name = self.key_name(key.name);
         let unit = key.unit.0;
         let v = match key.range {
@@ -484,16 +481,4 @@ fn choose(doc: &Document, path: &Path, key: &str, default: &str) -> Res<String> 
 fn unknown(path: &Path, key: &str, name: &str, names: &[&str]) -> InputError {
     let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
     bad(&path.key(key).to_string(), format!("{name:?}"), format!("one of {}", quoted.join(", ")))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn near_names_are_suggested() {
-        assert_eq!(distance("suply_pressure_bar", "supply_pressure_bar"), 1);
-        assert_eq!(distance("piston_aera", "piston_area"), 2);
-        assert_eq!(distance("abc", "xyz"), 3);
-    }
 }

@@ -27,6 +27,30 @@ fn read_meta(dir: &Path) -> Result<Meta, Error> {
     serde_json::from_str(&text).map_err(|e| input(format!("{}: unreadable: {e}", path.display())))
 }
 
+/// Why shard `meta` does not belong with `first`, the first shard given:
+/// another sweep, another split of it, or another sample count.
+fn mismatch(meta: &Meta, first: &Meta) -> Option<String> {
+    if meta.fingerprint != first.fingerprint {
+        return Some(format!(
+            "shard {} of another sweep ({} {}) than shard {} ({} {})",
+            meta.shard, meta.name, meta.fingerprint, first.shard, first.name, first.fingerprint
+        ));
+    }
+    if meta.shard.count != first.shard.count {
+        return Some(format!(
+            "shard {} against {} of sweep {}: {} shards against {}; merge the shards of one split",
+            meta.shard, first.shard, meta.name, meta.shard.count, first.shard.count
+        ));
+    }
+    if meta.samples != first.samples {
+        return Some(format!(
+            "shard {} against {} of sweep {}: {} samples against {}",
+            meta.shard, first.shard, meta.name, meta.samples, first.samples
+        ));
+    }
+    None
+}
+
 /// Merges `dirs` into `out`, its pages drawn by `pages`; returns what the
 /// unsharded sweep's `sweep.json` and `summary.json` hold.
 pub fn merge(dirs: &[PathBuf], out: &Path, pages: &dyn SweepPages) -> Result<(Meta, Summary), Error> {
@@ -35,18 +59,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path, pages: &dyn SweepPages) -> Result<(Me
     for dir in dirs {
         let meta = read_meta(dir)?;
         if let Some(f) = &first
-            && (meta.fingerprint != f.fingerprint || meta.shard.count != f.shard.count || meta.samples != f.samples)
+            && let Some(why) = mismatch(&meta, f)
         {
-            return Err(input(format!(
-                "{}: shard {} of another sweep ({} {}) than {} ({} {})",
-                dir.display(),
-                meta.shard,
-                meta.name,
-                meta.fingerprint,
-                dirs[0].display(),
-                f.name,
-                f.fingerprint
-            )));
+            return Err(input(format!("{}: {why} ({})", dir.display(), dirs[0].display())));
         }
         if let Some((other, _)) = shards.get(&meta.shard.index) {
             return Err(input(format!("shard {} given twice: {} and {}", meta.shard, other.display(), dir.display())));

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::draw::{get_key, set_key, toml_value};
 use super::spec::{self, Base, SweepSpec};
-use crate::error::{InputError, Res};
+use crate::error::{InputError, Res, toml_syntax};
 use crate::presets;
 use crate::scenario::{self, Scenario};
 
@@ -146,8 +146,7 @@ pub fn prepare(text: &str, origin: &str, default_name: &str, dir: &Path) -> Res<
         }
     };
     let base = scenario::from_text(&base_text, &base_origin, &base_name, &base_dir)?;
-    let base_table: toml::Table =
-        toml::from_str(&base_text).map_err(|e| InputError::Syntax(format!("{base_origin}: {e}")))?;
+    let base_table: toml::Table = toml::from_str(&base_text).map_err(|e| toml_syntax(&base_origin, &base_text, &e))?;
     let checked = check::Base { table: &base_table, resolved: &base.resolved, name: &base_name, dir: &base_dir };
     let mut warnings = Vec::new();
     for v in &mut spec.vary {

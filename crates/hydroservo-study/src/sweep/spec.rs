@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use hydroservo::error::short;
 
-use crate::error::{InputError, Res};
+use crate::error::{InputError, Res, toml_syntax};
 
 /// The file as written.
 #[derive(Debug, Deserialize)]
@@ -331,7 +331,7 @@ fn parse_vary(j: usize, mut table: toml::Table, origin: &str) -> Res<Vary> {
 /// Parses sweep file `text`; `origin` names it in messages, `default_name`
 /// is its name when it gives none, `dir` anchors a base scenario file.
 pub fn parse(text: &str, origin: &str, default_name: &str, dir: &Path) -> Res<SweepSpec> {
-    let raw: RawFile = toml::from_str(text).map_err(|e| InputError::Syntax(format!("{origin}: {e}")))?;
+    let raw: RawFile = toml::from_str(text).map_err(|e| toml_syntax(origin, text, &e))?;
     let s = raw.sweep;
     if s.samples < 1 {
         return Err(message(origin, format!("sweep.samples = {}: must be >= 1", s.samples)));
