@@ -75,7 +75,7 @@ fn bad_single_rod_lap_and_spring_inputs_name_the_key() {
         ),
         (
             "[hss1.cylinder]\nbore_diameter = 0.05\nrod_diameter = 0.05\n",
-            &["hss1.cylinder.rod_diameter = 0.05", "< hss1.cylinder.bore_diameter = 0.05"],
+            &["hss1.cylinder.rod_diameter = 0.05", "sqrt(0.99) hss1.cylinder.bore_diameter = 0.05 m"],
         ),
         ("[hss1.cylinder]\nbore_diameter = 0.05\n", &["give both bore_diameter and rod_diameter"]),
         (
@@ -87,7 +87,11 @@ fn bad_single_rod_lap_and_spring_inputs_name_the_key() {
         ("[hss1.control]\nkind = \"flsc\"\nmodel.lap = 0.6\n", &["hss1.control.model.lap = 0.6"]),
         (
             "[hss1.control]\nkind = \"flsc\"\nmodel.area_b = 1.0\n",
-            &["hss1.control.model.area_b = 1", "<= hss1.control.model.area_a"],
+            &["hss1.control.model.area_b is given without hss1.control.model.area_a"],
+        ),
+        (
+            "[hss1.control]\nkind = \"flsc\"\nmodel.area_a = 0.001\nmodel.area_b = 1.0\n",
+            &["hss1.control.model.area_b = 1", "<= hss1.control.model.area_a = 0.001 m^2"],
         ),
         ("[plant]\nkind = \"actuator\"\nspring_stiffness = -1.0\n", &["plant.spring_stiffness = -1", ">= 0"]),
         (
