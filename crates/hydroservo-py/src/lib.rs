@@ -333,8 +333,9 @@ struct SweepResult {
     /// `sweep.json`: what was run.
     #[pyo3(get)]
     meta: Py<PyAny>,
-    /// What the command line says on stderr of this sweep (none of its
-    /// samples ran to the end), each also issued as a `HydroservoWarning`.
+    /// What the command line says on stderr of this sweep (a varied key
+    /// with no effect, draws outside a key's range, none of its samples
+    /// ran to the end), each also issued as a `HydroservoWarning`.
     #[pyo3(get)]
     warnings: Vec<String>,
 }
@@ -413,8 +414,11 @@ fn sweep(
         };
         let opts = study_sweep::Options { file, preset, text, out, jobs, shard, keep };
         let done = study_sweep::sweep(&opts, &Silent, &Pages)?;
-        let warnings: Vec<String> = study_sweep::none_ran(&done.summary, opts.out.as_deref())
-            .into_iter()
+        let warnings: Vec<String> = done
+            .warnings
+            .iter()
+            .cloned()
+            .chain(study_sweep::none_ran(&done.summary, opts.out.as_deref()))
             .map(|w| format!("warning: {w}"))
             .collect();
         let (summary_json, meta_json) = (json(&done.summary)?, json(&done.meta)?);

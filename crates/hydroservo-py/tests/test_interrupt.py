@@ -147,3 +147,32 @@ def test_a_handler_of_the_users_own_is_kept(tmp_path):
     # The default is restored after a call that installed its own.
     hydroservo.run(preset="open-loop-sine")
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+
+FIRST_CALL = """
+import hydroservo
+print("start", flush=True)
+try:
+    for _ in range(50):
+        hydroservo.run(preset="fig4-flsc-lab")
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("caught", flush=True)
+"""
+
+
+def test_ctrl_c_at_any_moment_of_the_first_calls_is_a_keyboard_interrupt():
+    # The numpy arrays of the result are built after the run: a pending
+    # Ctrl-C there once panicked in numpy's first import. At staggered
+    # moments of the first calls it is a KeyboardInterrupt, never a panic.
+    for k in range(8):
+        p = subprocess.Popen(
+            [sys.executable, "-c", FIRST_CALL], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
+        assert p.stdout is not None and p.stdout.readline().strip() == "start"
+        time.sleep(0.013 * k)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+        assert out.strip() in ("caught", "finished"), (out, err)
+        assert "Panic" not in err and "InternalError" not in err, err
+        assert p.returncode == 0, err

@@ -12,6 +12,7 @@
 //! `kind` string goes through a registry; an unknown kind is refused with
 //! the list of known ones, never mapped to a default.
 
+use hydroservo::error::SimError;
 use hydroservo::math::{BAR, LITRE_PER_MINUTE, UM};
 
 /// A unit at the edge of the scenario file: its name and its size in SI.
@@ -46,6 +47,17 @@ pub fn in_unit(si: f64, unit: Unit) -> f64 {
         .unwrap_or(plain)
 }
 
+/// The largest mass a key accepts \[kg\]: ten thousand tonnes, beyond any
+/// load one servo cylinder moves (the heaviest hydraulic lifts share such
+/// loads among many cylinders). A larger value is a typo or a unit slip,
+/// and it makes the plant's dynamics stiff enough to stall the integrator.
+pub const MAX_MASS_KG: f64 = 1e7;
+
+/// A mass: above 0, at most [`MAX_MASS_KG`].
+pub const MASS: Range = Range::Above(0.0, MAX_MASS_KG);
+/// A payload: none, or at most [`MAX_MASS_KG`].
+pub const PAYLOAD: Range = Range::Closed(0.0, MAX_MASS_KG);
+
 /// What a key holds.
 #[derive(Debug, Clone, Copy)]
 pub enum Type {
@@ -71,6 +83,49 @@ pub enum Type {
     Named(&'static TableSpec),
 }
 
+/// What TOML calls the type of `v`, for messages.
+pub fn type_name(v: &toml::Value) -> &'static str {
+    match v {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a float",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+    }
+}
+
+/// Whether `v` is of type `t`, or what was expected.
+pub fn expected(t: Type, v: &toml::Value) -> Option<&'static str> {
+    let number = |v: &toml::Value| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_));
+    let ok = match t {
+        Type::Number => number(v),
+        Type::Integer => matches!(v, toml::Value::Integer(_)),
+        Type::Bool => matches!(v, toml::Value::Boolean(_)),
+        Type::Text => matches!(v, toml::Value::String(_)),
+        Type::Texts => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_str)),
+        Type::Numbers => v.as_array().is_some_and(|a| a.iter().all(number)),
+        Type::Table(_) | Type::Kind(_) => v.is_table(),
+        Type::Named(_) => v.as_table().is_some_and(|t| t.values().all(toml::Value::is_table)),
+        Type::Tables(_) => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_table)),
+    };
+    if ok {
+        return None;
+    }
+    Some(match t {
+        Type::Number => "a number",
+        Type::Integer => "an integer",
+        Type::Bool => "true or false",
+        Type::Text => "a string",
+        Type::Texts => "an array of strings",
+        Type::Numbers => "an array of numbers",
+        Type::Table(_) | Type::Kind(_) => "a table",
+        Type::Named(_) => "a table of named tables",
+        Type::Tables(_) => "an array of tables",
+    })
+}
+
 /// The values a key allows, checked in the file's unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
@@ -84,11 +139,22 @@ pub enum Range {
     NonNegative,
     /// In `[lo, hi]`.
     Closed(f64, f64),
+    /// In `(lo, hi]`: above `lo`, at most `hi` (a mass: > 0, and bounded).
+    Above(f64, f64),
     /// A whole number in `[lo, hi]`.
     Integers(i64, i64),
     /// A range that depends on other keys, in words (`"in [0, S] m, the
     /// stroke"`), checked where the key is resolved.
     Depends(&'static str),
+}
+
+/// `value` if it lies in `(lo, hi]`; `unit` completes the range in the error.
+pub fn require_above(key: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, SimError> {
+    if value > lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(key, value, format!("in ({lo}, {hi}] {unit}")))
+    }
 }
 
 /// The value a key takes when the file does not give it.

@@ -94,6 +94,8 @@ pub struct Outcome {
     pub rows: Vec<Row>,
     /// `summary.json`.
     pub summary: Summary,
+    /// The plan's warnings, said at the start ([`Progress::warn`]).
+    pub warnings: Vec<String>,
 }
 
 /// `hydroservo sweep`: reads and checks the sweep, runs its samples, writes
@@ -107,11 +109,14 @@ pub fn sweep(opts: &Options, progress: &dyn Progress, pages: &dyn SweepPages) ->
         None => plan::load_text(opts.file.as_deref(), opts.preset.as_deref())?,
     };
     let plan = plan::prepare(&text, &origin, &name, &dir)?;
+    for w in &plan.warnings {
+        progress.warn(w);
+    }
     let meta = Meta::new(&plan, opts.shard);
     let Some(out) = &opts.out else {
         let rows = run_samples(&plan, meta.first, meta.end, opts.jobs, Keep::None, Path::new("."), progress)?;
         let summary = summarise(&meta, &rows);
-        return Ok(Outcome { meta, rows, summary });
+        return Ok(Outcome { meta, rows, summary, warnings: plan.warnings });
     };
     let _lock = prepare_out_dir(out)?;
     // The kept samples go into a staged `samples/`, which replaces the old
@@ -126,7 +131,7 @@ pub fn sweep(opts: &Options, progress: &dyn Progress, pages: &dyn SweepPages) ->
     };
     let rows = run_samples(&plan, meta.first, meta.end, opts.jobs, opts.keep, &samples, progress)?;
     let summary = write_outputs(staged, out, &meta, &rows, pages).map_err(Error::Run)?;
-    Ok(Outcome { meta, rows, summary })
+    Ok(Outcome { meta, rows, summary, warnings: plan.warnings })
 }
 
 /// What to say of a sweep none of whose samples ran to the end, if so:
