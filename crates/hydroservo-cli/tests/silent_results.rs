@@ -10,8 +10,7 @@ use std::path::Path;
 use common::{hydroservo_in, stderr};
 
 fn preset_with(name: &str, edit: impl Fn(String) -> String) -> String {
-    let text = edit(hydroservo_study::presets::get(name).unwrap().to_string());
-    text
+    edit(hydroservo_study::presets::get(name).unwrap().to_string())
 }
 
 /// Every number of `metrics.json` (the windows' statistics, each axis's

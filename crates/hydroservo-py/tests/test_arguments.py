@@ -70,3 +70,22 @@ def test_a_sweep_in_which_no_sample_ran_warns(tmp_path):
         "warning: no sample of the 3 ran to the end (0 diverged, 3 invalid): the detail column of the samples says why"
     ]
     assert [str(w.message) for w in caught if issubclass(w.category, hydroservo.HydroservoWarning)] == r.warnings
+
+
+def test_a_sweep_warns_of_a_key_without_effect(tmp_path):
+    base = hydroservo.show("fig7-aflsc-lab").replace("duration = 12.0", "duration = 0.2")
+    base = base.replace("start = 1.0\nend = 12.0", "start = 0.1\nend = 0.2").replace(
+        "start = 9.0\nend = 12.0", "start = 0.1\nend = 0.2"
+    )
+    base = base.replace("spool_dynamics = true", "spool_dynamics = false")
+    assert "spool_dynamics = false" in base
+    (tmp_path / "base.toml").write_text(base)
+    sweep = (
+        f'[sweep]\nbase = "{tmp_path / "base.toml"}"\nsamples = 2\nseed = 1\n'
+        '[[sweep.vary]]\nkey = "hss1.valve.spool_frequency_hz"\ndistribution = "uniform"\nlow = 50.0\nhigh = 150.0\n'
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = hydroservo.sweep(sweep)
+    assert any("hss1.valve.spool_frequency_hz has no effect on this scenario" in w for w in r.warnings), r.warnings
+    assert [str(w.message) for w in caught if issubclass(w.category, hydroservo.HydroservoWarning)] == r.warnings

@@ -43,7 +43,17 @@ const PARTIAL: &str = ".partial-";
 pub fn with_partials_removed<R>(f: impl FnOnce() -> R) -> R {
     let files = partials();
     for path in files.iter() {
-        remove_any(path);
+        // A staged directory can still gain an entry while it is removed:
+        // a worker that had its temporary name before the lock was taken
+        // creates that one file, then waits on the lock. Removing again
+        // takes it.
+        for _ in 0..20 {
+            remove_any(path);
+            if fs::symlink_metadata(path).is_err() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
     }
     // `f` runs with the lock held: no other thread makes a new file.
     f()
