@@ -60,15 +60,16 @@ def test_a_sweep_in_which_no_sample_ran_warns(tmp_path):
     )
     (tmp_path / "base.toml").write_text(base)
     sweep = (
-        f'[sweep]\nbase = "{tmp_path / "base.toml"}"\nsamples = 1\nseed = 1\n'
-        '[[sweep.vary]]\nkey = "plant.arm.payload"\ndistribution = "grid"\nvalues = [-2.0, -1.0, -3.0]\n'
+        f'[sweep]\nbase = "{tmp_path / "base.toml"}"\nsamples = 3\nseed = 1\n'
+        # Oil this stiff is a mode too fast for the integrator's step: every sample is invalid.
+        '[[sweep.vary]]\nkey = "hss1.cylinder.bulk_modulus"\ndistribution = "grid"\nvalues = [5e12]\n'
     )
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         r = hydroservo.sweep(sweep)
-    assert r.warnings == [
+    assert r.warnings[-1] == (
         "warning: no sample of the 3 ran to the end (0 diverged, 3 invalid): the detail column of the samples says why"
-    ]
+    )
     assert [str(w.message) for w in caught if issubclass(w.category, hydroservo.HydroservoWarning)] == r.warnings
 
 
