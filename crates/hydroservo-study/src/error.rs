@@ -111,7 +111,7 @@ fn cut_middle(text: &str, width: usize) -> String {
 
 /// A TOML syntax error in `text` (from `origin`), in the parser's layout
 /// (line and column, the line with carets under the error, the message),
-/// with the line cut to [`SNIPPET_WIDTH`] characters around the error and
+/// with the line cut to `SNIPPET_WIDTH` characters around the error and
 /// `…` where it was cut.
 pub fn toml_syntax(origin: &str, text: &str, e: &toml::de::Error) -> InputError {
     let message = cut_middle(e.message().trim_end(), 4 * SNIPPET_WIDTH);

@@ -2,7 +2,7 @@
 //! table, every varied key checked against the base, and the metric
 //! columns.
 //!
-//! A key is checked by setting it on the base and resolving ([`check`]):
+//! A key is checked by setting it on the base and resolving (`check`):
 //! an unknown key or a wrong type fails there with the scenario's own
 //! message, a distribution reaching outside the key's range with that
 //! range. It must then hold a number in the resolved scenario (every

@@ -144,7 +144,7 @@ const MAX_SAMPLES: f64 = 1e9;
 
 /// The command the valve gets: `u` saturated to [-1, 1]; a non-finite
 /// command becomes 0, the valve's safe null. The simulator never hands one
-/// on: [`law_output_finite`] ends the run first.
+/// on: a non-finite law output ends the run first (`simulate_into`).
 #[inline]
 pub fn valve_command(u: f64) -> f64 {
     if u.is_finite() { u.clamp(-1.0, 1.0) } else { 0.0 }
