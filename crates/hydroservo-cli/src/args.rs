@@ -70,6 +70,10 @@ pub enum Command {
         /// Samples whose files go to samples/NNNNNN/.
         #[arg(long, value_enum, default_value = "none")]
         keep_trajectories: Keep,
+        /// Run sample I alone into --out, as `run` writes a scenario: its
+        /// metrics are its row of samples.csv.
+        #[arg(long, conflicts_with_all = ["shard", "keep_trajectories", "jobs"])]
+        sample: Option<u64>,
         /// No progress bar, no summary.
         #[arg(long)]
         quiet: bool,

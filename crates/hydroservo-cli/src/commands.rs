@@ -58,7 +58,15 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Sweep { file, preset, out, jobs, shard, keep_trajectories, quiet } => {
+        Command::Sweep { file, preset, out, sample: Some(sample), quiet, .. } => {
+            let one = sweep::one::OneSample { file, preset, sample, out: out.clone() };
+            let (scenario, metrics, elapsed) = sweep::one::run_one(&one)?;
+            if !quiet {
+                print_run(&scenario, &metrics, elapsed, &out);
+            }
+            Ok(())
+        }
+        Command::Sweep { file, preset, out, jobs, shard, keep_trajectories, quiet, sample: None } => {
             let start = Instant::now();
             let opts = sweep::Options {
                 file,

@@ -242,3 +242,44 @@ fn an_interrupted_sweep_leaves_the_old_set_untouched() {
         .collect();
     assert!(hidden.is_empty(), "{hidden:?}");
 }
+
+/// `sweep FILE --sample I` runs sample I alone, as `run` writes a
+/// scenario: its metrics are row I of `samples.csv`, bit for bit, and its
+/// trajectory the one `--keep-trajectories all` keeps.
+#[test]
+fn one_sample_reruns_to_its_row() {
+    let t = tempfile::tempdir().unwrap();
+    write_base(t.path(), "");
+    sweep_file(t.path(), "s.toml", 6, 3, &format!("{PAYLOAD}{FRICTION}"));
+    let o = sweep(t.path(), &["s.toml", "--out", "all", "--keep-trajectories", "all"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = fs::read_to_string(t.path().join("all/samples.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for i in [0_u64, 4] {
+        let one = format!("one{i}");
+        let o = sweep(t.path(), &["s.toml", "--sample", &i.to_string(), "--out", &one]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let row: Vec<&str> = text.lines().nth(1 + i as usize).unwrap().split(',').collect();
+        let metrics: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(t.path().join(&one).join("metrics.json")).unwrap()).unwrap();
+        let mut compared = 0;
+        for w in metrics["windows"].as_array().unwrap() {
+            for a in w["axes"].as_array().unwrap() {
+                for stat in ["rms_mm", "max_abs_mm"] {
+                    let column = format!("{}/{}/{stat}", a["axis"].as_str().unwrap(), w["name"].as_str().unwrap());
+                    let k = header.iter().position(|h| *h == column).unwrap_or_else(|| panic!("{column}"));
+                    let from_row: f64 = row[k].parse().unwrap();
+                    assert_eq!(a[stat].as_f64(), Some(from_row), "sample {i} {column}");
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, 2 * 2, "two axes over the whole run, two statistics");
+        let kept = fs::read(t.path().join(format!("all/samples/{i:06}/trajectory.csv"))).unwrap();
+        assert!(fs::read(t.path().join(&one).join("trajectory.csv")).unwrap() == kept, "sample {i}'s trajectory");
+    }
+    let o = sweep(t.path(), &["s.toml", "--sample", "6", "--out", "x"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--sample 6: the sweep s has samples 0 to 5"), "{}", stderr(&o));
+    assert!(!t.path().join("x").exists());
+}

@@ -8,6 +8,7 @@
 //! - [`results`]: `sweep.json`, `samples.csv`, `summary.json`;
 //! - [`outputs`]: the sweep directory, all or none, with its pages;
 //! - [`merge`]: shards back into one sweep;
+//! - [`one`]: one sample run alone, its files as `run` writes them;
 //! - [`presets`]: the built-in sweeps.
 //!
 //! Samples run on a rayon pool; each keeps only its row (its values and
@@ -17,6 +18,7 @@
 
 pub mod draw;
 pub mod merge;
+pub mod one;
 pub mod outputs;
 pub mod plan;
 pub mod presets;
