@@ -128,7 +128,7 @@ pub enum Command {
 pub enum Keep {
     /// Only the rows of `samples.csv`.
     None,
-    /// Diverged and invalid samples.
+    /// Diverged and invalid samples, and those that ran but broke a limit.
     Failed,
     /// Every sample.
     All,

@@ -283,3 +283,57 @@ fn one_sample_reruns_to_its_row() {
     assert!(stderr(&o).contains("--sample 6: the sweep s has samples 0 to 5"), "{}", stderr(&o));
     assert!(!t.path().join("x").exists());
 }
+
+/// `--keep-trajectories failed` keeps the samples that ran but broke a
+/// limit too: exactly those whose row breaks it, each with `run`'s files
+/// (the same metrics as its row) and a `status.txt` naming the limit.
+#[test]
+fn kept_failures_include_the_samples_that_broke_a_limit() {
+    let t = tempfile::tempdir().unwrap();
+    write_base(t.path(), "");
+    let o = sweep(t.path(), &["--help"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("broke a limit"));
+    // A bound at the median of a first sweep's metric: about half break it.
+    sweep_file(t.path(), "probe.toml", 8, 4, FRICTION);
+    let o = sweep(t.path(), &["probe.toml", "--out", "probe"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(t.path().join("probe/summary.json")).unwrap()).unwrap();
+    let metric = "hss1/whole run/rms_mm";
+    let median =
+        summary["metrics"].as_array().unwrap().iter().find(|m| m["metric"] == metric).unwrap()["p50"].as_f64().unwrap();
+    let limit = format!("[[sweep.limit]]\nname = \"tight\"\nmetrics = [\"{metric}\"]\nmax = {median}\n");
+    sweep_file(t.path(), "s.toml", 8, 4, &format!("{FRICTION}{limit}"));
+    let o = sweep(t.path(), &["s.toml", "--out", "o", "--keep-trajectories", "failed"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv_rows(&t.path().join("o/samples.csv"));
+    let k = header.iter().position(|h| h == metric).unwrap();
+    let breaking: BTreeSet<String> = rows
+        .iter()
+        .filter(|r| r[k].parse::<f64>().unwrap() > median)
+        .map(|r| format!("{:06}", r[0].parse::<u64>().unwrap()))
+        .collect();
+    assert!(!breaking.is_empty() && breaking.len() < rows.len(), "{breaking:?}");
+    let kept: BTreeSet<String> = fs::read_dir(t.path().join("o/samples"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(kept, breaking);
+    for name in &kept {
+        let dir = t.path().join("o/samples").join(name);
+        let status = fs::read_to_string(dir.join("status.txt")).unwrap();
+        assert!(status.starts_with("ok: breaks the limit \"tight\": hss1/whole run/rms_mm = "), "{status}");
+        let m: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap();
+        let row = rows.iter().find(|r| format!("{:06}", r[0].parse::<u64>().unwrap()) == *name).unwrap();
+        assert_eq!(m["windows"][0]["axes"][0]["rms_mm"].as_f64(), Some(row[k].parse().unwrap()));
+    }
+}
+
+/// `samples.csv` as its header and its rows of cells.
+fn read_csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    (header, lines.map(|l| l.split(',').map(str::to_string).collect()).collect())
+}

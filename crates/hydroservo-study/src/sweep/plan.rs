@@ -182,6 +182,23 @@ fn metric_columns(s: &Scenario) -> Vec<Metric> {
 }
 
 impl Plan {
+    /// The limits a sample's metric columns break, in words
+    /// (`limit "tight": hss1/whole run/rms_mm = 1.2 > 1`); a metric with no
+    /// value (NaN) does not keep its bound, as in the summary.
+    pub fn broken_limits(&self, metrics: &[f64]) -> Vec<String> {
+        let mut out = Vec::new();
+        for l in &self.spec.limits {
+            for name in &l.metrics {
+                let Some(k) = self.metrics.iter().position(|m| &m.name() == name) else { continue };
+                let v = metrics[k];
+                if !(v <= l.max) {
+                    out.push(format!("breaks the limit {:?}: {name} = {v} > {}", l.name, l.max));
+                }
+            }
+        }
+        out
+    }
+
     /// The scenario text of a sample: the base with the sample's noise seed
     /// and values set.
     pub fn sample_text(&self, draw: &super::draw::Draw) -> Result<String, String> {

@@ -65,7 +65,7 @@ impl Status {
 pub enum Keep {
     /// Only the rows of `samples.csv`.
     None,
-    /// Diverged and invalid samples.
+    /// Diverged and invalid samples, and those that ran but broke a limit.
     Failed,
     /// Every sample.
     All,
@@ -165,7 +165,13 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row
         Err(other) => return Err(other.into()),
     };
     let (status, metrics) = match result {
-        Ok(metrics) => (Status::Ok, metrics),
+        Ok(metrics) => {
+            let broken = plan.broken_limits(&metrics);
+            if keep == Keep::Failed && !broken.is_empty() {
+                keep_limit_breaker(samples, i, &s, &broken)?;
+            }
+            (Status::Ok, metrics)
+        }
         Err(e) => {
             let status = match &e {
                 SimError::InvalidParameter { .. } => Status::Invalid(format!("{origin}: {e}")),
@@ -178,6 +184,18 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row
         }
     };
     Ok(Row { sample: i, status, values: d.values, metrics })
+}
+
+/// A sample that ran but broke a limit, kept by `--keep-trajectories
+/// failed`: `run`'s three files (the same run again: its draws and noise
+/// are functions of the sample) and `status.txt` naming what it broke.
+fn keep_limit_breaker(samples: &Path, i: u64, s: &Scenario, broken: &[String]) -> Result<()> {
+    let dir = samples.join(sample_name(i));
+    fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    run_into(&dir, s).map_err(anyhow::Error::from)?;
+    let mut staged = Staged::default();
+    staged.write(&dir.join("status.txt"), format!("ok: {}\n", broken.join("; ")).as_bytes())?;
+    staged.commit()
 }
 
 fn stop_time(e: &SimError) -> Option<f64> {
