@@ -191,7 +191,7 @@ impl Plan {
             for name in &l.metrics {
                 let Some(k) = self.metrics.iter().position(|m| &m.name() == name) else { continue };
                 let v = metrics[k];
-                if !(v <= l.max) {
+                if v.is_nan() || v > l.max {
                     out.push(format!("breaks the limit {:?}: {name} = {v} > {}", l.name, l.max));
                 }
             }
