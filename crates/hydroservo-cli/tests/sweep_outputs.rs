@@ -49,6 +49,20 @@ fn tree(dir: &Path) -> BTreeSet<String> {
     out
 }
 
+/// Every file under `dir` (as [`tree`] lists them) with its bytes.
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    tree(dir).into_iter().map(|f| (f.clone(), fs::read(dir.join(&f)).unwrap())).collect()
+}
+
+/// Names in `dir` that are partial files or old files moved aside.
+fn partial_files(dir: &Path) -> Vec<String> {
+    fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.contains(".partial-") || n.contains(".old-"))
+        .collect()
+}
+
 fn sweep(dir: &Path, args: &[&str]) -> std::process::Output {
     let mut all = vec!["sweep"];
     all.extend_from_slice(args);
@@ -144,20 +158,14 @@ fn a_failed_sweep_leaves_the_old_set_untouched() {
     // every sample has run.
     fs::remove_file(out.join("summary.json")).unwrap();
     fs::create_dir(out.join("summary.json")).unwrap();
-    let before: Vec<(String, Vec<u8>)> =
-        tree(&out).into_iter().map(|f| (f.clone(), fs::read(out.join(&f)).unwrap())).collect();
+    let before = contents(&out);
     let o = sweep(t.path(), &["second.toml", "--out", "o", "--keep-trajectories", "all"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("summary.json: a directory is in the way"), "{}", stderr(&o));
-    let after: Vec<(String, Vec<u8>)> =
-        tree(&out).into_iter().map(|f| (f.clone(), fs::read(out.join(&f)).unwrap())).collect();
+    let after = contents(&out);
     assert_eq!(before.iter().map(|f| &f.0).collect::<Vec<_>>(), after.iter().map(|f| &f.0).collect::<Vec<_>>());
     assert!(before == after, "the old files are byte for byte as they were");
-    let hidden: Vec<String> = fs::read_dir(&out)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.contains(".partial-") || n.contains(".old-"))
-        .collect();
+    let hidden = partial_files(&out);
     assert!(hidden.is_empty(), "{hidden:?}");
 }
 
@@ -215,10 +223,7 @@ fn an_interrupted_sweep_leaves_the_old_set_untouched() {
     let o = sweep(t.path(), &["first.toml", "--out", "o", "--keep-trajectories", "all"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = t.path().join("o");
-    let read_all = || -> Vec<(String, Vec<u8>)> {
-        tree(&out).into_iter().map(|f| (f.clone(), fs::read(out.join(&f)).unwrap())).collect()
-    };
-    let before = read_all();
+    let before = contents(&out);
     let mut child = Command::new(env!("CARGO_BIN_EXE_hydroservo"))
         .current_dir(t.path())
         .args(["sweep", "second.toml", "--out", "o", "--keep-trajectories", "all", "--quiet"])
@@ -234,12 +239,8 @@ fn an_interrupted_sweep_leaves_the_old_set_untouched() {
     }
     assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
     assert_eq!(child.wait().unwrap().code(), Some(130));
-    assert!(read_all() == before, "the earlier sweep's files as they were, and no new one");
-    let hidden: Vec<String> = fs::read_dir(&out)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.contains(".partial-") || n.contains(".old-"))
-        .collect();
+    assert!(contents(&out) == before, "the earlier sweep's files as they were, and no new one");
+    let hidden = partial_files(&out);
     assert!(hidden.is_empty(), "{hidden:?}");
 }
 
