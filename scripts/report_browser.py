@@ -2,16 +2,22 @@
 """Opens an HTML page in headless Chromium, driven over the DevTools
 protocol on a pipe (--remote-debugging-pipe: commands on fd 3, replies on
 fd 4, NUL-terminated JSON), at each given viewport width, and prints one
-JSON line of what it finds: layout width, scroll width, images and whether
-each has loaded, console errors, requests that left the machine. Saves a
-screenshot of the top of the page, its first figure and the paper's Fig. 7
-beside our rerun, per width.
+JSON line of what it finds: layout width, scroll width, tables that overflow
+their own box, where the verdict strip ends, images (scrolled through, so
+that lazy ones load) and whether each has loaded, the interactive charts
+(opened; their canvases, whether they drew, and whether a mouse drag across
+the first changed its x range), console errors, requests that left the
+machine. Saves a screenshot of the top of the page, its first figure, the
+paper's Fig. 7 beside our rerun and the first chart, per width; with --pdf,
+prints the page to PDF (A4 as its print sheet asks) and reports its pages,
+page size and raster images.
 
 Standard library only. Exit status 0 when the page was measured (the
 caller judges the numbers), 2 when Chromium could not be driven.
 
     report_browser.py --chromium chromium --page out/report.html \
-        --widths 390,1280 --screenshots target/report-screenshots/dir
+        --widths 390,1280 --screenshots target/report-screenshots/dir \
+        [--pdf target/report-screenshots/report.pdf]
 """
 
 import argparse
@@ -19,6 +25,7 @@ import base64
 import fcntl
 import json
 import os
+import re
 import select
 import subprocess
 import sys
@@ -118,21 +125,106 @@ def launch(chromium, profile):
 
 
 MEASURE = """(() => {
-  const imgs = Array.from(document.images).map(i => ({
+  const screenImgs = Array.from(document.images).filter(i => !i.classList.contains('print'));
+  const imgs = screenImgs.map(i => ({
     src: i.currentSrc.slice(0, 80), complete: i.complete, naturalWidth: i.naturalWidth,
-    shownWidth: i.getBoundingClientRect().width}));
+    shownWidth: i.getBoundingClientRect().width, lazy: i.loading === 'lazy'}));
+  const overflowing = Array.from(document.querySelectorAll('table')).filter(t => {
+    const box = t.parentElement;
+    return box.scrollWidth > box.clientWidth + 1
+      || t.getBoundingClientRect().right > box.getBoundingClientRect().right + 1;
+  }).map(t => ({first: (t.querySelector('th') || t).textContent.slice(0, 40), box: t.parentElement.clientWidth,
+                 table: Math.round(t.getBoundingClientRect().width), scroll: t.parentElement.scrollWidth}));
+  const verdict = document.getElementById('verdict');
   return JSON.stringify({
     innerWidth: window.innerWidth,
+    innerHeight: window.innerHeight,
     clientWidth: document.documentElement.clientWidth,
     scrollWidth: document.documentElement.scrollWidth,
     bodyScrollWidth: document.body.scrollWidth,
     images: imgs,
+    printImages: document.querySelectorAll('img.print').length,
     tables: document.querySelectorAll('table').length,
     tablesInScroll: document.querySelectorAll('.scroll > table').length,
+    overflowingTables: overflowing,
     theads: document.querySelectorAll('table > thead').length,
+    verdictBottom: verdict ? verdict.getBoundingClientRect().bottom + window.scrollY : null,
     fontSizePx: parseFloat(getComputedStyle(document.body).fontSize),
   });
 })()"""
+
+# Scrolls through the page so that lazy images load, then waits for them.
+LOAD_LAZY = """(async () => {
+  for (let y = 0; y < document.documentElement.scrollHeight; y += window.innerHeight / 2) {
+    window.scrollTo(0, y);
+    await new Promise(r => setTimeout(r, 15));
+  }
+  const screen = Array.from(document.images).filter(i => !i.classList.contains('print'));
+  const deadline = Date.now() + 20000;
+  while (screen.some(i => !i.complete) && Date.now() < deadline) await new Promise(r => setTimeout(r, 50));
+  window.scrollTo(0, 0);
+  return screen.filter(i => !i.complete).length;
+})()"""
+
+# Opens every chart box and waits until each has drawn; reports its canvases.
+OPEN_CHARTS = """(async () => {
+  const boxes = Array.from(document.querySelectorAll('details.chart'));
+  boxes.forEach(b => { b.open = true; });
+  const deadline = Date.now() + 20000;
+  while (boxes.some(b => !b.hydroservoPlots) && Date.now() < deadline) await new Promise(r => setTimeout(r, 50));
+  return JSON.stringify(boxes.map(b => {
+    const canvases = Array.from(b.querySelectorAll('canvas'));
+    return {
+      id: b.getAttribute('data-chart'),
+      drawn: !!b.hydroservoPlots,
+      panes: b.hydroservoPlots ? b.hydroservoPlots.length : 0,
+      canvases: canvases.length,
+      inked: canvases.filter(c => {
+        if (!c.width || !c.height) return false;
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let n = 0;
+        for (let k = 3; k < d.length; k += 16) if (d[k] > 0) n++;
+        return n > 50;
+      }).length,
+    };
+  }));
+})()"""
+
+FIRST_PANE = """(() => {
+  const b = document.querySelector('details.chart');
+  if (!b || !b.hydroservoPlots) return null;
+  const over = b.querySelector('.u-over');
+  over.scrollIntoView({block: 'center'});
+  const r = over.getBoundingClientRect();
+  const x = b.hydroservoPlots.map(p => [p.scales.x.min, p.scales.x.max]);
+  return JSON.stringify({left: r.left, top: r.top, width: r.width, height: r.height, x: x});
+})()"""
+
+
+def evaluate(pipe, session, expression, awaited=False):
+    params = {"expression": expression, "returnByValue": True, "awaitPromise": awaited}
+    return pipe.call("Runtime.evaluate", params, session, timeout=90)["result"].get("value")
+
+
+def drag_first_chart(pipe, session):
+    """Drags across the middle third of the first chart's first pane; returns
+    every pane's x range before and after."""
+    before = evaluate(pipe, session, FIRST_PANE)
+    if before is None:
+        return None
+    b = json.loads(before)
+    y = b["top"] + b["height"] / 2
+    x0, x1 = b["left"] + b["width"] / 3, b["left"] + 2 * b["width"] / 3
+    mouse = lambda kind, x, **kw: pipe.call(
+        "Input.dispatchMouseEvent", {"type": kind, "x": x, "y": y, "button": "left", **kw}, session)
+    mouse("mouseMoved", x0, buttons=0)
+    mouse("mousePressed", x0, buttons=1, clickCount=1)
+    for k in range(1, 11):
+        mouse("mouseMoved", x0 + (x1 - x0) * k / 10, buttons=1)
+    mouse("mouseReleased", x1, buttons=0, clickCount=1)
+    time.sleep(0.2)
+    after = json.loads(evaluate(pipe, session, FIRST_PANE))
+    return {"before": b["x"], "after": after["x"]}
 
 
 def measure(pipe, session, url, width, mobile, shots, name):
@@ -144,7 +236,12 @@ def measure(pipe, session, url, width, mobile, shots, name):
     )
     pipe.call("Page.navigate", {"url": url}, session)
     pipe.wait_event("Page.loadEventFired", session, timeout=120)
-    result = json.loads(pipe.call("Runtime.evaluate", {"expression": MEASURE, "returnByValue": True}, session)["result"]["value"])
+    # The first screen as it loads, before anything scrolls.
+    first = json.loads(evaluate(pipe, session, MEASURE))
+    unloaded = evaluate(pipe, session, LOAD_LAZY, awaited=True)
+    result = json.loads(evaluate(pipe, session, MEASURE))
+    result["lazyImagesAtLoad"] = sum(1 for i in first["images"] if not i["complete"])
+    result["unloadedAfterScroll"] = unloaded
     result["width"] = width
     result["mobile"] = mobile
     os.makedirs(shots, exist_ok=True)
@@ -154,13 +251,45 @@ def measure(pipe, session, url, width, mobile, shots, name):
         ("paper", "(document.getElementById('paper-Fig7') || document.body).scrollIntoView()"),
     )
     for tag, scroll in views:
-        pipe.call("Runtime.evaluate", {"expression": scroll}, session)
-        shot = pipe.call("Page.captureScreenshot", {"format": "png"}, session)
-        path = os.path.join(shots, f"{name}-{width}-{tag}.png")
-        with open(path, "wb") as f:
-            f.write(base64.b64decode(shot["data"]))
-        result.setdefault("screenshots", []).append(path)
+        shoot(pipe, session, scroll, os.path.join(shots, f"{name}-{width}-{tag}.png"), result)
+    result["charts"] = json.loads(evaluate(pipe, session, OPEN_CHARTS, awaited=True))
+    if result["charts"]:
+        result["drag"] = drag_first_chart(pipe, session)
+        shoot(pipe, session, "0", os.path.join(shots, f"{name}-{width}-chart.png"), result)
     return result
+
+
+def shoot(pipe, session, scroll, path, result):
+    pipe.call("Runtime.evaluate", {"expression": scroll}, session)
+    shot = pipe.call("Page.captureScreenshot", {"format": "png"}, session)
+    with open(path, "wb") as f:
+        f.write(base64.b64decode(shot["data"]))
+    result.setdefault("screenshots", []).append(path)
+
+
+def print_pdf(pipe, session, url, path):
+    """Prints the page as its print sheet asks; the PDF's pages, first page
+    size [pt] and raster images, and whether every print figure loaded."""
+    pipe.call("Emulation.clearDeviceMetricsOverride", {}, session)
+    pipe.call("Page.navigate", {"url": url}, session)
+    pipe.wait_event("Page.loadEventFired", session, timeout=120)
+    pdf = base64.b64decode(pipe.call("Page.printToPDF", {"preferCSSPageSize": True, "printBackground": True},
+                                     session, timeout=180)["data"])
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(pdf)
+    box = re.search(rb"/MediaBox\s*\[\s*([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s*\]", pdf)
+    printed = evaluate(pipe, session, "JSON.stringify(Array.from(document.querySelectorAll('img.print'))"
+                       ".map(i => i.complete && i.naturalWidth > 0))")
+    return {
+        "path": path,
+        "bytes": len(pdf),
+        "pages": len(re.findall(rb"/Type\s*/Page(?![a-zA-Z])", pdf)),
+        "pageSizePt": [float(box.group(3)), float(box.group(4))] if box else None,
+        "rasterImages": len(re.findall(rb"/Subtype\s*/Image", pdf)),
+        "printFiguresLoaded": json.loads(printed).count(True),
+        "printFigures": len(json.loads(printed)),
+    }
 
 
 def main():
@@ -170,6 +299,7 @@ def main():
     ap.add_argument("--widths", default="390,1280")
     ap.add_argument("--screenshots", required=True)
     ap.add_argument("--name", default="report")
+    ap.add_argument("--pdf", help="print the page to this PDF file")
     a = ap.parse_args()
     url = "file://" + os.path.abspath(a.page)
     with tempfile.TemporaryDirectory(prefix="report-browser-") as profile:
@@ -197,6 +327,9 @@ def main():
                 r["consoleErrors"] = errors
                 r["externalRequests"] = [u for u in requests if not u.startswith(("file:", "data:", "about:"))]
                 out.append(r)
+            if a.pdf:
+                pipe.events.clear()
+                out.append({"pdf": print_pdf(pipe, session, url, a.pdf)})
             print(json.dumps(out))
             pipe.call("Browser.close")
         except (OSError, EOFError, TimeoutError, RuntimeError) as e:

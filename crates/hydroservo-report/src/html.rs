@@ -26,7 +26,8 @@ pub struct FigureRef {
 pub enum Links {
     /// Files beside the report.
     Files,
-    /// Everything embedded: each figure's desktop and phone PNG by stem.
+    /// Everything embedded: each figure's desktop and phone PNG by stem
+    /// (the page embeds the desktop one).
     SingleFile(BTreeMap<String, (Vec<u8>, Vec<u8>)>),
 }
 
@@ -41,28 +42,38 @@ impl Links {
 
     /// A figure with its phone variant, caption and SVG link.
     pub fn figure(&self, f: &FigureRef) -> String {
-        let (desktop, phone, svg) = match self {
-            Links::Files => (
-                format!("{}.png", esc(&f.stem)),
-                format!("{}.phone.png", esc(&f.stem)),
-                format!(" (<a href=\"{}.svg\">SVG</a>)", esc(&f.stem)),
+        self.figure_with(f, "")
+    }
+
+    /// A figure whose caption ends with `note`, HTML (links to the claims
+    /// it shows). On screen the PNG (phone or desktop by width), loaded
+    /// when it nears the viewport; in print the SVG, so that paper gets
+    /// vector figures. A page that travels alone embeds one PNG set only,
+    /// the desktop one, to stay small.
+    pub fn figure_with(&self, f: &FigureRef, note: &str) -> String {
+        let id = esc(&f.stem.replace('/', "-"));
+        let alt = esc(&f.caption);
+        let (w, h) = f.desktop;
+        let body = match self {
+            Links::Files => format!(
+                "<picture class=\"screen\"><source media=\"(max-width: 700px)\" srcset=\"{stem}.phone.png\" width=\"{pw}\" height=\"{ph}\">\
+                 <img src=\"{stem}.png\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\" loading=\"lazy\" decoding=\"async\"></picture>\
+                 <img class=\"print\" src=\"{stem}.svg\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\" loading=\"lazy\">\
+                 <figcaption>{alt} (<a href=\"{stem}.svg\">SVG</a>){note}</figcaption>",
+                stem = esc(&f.stem),
+                pw = f.phone.0,
+                ph = f.phone.1,
             ),
             Links::SingleFile(images) => {
-                let (d, p) = images.get(&f.stem).map_or((&[][..], &[][..]), |(d, p)| (d.as_slice(), p.as_slice()));
-                (data_uri(d), data_uri(p), String::new())
+                let desktop = images.get(&f.stem).map_or(&[][..], |(d, _)| d.as_slice());
+                format!(
+                    "<img src=\"{}\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\" loading=\"lazy\" decoding=\"async\">\
+                     <figcaption>{alt}{note}</figcaption>",
+                    data_uri(desktop)
+                )
             }
         };
-        format!(
-            "<figure id=\"fig-{id}\"><picture><source media=\"(max-width: 700px)\" srcset=\"{phone}\" width=\"{pw}\" height=\"{ph}\">\
-             <img src=\"{desktop}\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\"></picture><figcaption>{cap}{svg}</figcaption></figure>\n",
-            id = esc(&f.stem.replace('/', "-")),
-            pw = f.phone.0,
-            ph = f.phone.1,
-            w = f.desktop.0,
-            h = f.desktop.1,
-            alt = esc(&f.caption),
-            cap = esc(&f.caption),
-        )
+        format!("<figure id=\"fig-{id}\">{body}</figure>\n")
     }
 }
 

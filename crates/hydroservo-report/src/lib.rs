@@ -5,13 +5,14 @@
 //! - [`plot`]: figures as data, drawn to PNG and SVG at desktop and phone size;
 //! - [`format`](mod@format), [`html`], [`style`]: numbers and units as an engineer
 //!   writes them, the HTML the pages share, their stylesheet;
+//! - [`interactive`]: zoomable charts drawn in the browser by the vendored uPlot;
 //! - [`figures`], [`schematic`]: the reproduction's figures, the robot to
 //!   scale and the AFLSC block diagram;
 //! - [`reproduction`]: `report.html`; [`reproduce`]: the whole reproduction;
 //! - [`analysis`]: `analysis.html` and its figures;
 //! - [`sweep`]: a sweep's figures and `sweep.html`.
 //!
-//! Modules import one way: `format` ← `plot`, `html`, `style` ← `figures`,
+//! Modules import one way: `format` ← `plot`, `html`, `style`, `interactive` ← `figures`,
 //! `schematic` ← `reproduction`, `analysis`, `sweep` ← `reproduce`.
 
 #![deny(missing_docs)]
@@ -20,6 +21,7 @@ pub mod analysis;
 pub mod figures;
 pub mod format;
 pub mod html;
+pub mod interactive;
 pub mod plot;
 pub mod reproduce;
 pub mod reproduction;

@@ -27,6 +27,7 @@ use hydroservo_study::workers::pool;
 
 use crate::figures;
 use crate::html::{FigureRef, Links};
+use crate::interactive;
 use crate::plot::{Figure, Size};
 use crate::reproduction::{self, Decimation, Provenance};
 use crate::schematic;
@@ -104,6 +105,9 @@ fn write_run(s: &Scenario, result: RunOutput, out: &Path) -> anyhow::Result<Done
         ("pressure", "chamber pressures, supply and cavitation".into(), figures::run::pressure_figure(s, &result)),
         ("command", "valve command and saturation".into(), figures::run::command_figure(s, &result)),
     ];
+    // The interactive chart's data, read by the report when its box opens.
+    let chart = figures::run_chart::run_chart(s, &result);
+    staged.write(&dir.join("chart.js"), interactive::chart_file(&s.name, &chart).as_bytes())?;
     let mut figs = Vec::new();
     for (name, caption, fig) in specs {
         let r = Rendered::of(&fig)?;
@@ -216,9 +220,9 @@ fn comparison_and_claim_figures(runs: &BTreeMap<String, RunOutput>, claims: &[Cl
     ];
     for cw in &CLAIM_WINDOWS {
         if let Some(run) = runs.get(cw.scenario) {
-            let caption =
-                format!("Claim {}: the error over its window, the threshold band and the measured statistic", cw.id);
-            v.push((figures::claims::stem(cw.id), caption, figures::claims::claim_figure(cw, claims, run)));
+            let reference = cw.reference.and_then(|r| runs.get(r));
+            let figure = figures::claims::claim_figure(cw, claims, run, reference);
+            v.push((figures::claims::stem(cw.id), figures::claims::caption(cw), figure));
         }
     }
     v

@@ -1,6 +1,8 @@
-//! The report's stylesheet: one column that fits any width, tables that
-//! scroll inside their own box instead of widening the page, and a print
-//! sheet with repeated table headers and unbroken rows and figures.
+//! The pages' stylesheet: one column that fits any width, tables that fit
+//! their box (the claims table becomes one card per row on a phone) or
+//! scroll inside it instead of widening the page, and a print sheet: A4
+//! with page numbers, the SVG figures, repeated table headers, unbroken
+//! rows and figures no taller than half a page.
 
 /// The whole stylesheet, inlined into `report.html`.
 pub const STYLE: &str = r#"
@@ -15,13 +17,31 @@ nav ol{columns:2 14rem;padding-left:1.2rem}
 .scroll{overflow-x:auto;-webkit-overflow-scrolling:touch;max-width:100%;margin:1rem 0}
 table{border-collapse:collapse;font-size:.92rem}
 table.wide{min-width:56rem}
-td.quote{min-width:16rem}
+table.claims{width:100%}
+table.claims td small{display:inline-block;white-space:normal;min-width:7rem;text-align:left}
+td.quote{min-width:12rem}
 th,td{border:1px solid #ccc;padding:.3rem .5rem;text-align:left;vertical-align:top}
 thead th{background:#f1f3f5}
 td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
 .nowrap{white-space:nowrap}
 .pass{color:#17662c;font-weight:bold}.fail{color:#b00020;font-weight:bold}
 .thin{background:#fff4d6}.flag{color:#8a5a00;font-weight:bold;white-space:nowrap}
+.amber{background:#ffe8c2;color:#7a4a00}
+td.pass,td.thin,td.amber,td.fail{font-weight:bold}
+td.pass{background:#e3f4e8}td.fail{background:#fde2e6}
+#verdict{margin:.4rem 0 1rem}#verdict .scroll{margin:.3rem 0}
+.verdict-head{margin:.2rem 0}
+table.verdict{font-size:.85rem;width:100%;max-width:34rem}
+table.verdict th,table.verdict td{padding:.12rem .4rem;white-space:nowrap}
+p.top{margin:1.6rem 0 0;font-size:.85rem;text-align:right}
+p.top+h2{margin-top:.2rem}
+h2.toc{font-size:1.1rem;border:0;margin:1rem 0 .2rem}
+nav ol ol{columns:auto;padding-left:1rem;font-size:.92rem}
+img.print{display:none}
+details.chart{margin:1rem 0;border:1px solid #ddd;padding:.4rem .6rem}
+details.chart summary{cursor:pointer;color:#0b5cab}
+.chart-buttons{margin:.4rem 0}.chart-buttons button{margin-right:.4rem;font:inherit;font-size:.85rem}
+.chart-box{width:100%;overflow:hidden}
 li.error{color:#b00020}
 li.warning{color:#8a5a00}
 p.ok{color:#17662c}
@@ -40,11 +60,18 @@ code{background:#f1f3f5;padding:0 .2em;overflow-wrap:anywhere}
  h1{font-size:1.3rem}
  .pair{grid-template-columns:1fr}
  table{font-size:.85rem}
+ table.claims,table.claims tbody,table.claims tr,table.claims td{display:block;width:100%}
+ table.claims thead{display:none}
+ table.claims tr{border:1px solid #ccc;margin:0 0 .6rem;padding:.2rem 0}
+ table.claims td{border:0;padding:.1rem .5rem;text-align:left;white-space:normal}
+ table.claims td[data-label]:not([data-label=""])::before{content:attr(data-label) ": ";font-weight:normal;color:#555}
+ td.quote{min-width:0}
 }
 @media print{
- @page{margin:15mm}
+ @page{size:A4;margin:15mm 15mm 18mm;@bottom-center{content:counter(page) " / " counter(pages);font-size:9pt;color:#555}}
  body{max-width:none;padding:0;font-size:10pt}
- nav{display:none}
+ nav,p.top,details.chart,picture.screen{display:none}
+ img.print{display:block;width:100%;height:auto;max-height:120mm;object-fit:contain;object-position:left top}
  .scroll{overflow:visible}
  thead{display:table-header-group}
  tr,figure,img,svg,.pair>div{break-inside:avoid;page-break-inside:avoid}

@@ -8,131 +8,136 @@
 use std::fmt::Write;
 
 use hydroservo_study::paper::claims::{Claim, stats_mm};
-use hydroservo_study::paper::scenarios::{CLAIM_WINDOWS, LAST_PERIOD, SCENARIOS, SETTLED, window_text};
+use hydroservo_study::paper::scenarios::{CLAIM_WINDOWS, LAST_PERIOD, SCENARIOS, SETTLED, claim_windows, window_text};
 use hydroservo_study::run::RunOutput;
 
 use super::inputs::{Inputs, THIN_MARGIN};
 use super::provenance::Provenance;
-use super::{beyond, modes, paper_side, params};
+use super::{beyond, modes, paper_side, params, verdict};
 use crate::figures::run::{measured_error_mm, stats_of};
+use crate::figures::run_chart::run_chart;
 use crate::format::{esc, sig, typeset};
-use crate::html::table_head;
+use crate::html::{Links, table_head};
+use crate::interactive::{self, Source};
 use crate::style::STYLE;
 
 /// Renders the report.
 pub fn render(r: &Inputs) -> String {
-    let mut h = String::with_capacity(1 << 16);
-    let passed = r.claims.iter().filter(|c| c.pass).count();
+    let mut body = String::with_capacity(1 << 16);
+    claims_section(&mut body, r);
+    ratios(&mut body, r.claims);
+    body.push_str(
+        "<h2 id=\"evidence\">Each claim's window</h2>\n<p>Each claim drawn as it reads: an RMS claim as the running RMS \
+         of the error from its window's start, which ends at the claimed value, against the threshold (with the run \
+         that sets a relative threshold); a max |e| claim as the error inside the band it must not leave. In the \
+         laboratory the measured error (what the controller saw) is dotted over the true one.</p>\n",
+    );
+    for cw in CLAIM_WINDOWS {
+        if let Some(f) = r.claim_figures.get(cw.id) {
+            let back = format!(" In the table: <a href=\"#{}\">claim {}</a>.", verdict::anchor(cw.id), esc(cw.id));
+            body.push_str(&r.links.figure_with(f, &back));
+        }
+    }
+    paper_section(&mut body, r);
+    beyond::section(&mut body, r);
+    modes::section(&mut body, r);
+    body.push_str("<h2 id=\"compare\">All controllers</h2>\n");
+    for f in r.comparisons {
+        body.push_str(&r.links.figure(f));
+    }
+    metrics_section(&mut body, r);
+    body.push_str("<h2 id=\"parameters\">Parameters</h2>\n");
+    if let Some(s) = r.scenarios.get("fig3-flsc-sim") {
+        params::robot(&mut body, s);
+    }
+    if let Some(s) = r.scenarios.get("fig4-flsc-lab") {
+        params::laboratory(&mut body, s);
+    }
+    params::solvers(&mut body, r.scenarios);
+    params::gains(&mut body, r.scenarios, r.runs, r.links);
+    body.push_str(ERRATA);
+    provenance_section(&mut body, r.provenance);
+
+    let mut h = String::with_capacity(body.len() + (1 << 16));
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
-         <title>hydroservo: reproduction of the paper</title><style>{}</style></head><body>\n",
-        STYLE
+         <title>hydroservo: reproduction of the paper</title><style>{}</style>\n{}</head><body>\n",
+        STYLE,
+        interactive::head()
     );
+    h.push_str("<h1 id=\"top\">Feedback linearisation applied on a hydraulic servo system: reproduction</h1>\n");
+    verdict::strip(&mut h, r.claims, r.beyond);
     let _ = write!(
         h,
-        "<h1>Feedback linearisation applied on a hydraulic servo system: reproduction</h1>\n\
-         <p>Every figure of the paper rerun on the reference robot of <code>docs/model.md</code> by <code>hydroservo reproduce</code>. \
-         <b>{passed} of {} claims hold.</b> Each scenario's directory holds its <code>trajectory.csv</code>, \
+        "<p>Every figure of the paper rerun on the reference robot of <code>docs/model.md</code> by <code>hydroservo reproduce</code>. \
+         <b>{} of {} of the paper's claims hold.</b> Each scenario's directory holds its <code>trajectory.csv</code>, \
          <code>metrics.json</code> and the fully resolved <code>scenario.toml</code>, which <code>hydroservo run</code> accepts as is.</p>\n",
+        r.claims.iter().filter(|c| c.pass).count(),
         r.claims.len()
     );
-    h.push_str(
-        "<nav><ol><li><a href=\"#claims\">Claims and margins</a></li><li><a href=\"#evidence\">Each claim's window</a></li>\
-         <li><a href=\"#paper\">The paper beside us</a></li><li><a href=\"#compare\">All controllers</a></li>\
-         <li><a href=\"#metrics\">Metrics</a></li><li><a href=\"#parameters\">Parameters, solver</a></li>\
-         <li><a href=\"#errata\">Errata</a></li><li><a href=\"#provenance\">Provenance</a></li></ol></nav>\n",
-    );
-    claims_section(&mut h, r.claims);
-    ratios(&mut h, r.claims);
-    h.push_str("<h2 id=\"evidence\">Each claim's window</h2>\n<p>The error over exactly the window each claim measures, \
-                with the threshold as a band and the measured statistic as dashed levels; in the laboratory the measured error \
-                (what the controller saw) is dotted over the true one.</p>\n");
-    for cw in CLAIM_WINDOWS {
-        if let Some(f) = r.claim_figures.get(cw.id) {
-            h.push_str(&r.links.figure(f));
-        }
-    }
-    paper_section(&mut h, r);
-    beyond::section(&mut h, r);
-    modes::section(&mut h, r);
-    h.push_str("<h2 id=\"compare\">All controllers</h2>\n");
-    for f in r.comparisons {
-        h.push_str(&r.links.figure(f));
-    }
-    metrics_section(&mut h, r);
-    h.push_str("<h2 id=\"parameters\">Parameters</h2>\n");
-    if let Some(s) = r.scenarios.get("fig3-flsc-sim") {
-        params::robot(&mut h, s);
-    }
-    if let Some(s) = r.scenarios.get("fig4-flsc-lab") {
-        params::laboratory(&mut h, s);
-    }
-    params::solvers(&mut h, r.scenarios);
-    params::gains(&mut h, r.scenarios, r.runs, r.links);
-    h.push_str(ERRATA);
-    provenance_section(&mut h, r.provenance);
+    h.push_str(&toc(&body));
+    h.push_str(&with_back_to_top(&body));
     h.push_str("</body></html>\n");
     h
 }
 
-fn claims_section(h: &mut String, claims: &[Claim]) {
-    h.push_str("<h2 id=\"claims\">Claims and margins</h2>\n<div class=\"scroll\"><table class=\"wide\">");
-    table_head(
-        h,
-        &[
-            "claim",
-            "the paper",
-            "quantity",
-            "measured [mm]",
-            "",
-            "threshold [mm]",
-            "measured / threshold",
-            "margin",
-            "result",
-        ],
-    );
-    h.push_str("<tbody>\n");
-    for c in claims {
-        let ratio = c.measured / c.threshold;
-        let le = c.comparison == "<=";
-        let thin = c.pass && if le { ratio > 1.0 - THIN_MARGIN } else { ratio < 1.0 + THIN_MARGIN };
-        let margin = match (le, thin) {
-            (true, true) => format!("<span class=\"flag\">thin: {:.1} % to spare</span>", 100.0 * (1.0 - ratio)),
-            (false, true) => format!("<span class=\"flag\">thin: {:.1} % above</span>", 100.0 * (ratio - 1.0)),
-            (true, false) if ratio <= 1.0 => format!("{}× below", sig(1.0 / ratio, 2)),
-            (false, false) if ratio >= 1.0 => format!("{}× above", sig(ratio, 2)),
-            _ => "misses".into(),
-        };
-        let _ = writeln!(
-            h,
-            "<tr{}><td class=\"nowrap\"><a href=\"#fig-{}\">{}</a></td><td class=\"quote\"><i>&ldquo;{}&rdquo;</i></td><td>{}</td><td class=\"n\">{:.4}</td>\
-             <td>{}</td><td class=\"n\">{:.4}<br><small>{}</small></td><td class=\"n\">{}</td><td>{}</td><td class=\"{}\">{}</td></tr>",
-            if thin { " class=\"thin\"" } else { "" },
-            esc(&crate::figures::claims::stem(c.id.split('-').next().unwrap_or(&c.id))),
-            esc(&c.id),
-            esc(&c.paper),
-            esc(&typeset(&c.quantity)),
-            c.measured,
-            if le { "≤" } else { "≥" },
-            c.threshold,
-            // A fixed threshold is its own explanation.
-            if c.threshold_from.ends_with(" mm") && c.threshold_from.len() < 12 {
-                String::new()
-            } else {
-                esc(&typeset(&c.threshold_from))
-            },
-            sig(ratio, 3),
-            margin,
-            if c.pass { "pass" } else { "fail" },
-            if c.pass { "pass" } else { "FAIL" }
-        );
+/// The contents: every section (`<h2 id>`) with its subsections
+/// (`<h3 id>`), read from the page itself so that none is missing.
+fn toc(body: &str) -> String {
+    let mut headings = Vec::new();
+    let mut rest = body;
+    while let Some(k) = rest.find("<h") {
+        rest = &rest[k..];
+        let level = rest.as_bytes().get(2).copied();
+        let (Some(tag_end), Some(close)) = (rest.find('>'), rest.find("</h")) else { break };
+        let id = rest[..tag_end].split_once(" id=\"").and_then(|(_, r)| r.split_once('"')).map(|(id, _)| id);
+        if let (Some(level @ (b'2' | b'3')), Some(id), true) = (level, id, tag_end < close) {
+            headings.push((level == b'3', id, strip_tags(&rest[tag_end + 1..close])));
+        }
+        rest = &rest[close.max(1)..];
     }
-    h.push_str("</tbody></table></div>\n");
+    let mut h = String::from("<nav id=\"contents\" aria-label=\"contents\"><h2 class=\"toc\">Contents</h2><ol>");
+    for (k, (sub, id, text)) in headings.iter().enumerate() {
+        let next_sub = headings.get(k + 1).is_some_and(|n| n.0);
+        let _ = write!(h, "<li><a href=\"#{id}\">{text}</a>");
+        match (sub, next_sub) {
+            (false, true) => h.push_str("<ol>"),
+            (false, false) | (true, true) => h.push_str("</li>"),
+            (true, false) => h.push_str("</li></ol></li>"),
+        }
+    }
+    h.push_str("</ol></nav>\n");
+    h
+}
+
+fn strip_tags(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut in_tag = false;
+    for c in s.chars() {
+        match c {
+            '<' => in_tag = true,
+            '>' => in_tag = false,
+            c if !in_tag => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Each section's heading preceded by a link back to the top.
+fn with_back_to_top(body: &str) -> String {
+    body.replace("<h2 id=", "<p class=\"top\"><a href=\"#top\">↑ back to the top</a></p>\n<h2 id=")
+}
+
+fn claims_section(h: &mut String, r: &Inputs) {
+    h.push_str("<h2 id=\"claims\">Claims and margins</h2>\n");
+    verdict::table(h, r.claims, |g| r.claim_figures.get(g).map(|f| format!("fig-{}", f.stem.replace('/', "-"))));
     let _ = writeln!(
         h,
-        "<p>A claim is flagged <span class=\"flag\">thin</span> when its measured value lies within {:.0} % of its threshold. \
+        "<p>A claim is flagged <span class=\"flag\">thin</span> when its measured value lies within {:.0} % of its threshold, \
+         and <span class=\"flag amber\">≈</span> when it holds as model.md specifies it but not as the paper words it. \
          Claim 4a is set by the laboratory's position filter: AFLSC drives the <em>measured</em> (filtered) error to a few \
          hundredths of a millimetre, and the second-order 100 Hz Butterworth filter's group delay, about 2.25 ms, then leaves a \
          true error of that delay times the piston speed, about 0.5 mm at HSS 1's peak speed of 0.24 m/s.</p>",
@@ -240,10 +245,8 @@ fn paper_section(h: &mut String, r: &Inputs) {
             _ => h.push_str("<p>No run.</p>"),
         }
         h.push_str("</div></div>\n");
-        if let Some(figs) = pf.scenario.and_then(|id| r.run_figures.get(id)) {
-            for f in figs {
-                h.push_str(&r.links.figure(f));
-            }
+        if let Some(id) = pf.scenario {
+            run_figures_and_chart(h, r, id);
         }
     }
     if let Some(figs) = r.run_figures.get("linear-sim") {
@@ -252,10 +255,29 @@ fn paper_section(h: &mut String, r: &Inputs) {
         if let Some(run) = r.runs.get("linear-sim") {
             ours(h, r, "linear-sim", run);
         }
-        for f in figs {
-            h.push_str(&r.links.figure(f));
+        if !figs.is_empty() {
+            run_figures_and_chart(h, r, "linear-sim");
         }
     }
+}
+
+/// Run `id`'s figures, linked to the claims measured on it, and its
+/// interactive chart.
+fn run_figures_and_chart(h: &mut String, r: &Inputs, id: &str) {
+    let claims: Vec<String> = claim_windows(id)
+        .map(|cw| format!("<a href=\"#{}\">{}</a>", verdict::anchor(cw.id), esc(cw.id)))
+        .collect();
+    let back = if claims.is_empty() { String::new() } else { format!(" Claims on this run: {}.", claims.join(", ")) };
+    for f in r.run_figures.get(id).into_iter().flatten() {
+        h.push_str(&r.links.figure_with(f, &back));
+    }
+    let (Some(s), Some(run)) = (r.scenarios.get(id), r.runs.get(id)) else { return };
+    let summary = format!("{id}, position, error, pressures and command");
+    let chart = match r.links {
+        Links::Files => interactive::block(id, &summary, Source::File(&format!("{id}/chart.js"))),
+        Links::SingleFile(_) => interactive::block(id, &summary, Source::Inline(&run_chart(s, run))),
+    };
+    h.push_str(&chart);
 }
 
 /// Our side of one figure: the run's statistics, true and measured.
@@ -327,7 +349,7 @@ fn metrics_section(h: &mut String, r: &Inputs) {
 fn provenance_section(h: &mut String, p: &Provenance) {
     let _ = writeln!(
         h,
-        "<section id=\"provenance\"><h2>Provenance</h2>\n<ul><li>hydroservo {}</li><li>source commit: {}</li>\
+        "<section id=\"provenance\"><h2 id=\"provenance-of\">Provenance</h2>\n<ul><li>hydroservo {}</li><li>source commit: {}</li>\
          <li>run on {}</li><li>command: <code>{}</code></li></ul></section>",
         esc(&p.version),
         p.commit.as_deref().map_or_else(
