@@ -2,9 +2,13 @@
 //! DevTools protocol by `scripts/report_browser.py`, at 390 px with phone
 //! emulation and at 1280 px, for the report with its files and for the
 //! `--single-file` report alone in an empty directory. The layout must be as
-//! wide as the viewport and no wider, every image must load, the console
-//! must stay clean and nothing may be fetched from the network. Screenshots
-//! go to `target/report-screenshots/`.
+//! wide as the viewport and no wider, no table may overflow its own box at
+//! desktop width, the verdict strip must end on the first screen, every
+//! image must load (lazily), every interactive chart must draw on its
+//! canvases and a mouse drag across one must zoom all its panes, the console
+//! must stay clean and nothing may be fetched from the network. Printed, the
+//! report is A4 with vector figures only. Screenshots and the PDF go to
+//! `target/report-screenshots/`, and the sizes are printed.
 //!
 //! Without Chromium the test says so and skips; under CI (`CI` set) a
 //! missing Chromium fails it, since `.ci/run` installs one.
@@ -36,8 +40,9 @@ fn target_dir() -> PathBuf {
 
 /// Opens `page` at both widths and checks what the browser reports.
 fn check_page(chromium: &Path, page: &Path, name: &str) {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/report_browser.py");
     let shots = target_dir().join("report-screenshots");
+    let pdf = shots.join(format!("{name}.pdf"));
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/report_browser.py");
     let widths = WIDTHS.map(|w| w.to_string()).join(",");
     let o = Command::new("python3")
         .arg(&script)
@@ -47,12 +52,15 @@ fn check_page(chromium: &Path, page: &Path, name: &str) {
         .arg(page)
         .args(["--widths", &widths, "--name", name, "--screenshots"])
         .arg(&shots)
+        .arg("--pdf")
+        .arg(&pdf)
         .output()
         .expect("python3 runs");
     assert!(o.status.success(), "{name}: the browser script failed:\n{}", stderr(&o));
     let results: serde_json::Value = serde_json::from_slice(&o.stdout).expect("the script prints JSON");
-    let results = results.as_array().expect("one result per width");
-    assert_eq!(results.len(), WIDTHS.len());
+    let results = results.as_array().expect("one result per width, then the PDF");
+    assert_eq!(results.len(), WIDTHS.len() + 1);
+    check_pdf(&results[WIDTHS.len()]["pdf"], name);
     for (r, w) in results.iter().zip(WIDTHS) {
         let num = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{name} at {w} px: no {k} in {r}"));
         eprintln!(
@@ -65,7 +73,20 @@ fn check_page(chromium: &Path, page: &Path, name: &str) {
         assert_eq!(num("innerWidth"), w as f64, "{name} at {w} px: the layout viewport is not the device's");
         assert_eq!(num("clientWidth"), w as f64, "{name} at {w} px: layout width");
         assert!(num("scrollWidth") <= w as f64, "{name} at {w} px: the page is {} px wide", num("scrollWidth"));
+        let overflowing = r["overflowingTables"].as_array().unwrap();
+        if w >= 1000 {
+            assert!(overflowing.is_empty(), "{name} at {w} px: tables clipped inside their box: {overflowing:?}");
+        }
+        assert!(
+            num("verdictBottom") <= num("innerHeight"),
+            "{name} at {w} px: the verdict strip ends at {} px, below the first screen of {} px",
+            num("verdictBottom"),
+            num("innerHeight")
+        );
+        check_charts(r, name, w);
+        assert_eq!(num("unloadedAfterScroll"), 0.0, "{name} at {w} px: images that never loaded");
         let images = r["images"].as_array().unwrap();
+        assert!(images.iter().all(|i| i["lazy"] == true), "{name} at {w} px: an image not loaded lazily");
         assert!(images.len() >= 30, "{name} at {w} px: only {} images", images.len());
         for img in images {
             assert!(img["naturalWidth"].as_f64().unwrap() > 0.0, "{name} at {w} px: image not loaded: {img}");
@@ -80,6 +101,42 @@ fn check_page(chromium: &Path, page: &Path, name: &str) {
             assert_eq!(&bytes[1..4], b"PNG", "{shot} is a PNG");
         }
     }
+}
+
+/// Every chart drew a canvas per pane with ink on it, and the drag across
+/// the first one's first pane narrowed the x range of all its panes alike.
+fn check_charts(r: &serde_json::Value, name: &str, w: u64) {
+    let charts = r["charts"].as_array().unwrap();
+    assert!(charts.len() >= 6, "{name} at {w} px: {} charts", charts.len());
+    for c in charts {
+        assert_eq!(c["drawn"], true, "{name} at {w} px: chart not drawn: {c}");
+        assert!(c["panes"].as_u64().unwrap() >= 3, "{name} at {w} px: {c}");
+        assert_eq!(c["canvases"], c["panes"], "{name} at {w} px: {c}");
+        assert_eq!(c["inked"], c["panes"], "{name} at {w} px: a blank canvas: {c}");
+    }
+    let range = |v: &serde_json::Value| (v[0].as_f64().unwrap(), v[1].as_f64().unwrap());
+    let (before, after) = (r["drag"]["before"].as_array().unwrap(), r["drag"]["after"].as_array().unwrap());
+    let ((b0, b1), (a0, a1)) = (range(&before[0]), range(&after[0]));
+    eprintln!("{name} at {w} px: the drag took the x range from [{b0}, {b1}] to [{a0}, {a1}] s");
+    assert!(a0 > b0 && a1 < b1 && (a1 - a0) < 0.5 * (b1 - b0), "{name} at {w} px: the drag did not zoom: {}", r["drag"]);
+    assert!(after.iter().all(|x| range(x) == (a0, a1)), "{name} at {w} px: panes out of step: {}", r["drag"]);
+}
+
+/// A4 pages with page numbers' room, vector figures only, and every print
+/// figure loaded.
+fn check_pdf(p: &serde_json::Value, name: &str) {
+    let num = |k: &str| p[k].as_f64().unwrap_or_else(|| panic!("{name}: no {k} in {p}"));
+    let size = p["pageSizePt"].as_array().expect("a page size");
+    let (w, h) = (size[0].as_f64().unwrap(), size[1].as_f64().unwrap());
+    eprintln!("{name}: printed to {} A4 pages, {} bytes, {} raster images", num("pages"), num("bytes"), num("rasterImages"));
+    // A4 is 210 mm × 297 mm, 595.3 pt × 841.9 pt.
+    assert!((w - 595.3).abs() < 1.5 && (h - 841.9).abs() < 1.5, "{name}: printed on {w} × {h} pt, not A4");
+    if name == "files" {
+        assert_eq!(num("rasterImages"), 0.0, "{name}: printed figures are not the SVGs");
+        assert_eq!(num("printFiguresLoaded"), num("printFigures"), "{name}: print figures that did not load");
+        assert!(num("printFigures") >= 30.0, "{name}: {p}");
+    }
+    assert!(num("pages") <= 40.0, "{name}: {} pages", num("pages"));
 }
 
 #[test]
@@ -111,6 +168,26 @@ fn the_report_fits_a_phone_and_a_desktop_in_chromium() {
     std::fs::copy(single.join("report.html"), alone.join("report.html")).unwrap();
     let html = std::fs::read_to_string(alone.join("report.html")).unwrap();
     assert!(!html.contains(".png\""), "the single-file report names no PNG file");
+    let size = |p: &Path| std::fs::metadata(p).unwrap().len();
+    let sum = |suffix: &str| -> u64 {
+        std::fs::read_dir(&files)
+            .unwrap()
+            .flatten()
+            .flat_map(|e| if e.path().is_dir() { std::fs::read_dir(e.path()).unwrap().flatten().collect() } else { vec![e] })
+            .filter(|e| e.file_name().to_string_lossy().ends_with(suffix))
+            .map(|e| size(&e.path()))
+            .sum()
+    };
+    let phone = sum(".phone.png");
+    let desktop = sum(".png") - phone;
+    eprintln!(
+        "sizes: report.html {} bytes, single file {} bytes, phone PNGs {phone} bytes, desktop PNGs {desktop} bytes, SVGs {} bytes, charts {} bytes",
+        size(&files.join("report.html")),
+        size(&alone.join("report.html")),
+        sum(".svg"),
+        sum("chart.js")
+    );
+    assert!(size(&alone.join("report.html")) <= 5_000_000, "the single file is over 5 MB");
     check_page(&chromium, &files.join("report.html"), "files");
     check_page(&chromium, &alone.join("report.html"), "single-file");
 }

@@ -98,13 +98,21 @@ fn reproduce_check_passes_and_writes_a_complete_report() {
     assert!(
         html.contains("Claims") && html.contains("Errata") && html.contains("Parameters") && html.contains("Metrics")
     );
-    assert!(!html.contains("https://") && !html.contains("<script"));
+    // Scripts are inline (the charts' library and glue), and the page names no
+    // address it could fetch.
+    assert!(!html.contains("https://") && !html.contains("<script src"));
     // The only http:// is the SVG namespace of the inline drawings.
     assert_eq!(html.matches("http://").count(), html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count());
     assert!(html.contains("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"));
     assert!(html.contains("@media print") && html.contains("<thead>"));
     assert_eq!(html.matches("<table").count(), html.matches("<div class=\"scroll\"><table").count());
-    for w in ["thin: 1.0 % to spare", "<b>366×</b>", "<b>193×</b>", "rad/s", "RK4, 2 substeps per sample"] {
+    // The verdict strip holds every claim × cylinder; claim 3 holds as
+    // specified but deviates from the paper's "order of magnitude".
+    let strip = &html[html.find("<div id=\"verdict\">").unwrap()..html.find("id=\"contents\"").unwrap()];
+    assert_eq!(strip.matches("<td class=").count(), 20, "{strip}");
+    assert_eq!(strip.matches("<td class=\"amber\"").count(), 2, "claim 3 on both cylinders: {strip}");
+    assert!(strip.contains("<td class=\"thin\""), "claim 4a on HSS 1 is thin");
+    for w in ["1.0 % to spare", "<b>366×</b>", "<b>193×</b>", "rad/s", "RK4, 2 substeps per sample"] {
         assert!(html.contains(w), "the report lacks {w:?}");
     }
     let linked = links(&html);

@@ -7,6 +7,7 @@ use std::fmt::Write;
 use hydroservo_study::paper::Claim;
 
 use super::inputs::Inputs;
+use super::verdict;
 use crate::format::{esc, sig};
 use crate::html::table_head;
 
@@ -24,8 +25,9 @@ pub fn section(h: &mut String, r: &Inputs) {
     );
     table_head(h, &["claim", "quantity", "measured", "", "threshold", "result"]);
     h.push_str("<tbody>\n");
-    for c in r.beyond {
-        row(h, c);
+    for (k, c) in r.beyond.iter().enumerate() {
+        let first = k == 0 || verdict::group(&r.beyond[k - 1].id) != verdict::group(&c.id);
+        row(h, c, first);
     }
     h.push_str("</tbody></table></div>\n");
     let _ = writeln!(
@@ -35,11 +37,13 @@ pub fn section(h: &mut String, r: &Inputs) {
     );
 }
 
-fn row(h: &mut String, c: &Claim) {
+fn row(h: &mut String, c: &Claim, first: bool) {
+    // The verdict strip links each claim's first row.
+    let id = if first { format!(" id=\"{}\"", verdict::anchor(verdict::group(&c.id))) } else { String::new() };
     let unit = if c.unit.is_empty() { String::new() } else { format!("&nbsp;{}", esc(&c.unit)) };
     let _ = writeln!(
         h,
-        "<tr><td class=\"nowrap\">{}</td><td>{}<br><small><i>{}</i></small></td><td class=\"n\">{}{unit}</td><td>{}</td><td class=\"n\">{}{unit}<br><small>{}</small></td><td class=\"{}\">{}</td></tr>",
+        "<tr{id}><td class=\"nowrap\">{}</td><td>{}<br><small><i>{}</i></small></td><td class=\"n\">{}{unit}</td><td>{}</td><td class=\"n\">{}{unit}<br><small>{}</small></td><td class=\"{}\">{}</td></tr>",
         esc(&c.id),
         esc(&c.quantity),
         esc(&c.paper),
