@@ -1,4 +1,4 @@
-//! `report.html` in a real browser: headless Chromium, driven over the
+//! `report.html` and `analysis.html` in a real browser: headless Chromium, driven over the
 //! DevTools protocol by `scripts/report_browser.py`, at 390 px with phone
 //! emulation and at 1280 px, for the report with its files and for the
 //! `--single-file` report alone in an empty directory. The layout must be as
@@ -38,8 +38,20 @@ fn target_dir() -> PathBuf {
     Path::new(env!("CARGO_TARGET_TMPDIR")).parent().expect("target/tmp has a parent").to_path_buf()
 }
 
+/// What a page must show.
+struct Expect {
+    /// At least this many figures.
+    images: usize,
+    /// At least this many interactive charts, each with this many panes.
+    charts: usize,
+    panes: u64,
+    /// A verdict strip, ending on the first screen; tables that fit their
+    /// box at desktop width.
+    report: bool,
+}
+
 /// Opens `page` at both widths and checks what the browser reports.
-fn check_page(chromium: &Path, page: &Path, name: &str) {
+fn check_page(chromium: &Path, page: &Path, name: &str, expect: &Expect) {
     let shots = target_dir().join("report-screenshots");
     let pdf = shots.join(format!("{name}.pdf"));
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/report_browser.py");
@@ -60,7 +72,7 @@ fn check_page(chromium: &Path, page: &Path, name: &str) {
     let results: serde_json::Value = serde_json::from_slice(&o.stdout).expect("the script prints JSON");
     let results = results.as_array().expect("one result per width, then the PDF");
     assert_eq!(results.len(), WIDTHS.len() + 1);
-    check_pdf(&results[WIDTHS.len()]["pdf"], name);
+    check_pdf(&results[WIDTHS.len()]["pdf"], name, expect.images);
     for (r, w) in results.iter().zip(WIDTHS) {
         let num = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{name} at {w} px: no {k} in {r}"));
         eprintln!(
@@ -74,20 +86,22 @@ fn check_page(chromium: &Path, page: &Path, name: &str) {
         assert_eq!(num("clientWidth"), w as f64, "{name} at {w} px: layout width");
         assert!(num("scrollWidth") <= w as f64, "{name} at {w} px: the page is {} px wide", num("scrollWidth"));
         let overflowing = r["overflowingTables"].as_array().unwrap();
-        if w >= 1000 {
+        if expect.report && w >= 1000 {
             assert!(overflowing.is_empty(), "{name} at {w} px: tables clipped inside their box: {overflowing:?}");
         }
-        assert!(
-            num("verdictBottom") <= num("innerHeight"),
-            "{name} at {w} px: the verdict strip ends at {} px, below the first screen of {} px",
-            num("verdictBottom"),
-            num("innerHeight")
-        );
-        check_charts(r, name, w);
+        if expect.report {
+            assert!(
+                num("verdictBottom") <= num("innerHeight"),
+                "{name} at {w} px: the verdict strip ends at {} px, below the first screen of {} px",
+                num("verdictBottom"),
+                num("innerHeight")
+            );
+        }
+        check_charts(r, name, w, expect);
         assert_eq!(num("unloadedAfterScroll"), 0.0, "{name} at {w} px: images that never loaded");
         let images = r["images"].as_array().unwrap();
         assert!(images.iter().all(|i| i["lazy"] == true), "{name} at {w} px: an image not loaded lazily");
-        assert!(images.len() >= 30, "{name} at {w} px: only {} images", images.len());
+        assert!(images.len() >= expect.images, "{name} at {w} px: only {} images", images.len());
         for img in images {
             assert!(img["naturalWidth"].as_f64().unwrap() > 0.0, "{name} at {w} px: image not loaded: {img}");
             assert!(img["shownWidth"].as_f64().unwrap() <= w as f64, "{name} at {w} px: image wider than the page");
@@ -105,57 +119,81 @@ fn check_page(chromium: &Path, page: &Path, name: &str) {
 
 /// Every chart drew a canvas per pane with ink on it, and the drag across
 /// the first one's first pane narrowed the x range of all its panes alike.
-fn check_charts(r: &serde_json::Value, name: &str, w: u64) {
+fn check_charts(r: &serde_json::Value, name: &str, w: u64, expect: &Expect) {
     let charts = r["charts"].as_array().unwrap();
-    assert!(charts.len() >= 6, "{name} at {w} px: {} charts", charts.len());
+    assert!(charts.len() >= expect.charts, "{name} at {w} px: {} charts", charts.len());
     for c in charts {
         assert_eq!(c["drawn"], true, "{name} at {w} px: chart not drawn: {c}");
-        assert!(c["panes"].as_u64().unwrap() >= 3, "{name} at {w} px: {c}");
+        assert!(c["panes"].as_u64().unwrap() >= expect.panes, "{name} at {w} px: {c}");
         assert_eq!(c["canvases"], c["panes"], "{name} at {w} px: {c}");
         assert_eq!(c["inked"], c["panes"], "{name} at {w} px: a blank canvas: {c}");
     }
     let range = |v: &serde_json::Value| (v[0].as_f64().unwrap(), v[1].as_f64().unwrap());
     let (before, after) = (r["drag"]["before"].as_array().unwrap(), r["drag"]["after"].as_array().unwrap());
     let ((b0, b1), (a0, a1)) = (range(&before[0]), range(&after[0]));
-    eprintln!("{name} at {w} px: the drag took the x range from [{b0}, {b1}] to [{a0}, {a1}] s");
-    assert!(a0 > b0 && a1 < b1 && (a1 - a0) < 0.5 * (b1 - b0), "{name} at {w} px: the drag did not zoom: {}", r["drag"]);
+    eprintln!("{name} at {w} px: the drag took the x range from [{b0}, {b1}] to [{a0}, {a1}]");
+    assert!(
+        a0 > b0 && a1 < b1 && (a1 - a0) < 0.5 * (b1 - b0),
+        "{name} at {w} px: the drag did not zoom: {}",
+        r["drag"]
+    );
     assert!(after.iter().all(|x| range(x) == (a0, a1)), "{name} at {w} px: panes out of step: {}", r["drag"]);
 }
 
 /// A4 pages with page numbers' room, vector figures only, and every print
 /// figure loaded.
-fn check_pdf(p: &serde_json::Value, name: &str) {
+fn check_pdf(p: &serde_json::Value, name: &str, figures: usize) {
     let num = |k: &str| p[k].as_f64().unwrap_or_else(|| panic!("{name}: no {k} in {p}"));
     let size = p["pageSizePt"].as_array().expect("a page size");
     let (w, h) = (size[0].as_f64().unwrap(), size[1].as_f64().unwrap());
-    eprintln!("{name}: printed to {} A4 pages, {} bytes, {} raster images", num("pages"), num("bytes"), num("rasterImages"));
+    eprintln!(
+        "{name}: printed to {} A4 pages, {} bytes, {} raster images",
+        num("pages"),
+        num("bytes"),
+        num("rasterImages")
+    );
     // A4 is 210 mm × 297 mm, 595.3 pt × 841.9 pt.
     assert!((w - 595.3).abs() < 1.5 && (h - 841.9).abs() < 1.5, "{name}: printed on {w} × {h} pt, not A4");
-    if name == "files" {
+    if name != "single-file" {
         assert_eq!(num("rasterImages"), 0.0, "{name}: printed figures are not the SVGs");
         assert_eq!(num("printFiguresLoaded"), num("printFigures"), "{name}: print figures that did not load");
-        assert!(num("printFigures") >= 30.0, "{name}: {p}");
+        assert!(num("printFigures") >= figures as f64, "{name}: {p}");
     }
     assert!(num("pages") <= 40.0, "{name}: {} pages", num("pages"));
 }
 
-#[test]
-fn the_report_fits_a_phone_and_a_desktop_in_chromium() {
+/// Chromium, or `None` (a skip) where it is missing outside CI.
+fn browser(test: &str) -> Option<PathBuf> {
     let Some(chromium) = chromium() else {
         assert!(
             std::env::var_os("CI").is_none(),
             "Chromium is missing under CI: .ci/run installs it with apt-get install -y chromium"
         );
-        eprintln!(
-            "SKIPPED the_report_fits_a_phone_and_a_desktop_in_chromium: no Chromium on PATH (apt-get install -y chromium)"
-        );
-        return;
+        eprintln!("SKIPPED {test}: no Chromium on PATH (apt-get install -y chromium)");
+        return None;
     };
     if on_path("python3").is_none() {
         assert!(std::env::var_os("CI").is_none(), "python3 is missing under CI");
-        eprintln!("SKIPPED the_report_fits_a_phone_and_a_desktop_in_chromium: no python3 on PATH");
-        return;
+        eprintln!("SKIPPED {test}: no python3 on PATH");
+        return None;
     }
+    Some(chromium)
+}
+
+#[test]
+fn the_analysis_page_fits_a_phone_and_a_desktop_in_chromium() {
+    let Some(chromium) = browser("the_analysis_page_fits_a_phone_and_a_desktop_in_chromium") else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("analysis");
+    let o = hydroservo(&["analyze", "--preset", "linear-sim", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let expect = Expect { images: 5, charts: 2, panes: 2, report: false };
+    check_page(&chromium, &out.join("analysis.html"), "analysis", &expect);
+}
+
+#[test]
+fn the_report_fits_a_phone_and_a_desktop_in_chromium() {
+    let Some(chromium) = browser("the_report_fits_a_phone_and_a_desktop_in_chromium") else { return };
     let dir = tempfile::tempdir().unwrap();
     let (files, single, alone) = (dir.path().join("files"), dir.path().join("single"), dir.path().join("alone"));
     for (out, extra) in [(&files, None), (&single, Some("--single-file"))] {
@@ -173,7 +211,9 @@ fn the_report_fits_a_phone_and_a_desktop_in_chromium() {
         std::fs::read_dir(&files)
             .unwrap()
             .flatten()
-            .flat_map(|e| if e.path().is_dir() { std::fs::read_dir(e.path()).unwrap().flatten().collect() } else { vec![e] })
+            .flat_map(|e| {
+                if e.path().is_dir() { std::fs::read_dir(e.path()).unwrap().flatten().collect() } else { vec![e] }
+            })
             .filter(|e| e.file_name().to_string_lossy().ends_with(suffix))
             .map(|e| size(&e.path()))
             .sum()
@@ -188,6 +228,7 @@ fn the_report_fits_a_phone_and_a_desktop_in_chromium() {
         sum("chart.js")
     );
     assert!(size(&alone.join("report.html")) <= 5_000_000, "the single file is over 5 MB");
-    check_page(&chromium, &files.join("report.html"), "files");
-    check_page(&chromium, &alone.join("report.html"), "single-file");
+    let report = Expect { images: 30, charts: 6, panes: 3, report: true };
+    check_page(&chromium, &files.join("report.html"), "files", &report);
+    check_page(&chromium, &alone.join("report.html"), "single-file", &report);
 }

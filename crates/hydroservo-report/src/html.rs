@@ -1,5 +1,6 @@
 //! HTML shared by the pages: figures and file links (beside the page, or
-//! embedded for a page that travels alone), table heads that print repeats.
+//! embedded for a page that travels alone), table heads that print repeats,
+//! the contents read from a page's headings, links back to the top.
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -108,6 +109,54 @@ pub fn table_head(h: &mut String, cols: &[&str]) {
     h.push_str("</tr></thead>\n");
 }
 
+/// The contents: every section (`<h2 id>`) with its subsections
+/// (`<h3 id>`), read from the page itself so that none is missing.
+pub fn toc(body: &str) -> String {
+    let mut headings = Vec::new();
+    let mut rest = body;
+    while let Some(k) = rest.find("<h") {
+        rest = &rest[k..];
+        let level = rest.as_bytes().get(2).copied();
+        let (Some(tag_end), Some(close)) = (rest.find('>'), rest.find("</h")) else { break };
+        let id = rest[..tag_end].split_once(" id=\"").and_then(|(_, r)| r.split_once('"')).map(|(id, _)| id);
+        if let (Some(level @ (b'2' | b'3')), Some(id), true) = (level, id, tag_end < close) {
+            headings.push((level == b'3', id, strip_tags(&rest[tag_end + 1..close])));
+        }
+        rest = &rest[close.max(1)..];
+    }
+    let mut h = String::from("<nav id=\"contents\" aria-label=\"contents\"><h2 class=\"toc\">Contents</h2><ol>");
+    for (k, (sub, id, text)) in headings.iter().enumerate() {
+        let next_sub = headings.get(k + 1).is_some_and(|n| n.0);
+        let _ = write!(h, "<li><a href=\"#{id}\">{text}</a>");
+        match (sub, next_sub) {
+            (false, true) => h.push_str("<ol>"),
+            (false, false) | (true, true) => h.push_str("</li>"),
+            (true, false) => h.push_str("</li></ol></li>"),
+        }
+    }
+    h.push_str("</ol></nav>\n");
+    h
+}
+
+fn strip_tags(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut in_tag = false;
+    for c in s.chars() {
+        match c {
+            '<' => in_tag = true,
+            '>' => in_tag = false,
+            c if !in_tag => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Each section's heading preceded by a link back to the top.
+pub fn with_back_to_top(body: &str) -> String {
+    body.replace("<h2 id=", "<p class=\"top\"><a href=\"#top\">↑ back to the top</a></p>\n<h2 id=")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,5 +168,18 @@ mod tests {
         assert_eq!(base64(b"fo"), "Zm8=");
         assert_eq!(base64(b"foo"), "Zm9v");
         assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    }
+
+    #[test]
+    fn contents_nest_subsections_and_skip_headings_without_id() {
+        let body =
+            "<h2 id=\"a\">A</h2><h3 id=\"a1\">A <i>1</i></h3><h3 id=\"a2\">A2</h3><h2>none</h2><h2 id=\"b\">B</h2>";
+        let t = toc(body);
+        assert!(
+            t.contains("<ol><li><a href=\"#a\">A</a><ol><li><a href=\"#a1\">A 1</a></li><li><a href=\"#a2\">A2</a></li></ol></li><li><a href=\"#b\">B</a></li></ol>"),
+            "{t}"
+        );
+        assert!(!t.contains("none"));
+        assert_eq!(with_back_to_top(body).matches("href=\"#top\"").count(), 2);
     }
 }

@@ -1,9 +1,10 @@
 //! The outputs of `analyze`: `analysis.json`, the figures (its `figures` module),
 //! `analysis.html` in the report's style (the findings first, then the
 //! table across the stroke with a verdict per row, the steps'
-//! characteristics, the laws' checks, the sine-dwell), and the summary
-//! table.
+//! characteristics, the laws' checks, the sine-dwell, zoomable Bode
+//! charts; SVG figures in print), and the summary table.
 
+mod chart;
 mod figures;
 
 use std::fmt::Write;
@@ -15,7 +16,8 @@ use hydroservo_study::analyze::Analysis;
 use hydroservo_study::staging::Staged;
 
 use crate::format::{esc, sig};
-use crate::html::table_head;
+use crate::html::{table_head, toc, with_back_to_top};
+use crate::interactive::{self, Source};
 use crate::plot::Figure;
 use crate::style::STYLE;
 
@@ -115,14 +117,16 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>hydroservo analyze: {0}</title><style>{STYLE}</style></head><body>\n<h1>{0}: the linearised drive</h1>\n",
-        esc(&a.scenario)
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>hydroservo analyze: {0}</title><style>{STYLE}</style>\n{1}</head><body>\n<h1 id=\"top\">{0}: the linearised drive</h1>\n",
+        esc(&a.scenario),
+        interactive::head()
     );
     let _ = writeln!(
         h,
         "<p>Linearised at rest with the valve at its holding command; margins in discrete time at {} Hz with the exact zero-order-hold model. <a href=\"analysis.json\">analysis.json</a> has every number.</p>",
         a.sample_rate_hz
     );
+    let intro = h.len();
     h.push_str("<h2 id=\"findings\">Findings</h2>\n");
     if a.findings.is_empty() {
         h.push_str("<p class=\"ok\">No finding: every linear loop is stable with its design margins at every analysed position, and every feedback-linearising law's error poles stay below the coupled modes.</p>\n");
@@ -139,7 +143,7 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
         }
         h.push_str("</ul>\n");
     }
-    h.push_str("<h2>Operating points</h2>\n<div class=\"scroll\"><table class=\"wide\" id=\"points\">\n");
+    h.push_str("<h2 id=\"operating-points\">Operating points</h2>\n<div class=\"scroll\"><table class=\"wide\" id=\"points\">\n");
     table_head(
         &mut h,
         &[
@@ -199,7 +203,7 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
         .filter_map(|ax| ax.step_info.as_ref().map(|i| (ax, i)))
         .collect();
     if !steps.is_empty() {
-        h.push_str("<h2>Step responses</h2>\n<p>The sampled closed loop's unit step from rest, five time constants of its slowest pole long; rise from 10 % to 90 %, settling into 2 %, as python-control's <code>step_info</code> defines them.</p>\n<div class=\"scroll\"><table id=\"steps\">\n");
+        h.push_str("<h2 id=\"step-responses\">Step responses</h2>\n<p>The sampled closed loop's unit step from rest, five time constants of its slowest pole long; rise from 10 % to 90 %, settling into 2 %, as python-control's <code>step_info</code> defines them.</p>\n<div class=\"scroll\"><table id=\"steps\">\n");
         table_head(
             &mut h,
             &[
@@ -231,7 +235,7 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
         h.push_str("</tbody></table></div>\n");
     }
     if !a.design_checks.is_empty() {
-        h.push_str("<h2>Feedback-linearising laws</h2>\n<div class=\"scroll\"><table>\n");
+        h.push_str("<h2 id=\"laws\">Feedback-linearising laws</h2>\n<div class=\"scroll\"><table>\n");
         table_head(
             &mut h,
             &["axis", "law", "error poles [rad/s]", "slowest mode [rad/s]", "f<sub>s</sub>/10 [rad/s]", "checks"],
@@ -263,7 +267,7 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
         }
         h.push_str("</tbody></table></div>\n");
     }
-    h.push_str("<h2>Check by simulation</h2>\n<p>A sine-dwell on the nonlinear plant at mid stroke (the valve's opening &plusmn; 0.02 about its holding value, the command compensated for any overlap): the piston velocity's fundamental against the linearisation's x<sub>p</sub>'/u, up to and past the slowest mode.</p>\n<ul>\n");
+    h.push_str("<h2 id=\"dwell\">Check by simulation</h2>\n<p>A sine-dwell on the nonlinear plant at mid stroke (the valve's opening &plusmn; 0.02 about its holding value, the command compensated for any overlap): the piston velocity's fundamental against the linearisation's x<sub>p</sub>'/u, up to and past the slowest mode.</p>\n<ul>\n");
     for c in &a.cross_check {
         let _ = writeln!(
             h,
@@ -276,13 +280,28 @@ fn html(a: &Analysis, stems: &[&str]) -> String {
             sig(c.points[c.points.len() - 1].frequency_rad_s, 3)
         );
     }
-    h.push_str("</ul>\n<h2>Figures</h2>\n");
+    h.push_str("</ul>\n<h2 id=\"charts\">Interactive Bode charts</h2>\n");
+    for k in 0..a.operating_points.first().map_or(0, |p| p.axes.len()) {
+        if let Some(c) = chart::bode(a, k) {
+            let summary =
+                format!("Bode diagram of {}, plant and open loop, mid stroke and worst point", c.panes[0].title);
+            h.push_str(&interactive::block(&format!("bode-{}", k + 1), &summary, Source::Inline(&c)));
+        }
+    }
+    h.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for stem in stems {
+        // On screen the PNG, loaded as it nears the viewport; in print the SVG.
         let _ = writeln!(
             h,
-            "<figure><img src=\"{stem}.png\" alt=\"{stem}\"><figcaption><a href=\"{stem}.svg\">SVG</a></figcaption></figure>"
+            "<figure id=\"fig-{stem}\"><picture class=\"screen\"><img src=\"{stem}.png\" alt=\"{stem}\" loading=\"lazy\" decoding=\"async\"></picture>\
+             <img class=\"print\" src=\"{stem}.svg\" alt=\"{stem}\" loading=\"lazy\"><figcaption>{stem} (<a href=\"{stem}.svg\">SVG</a>)</figcaption></figure>"
         );
     }
+    let body = with_back_to_top(&h[intro..]);
+    let contents = toc(&body);
+    h.truncate(intro);
+    h.push_str(&contents);
+    h.push_str(&body);
     h.push_str("</body></html>\n");
     h
 }

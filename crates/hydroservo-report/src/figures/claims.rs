@@ -90,11 +90,22 @@ fn threshold_level(claim: &Claim, stat: &str) -> Level {
     }
 }
 
-fn rms_panel(cw: &ClaimWindow, claim: &Claim, run: &RunOutput, reference: Option<&RunOutput>, i: usize) -> Option<Panel> {
+fn rms_panel(
+    cw: &ClaimWindow,
+    claim: &Claim,
+    run: &RunOutput,
+    reference: Option<&RunOutput>,
+    i: usize,
+) -> Option<Panel> {
     let t = run.table.time();
     let (x, y) = running_rms(t, &error_mm(run, i)?, cw.window);
-    let mut lines =
-        vec![Line::new(format!("running RMS e, {} (ends at {:.4} mm)", cw.scenario, claim.measured), x, y, COLORS[0], 2)];
+    let mut lines = vec![Line::new(
+        format!("running RMS e, {} (ends at {:.4} mm)", cw.scenario, claim.measured),
+        x,
+        y,
+        COLORS[0],
+        2,
+    )];
     let mut top = claim.measured.max(claim.threshold);
     let mut bottom = claim.measured.min(claim.threshold);
     if let (Some(name), Some(r)) = (cw.reference, reference)

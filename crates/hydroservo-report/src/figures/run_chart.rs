@@ -28,16 +28,41 @@ pub fn run_chart(s: &Scenario, run: &RunOutput) -> Chart {
     let mut pressure = Vec::new();
     let mut command = Vec::new();
     for i in 0..axes {
-        position.extend(series(format!("x_p {}", name(i)), color(i, 0), false, scaled(run, Quantity::Position, i, 1e3)));
-        position.extend(series(format!("x_d {}", name(i)), color(i, 1), true, scaled(run, Quantity::Reference, i, 1e3)));
+        position.extend(series(
+            format!("x_p {}", name(i)),
+            color(i, 0),
+            false,
+            scaled(run, Quantity::Position, i, 1e3),
+        ));
+        position.extend(series(
+            format!("x_d {}", name(i)),
+            color(i, 1),
+            true,
+            scaled(run, Quantity::Reference, i, 1e3),
+        ));
         error.extend(series(format!("true e {}", name(i)), color(i, 0), false, scaled(run, Quantity::Error, i, 1e3)));
         error.extend(series(format!("measured e {}", name(i)), color(i, 1), true, measured_error_mm(&run.table, i)));
-        pressure.extend(series(format!("p_A {}", name(i)), color(i, 0), false, scaled(run, Quantity::PressureA, i, 1.0 / BAR)));
-        pressure.extend(series(format!("p_B {}", name(i)), color(i, 1), true, scaled(run, Quantity::PressureB, i, 1.0 / BAR)));
+        pressure.extend(series(
+            format!("p_A {}", name(i)),
+            color(i, 0),
+            false,
+            scaled(run, Quantity::PressureA, i, 1.0 / BAR),
+        ));
+        pressure.extend(series(
+            format!("p_B {}", name(i)),
+            color(i, 1),
+            true,
+            scaled(run, Quantity::PressureB, i, 1.0 / BAR),
+        ));
         command.extend(series(format!("u {}", name(i)), color(i, 0), false, scaled(run, Quantity::Command, i, 1.0)));
     }
     if let Some(p_s) = run.table.get("pS") {
-        pressure.push(Series { label: "supply p_S".into(), color: COLORS[6], dashed: false, y: p_s.iter().map(|p| p / BAR).collect() });
+        pressure.push(Series {
+            label: "supply p_S".into(),
+            color: COLORS[6],
+            dashed: false,
+            y: p_s.iter().map(|p| p / BAR).collect(),
+        });
     }
     let panes = [
         ("position and reference", "x [mm]", position),

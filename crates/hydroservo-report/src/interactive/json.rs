@@ -73,7 +73,13 @@ pub fn chart(c: &Chart) -> String {
     let _ = write!(out, "{{\"x_label\":{},\"log_x\":{},\"x\":", string(&c.x_label), c.log_x);
     if c.log_x {
         // Log abscissae span decades: significant digits, not decimals.
-        array(&mut out, &c.x, |o, v| if v.is_finite() { let _ = write!(o, "{v:.5e}"); } else { o.push_str("null") });
+        array(&mut out, &c.x, |o, v| {
+            if v.is_finite() {
+                let _ = write!(o, "{v:.5e}");
+            } else {
+                o.push_str("null")
+            }
+        });
     } else {
         let d = decimals_for_steps(&c.x);
         array(&mut out, &c.x, |o, v| number(o, v, d));
@@ -89,12 +95,8 @@ pub fn chart(c: &Chart) -> String {
                 out.push(',');
             }
             let color = format!("#{:02x}{:02x}{:02x}", s.color.0, s.color.1, s.color.2);
-            let _ = write!(
-                out,
-                "{{\"label\":{},\"color\":\"{color}\",\"dashed\":{},\"y\":",
-                string(&s.label),
-                s.dashed
-            );
+            let _ =
+                write!(out, "{{\"label\":{},\"color\":\"{color}\",\"dashed\":{},\"y\":", string(&s.label), s.dashed);
             let d = decimals_for(&s.y);
             array(&mut out, &s.y, |o, v| number(o, v, d));
             out.push('}');

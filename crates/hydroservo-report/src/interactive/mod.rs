@@ -103,11 +103,7 @@ impl Chart {
             .map(|p| Pane {
                 title: p.title.clone(),
                 y_label: p.y_label.clone(),
-                series: p
-                    .series
-                    .iter()
-                    .map(|s| Series { y: picks.next().unwrap_or_default(), ..s.clone() })
-                    .collect(),
+                series: p.series.iter().map(|s| Series { y: picks.next().unwrap_or_default(), ..s.clone() }).collect(),
             })
             .collect();
         Chart { x_label: self.x_label.clone(), log_x: self.log_x, x, panes }
@@ -146,7 +142,9 @@ fn min_max_in_order(y: &[f64]) -> (f64, f64) {
 pub fn head() -> String {
     // The banner names the project's web address; the notice replaces it
     // so that a page holds no address it could fetch.
-    let body = UPLOT_JS.split_once('\n').map_or(UPLOT_JS, |(first, rest)| if first.starts_with("/*!") { rest } else { UPLOT_JS });
+    let body = UPLOT_JS
+        .split_once('\n')
+        .map_or(UPLOT_JS, |(first, rest)| if first.starts_with("/*!") { rest } else { UPLOT_JS });
     format!(
         "<style>{UPLOT_CSS}</style>\n<script>/*! uPlot 1.6.32, github.com/leeoniya/uPlot\n{}*/\n{body}</script>\n<script>{GLUE_JS}</script>\n",
         UPLOT_LICENSE.replace("*/", "* /")
@@ -183,12 +181,12 @@ pub fn block(id: &str, summary: &str, source: Source) -> String {
             let _ = write!(h, "><script type=\"application/json\">{}</script>", chart.to_json());
         }
     }
-    let _ = write!(
+    let _ = writeln!(
         h,
         "<summary>Interactive chart: {}</summary><p class=\"note\">Drag across a pane to zoom, the buttons to pan, \
          double-click to reset; the legend reads the signals at the cursor. Each point is the minimum or maximum of \
          its slice of the run, so spikes survive; every sample is in <code>trajectory.csv</code>.</p>\
-         <div class=\"chart-box\"></div></details>\n",
+         <div class=\"chart-box\"></div></details>",
         esc(summary)
     );
     h

@@ -17,7 +17,7 @@ use super::{beyond, modes, paper_side, params, verdict};
 use crate::figures::run::{measured_error_mm, stats_of};
 use crate::figures::run_chart::run_chart;
 use crate::format::{esc, sig, typeset};
-use crate::html::{Links, table_head};
+use crate::html::{Links, table_head, toc, with_back_to_top};
 use crate::interactive::{self, Source};
 use crate::style::STYLE;
 
@@ -69,11 +69,11 @@ pub fn render(r: &Inputs) -> String {
     );
     h.push_str("<h1 id=\"top\">Feedback linearisation applied on a hydraulic servo system: reproduction</h1>\n");
     verdict::strip(&mut h, r.claims, r.beyond);
-    let _ = write!(
+    let _ = writeln!(
         h,
         "<p>Every figure of the paper rerun on the reference robot of <code>docs/model.md</code> by <code>hydroservo reproduce</code>. \
          <b>{} of {} of the paper's claims hold.</b> Each scenario's directory holds its <code>trajectory.csv</code>, \
-         <code>metrics.json</code> and the fully resolved <code>scenario.toml</code>, which <code>hydroservo run</code> accepts as is.</p>\n",
+         <code>metrics.json</code> and the fully resolved <code>scenario.toml</code>, which <code>hydroservo run</code> accepts as is.</p>",
         r.claims.iter().filter(|c| c.pass).count(),
         r.claims.len()
     );
@@ -81,54 +81,6 @@ pub fn render(r: &Inputs) -> String {
     h.push_str(&with_back_to_top(&body));
     h.push_str("</body></html>\n");
     h
-}
-
-/// The contents: every section (`<h2 id>`) with its subsections
-/// (`<h3 id>`), read from the page itself so that none is missing.
-fn toc(body: &str) -> String {
-    let mut headings = Vec::new();
-    let mut rest = body;
-    while let Some(k) = rest.find("<h") {
-        rest = &rest[k..];
-        let level = rest.as_bytes().get(2).copied();
-        let (Some(tag_end), Some(close)) = (rest.find('>'), rest.find("</h")) else { break };
-        let id = rest[..tag_end].split_once(" id=\"").and_then(|(_, r)| r.split_once('"')).map(|(id, _)| id);
-        if let (Some(level @ (b'2' | b'3')), Some(id), true) = (level, id, tag_end < close) {
-            headings.push((level == b'3', id, strip_tags(&rest[tag_end + 1..close])));
-        }
-        rest = &rest[close.max(1)..];
-    }
-    let mut h = String::from("<nav id=\"contents\" aria-label=\"contents\"><h2 class=\"toc\">Contents</h2><ol>");
-    for (k, (sub, id, text)) in headings.iter().enumerate() {
-        let next_sub = headings.get(k + 1).is_some_and(|n| n.0);
-        let _ = write!(h, "<li><a href=\"#{id}\">{text}</a>");
-        match (sub, next_sub) {
-            (false, true) => h.push_str("<ol>"),
-            (false, false) | (true, true) => h.push_str("</li>"),
-            (true, false) => h.push_str("</li></ol></li>"),
-        }
-    }
-    h.push_str("</ol></nav>\n");
-    h
-}
-
-fn strip_tags(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    let mut in_tag = false;
-    for c in s.chars() {
-        match c {
-            '<' => in_tag = true,
-            '>' => in_tag = false,
-            c if !in_tag => out.push(c),
-            _ => {}
-        }
-    }
-    out
-}
-
-/// Each section's heading preceded by a link back to the top.
-fn with_back_to_top(body: &str) -> String {
-    body.replace("<h2 id=", "<p class=\"top\"><a href=\"#top\">↑ back to the top</a></p>\n<h2 id=")
 }
 
 fn claims_section(h: &mut String, r: &Inputs) {
@@ -264,9 +216,8 @@ fn paper_section(h: &mut String, r: &Inputs) {
 /// Run `id`'s figures, linked to the claims measured on it, and its
 /// interactive chart.
 fn run_figures_and_chart(h: &mut String, r: &Inputs, id: &str) {
-    let claims: Vec<String> = claim_windows(id)
-        .map(|cw| format!("<a href=\"#{}\">{}</a>", verdict::anchor(cw.id), esc(cw.id)))
-        .collect();
+    let claims: Vec<String> =
+        claim_windows(id).map(|cw| format!("<a href=\"#{}\">{}</a>", verdict::anchor(cw.id), esc(cw.id))).collect();
     let back = if claims.is_empty() { String::new() } else { format!(" Claims on this run: {}.", claims.join(", ")) };
     for f in r.run_figures.get(id).into_iter().flatten() {
         h.push_str(&r.links.figure_with(f, &back));

@@ -179,7 +179,17 @@ pub fn table(h: &mut String, claims: &[Claim], figure_of: impl Fn(&str) -> Optio
     h.push_str("<div class=\"scroll\"><table class=\"claims\">");
     table_head(
         h,
-        &["claim", "result", "margin", "measured [mm]", "", "threshold [mm]", "measured / threshold", "quantity", "the paper"],
+        &[
+            "claim",
+            "result",
+            "margin",
+            "measured [mm]",
+            "",
+            "threshold [mm]",
+            "measured / threshold",
+            "quantity",
+            "the paper",
+        ],
     );
     h.push_str("<tbody>\n");
     for (g, cs) in groups(claims) {

@@ -78,10 +78,28 @@ pub const CLAIM_WINDOWS: [ClaimWindow; 8] = [
     ClaimWindow { id: "1a", scenario: "fig2-flpc-sim", window: SETTLED, stat: Stat::Rms, reference: None },
     ClaimWindow { id: "1b", scenario: "fig2-flpc-sim", window: AFTER_STEP, stat: Stat::MaxAbs, reference: None },
     ClaimWindow { id: "2", scenario: "fig3-flsc-sim", window: SETTLED, stat: Stat::Rms, reference: None },
-    ClaimWindow { id: "3", scenario: "fig4-flsc-lab", window: SETTLED, stat: Stat::Rms, reference: Some("fig3-flsc-sim") },
+    ClaimWindow {
+        id: "3",
+        scenario: "fig4-flsc-lab",
+        window: SETTLED,
+        stat: Stat::Rms,
+        reference: Some("fig3-flsc-sim"),
+    },
     ClaimWindow { id: "4a", scenario: "fig7-aflsc-lab", window: LAST_PERIOD, stat: Stat::MaxAbs, reference: None },
-    ClaimWindow { id: "4b", scenario: "fig7-aflsc-lab", window: SETTLED, stat: Stat::Rms, reference: Some("fig4-flsc-lab") },
-    ClaimWindow { id: "5", scenario: "fig6-aflsc-sim", window: SETTLED, stat: Stat::Rms, reference: Some("fig3-flsc-sim") },
+    ClaimWindow {
+        id: "4b",
+        scenario: "fig7-aflsc-lab",
+        window: SETTLED,
+        stat: Stat::Rms,
+        reference: Some("fig4-flsc-lab"),
+    },
+    ClaimWindow {
+        id: "5",
+        scenario: "fig6-aflsc-sim",
+        window: SETTLED,
+        stat: Stat::Rms,
+        reference: Some("fig3-flsc-sim"),
+    },
     ClaimWindow { id: "6", scenario: "linear-sim", window: SETTLED, stat: Stat::Rms, reference: Some("fig3-flsc-sim") },
 ];
 
