@@ -276,7 +276,7 @@ mod tests {
         let v = verdict(&claim("4a-hss1", 0.56, "<=", 0.5), &[]);
         assert_eq!((v.standing, v.margin.as_str()), (Standing::Fails, "misses by 12.0 %"));
         let v = verdict(&claim("6-hss1", 2.0, ">=", 0.5), &[]);
-        assert_eq!((v.standing, v.margin.as_str()), (Standing::Holds, "4.0× above"));
+        assert_eq!((v.standing, v.margin.as_str()), (Standing::Holds, "4× above"));
     }
 
     #[test]
