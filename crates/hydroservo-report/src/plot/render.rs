@@ -20,7 +20,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{Figure, Panel, Size, min_max_decimate};
 use super::legend::{Entry, draw_legend, legend_entries};
-use super::style::{Dash, FONT, GREY, Layout, tick_label};
+use super::style::{Dash, FONT, GREY, Layout, linear_ticks, tick_label, tick_step};
 
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 /// Fraction of a linear panel's y range kept free above the data for marks.
@@ -208,8 +208,8 @@ where
         let rect = [(x0, b.lo.max(lo)), (x1, b.hi.min(hi))];
         chart.draw_series(std::iter::once(Rectangle::new(rect, b.color.mix(0.16).filled())))?;
     }
-    let x_step = tick_step(x1 - x0, layout.x_ticks());
-    let y_step = tick_step(hi - lo, 6);
+    let x_step = tick_step(&linear_ticks(x0, x1, layout.x_ticks()));
+    let y_step = tick_step(&linear_ticks(lo, hi, 6));
     let decade_x = panel.decade_x;
     let fx = move |v: &f64| if decade_x { decade_label(*v) } else { tick_label(*v, x_step, false) };
     let fy = move |v: &f64| tick_label(*v, y_step, log);
@@ -287,13 +287,6 @@ fn decade_label(v: f64) -> String {
     }
 }
 
-/// A round tick step for `ticks` ticks over `range` (1, 2 or 5 times a power of ten).
-fn tick_step(range: f64, ticks: usize) -> f64 {
-    let raw = range.abs().max(f64::MIN_POSITIVE) / ticks.max(1) as f64;
-    let p = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= raw).unwrap_or(10.0 * p)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -320,13 +313,6 @@ mod tests {
         assert_eq!(decade_label(0.0), "1");
         assert_eq!(decade_label(4.0), "10⁴");
         assert_eq!(decade_label(2.5), "");
-    }
-
-    #[test]
-    fn tick_steps_are_round() {
-        assert_eq!(tick_step(12.0, 12), 1.0);
-        assert_eq!(tick_step(1.2, 6), 0.2);
-        assert!((tick_step(0.003, 6) - 0.0005).abs() < 1e-15);
     }
 
     #[test]

@@ -1,6 +1,8 @@
 //! The look of the figures: a colour-blind-safe palette, dash patterns,
 //! tick labels without `-0`, and the pixel layout at desktop and phone size.
 
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::Ranged;
 use plotters::style::RGBColor;
 
 use crate::format::superscript;
@@ -176,8 +178,33 @@ pub fn wrap(text: &str, max: u32, width: impl Fn(&str) -> u32) -> Vec<String> {
     lines
 }
 
-/// A tick label: as many decimals as the step needs, never `-0`, a true
-/// minus sign; on a log axis powers of ten as `10⁻³`.
+/// The ticks plotters labels on a linear axis over `lo..hi` asked for at
+/// most `n` labels: the same computation its mesh makes.
+pub fn linear_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    RangedCoordf64::from(lo..hi).key_points(n)
+}
+
+/// The step between consecutive `ticks`: the smallest gap, 0 for fewer than two.
+pub fn tick_step(ticks: &[f64]) -> f64 {
+    let gap = ticks.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|d| *d > 0.0).fold(f64::INFINITY, f64::min);
+    if gap.is_finite() { gap } else { 0.0 }
+}
+
+/// Decimals that tell ticks `step` apart: 1 → 0, 0.2 → 1, 0.05 → 2, 0.005 → 3.
+/// The steps are 1, 2 or 5 times a power of ten, so one digit below the
+/// step's leading digit is never needed.
+pub fn tick_decimals(step: f64) -> usize {
+    if !(step > 0.0 && step.is_finite()) {
+        return 0;
+    }
+    // A step of 0.01 computed as a difference of ticks is 0.0099999…: a
+    // little tolerance keeps it at two decimals.
+    (-step.log10() - 1e-6).ceil().max(0.0) as usize
+}
+
+/// A tick label: as many decimals as the step between ticks needs, so
+/// that neighbouring labels differ, never `-0`, a true minus sign; on a
+/// log axis powers of ten as `10⁻³`.
 pub fn tick_label(v: f64, step: f64, log: bool) -> String {
     if log {
         let k = v.log10().round();
@@ -186,7 +213,7 @@ pub fn tick_label(v: f64, step: f64, log: bool) -> String {
         }
         return minus(&crate::format::sig(v, 2));
     }
-    let decimals = if step > 0.0 { (-step.log10()).ceil().max(0.0) as usize } else { 0 };
+    let decimals = tick_decimals(step);
     let s = format!("{v:.decimals$}");
     if s.parse::<f64>().is_ok_and(|x| x == 0.0) { "0".into() } else { minus(&s) }
 }
@@ -206,6 +233,39 @@ mod tests {
         assert_eq!(tick_label(6.0, 1.0, false), "6");
         assert_eq!(tick_label(0.001, 1.0, true), "10⁻³");
         assert_eq!(tick_label(100.0, 1.0, true), "10²");
+    }
+
+    #[test]
+    fn tick_decimals_follow_the_step() {
+        assert_eq!(tick_decimals(1.0), 0);
+        assert_eq!(tick_decimals(50.0), 0);
+        assert_eq!(tick_decimals(0.2), 1);
+        assert_eq!(tick_decimals(0.05), 2);
+        assert_eq!(tick_decimals(0.02 - 0.01), 2, "a step computed from ticks");
+        assert_eq!(tick_decimals(0.005), 3);
+        assert_eq!(tick_decimals(0.0), 0);
+    }
+
+    /// By hand: over 0.0005..0.031 with at most 6 labels the round steps
+    /// are 0.01 (3 ticks, 0.01 to 0.03), 0.005 (6 ticks, 0.005 to 0.03) and
+    /// 0.002 (15 ticks, too many): plotters draws 0.005, …, 0.03, which need
+    /// three decimals. Two, as a step guessed from the range over 6 (0.01)
+    /// gave, printed 0.01, 0.01, 0.01, 0.02, 0.03, 0.03.
+    #[test]
+    fn labels_of_the_drawn_ticks_all_differ() {
+        let ticks = linear_ticks(0.0005, 0.031, 6);
+        assert_eq!(ticks.len(), 6, "{ticks:?}");
+        assert!((ticks[0] - 0.005).abs() < 1e-12 && (ticks[5] - 0.03).abs() < 1e-12, "{ticks:?}");
+        let step = tick_step(&ticks);
+        assert!((step - 0.005).abs() < 1e-12, "{step}");
+        let labels: Vec<String> = ticks.iter().map(|v| tick_label(*v, step, false)).collect();
+        assert_eq!(labels, ["0.005", "0.010", "0.015", "0.020", "0.025", "0.030"]);
+        for (lo, hi, n) in [(-0.37, 2.9, 6), (0.0, 12.0, 12), (-1.2e-4, 3.1e-4, 6), (95.0, 104.0, 6), (0.0, 7.3, 12)] {
+            let ticks = linear_ticks(lo, hi, n);
+            let step = tick_step(&ticks);
+            let labels: Vec<String> = ticks.iter().map(|v| tick_label(*v, step, false)).collect();
+            assert!(labels.windows(2).all(|w| w[0] != w[1]), "{lo}..{hi}: {labels:?}");
+        }
     }
 
     #[test]
