@@ -42,21 +42,21 @@ pub struct Options {
     pub single_file: bool,
 }
 
-/// A figure rendered three ways.
+/// A figure rendered three ways: drawn once to SVG at each size, each PNG
+/// rasterised from its size's SVG; the desktop SVG is the one linked.
 struct Rendered {
     desktop: Vec<u8>,
     phone: Vec<u8>,
     svg: String,
-}
-
-fn png_size(png: &[u8]) -> (u32, u32) {
-    let be = |i: usize| png.get(i..i + 4).map_or(0, |b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]));
-    (be(16), be(20))
+    /// CSS sizes of the desktop and phone PNGs \[px\].
+    css: [(u32, u32); 2],
 }
 
 impl Rendered {
     fn of(fig: &Figure) -> anyhow::Result<Self> {
-        Ok(Rendered { desktop: fig.png_at(Size::Desktop)?, phone: fig.png_at(Size::Phone)?, svg: fig.svg()? })
+        let (desktop, phone) = rayon::join(|| fig.drawn(Size::Desktop), || fig.drawn(Size::Phone));
+        let (desktop, phone) = (desktop?, phone?);
+        Ok(Rendered { css: [desktop.css, phone.css], desktop: desktop.png, phone: phone.png, svg: desktop.svg })
     }
 
     fn stage(&self, staged: &mut Staged, out: &Path, stem: &str) -> anyhow::Result<()> {
@@ -66,12 +66,7 @@ impl Rendered {
     }
 
     fn reference(&self, stem: &str, caption: &str) -> FigureRef {
-        FigureRef {
-            stem: stem.to_string(),
-            caption: caption.to_string(),
-            desktop: png_size(&self.desktop),
-            phone: png_size(&self.phone),
-        }
+        FigureRef { stem: stem.to_string(), caption: caption.to_string(), desktop: self.css[0], phone: self.css[1] }
     }
 }
 
@@ -104,9 +99,10 @@ fn write_run(s: &Scenario, result: RunOutput, out: &Path) -> anyhow::Result<Done
         ("pressure", "chamber pressures, supply and cavitation".into(), figures::run::pressure_figure(s, &result)),
         ("command", "valve command and saturation".into(), figures::run::command_figure(s, &result)),
     ];
+    let rendered: Vec<anyhow::Result<Rendered>> = specs.par_iter().map(|(_, _, fig)| Rendered::of(fig)).collect();
     let mut figs = Vec::new();
-    for (name, caption, fig) in specs {
-        let r = Rendered::of(&fig)?;
+    for ((name, caption, _), r) in specs.into_iter().zip(rendered) {
+        let r = r?;
         r.stage(&mut staged, &dir, name)?;
         figs.push((r.reference(&format!("{}/{name}", s.name), &format!("{}: {caption}", s.description)), r));
     }

@@ -116,10 +116,25 @@ pub struct Figure {
 /// Desktop or phone rendering.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Size {
-    /// 1200 px wide, for a page about 1000 px wide.
+    /// An SVG 1200 px wide, for a page about 1000 px wide; its PNG 2400
+    /// pixels wide, shown 1200 CSS px wide.
     Desktop,
-    /// 800 px wide with twice the text, shown about 360 px wide on a phone.
+    /// An SVG 800 px wide with twice the text, for a phone's column of
+    /// about 360 px; its PNG 800 pixels wide, shown 400 CSS px wide.
     Phone,
+}
+
+impl Size {
+    /// PNG pixels per SVG pixel: two CSS pixels' worth of device pixels
+    /// at the size the PNG is shown (half its pixels), so that text and
+    /// lines are sharp on a screen of two device pixels per CSS pixel. The
+    /// phone's SVG is already twice the width it is shown at.
+    pub fn density(self) -> f32 {
+        match self {
+            Size::Desktop => 2.0,
+            Size::Phone => 1.0,
+        }
+    }
 }
 
 /// Keeps the first, minimum, maximum and last sample of each of `buckets`

@@ -1,7 +1,7 @@
-//! Figures: time series in stacked panels, drawn with plotters to PNG and
-//! SVG, at desktop width or at phone width with larger text. Text uses the
-//! DejaVu Sans font shipped in `assets/`, so nothing depends on the
-//! system's fonts.
+//! Figures: time series in stacked panels, drawn with plotters to SVG at
+//! desktop width or at phone width with larger text, and rasterised from
+//! that SVG to PNG by [`super::raster`]. Text uses the DejaVu Sans font
+//! shipped in `assets/`, so nothing depends on the system's fonts.
 //!
 //! Each panel's legend sits in a strip above its plotting area, never on
 //! the data; event marks (a payload step) are drawn in a headroom above the
@@ -11,7 +11,7 @@
 
 use std::sync::Once;
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
@@ -20,9 +20,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{Figure, Panel, Size, min_max_decimate};
 use super::legend::{Entry, draw_legend, legend_entries};
-use super::style::{Dash, FONT, GREY, Layout, linear_ticks, tick_label, tick_step};
+use super::raster::svg_to_png;
+use super::style::{Dash, FONT, FONT_BYTES, GREY, Layout, linear_ticks, tick_label, tick_step};
 
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 /// Fraction of a linear panel's y range kept free above the data for marks.
 const HEADROOM: f64 = 0.14;
 
@@ -34,6 +34,19 @@ fn register_font() -> Result<()> {
             .map_err(|_| anyhow!("the bundled font does not load"));
     });
     result
+}
+
+/// A figure drawn at one size: its SVG, the PNG rasterised from it and the
+/// CSS size to show that PNG at.
+#[derive(Debug, Clone)]
+pub struct Drawn {
+    /// The SVG document.
+    pub svg: String,
+    /// The PNG, [`Size::density`] device pixels per SVG pixel.
+    pub png: Vec<u8>,
+    /// `(width, height)` to show the PNG at \[CSS px\]: half its pixels, so
+    /// that a screen of two device pixels per CSS pixel shows every one.
+    pub css: (u32, u32),
 }
 
 impl Figure {
@@ -80,23 +93,26 @@ impl Figure {
 
     /// The figure as PNG bytes.
     pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
-        register_font()?;
-        let layout = self.layout(size);
-        let fig = self.decimated(layout.width);
-        let (w, h) = (layout.width, layout.height(self.panels.len(), layout.title_lines(&self.title).len()));
-        let mut rgb = vec![0u8; (w * h * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-            draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
-            root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
-        }
-        encode_png(&rgb, w, h)
+        Ok(self.drawn(size)?.png)
     }
 
-    /// The figure as an SVG document (desktop layout; it scales with its box).
+    /// The figure as an SVG document at desktop size (it scales with its box).
     pub fn svg(&self) -> Result<String> {
+        self.svg_at(Size::Desktop)
+    }
+
+    /// The figure drawn once at `size`: the SVG, and the PNG made from it.
+    pub fn drawn(&self, size: Size) -> Result<Drawn> {
+        let svg = self.svg_at(size)?;
+        let png = svg_to_png(&svg, size.density()).map_err(|e| anyhow!("drawing {:?}: {e:#}", self.title))?;
+        let (w, h) = png_size(&png);
+        Ok(Drawn { svg, png, css: (w.div_ceil(2), h.div_ceil(2)) })
+    }
+
+    /// The figure as an SVG document in the layout of `size`.
+    pub fn svg_at(&self, size: Size) -> Result<String> {
         register_font()?;
-        let layout = self.layout(Size::Desktop);
+        let layout = self.layout(size);
         let fig = self.decimated(layout.width);
         let mut text = String::new();
         {
@@ -109,18 +125,10 @@ impl Figure {
     }
 }
 
-/// PNG bytes of an RGB image. Balanced compression: the best level took
-/// three quarters of `reproduce`'s time for a few per cent smaller files.
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Balanced);
-    let mut writer = enc.write_header().context("PNG header")?;
-    writer.write_image_data(rgb).context("PNG data")?;
-    writer.finish().context("PNG end")?;
-    Ok(out)
+/// `(width, height)` of a PNG from its header \[px\].
+pub fn png_size(png: &[u8]) -> (u32, u32) {
+    let be = |i: usize| png.get(i..i + 4).map_or(0, |b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]));
+    (be(16), be(20))
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {

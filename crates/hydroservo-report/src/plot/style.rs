@@ -7,8 +7,13 @@ use plotters::style::RGBColor;
 
 use crate::format::superscript;
 
-/// The font family the figures name; [`super::render`] registers DejaVu Sans under it.
-pub const FONT: &str = "sans-serif";
+/// The font family the figures name: DejaVu Sans, which plotters measures
+/// text with and resvg draws, and which a browser showing or printing an
+/// SVG uses where it has it, else its sans-serif.
+pub const FONT: &str = "DejaVu Sans, sans-serif";
+/// DejaVu Sans, the figures' one font: plotters measures text with it,
+/// resvg draws it.
+pub static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// Okabe and Ito's palette, safe for the common colour-vision deficiencies,
 /// in an order where neighbours differ in lightness too; its yellow, too
