@@ -147,70 +147,95 @@ pub fn robot_svg(r: &TwoLinkArm, strokes: [f64; 2]) -> String {
     svg
 }
 
-/// The AFLSC loop (paper Fig. 5) as an SVG block diagram.
+/// Width of the block diagram \[px\]: it is shown at most this wide, and
+/// no less than about 320 px wide (a phone's column), where its text must
+/// still read at 11 px or more.
+const BLOCK_WIDTH: f64 = 380.0;
+/// Font size of the text in the blocks \[px\].
+const BLOCK_FONT: f64 = 14.0;
+/// Font size of the signals' labels beside the arrows \[px\].
+const LABEL_FONT: f64 = 13.5;
+
+/// The AFLSC loop (paper Fig. 5) as an SVG block diagram: the blocks in one
+/// column, signal flowing down, the two feedbacks (the estimates `â` and
+/// the measured `p_L, ẋ_p`) going back up on the right. A column rather
+/// than the paper's rows keeps it narrow: at a phone's width its text is
+/// as large as the page's small print.
 pub fn aflsc_block_svg() -> String {
-    // (x, y, w, h, lines of text)
-    let boxes: [(f64, f64, f64, f64, &[&str]); 7] = [
-        (10.0, 40.0, 140.0, 70.0, &["reference", "x_d, ẋ_d, ẍ_d"]),
-        (230.0, 40.0, 230.0, 70.0, &["ν = â₁(ẍ_d − k_v ė − k_p e)", "+ â₂ ẋ_p + â₃  (Eq. 28)"]),
-        (
-            540.0,
-            40.0,
-            250.0,
-            70.0,
-            &["u = √2 A_p (ν − λ p_L) /", "(K_v √(p_S − p_T − sign(u) p_L))", "(Eq. 33), |u| ≤ 1"],
-        ),
-        (870.0, 40.0, 170.0, 70.0, &["servo valve,", "cylinder, arm"]),
-        (870.0, 190.0, 170.0, 80.0, &["sensors: noise,", "quantisation, filters,", "ẋ from differentiation"]),
-        (
-            230.0,
-            190.0,
-            230.0,
-            80.0,
-            &["adaptation (Eq. 32)", "â = â(0) − γ∫e w dt − α e w", "w = [ẍ_d − k_v ė − k_p e, ẋ_p, 1]"],
-        ),
-        (540.0, 190.0, 250.0, 80.0, &["e = x_p − x_d, ė", "from the measured signals"]),
+    // Top to bottom: reference, control law, valve command, plant,
+    // sensors, error, adaptation.
+    let blocks: [&[&str]; 7] = [
+        &["reference x_d, ẋ_d, ẍ_d"],
+        &["ν = â₁(ẍ_d − k_v ė − k_p e)", "+ â₂ ẋ_p + â₃   (Eq. 28)"],
+        &["u = √2 A_p (ν − λ p_L) / (K_v r),", "r = √(p_S − p_T − sign(u) p_L),", "|u| ≤ 1   (Eq. 33)"],
+        &["servo valve, cylinder, arm"],
+        &["sensors: noise, quantisation,", "filters, ẋ by differentiation"],
+        &["e = x_p − x_d, ė", "from the measured signals"],
+        &["adaptation (Eq. 32)", "â = â(0) − γ∫e w dt − α e w", "w = [ẍ_d − k_v ė − k_p e, ẋ_p, 1]"],
     ];
-    let mut svg = String::from(
-        r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 1050 290" width="1050" height="290" font-family="sans-serif" font-size="13" role="img" aria-label="Block diagram of the AFLSC loop">
+    // Labels of the arrows down from each block to the next.
+    let down = ["", "ν", "u", "x_p, p_A, p_B", "measured", "e, ė"];
+    let (x, w, line, gap) = (8.0, 268.0, 18.0, 34.0);
+    let mut tops = Vec::new();
+    let mut y = 8.0;
+    for b in &blocks {
+        let h = b.len() as f64 * line + 14.0;
+        tops.push((y, h));
+        y += h + gap;
+    }
+    let height = y - gap + 8.0;
+    let mid = |k: usize| tops[k].0 + tops[k].1 / 2.0;
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {BLOCK_WIDTH} {height}" width="{BLOCK_WIDTH}" height="{height}" font-family="DejaVu Sans, sans-serif" font-size="{BLOCK_FONT}" role="img" aria-label="Block diagram of the AFLSC loop">
 <defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" markerHeight="7" orient="auto-start-reverse"><path d="M0 0 L10 5 L0 10 z"/></marker></defs>
-<rect width="100%" height="100%" fill="#fff"/>
-"##,
+<rect width="100%" height="100%" fill="#fff"/>"##
     );
-    for (x, y, w, h, lines) in boxes {
+    for (b, (top, h)) in blocks.iter().zip(&tops) {
         let _ = writeln!(
             svg,
-            r##"<rect x="{x}" y="{y}" width="{w}" height="{h}" rx="6" fill="#f4f8fb" stroke="#0072b2" stroke-width="2"/>"##
+            r##"<rect x="{x}" y="{top}" width="{w}" height="{h}" rx="6" fill="#f4f8fb" stroke="#0072b2" stroke-width="2"/>"##
         );
-        let top = y + h / 2.0 - 8.0 * (lines.len() as f64 - 1.0) + 4.0;
-        for (k, l) in lines.iter().enumerate() {
+        // Baselines centred in the block: a line's text sits about 0.35 em below its middle.
+        let first = top + h / 2.0 - line * (b.len() as f64 - 1.0) / 2.0 + 0.35 * BLOCK_FONT;
+        for (k, l) in b.iter().enumerate() {
             let _ = writeln!(
                 svg,
                 r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
                 x + w / 2.0,
-                top + 16.0 * k as f64,
+                first + line * k as f64,
                 crate::format::esc(l)
             );
         }
     }
-    // (path, label, label position): labels sit beside their arrows, clear of the boxes.
-    let arrows: [(&str, &str, (f64, f64)); 8] = [
-        ("M150 75 H230", "", (0.0, 0.0)),
-        ("M460 75 H540", "ν", (496.0, 68.0)),
-        ("M790 75 H870", "u", (826.0, 68.0)),
-        ("M955 110 V190", "x_p, p_A, p_B", (962.0, 155.0)),
-        ("M870 230 H790", "measured", (801.0, 222.0)),
-        ("M540 230 H460", "e, ė", (486.0, 222.0)),
-        ("M345 190 V110", "â", (352.0, 155.0)),
-        ("M665 190 V110", "p_L, ẋ_p", (672.0, 155.0)),
-    ];
-    for (d, label, (x, y)) in arrows {
+    let arrow = |svg: &mut String, d: String| {
         let _ =
             writeln!(svg, r##"<path d="{d}" stroke="#000" stroke-width="1.6" fill="none" marker-end="url(#arrow)"/>"##);
-        if !label.is_empty() {
-            let _ = writeln!(svg, r#"<text x="{x}" y="{y}" font-size="12">{}</text>"#, crate::format::esc(label));
+    };
+    let label = |svg: &mut String, x: f64, y: f64, anchor: &str, s: &str| {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{x:.1}" y="{y:.1}" font-size="{LABEL_FONT}" text-anchor="{anchor}">{}</text>"#,
+            crate::format::esc(s)
+        );
+    };
+    let cx = x + w / 2.0;
+    for (k, s) in down.iter().enumerate() {
+        let (from, to) = (tops[k].0 + tops[k].1, tops[k + 1].0);
+        arrow(&mut svg, format!("M{cx} {from} V{to}"));
+        if !s.is_empty() {
+            label(&mut svg, cx + 8.0, (from + to) / 2.0 + 0.35 * LABEL_FONT, "start", s);
         }
     }
+    // Feedbacks on the right: the error block's measured signals to the
+    // valve command (inner), the estimates to the control law (outer).
+    let right = x + w;
+    let (inner, outer) = (right + 22.0, BLOCK_WIDTH - 10.0);
+    arrow(&mut svg, format!("M{right} {} H{inner} V{} H{right}", mid(5), mid(2)));
+    label(&mut svg, inner + 6.0, (mid(3) + mid(4)) / 2.0 + 0.35 * LABEL_FONT, "start", "p_L, ẋ_p");
+    arrow(&mut svg, format!("M{right} {} H{outer} V{} H{right}", mid(6), mid(1)));
+    label(&mut svg, outer - 6.0, (mid(1) + mid(2)) / 2.0 + 0.35 * LABEL_FONT, "end", "â");
     svg.push_str("</svg>\n");
     svg
 }
@@ -235,5 +260,64 @@ mod tests {
         assert!(svg.starts_with("<svg") && svg.contains("HSS 2") && svg.contains("0.1 m"));
         let block = aflsc_block_svg();
         assert!(block.contains("Eq. 32") && block.contains("marker-end"));
+    }
+
+    /// The page shows the diagram in half its width on a desktop (about
+    /// 500 px) and in a phone's column (about 320 px of a 360 px screen),
+    /// never wider than the SVG's own width: text of `font-size` f is shown
+    /// f × min(1, shown width / SVG width) px high.
+    #[test]
+    fn block_diagram_text_reads_on_a_phone_and_a_desktop() {
+        let svg = aflsc_block_svg();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let root = doc.root_element();
+        let width: f64 = root.attribute("width").unwrap().parse().unwrap();
+        let base: f64 = root.attribute("font-size").unwrap().parse().unwrap();
+        let texts: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("text")).collect();
+        assert!(texts.len() > 15, "{} texts", texts.len());
+        for shown in [320.0, 500.0, 1000.0] {
+            let scale = f64::min(1.0, shown / width);
+            for t in &texts {
+                let size = t.attribute("font-size").map_or(base, |s| s.parse().unwrap());
+                assert!(size * scale >= 11.0, "{:?} is {:.1} px at {shown} px", t.text(), size * scale);
+            }
+        }
+    }
+
+    /// Laid out with the font the report names, each text of the diagram
+    /// lies inside one block or clear of all of them, within the drawing.
+    #[test]
+    fn block_diagram_text_fits_its_blocks() {
+        let svg = aflsc_block_svg();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f32>().unwrap();
+        let blocks: Vec<[f32; 4]> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("rect") && n.attribute("x").is_some())
+            .map(|n| [num(&n, "x"), num(&n, "y"), num(&n, "x") + num(&n, "width"), num(&n, "y") + num(&n, "height")])
+            .collect();
+        assert_eq!(blocks.len(), 7);
+        let tree = crate::plot::raster::parse(&svg).unwrap();
+        let (w, h) = (tree.size().width(), tree.size().height());
+        let mut texts = Vec::new();
+        fn collect(g: &resvg::usvg::Group, out: &mut Vec<resvg::usvg::Rect>) {
+            for n in g.children() {
+                match n {
+                    resvg::usvg::Node::Group(g) => collect(g, out),
+                    resvg::usvg::Node::Text(t) => out.push(t.abs_bounding_box()),
+                    _ => {}
+                }
+            }
+        }
+        collect(tree.root(), &mut texts);
+        assert!(texts.len() > 15, "{} texts laid out", texts.len());
+        for t in &texts {
+            let (l, top, r, b) = (t.left(), t.top(), t.right(), t.bottom());
+            assert!(l >= 0.0 && top >= 0.0 && r <= w && b <= h, "{t:?} outside {w}×{h}");
+            let inside =
+                blocks.iter().filter(|k| l >= k[0] + 3.0 && r <= k[2] - 3.0 && top >= k[1] && b <= k[3]).count();
+            let touching = blocks.iter().filter(|k| l < k[2] && r > k[0] && top < k[3] && b > k[1]).count();
+            assert!(inside == 1 || touching == 0, "{t:?}: inside {inside} blocks, touching {touching}");
+        }
     }
 }
