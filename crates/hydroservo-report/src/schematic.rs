@@ -88,7 +88,7 @@ pub fn robot_svg(r: &TwoLinkArm, strokes: [f64; 2]) -> String {
     let mut svg = String::new();
     let _ = writeln!(
         svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {w:.0} {h:.0}" width="{w:.0}" height="{h:.0}" font-family="sans-serif" font-size="15" role="img" aria-label="The reference robot to scale">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {w:.0} {h:.0}" width="{w:.0}" height="{h:.0}" font-family="DejaVu Sans, sans-serif" font-size="15" role="img" aria-label="The reference robot to scale">"#
     );
     let _ = writeln!(svg, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
     // Outlines: the arm at both ends of HSS 1's stroke.

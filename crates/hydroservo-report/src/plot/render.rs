@@ -358,5 +358,18 @@ mod tests {
             assert!(svg.contains(text), "{text} missing");
         }
         assert!(!svg.contains(">-0<") && !svg.contains(">-0.0<"), "no negative zero tick");
+        // Self-contained, for print: no file, font or style from elsewhere,
+        // and every text in the font the PNGs are drawn with.
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        assert!(doc.descendants().all(|n| !n.has_tag_name("image") && n.attribute("href").is_none()));
+        assert!(!svg.contains("url(") && !svg.contains("@import") && !svg.contains("@font-face"));
+        let texts: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("text")).collect();
+        assert!(texts.len() > 10);
+        assert!(texts.iter().all(|t| t.attribute("font-family") == Some("DejaVu Sans, sans-serif")));
+        let phone = fig.drawn(Size::Phone).unwrap();
+        assert_eq!(crate::plot::png_size(&phone.png).0, 800);
+        assert_eq!(phone.css.0, 400, "shown at half its pixels");
+        let desktop = fig.drawn(Size::Desktop).unwrap();
+        assert_eq!((crate::plot::png_size(&desktop.png).0, desktop.css.0), (2400, 1200));
     }
 }

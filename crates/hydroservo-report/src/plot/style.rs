@@ -1,5 +1,6 @@
-//! The look of the figures: a colour-blind-safe palette, dash patterns,
-//! tick labels without `-0`, and the pixel layout at desktop and phone size.
+//! The look of the figures: their font, a colour-blind-safe palette, dash
+//! patterns, tick labels without `-0` whose decimals follow the step, and
+//! the pixel layout at desktop and phone size.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::Ranged;
