@@ -153,15 +153,23 @@ MEASURE = """(() => {
   });
 })()"""
 
-# Scrolls through the page so that lazy images load, then waits for them.
+# Scrolls through the page so that lazy images load, then brings each one
+# still missing into view (a loaded machine may skip frames while the page
+# scrolls past) and waits for it.
 LOAD_LAZY = """(async () => {
+  const frame = () => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
   for (let y = 0; y < document.documentElement.scrollHeight; y += window.innerHeight / 2) {
     window.scrollTo(0, y);
-    await new Promise(r => setTimeout(r, 15));
+    await frame();
   }
   const screen = Array.from(document.images).filter(i => !i.classList.contains('print'));
-  const deadline = Date.now() + 20000;
-  while (screen.some(i => !i.complete) && Date.now() < deadline) await new Promise(r => setTimeout(r, 50));
+  const deadline = Date.now() + 60000;
+  for (const img of screen) {
+    if (img.complete) continue;
+    img.scrollIntoView();
+    await frame();
+    while (!img.complete && Date.now() < deadline) await new Promise(r => setTimeout(r, 25));
+  }
   window.scrollTo(0, 0);
   return screen.filter(i => !i.complete).length;
 })()"""

@@ -8,7 +8,8 @@ use std::fmt::Write;
 use crate::format::esc;
 
 /// A figure of the report: file stem (PNGs and SVG beside the report),
-/// caption and pixel sizes of its desktop and phone PNGs.
+/// caption and the CSS sizes its desktop and phone PNGs are shown at (each
+/// PNG holds twice as many pixels, for sharp screens).
 #[derive(Debug, Clone)]
 pub struct FigureRef {
     /// The figure's path without extension, relative to the report
@@ -16,9 +17,9 @@ pub struct FigureRef {
     pub stem: String,
     /// The caption, also the image's alternative text.
     pub caption: String,
-    /// `(width, height)` of the desktop PNG \[px\].
+    /// `(width, height)` the desktop PNG is shown at \[CSS px\].
     pub desktop: (u32, u32),
-    /// `(width, height)` of the phone PNG \[px\].
+    /// `(width, height)` the phone PNG is shown at \[CSS px\].
     pub phone: (u32, u32),
 }
 
@@ -28,7 +29,7 @@ pub enum Links {
     /// Files beside the report.
     Files,
     /// Everything embedded: each figure's desktop and phone PNG by stem
-    /// (the page embeds the desktop one).
+    /// (the page embeds the phone one).
     SingleFile(BTreeMap<String, (Vec<u8>, Vec<u8>)>),
 }
 
@@ -50,7 +51,8 @@ impl Links {
     /// it shows). On screen the PNG (phone or desktop by width), loaded
     /// when it nears the viewport; in print the SVG, so that paper gets
     /// vector figures. A page that travels alone embeds one PNG set only,
-    /// the desktop one, to stay small.
+    /// to stay small: the phone one (800 px with twice the text), shown at
+    /// up to 800 CSS px, so that it reads on a desktop and, sharp, on a phone.
     pub fn figure_with(&self, f: &FigureRef, note: &str) -> String {
         let id = esc(&f.stem.replace('/', "-"));
         let alt = esc(&f.caption);
@@ -66,11 +68,12 @@ impl Links {
                 ph = f.phone.1,
             ),
             Links::SingleFile(images) => {
-                let desktop = images.get(&f.stem).map_or(&[][..], |(d, _)| d.as_slice());
+                let phone = images.get(&f.stem).map_or(&[][..], |(_, p)| p.as_slice());
+                let (w, h) = (2 * f.phone.0, 2 * f.phone.1);
                 format!(
                     "<img src=\"{}\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\" loading=\"lazy\" decoding=\"async\">\
                      <figcaption>{alt}{note}</figcaption>",
-                    data_uri(desktop)
+                    data_uri(phone)
                 )
             }
         };

@@ -71,7 +71,8 @@ code{background:#f1f3f5;padding:0 .2em;overflow-wrap:anywhere}
  @page{size:A4;margin:15mm 15mm 18mm;@bottom-center{content:counter(page) " / " counter(pages);font-size:9pt;color:#555}}
  body{max-width:none;padding:0;font-size:10pt}
  nav,p.top,details.chart,picture.screen{display:none}
- img.print{display:block;width:100%;height:auto;max-height:120mm;object-fit:contain;object-position:left top}
+ img.print{display:block;width:100%;height:auto}
+ figure img{max-height:120mm;object-fit:contain;object-position:left top}
  .scroll{overflow:visible}
  thead{display:table-header-group}
  tr,figure,img,svg,.pair>div{break-inside:avoid;page-break-inside:avoid}

@@ -1,7 +1,7 @@
-//! Figures: time series in stacked panels, drawn with plotters to PNG and
-//! SVG, at desktop width or at phone width with larger text. Text uses the
-//! DejaVu Sans font shipped in `assets/`, so nothing depends on the
-//! system's fonts.
+//! Figures: time series in stacked panels, drawn with plotters to SVG at
+//! desktop width or at phone width with larger text, and rasterised from
+//! that SVG to PNG by [`super::raster`]. Text uses the DejaVu Sans font
+//! shipped in `assets/`, so nothing depends on the system's fonts.
 //!
 //! Each panel's legend sits in a strip above its plotting area, never on
 //! the data; event marks (a payload step) are drawn in a headroom above the
@@ -11,7 +11,7 @@
 
 use std::sync::Once;
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
@@ -20,9 +20,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{Figure, Panel, Size, min_max_decimate};
 use super::legend::{Entry, draw_legend, legend_entries};
-use super::style::{Dash, FONT, GREY, Layout, tick_label};
+use super::raster::svg_to_png;
+use super::style::{Dash, FONT, FONT_BYTES, GREY, Layout, linear_ticks, tick_label, tick_step};
 
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 /// Fraction of a linear panel's y range kept free above the data for marks.
 const HEADROOM: f64 = 0.14;
 
@@ -34,6 +34,19 @@ fn register_font() -> Result<()> {
             .map_err(|_| anyhow!("the bundled font does not load"));
     });
     result
+}
+
+/// A figure drawn at one size: its SVG, the PNG rasterised from it and the
+/// CSS size to show that PNG at.
+#[derive(Debug, Clone)]
+pub struct Drawn {
+    /// The SVG document.
+    pub svg: String,
+    /// The PNG, [`Size::density`] device pixels per SVG pixel.
+    pub png: Vec<u8>,
+    /// `(width, height)` to show the PNG at \[CSS px\]: half its pixels, so
+    /// that a screen of two device pixels per CSS pixel shows every one.
+    pub css: (u32, u32),
 }
 
 impl Figure {
@@ -80,23 +93,26 @@ impl Figure {
 
     /// The figure as PNG bytes.
     pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
-        register_font()?;
-        let layout = self.layout(size);
-        let fig = self.decimated(layout.width);
-        let (w, h) = (layout.width, layout.height(self.panels.len(), layout.title_lines(&self.title).len()));
-        let mut rgb = vec![0u8; (w * h * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-            draw(&root, &fig, &layout).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
-            root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
-        }
-        encode_png(&rgb, w, h)
+        Ok(self.drawn(size)?.png)
     }
 
-    /// The figure as an SVG document (desktop layout; it scales with its box).
+    /// The figure as an SVG document at desktop size (it scales with its box).
     pub fn svg(&self) -> Result<String> {
+        self.svg_at(Size::Desktop)
+    }
+
+    /// The figure drawn once at `size`: the SVG, and the PNG made from it.
+    pub fn drawn(&self, size: Size) -> Result<Drawn> {
+        let svg = self.svg_at(size)?;
+        let png = svg_to_png(&svg, size.density()).map_err(|e| anyhow!("drawing {:?}: {e:#}", self.title))?;
+        let (w, h) = png_size(&png);
+        Ok(Drawn { svg, png, css: (w.div_ceil(2), h.div_ceil(2)) })
+    }
+
+    /// The figure as an SVG document in the layout of `size`.
+    pub fn svg_at(&self, size: Size) -> Result<String> {
         register_font()?;
-        let layout = self.layout(Size::Desktop);
+        let layout = self.layout(size);
         let fig = self.decimated(layout.width);
         let mut text = String::new();
         {
@@ -109,18 +125,10 @@ impl Figure {
     }
 }
 
-/// PNG bytes of an RGB image. Balanced compression: the best level took
-/// three quarters of `reproduce`'s time for a few per cent smaller files.
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Balanced);
-    let mut writer = enc.write_header().context("PNG header")?;
-    writer.write_image_data(rgb).context("PNG data")?;
-    writer.finish().context("PNG end")?;
-    Ok(out)
+/// `(width, height)` of a PNG from its header \[px\].
+pub fn png_size(png: &[u8]) -> (u32, u32) {
+    let be = |i: usize| png.get(i..i + 4).map_or(0, |b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]));
+    (be(16), be(20))
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
@@ -208,8 +216,8 @@ where
         let rect = [(x0, b.lo.max(lo)), (x1, b.hi.min(hi))];
         chart.draw_series(std::iter::once(Rectangle::new(rect, b.color.mix(0.16).filled())))?;
     }
-    let x_step = tick_step(x1 - x0, layout.x_ticks());
-    let y_step = tick_step(hi - lo, 6);
+    let x_step = tick_step(&linear_ticks(x0, x1, layout.x_ticks()));
+    let y_step = tick_step(&linear_ticks(lo, hi, 6));
     let decade_x = panel.decade_x;
     let fx = move |v: &f64| if decade_x { decade_label(*v) } else { tick_label(*v, x_step, false) };
     let fy = move |v: &f64| tick_label(*v, y_step, log);
@@ -287,13 +295,6 @@ fn decade_label(v: f64) -> String {
     }
 }
 
-/// A round tick step for `ticks` ticks over `range` (1, 2 or 5 times a power of ten).
-fn tick_step(range: f64, ticks: usize) -> f64 {
-    let raw = range.abs().max(f64::MIN_POSITIVE) / ticks.max(1) as f64;
-    let p = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= raw).unwrap_or(10.0 * p)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -320,13 +321,6 @@ mod tests {
         assert_eq!(decade_label(0.0), "1");
         assert_eq!(decade_label(4.0), "10⁴");
         assert_eq!(decade_label(2.5), "");
-    }
-
-    #[test]
-    fn tick_steps_are_round() {
-        assert_eq!(tick_step(12.0, 12), 1.0);
-        assert_eq!(tick_step(1.2, 6), 0.2);
-        assert!((tick_step(0.003, 6) - 0.0005).abs() < 1e-15);
     }
 
     #[test]
@@ -364,5 +358,18 @@ mod tests {
             assert!(svg.contains(text), "{text} missing");
         }
         assert!(!svg.contains(">-0<") && !svg.contains(">-0.0<"), "no negative zero tick");
+        // Self-contained, for print: no file, font or style from elsewhere,
+        // and every text in the font the PNGs are drawn with.
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        assert!(doc.descendants().all(|n| !n.has_tag_name("image") && n.attribute("href").is_none()));
+        assert!(!svg.contains("url(") && !svg.contains("@import") && !svg.contains("@font-face"));
+        let texts: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("text")).collect();
+        assert!(texts.len() > 10);
+        assert!(texts.iter().all(|t| t.attribute("font-family") == Some("DejaVu Sans, sans-serif")));
+        let phone = fig.drawn(Size::Phone).unwrap();
+        assert_eq!(crate::plot::png_size(&phone.png).0, 800);
+        assert_eq!(phone.css.0, 400, "shown at half its pixels");
+        let desktop = fig.drawn(Size::Desktop).unwrap();
+        assert_eq!((crate::plot::png_size(&desktop.png).0, desktop.css.0), (2400, 1200));
     }
 }
