@@ -84,6 +84,11 @@ pub struct AxisInfo {
     pub channels: Vec<ChannelInfo>,
     /// Fraction of the samples at which the valve command was saturated (|u| = 1).
     pub valve_saturated_fraction: f64,
+    /// Time either chamber sat at the cavitation floor, a deficit of oil
+    /// in it \[s\]: the samples with `deficit_a` or `deficit_b` above 0,
+    /// each counting one sample period `1/f_s`. Always 0 with the soft
+    /// cavitation model, which has no floor.
+    pub cavitation_s: f64,
 }
 
 /// `metrics.json`.
@@ -109,13 +114,17 @@ pub struct Metrics {
     pub windows: Vec<WindowStats>,
 }
 
+/// The share of a run with the valve saturated above which a closed loop's
+/// run is warned of (and a sweep counts the sample in `summary.json`).
+pub const VALVE_SATURATION_WARNING: f64 = 0.1;
+
 /// Warnings on a finished run: a closed loop's valve saturated for more
-/// than 10 % of it.
+/// than 10 % of it ([`VALVE_SATURATION_WARNING`]).
 pub fn warnings(s: &Scenario, m: &Metrics) -> Vec<String> {
     m.axes
         .iter()
         .zip(&s.axes)
-        .filter(|(a, spec)| spec.axis.reference.is_some() && a.valve_saturated_fraction > 0.1)
+        .filter(|(a, spec)| spec.axis.reference.is_some() && a.valve_saturated_fraction > VALVE_SATURATION_WARNING)
         .map(|(a, _)| a)
         .map(|a| {
             format!(
@@ -148,5 +157,6 @@ pub(crate) fn axis_info(name: &str, axis: usize, controller: &Controller) -> Axi
             })
             .collect(),
         valve_saturated_fraction: 0.0,
+        cavitation_s: 0.0,
     }
 }

@@ -17,6 +17,8 @@ pub(crate) struct Recorder<'a, const A: usize> {
     windows: Vec<[Option<WindowAccumulator>; A]>,
     /// Samples with a saturated command, per axis.
     saturated: [usize; A],
+    /// Samples with either chamber at the cavitation floor, per axis.
+    cavitated: [usize; A],
     every: usize,
     last: usize,
     k: usize,
@@ -32,7 +34,7 @@ impl<'a, const A: usize> Recorder<'a, A> {
             .iter()
             .map(|(_, w)| std::array::from_fn(|i| (axes[i].reference.is_some()).then(|| WindowAccumulator::new(*w))))
             .collect();
-        Recorder { windows, saturated: [0; A], every: s.record_every, last: samples - 1, k: 0, written: 0, rows }
+        Recorder { windows, saturated: [0; A], cavitated: [0; A], every: s.record_every, last: samples - 1, k: 0, written: 0, rows }
     }
 
     pub(crate) fn metrics(&self, s: &Scenario, samples: usize, evaluations: usize) -> Metrics {
@@ -76,6 +78,7 @@ impl<'a, const A: usize> Recorder<'a, A> {
                 .enumerate()
                 .map(|(i, a)| AxisInfo {
                     valve_saturated_fraction: self.saturated[i] as f64 / samples as f64,
+                    cavitation_s: self.cavitated[i] as f64 / s.config.sample_rate,
                     ..axis_info(&a.name, i, &a.axis.controller)
                 })
                 .collect(),
@@ -102,11 +105,55 @@ impl<const A: usize> RecordSink<A> for Recorder<'_, A> {
         for (n, axis) in self.saturated.iter_mut().zip(&r.axes) {
             *n += usize::from(axis.control.u.abs() >= 1.0);
         }
+        for (n, axis) in self.cavitated.iter_mut().zip(&r.axes) {
+            *n += usize::from(axis.truth.deficit_a > 0.0 || axis.truth.deficit_b > 0.0);
+        }
         if self.k.is_multiple_of(self.every) || self.k == self.last {
             self.rows.push(r, (self.last - self.k).div_ceil(self.every))?;
             self.written += 1;
         }
         self.k += 1;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use hydroservo::sim::closed_loop::AxisRecord;
+
+    use super::*;
+
+    /// Ten samples of one axis at 1 kHz, counted by hand: the command at
+    /// its limit in samples 2, 3 and 7 (|u| = 1, one of them -1), chamber A
+    /// at the floor in samples 4 and 5, chamber B in 5 and 8, both empty
+    /// elsewhere. Saturated 3 of 10 samples; at the floor in samples 4, 5
+    /// and 8: 3 samples of 1 ms.
+    #[test]
+    fn saturation_and_cavitation_are_counted_sample_by_sample() {
+        let mut s = crate::scenario::load_preset("single-rod-open-loop").unwrap();
+        s.config.sample_rate = 1000.0;
+        assert_eq!(s.axes.len(), 1);
+        let axes: [Axis; 1] = [s.axes[0].axis.clone()];
+        let mut rec = Recorder::new(&s, &axes, 10, Rows::None);
+        for k in 0..10 {
+            let mut a = AxisRecord {
+                truth: Default::default(),
+                measured: Default::default(),
+                reference: None,
+                error: None,
+                control: Default::default(),
+            };
+            a.control.u = match k {
+                2 | 3 => 1.0,
+                7 => -1.0,
+                _ => 0.5,
+            };
+            a.truth.deficit_a = if k == 4 || k == 5 { 1e-9 } else { 0.0 };
+            a.truth.deficit_b = if k == 5 || k == 8 { 2e-9 } else { 0.0 };
+            rec.record(&Record { t: k as f64 * 1e-3, axes: [a], supply_pressure: None }).unwrap();
+        }
+        let m = rec.metrics(&s, 10, 0);
+        assert_eq!(m.axes[0].valve_saturated_fraction, 0.3);
+        assert_eq!(m.axes[0].cavitation_s, 0.003);
     }
 }
