@@ -11,7 +11,8 @@
 //! registry ([`keys::Kinds`]). From the declarations come the parsing
 //! ([`document`], [`table`]: unknown keys and wrong types with their line
 //! and column), the range checks and their messages, and the generated
-//! reference of every key ([`reference_page`]).
+//! reference of every key ([`reference_page`]); [`lookup`] finds a dotted
+//! key's declaration (its unit) in a resolved scenario.
 //!
 //! Units are SI unless the key names another (`supply_pressure_bar`,
 //! `rated_flow_lpm`, `phi_deg`, `position_noise_um`, `filter_cutoff_hz`).
@@ -22,6 +23,7 @@ pub mod document;
 pub mod hydraulics;
 pub mod keys;
 pub mod load;
+pub mod lookup;
 pub mod numerics;
 pub mod plant;
 pub mod reference_page;

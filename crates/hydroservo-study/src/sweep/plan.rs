@@ -84,6 +84,12 @@ pub struct Plan {
     pub metrics: Vec<Metric>,
     /// Hash of the sweep and base texts: shards of one sweep share it.
     pub fingerprint: String,
+    /// The base scenario's axes, in the plant's order: two warning columns
+    /// of `samples.csv` each.
+    pub axes: Vec<String>,
+    /// The unit each varied key is written in, in the sweep's order (`Pa`,
+    /// `bar`, `kg`; empty for none), from the key's declaration.
+    pub units: Vec<String>,
     /// Legal but suspicious choices (a key without effect, a distribution
     /// partly outside its key's range), said when the sweep starts.
     pub warnings: Vec<String>,
@@ -165,7 +171,13 @@ pub fn prepare(text: &str, origin: &str, default_name: &str, dir: &Path) -> Res<
         }
     }
     let fingerprint = format!("{:016x}", fnv1a(&[text, &base_text]));
-    Ok(Plan { spec, base_table, base_name, base_dir, metrics, fingerprint, warnings })
+    let axes = base.axes.iter().map(|a| a.name.clone()).collect();
+    let units = spec
+        .vary
+        .iter()
+        .map(|v| scenario::lookup::declared_key(&base.resolved, &v.key).map_or("", |k| k.unit.0).to_string())
+        .collect();
+    Ok(Plan { spec, base_table, base_name, base_dir, metrics, fingerprint, axes, units, warnings })
 }
 
 /// The metric columns of a scenario, in `metrics.json`'s order.

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::plan::{Metric, Plan};
 use super::sample::{Row, Status};
 use super::spec::{Limit, Vary};
+use crate::run::metrics::VALVE_SATURATION_WARNING;
 
 /// Which part of a sweep a directory holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -86,6 +87,25 @@ pub struct Meta {
     pub metrics: Vec<Metric>,
     /// The `[[sweep.limit]]` bounds, in the file's order.
     pub limits: Vec<Limit>,
+    /// The unit each varied key is written in, in `vary`'s order (`Pa`,
+    /// `bar`, `kg`; empty for none). Absent from an earlier `sweep.json`.
+    #[serde(default)]
+    pub units: Vec<String>,
+    /// The base scenario's axes, in the plant's order: the warning columns
+    /// of `samples.csv` after `detail`, two per axis. Absent from an
+    /// earlier `sweep.json`, whose `samples.csv` has no warning columns.
+    #[serde(default)]
+    pub axes: Vec<String>,
+    /// The sweep file as the command line gave it; `None` for a built-in
+    /// sweep or a sweep given as text.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// The built-in sweep's name, `None` for a file.
+    #[serde(default)]
+    pub preset: Option<String>,
+    /// The hydroservo version that ran the sweep.
+    #[serde(default)]
+    pub version: String,
 }
 
 impl Meta {
@@ -107,13 +127,36 @@ impl Meta {
             vary: plan.spec.vary.clone(),
             metrics: plan.metrics.clone(),
             limits: plan.spec.limits.clone(),
+            units: plan.units.clone(),
+            axes: plan.axes.clone(),
+            file: None,
+            preset: None,
+            version: env!("CARGO_PKG_VERSION").to_string(),
         }
+    }
+
+    /// The command that reruns sample `i` alone into `sample-I`, when the
+    /// sweep came from a file or a built-in sweep.
+    pub fn rerun_command(&self, i: u64) -> Option<String> {
+        let what = match (&self.file, &self.preset) {
+            (Some(file), _) => shell_word(file),
+            (None, Some(preset)) => format!("--preset {}", shell_word(preset)),
+            (None, None) => return None,
+        };
+        Some(format!("hydroservo sweep {what} --sample {i} --out sample-{i}"))
     }
 
     /// `sweep.json`'s text: pretty-printed, with a final newline.
     pub fn json(&self) -> Result<String> {
         Ok(format!("{}\n", serde_json::to_string_pretty(self).context("serialising sweep.json")?))
     }
+}
+
+/// `s` as one word of a POSIX shell: as it is when it needs no quoting,
+/// else in single quotes.
+fn shell_word(s: &str) -> String {
+    let plain = !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_./+,:=@%".contains(&b));
+    if plain { s.to_string() } else { format!("'{}'", s.replace('\'', "'\\''")) }
 }
 
 fn number(buf: &mut ryu::Buffer, v: f64) -> &str {
@@ -129,12 +172,30 @@ fn number(buf: &mut ryu::Buffer, v: f64) -> &str {
 }
 
 /// The header of `samples.csv`: `sample`, `status`, the varied keys, the
-/// metrics, `detail` (why a sample failed).
+/// metrics, `detail` (why a sample failed), then the warning columns
+/// ([`warning_columns`]).
 pub fn header(meta: &Meta) -> Vec<String> {
     let mut h = vec!["sample".to_string(), "status".to_string()];
     h.extend(meta.vary.iter().map(|v| v.key.clone()));
     h.extend(meta.metrics.iter().map(Metric::name));
     h.push("detail".into());
+    h.extend(warning_columns(meta));
+    h
+}
+
+/// The columns after `detail`, added after the others so that a reader of
+/// the earlier columns reads on: per axis `AXIS/valve_saturated_fraction`
+/// and `AXIS/cavitation_s`, then `diverged` (`true` or `false`).
+pub fn warning_columns(meta: &Meta) -> Vec<String> {
+    if meta.axes.is_empty() {
+        return Vec::new();
+    }
+    let mut h: Vec<String> = meta
+        .axes
+        .iter()
+        .flat_map(|a| [format!("{a}/valve_saturated_fraction"), format!("{a}/cavitation_s")])
+        .collect();
+    h.push("diverged".into());
     h
 }
 
@@ -150,6 +211,12 @@ pub fn write_csv<W: std::io::Write>(meta: &Meta, rows: &[Row], out: W) -> Result
             w.write_field(number(&mut buf, *v))?;
         }
         w.write_field(r.status.detail())?;
+        if !meta.axes.is_empty() {
+            for v in &r.warnings {
+                w.write_field(number(&mut buf, *v))?;
+            }
+            w.write_field(if r.diverged() { "true" } else { "false" })?;
+        }
         w.write_record(None::<&[u8]>)?;
     }
     w.flush().context("writing samples.csv")
@@ -174,7 +241,12 @@ pub fn read_csv(meta: &Meta, bytes: &[u8]) -> Result<Vec<Row>> {
         let nums = (2..2 + nv + nm).map(|k| rec.get(k).and_then(|s| s.parse::<f64>().ok())).collect::<Option<Vec<_>>>();
         let mut nums = nums.ok_or_else(bad)?;
         let metrics = nums.split_off(nv);
-        rows.push(Row { sample, status, values: nums, metrics });
+        let at = 3 + nv + nm;
+        let warnings = (at..at + 2 * meta.axes.len())
+            .map(|k| rec.get(k).and_then(|s| s.parse::<f64>().ok()))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(bad)?;
+        rows.push(Row { sample, status, values: nums, metrics, warnings });
     }
     Ok(rows)
 }
@@ -217,6 +289,19 @@ pub struct LimitSummary {
     pub kept_per_metric: Vec<(String, u64)>,
 }
 
+/// How many samples each warning column flags.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WarningCounts {
+    /// Samples with an axis's valve saturated for more than 10 % of the run
+    /// (`AXIS/valve_saturated_fraction > 0.1`, as `run` warns).
+    pub valve_saturated: u64,
+    /// Samples with an axis's chamber at the cavitation floor at any
+    /// sample (`AXIS/cavitation_s > 0`).
+    pub cavitated: u64,
+    /// Samples whose run stopped on a diverged state (`diverged` true).
+    pub diverged: u64,
+}
+
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -236,6 +321,8 @@ pub struct Summary {
     pub metrics: Vec<MetricSummary>,
     /// One per `[[sweep.limit]]`, in the file's order.
     pub limits: Vec<LimitSummary>,
+    /// The samples each warning column of `samples.csv` flags.
+    pub warnings: WarningCounts,
 }
 
 /// Linear interpolation between the order statistics (`sorted` non-empty).
@@ -257,6 +344,17 @@ fn summarise_metric(metric: String, values: impl Iterator<Item = f64>) -> Metric
 /// Whether row `r` keeps the bound on the metric at column `k`.
 fn keeps(r: &Row, k: usize, max: f64) -> bool {
     r.status == Status::Ok && r.metrics[k] <= max
+}
+
+fn warning_counts(meta: &Meta, rows: &[Row]) -> WarningCounts {
+    let any = |f: &dyn Fn(&Row, usize) -> bool| {
+        rows.iter().filter(|r| (0..meta.axes.len()).any(|i| f(r, i))).count() as u64
+    };
+    WarningCounts {
+        valve_saturated: any(&|r, i| r.saturated(i) > VALVE_SATURATION_WARNING),
+        cavitated: any(&|r, i| r.cavitation_s(i) > 0.0),
+        diverged: rows.iter().filter(|r| r.diverged()).count() as u64,
+    }
 }
 
 /// The summary of `rows` (all samples of `meta`'s directory).
@@ -298,6 +396,7 @@ pub fn summarise(meta: &Meta, rows: &[Row]) -> Summary {
         failed: samples - count("ok"),
         metrics,
         limits,
+        warnings: warning_counts(meta, rows),
     }
 }
 
@@ -333,5 +432,12 @@ mod tests {
         assert_eq!(percentile(&v, 0.5), 50.0);
         assert_eq!(percentile(&[1.0, 2.0], 0.5), 1.5);
         assert_eq!(percentile(&[4.0], 0.95), 4.0);
+    }
+
+    #[test]
+    fn shell_words_are_quoted_only_when_they_must_be() {
+        assert_eq!(shell_word("sweeps/fig7.toml"), "sweeps/fig7.toml");
+        assert_eq!(shell_word("my sweep.toml"), "'my sweep.toml'");
+        assert_eq!(shell_word("it's.toml"), "'it'\\''s.toml'");
     }
 }

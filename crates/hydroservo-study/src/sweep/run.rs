@@ -112,7 +112,9 @@ pub fn sweep(opts: &Options, progress: &dyn Progress, pages: &dyn SweepPages) ->
     for w in &plan.warnings {
         progress.warn(w);
     }
-    let meta = Meta::new(&plan, opts.shard);
+    let mut meta = Meta::new(&plan, opts.shard);
+    meta.file = opts.file.as_ref().map(|p| p.display().to_string());
+    meta.preset = opts.preset.clone();
     let Some(out) = &opts.out else {
         let rows = run_samples(&plan, meta.first, meta.end, opts.jobs, Keep::None, Path::new("."), progress)?;
         let summary = summarise(&meta, &rows);

@@ -97,6 +97,28 @@ pub struct Row {
     pub values: Vec<f64>,
     /// One per metric column; NaN where there is none.
     pub metrics: Vec<f64>,
+    /// Per axis, in the plant's order, the share of the run with the valve
+    /// saturated and the time at the cavitation floor \[s\]
+    /// (`valve_saturated_fraction` and `cavitation_s` of `metrics.json`):
+    /// two values per axis; NaN where the sample did not run to the end.
+    pub warnings: Vec<f64>,
+}
+
+impl Row {
+    /// Whether the run stopped on a diverged state (the `diverged` column).
+    pub fn diverged(&self) -> bool {
+        matches!(self.status, Status::Diverged(_))
+    }
+
+    /// Axis `i`'s share of the run with the valve saturated; NaN if it did not run.
+    pub fn saturated(&self, i: usize) -> f64 {
+        self.warnings.get(2 * i).copied().unwrap_or(f64::NAN)
+    }
+
+    /// Axis `i`'s time at the cavitation floor \[s\]; NaN if it did not run.
+    pub fn cavitation_s(&self, i: usize) -> f64 {
+        self.warnings.get(2 * i + 1).copied().unwrap_or(f64::NAN)
+    }
 }
 
 /// The directory of a kept sample in the sweep directory `out`.
@@ -107,6 +129,12 @@ pub fn sample_dir(out: &Path, i: u64) -> PathBuf {
 /// The name of sample `i`'s directory under `samples/`.
 fn sample_name(i: u64) -> String {
     format!("{i:06}")
+}
+
+/// The warning columns of a run's `metrics.json`: per axis its share with
+/// the valve saturated and its time at the cavitation floor.
+fn warning_values(run: &Metrics) -> Vec<f64> {
+    run.axes.iter().flat_map(|a| [a.valve_saturated_fraction, a.cavitation_s]).collect()
 }
 
 /// The metric columns from a run's `metrics.json`.
@@ -130,14 +158,23 @@ pub fn run_metrics(plan: &Plan, s: &Scenario) -> Result<Vec<f64>, RunError> {
     run::run_metrics(s).map(|m| metric_values(plan, &m))
 }
 
+/// The metric and warning columns of a run's metrics.
+fn row_values(plan: &Plan, m: &Metrics) -> (Vec<f64>, Vec<f64>) {
+    (metric_values(plan, m), warning_values(m))
+}
+
 /// Runs sample `i`; errors are only those of writing kept files, which go
 /// under `samples` (the staged `samples/` directory of the sweep).
 pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row> {
     let d = draw(&plan.spec, i);
     let nan = || vec![f64::NAN; plan.metrics.len()];
+    let no_warnings = || vec![f64::NAN; 2 * plan.axes.len()];
     let text = match plan.sample_text(&d) {
         Ok(t) => t,
-        Err(e) => return Ok(Row { sample: i, status: Status::Invalid(e), values: d.values, metrics: nan() }),
+        Err(e) => {
+            let status = Status::Invalid(e);
+            return Ok(Row { sample: i, status, values: d.values, metrics: nan(), warnings: no_warnings() });
+        }
     };
     let origin = format!("sample {i}");
     let s = match scenario::from_text(&text, &origin, &plan.base_name, &plan.base_dir) {
@@ -147,15 +184,15 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row
             if keep != Keep::None {
                 keep_failed(samples, i, &text, &status, None)?;
             }
-            return Ok(Row { sample: i, status, values: d.values, metrics: nan() });
+            return Ok(Row { sample: i, status, values: d.values, metrics: nan(), warnings: no_warnings() });
         }
     };
     let result = if keep == Keep::All {
         let dir = samples.join(sample_name(i));
         fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        run_into(&dir, &s).map(|(m, _)| metric_values(plan, &m))
+        run_into(&dir, &s).map(|(m, _)| row_values(plan, &m))
     } else {
-        run_metrics(plan, &s)
+        run::run_metrics(&s).map(|m| row_values(plan, &m))
     };
     // Only the simulation's failures make a failed sample; a write that
     // failed or an interruption stops the sweep.
@@ -164,13 +201,13 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row
         Err(RunError::Sim(e)) => Err(e),
         Err(other) => return Err(other.into()),
     };
-    let (status, metrics) = match result {
-        Ok(metrics) => {
+    let (status, metrics, warnings) = match result {
+        Ok((metrics, warnings)) => {
             let broken = plan.broken_limits(&metrics);
             if keep == Keep::Failed && !broken.is_empty() {
                 keep_limit_breaker(samples, i, &s, &broken)?;
             }
-            (Status::Ok, metrics)
+            (Status::Ok, metrics, warnings)
         }
         Err(e) => {
             let status = match &e {
@@ -180,10 +217,10 @@ pub fn run_sample(plan: &Plan, i: u64, keep: Keep, samples: &Path) -> Result<Row
             if keep != Keep::None {
                 keep_failed(samples, i, &to_toml(&s.resolved), &status, stop_time(&e).map(|t| (&s, t)))?;
             }
-            (status, nan())
+            (status, nan(), no_warnings())
         }
     };
-    Ok(Row { sample: i, status, values: d.values, metrics })
+    Ok(Row { sample: i, status, values: d.values, metrics, warnings })
 }
 
 /// A sample that ran but broke a limit, kept by `--keep-trajectories
