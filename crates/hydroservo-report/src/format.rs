@@ -131,6 +131,38 @@ pub fn axis_label(name: &str) -> String {
     }
 }
 
+/// Units that take an SI prefix in tables and axes (`GPa`, `kN`, `mm`);
+/// the others (`kg`, `bar`, `L/min`) are kept as the file writes them.
+const PREFIXED: [&str; 7] = ["Pa", "N", "m", "s", "Hz", "W", "N/m"];
+
+/// The prefixed unit in which values of `unit` up to `max_abs` read
+/// between 1 and 1000: `(its size in unit, its name)`, e.g. `(1e9, "GPa")`
+/// for a bulk modulus of 1.04e9 Pa, `(1e-3, "mm")` for 0.3 m. Lengths and
+/// times take no prefix above their unit; a unit that takes none, or no
+/// finite positive `max_abs`, gives `(1, unit)`.
+pub fn prefixed_unit(max_abs: f64, unit: &str) -> (f64, String) {
+    if !PREFIXED.contains(&unit) || !(max_abs.is_finite() && max_abs > 0.0) {
+        return (1.0, unit.to_string());
+    }
+    let up = !matches!(unit, "m" | "s");
+    let k = ((max_abs.log10() / 3.0).floor() as i32 * 3).clamp(-6, if up { 9 } else { 0 });
+    let prefix = match k {
+        9 => "G",
+        6 => "M",
+        3 => "k",
+        -3 => "m",
+        -6 => "µ",
+        _ => "",
+    };
+    (10f64.powi(k), format!("{prefix}{unit}"))
+}
+
+/// `lo…hi` with 3 significant digits each and the unit once: `0.56…1.04 GPa`.
+pub fn span(lo: f64, hi: f64, unit: &str) -> String {
+    let u = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+    if lo == hi { format!("{}{u}", sig(lo, 3)) } else { format!("{}…{}{u}", sig(lo, 3), sig(hi, 3)) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,6 +179,22 @@ mod tests {
         assert_eq!(quantity("K_p", 4.2123, "1/m"), "4.212&nbsp;1/m");
         assert_eq!(quantity("gain margin", 2.0, ""), "2 (6.0 dB)");
         assert_eq!(quantity("k_v", 11600.0, "1/s^2"), "11600&nbsp;1/s²");
+    }
+
+    #[test]
+    fn prefixes_put_values_between_1_and_1000() {
+        assert_eq!(prefixed_unit(1.04e9, "Pa"), (1e9, "GPa".into()));
+        assert_eq!(prefixed_unit(8e5, "Pa"), (1e3, "kPa".into()));
+        assert_eq!(prefixed_unit(400.0, "N"), (1.0, "N".into()));
+        assert_eq!(prefixed_unit(0.3, "m"), (1e-3, "mm".into()));
+        assert_eq!(prefixed_unit(2e-5, "m"), (1e-6, "µm".into()));
+        assert_eq!(prefixed_unit(1500.0, "m"), (1.0, "m".into()));
+        assert_eq!(prefixed_unit(40.0, "kg"), (1.0, "kg".into()));
+        assert_eq!(prefixed_unit(210.0, "bar"), (1.0, "bar".into()));
+        assert_eq!(prefixed_unit(0.0, "Pa"), (1.0, "Pa".into()));
+        assert_eq!(span(0.56, 1.04, "GPa"), "0.56…1.04 GPa");
+        assert_eq!(span(0.0, 400.0, "N"), "0…400 N");
+        assert_eq!(span(3.0, 3.0, ""), "3");
     }
 
     #[test]

@@ -1,32 +1,65 @@
 //! The sweep's figures, on `plot`'s figures and lines:
 //! - per window and statistic, the empirical CDF of every axis's metric
 //!   over the samples that ran, a limit on it marked;
-//! - per varied key and window, the sensitivity: the metric's median and
-//!   95th percentile in bins of the key, and the share of failed samples.
+//!   on a log axis where the values spread over more than two decades;
+//! - per varied key, the limited metrics against it, a point per sample
+//!   ([`super::scatter`]): what drives a failure shows as a trend or a
+//!   cluster of crosses, where binned percentiles of a few samples each
+//!   would only show noise.
 
 use plotters::style::RGBColor;
 
-use crate::plot::{COLORS, Dash, Figure, Line, Panel, Span};
+use anyhow::Result;
+
+use crate::format::sig;
+use crate::plot::{COLORS, Figure, Line, Panel, Size, Span};
 
 use hydroservo_study::sweep::plan::{Metric, Stat};
-use hydroservo_study::sweep::results::{Meta, percentile};
+use hydroservo_study::sweep::results::Meta;
 use hydroservo_study::sweep::sample::{Row, Status};
-use hydroservo_study::sweep::spec::{Limit, Vary};
+use hydroservo_study::sweep::spec::Limit;
 
-/// Bins of a continuous key in a sensitivity figure.
-const BINS: usize = 10;
+use super::scatter::{Scatter, ScatterPanel, wide};
+use super::units::KeyUnit;
 /// Steps of a CDF at most.
 const CDF_STEPS: usize = 4096;
 
-/// A figure and where it goes: `figures/{stem}.png` and `.svg`.
+/// What draws a figure: the plot module's lines, or a scatter.
+#[derive(Debug, Clone)]
+pub enum Drawing {
+    /// Lines in panels (the CDFs).
+    Plot(Figure),
+    /// Points in panels.
+    Scatter(Scatter),
+}
+
+impl Drawing {
+    /// The figure as PNG bytes.
+    pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
+        match self {
+            Drawing::Plot(f) => f.png_at(size),
+            Drawing::Scatter(s) => s.png_at(size),
+        }
+    }
+
+    /// The figure as an SVG document.
+    pub fn svg(&self) -> Result<String> {
+        match self {
+            Drawing::Plot(f) => f.svg(),
+            Drawing::Scatter(s) => s.svg(),
+        }
+    }
+}
+
+/// A figure and where it goes: `figures/{stem}.png`, `.phone.png` and `.svg`.
 #[derive(Debug, Clone)]
 pub struct SweepFigure {
-    /// File stem under `figures/`: `cdf-...`, `limit-...` or `sens-...`.
+    /// File stem under `figures/`: `cdf-...`, `limit-...` or `scatter-...`.
     pub stem: String,
     /// The caption under the figure on `sweep.html`.
     pub caption: String,
     /// The figure.
-    pub figure: Figure,
+    pub drawing: Drawing,
 }
 
 /// Longest slug, in characters: a figure's stem stays a short file name
@@ -125,20 +158,41 @@ fn cdf_panel(meta: &Meta, rows: &[Row], cols: &[(usize, &Metric)]) -> Panel {
     panel
 }
 
+/// The panel on a log x axis: each abscissa its log10, the limits' shading
+/// from the left edge to the bound, the ticks labelled at the decades.
+fn log_x(panel: &mut Panel) {
+    for l in &mut panel.lines {
+        l.x.iter_mut().for_each(|x| *x = x.log10());
+    }
+    panel.spans.retain(|s| s.end > 0.0);
+    for s in &mut panel.spans {
+        s.start = f64::NEG_INFINITY;
+        s.end = s.end.log10();
+    }
+    panel.decade_x = true;
+}
+
 fn cdf(meta: &Meta, rows: &[Row], window: &str, stat: Stat) -> Option<SweepFigure> {
     let cols: Vec<(usize, &Metric)> = columns(meta, window, stat).collect();
-    let panel = cdf_panel(meta, rows, &cols);
+    let mut panel = cdf_panel(meta, rows, &cols);
     if panel.lines.is_empty() {
         return None;
     }
+    // A spread over decades (a few samples far out, or two modes) would
+    // crowd all but the largest values against the left edge.
+    let log = wide(panel.lines.iter().flat_map(|l| l.x.iter().copied()));
+    if log {
+        log_x(&mut panel);
+    }
+    let scale = if log { " (log scale)" } else { "" };
     Some(SweepFigure {
         stem: format!("cdf-{}-{}", slug(window), stat.suffix().replace('_', "-")),
-        caption: format!("Distribution of {} over the window \"{window}\"", stat.label()),
-        figure: Figure {
+        caption: format!("Distribution of {} over the window \"{window}\"{scale}", stat.label()),
+        drawing: Drawing::Plot(Figure {
             title: format!("{}: {} over \"{window}\"", meta.name, stat.label()),
-            x_label: stat.label().into(),
+            x_label: format!("{}{scale}", stat.label()),
             panels: vec![panel],
-        },
+        }),
     })
 }
 
@@ -158,81 +212,88 @@ fn limit_figure(meta: &Meta, rows: &[Row], l: &Limit) -> Option<SweepFigure> {
     Some(SweepFigure {
         stem: format!("limit-{}", slug(&l.name)),
         caption: format!("{}: the CDF of each metric it bounds near its bound {}", l.name, l.max),
-        figure: Figure {
+        drawing: Drawing::Plot(Figure {
             title: format!("{}: {}, bound {} and the CDF of each metric it bounds", meta.name, l.name, l.max),
             x_label: unit.into(),
             panels: vec![panel],
-        },
+        }),
     })
 }
 
-/// The bins of key `j`: `(x, rows in the bin)`, by value for a finite
-/// set of values, else `BINS` equal widths over the drawn range.
-fn bins<'a>(vary: &Vary, j: usize, rows: &'a [Row]) -> Vec<(f64, Vec<&'a Row>)> {
-    let xs = finite_sorted(rows.iter().map(|r| r.values[j]));
-    let (Some(&lo), Some(&hi)) = (xs.first(), xs.last()) else { return Vec::new() };
-    if vary.distribution.is_discrete() || lo == hi {
-        let mut distinct = xs.clone();
-        distinct.dedup();
-        return distinct.into_iter().map(|x| (x, rows.iter().filter(|r| r.values[j] == x).collect())).collect();
+/// The metric columns the scatter figures show: those a limit bounds, in
+/// the limits' order; without limits, each axis's largest error over the
+/// last window.
+fn scatter_columns(meta: &Meta) -> Vec<usize> {
+    let mut out: Vec<usize> = Vec::new();
+    for l in &meta.limits {
+        for name in &l.metrics {
+            if let Some(k) = meta.metrics.iter().position(|m| &m.name() == name)
+                && !out.contains(&k)
+            {
+                out.push(k);
+            }
+        }
     }
-    let width = (hi - lo) / BINS as f64;
-    let mut out: Vec<(f64, Vec<&Row>)> = (0..BINS).map(|b| (lo + (b as f64 + 0.5) * width, Vec::new())).collect();
-    for r in rows.iter().filter(|r| r.values[j].is_finite()) {
-        let b = (((r.values[j] - lo) / width) as usize).min(BINS - 1);
-        out[b].1.push(r);
+    if out.is_empty()
+        && let Some(last) = windows(meta).last()
+    {
+        out.extend(columns(meta, last, Stat::MaxAbsMm).map(|(k, _)| k));
     }
-    out.retain(|(_, rs)| !rs.is_empty());
     out
 }
 
-fn sensitivity(meta: &Meta, rows: &[Row], j: usize, window: &str) -> Option<SweepFigure> {
+/// Whether sample `r` ran and keeps every limit.
+fn keeps_all(meta: &Meta, r: &Row) -> bool {
+    r.status == Status::Ok
+        && meta.limits.iter().all(|l| {
+            l.metrics.iter().all(|name| {
+                meta.metrics.iter().position(|m| &m.name() == name).is_none_or(|k| r.metrics[k] <= l.max)
+            })
+        })
+}
+
+/// Each shown metric against varied key `j`: a point per sample that ran.
+fn scatter(meta: &Meta, rows: &[Row], j: usize) -> Option<SweepFigure> {
     let vary = &meta.vary[j];
-    let bins = bins(vary, j, rows);
-    if bins.is_empty() {
+    let unit = KeyUnit::of(meta, j);
+    let ran: Vec<&Row> = rows.iter().filter(|r| r.status == Status::Ok && r.values[j].is_finite()).collect();
+    let cols = scatter_columns(meta);
+    if ran.is_empty() || cols.is_empty() {
         return None;
     }
+    let x = |r: &Row| r.values[j] / unit.size;
     let mut panels = Vec::new();
-    for stat in [Stat::RmsMm, Stat::MaxAbsMm] {
-        let mut panel = Panel { y_label: stat.label().into(), ..Default::default() };
-        for (a, (k, m)) in columns(meta, window, stat).enumerate() {
-            for (q, name, dash) in [(0.5, "median", Dash::Solid), (0.95, "p95", Dash::Dashed)] {
-                let (mut x, mut y) = (Vec::new(), Vec::new());
-                for (bx, rs) in &bins {
-                    let v = finite_sorted(rs.iter().filter(|r| r.status == Status::Ok).map(|r| r.metrics[k]));
-                    if !v.is_empty() {
-                        x.push(*bx);
-                        y.push(percentile(&v, q));
-                    }
-                }
-                panel.dashes.push(dash);
-                panel.lines.push(line(format!("{} {name}", m.axis), x, y, COLORS[a % COLORS.len()]));
-            }
+    for &k in &cols {
+        let m = &meta.metrics[k];
+        let mut panel = ScatterPanel { y_label: format!("{} {}", m.axis, m.stat.label()), ..Default::default() };
+        for r in ran.iter().filter(|r| r.metrics[k].is_finite()) {
+            let point = (x(r), r.metrics[k]);
+            if keeps_all(meta, r) { panel.pass.push(point) } else { panel.fail.push(point) }
         }
+        for l in meta.limits.iter().filter(|l| l.metrics.contains(&m.name())) {
+            panel.limits.push((l.max, format!("{}: ≤ {} mm", l.name, sig(l.max, 4))));
+        }
+        panel.log_y = wide(panel.pass.iter().chain(&panel.fail).map(|p| p.1));
         panels.push(panel);
     }
-    let failed = line(
-        "failed".into(),
-        bins.iter().map(|(x, _)| *x).collect(),
-        bins.iter()
-            .map(|(_, rs)| 100.0 * rs.iter().filter(|r| r.status.failed()).count() as f64 / rs.len() as f64)
-            .collect(),
-        COLORS[6],
-    );
-    if rows.iter().any(|r| r.status.failed()) {
-        panels.push(Panel { y_label: "failed samples [%]".into(), lines: vec![failed], ..Default::default() });
-    }
+    let log_x = wide(ran.iter().map(|r| x(r)));
+    let shown: Vec<String> = cols.iter().map(|&k| meta.metrics[k].name()).collect();
+    let failed = rows.len() - ran.len();
+    let left = if failed > 0 { format!("; {failed} samples that did not run are in the table of failed samples") } else { String::new() };
     Some(SweepFigure {
-        stem: format!("sens-{}-{}", slug(&vary.key), slug(window)),
+        stem: format!("scatter-{}", slug(&vary.key)),
         caption: format!(
-            "Sensitivity to {} over the window \"{window}\": median and 95th percentile per bin",
-            vary.key
+            "{} against {}: one point per sample that ran, a cross where it breaks a limit, \
+             each limit a dashed line{left}",
+            shown.join(", "),
+            unit.label(&vary.key)
         ),
-        figure: Figure {
-            title: format!("{}: {} against {}, \"{window}\"", meta.name, "tracking error", vary.key),
-            x_label: vary.key.clone(),
+        drawing: Drawing::Scatter(Scatter {
+            title: format!("{}: the limited errors against {}", meta.name, vary.key),
+            x_label: unit.label(&vary.key),
+            log_x,
             panels,
-        },
+        }),
     })
 }
 
@@ -246,9 +307,7 @@ pub fn figures(meta: &Meta, rows: &[Row]) -> Vec<SweepFigure> {
         }
     }
     for j in 0..meta.vary.len() {
-        for w in &windows {
-            out.extend(sensitivity(meta, rows, j, w));
-        }
+        out.extend(scatter(meta, rows, j));
     }
     unique_stems(&mut out);
     out
@@ -270,12 +329,33 @@ mod tests {
     /// with a suffix, still give one file each.
     #[test]
     fn stems_are_unique() {
-        let fig = |stem: &str| SweepFigure { stem: stem.into(), caption: String::new(), figure: Figure::default() };
+        let fig = |stem: &str| SweepFigure {
+            stem: stem.into(),
+            caption: String::new(),
+            drawing: Drawing::Plot(Figure::default()),
+        };
         let mut figs: Vec<SweepFigure> =
             ["cdf-1-1-2-s", "cdf-1-1-2-s", "cdf-1-1-2-s-2", "cdf-x", "cdf-x"].into_iter().map(fig).collect();
         unique_stems(&mut figs);
         let stems: Vec<&str> = figs.iter().map(|f| f.stem.as_str()).collect();
         assert_eq!(stems, ["cdf-1-1-2-s", "cdf-1-1-2-s-2", "cdf-1-1-2-s-2-2", "cdf-x", "cdf-x-2"]);
+    }
+
+    /// A log axis takes the log10 of every abscissa and shades a limit
+    /// from the left edge to the bound's log.
+    #[test]
+    fn a_wide_cdf_goes_on_a_log_axis() {
+        let mut panel = Panel {
+            lines: vec![cdf_line("a".into(), &[0.01, 0.1, 100.0], COLORS[0])],
+            spans: vec![Span { start: 0.0, end: 10.0, label: "l".into() }],
+            ..Default::default()
+        };
+        assert!(wide(panel.lines[0].x.iter().copied()));
+        log_x(&mut panel);
+        assert_eq!(panel.lines[0].x, vec![-2.0, -2.0, -1.0, -1.0, 2.0, 2.0]);
+        assert_eq!((panel.spans[0].start, panel.spans[0].end), (f64::NEG_INFINITY, 1.0));
+        assert!(panel.decade_x);
+        assert_eq!(panel.lines[0].y.first().zip(panel.lines[0].y.last()), Some((&0.0, &1.0)));
     }
 
     #[test]

@@ -138,12 +138,17 @@ impl Meta {
     /// The command that reruns sample `i` alone into `sample-I`, when the
     /// sweep came from a file or a built-in sweep.
     pub fn rerun_command(&self, i: u64) -> Option<String> {
-        let what = match (&self.file, &self.preset) {
-            (Some(file), _) => shell_word(file),
-            (None, Some(preset)) => format!("--preset {}", shell_word(preset)),
-            (None, None) => return None,
-        };
-        Some(format!("hydroservo sweep {what} --sample {i} --out sample-{i}"))
+        Some(format!("hydroservo sweep {} --sample {i} --out sample-{i}", self.source_args()?))
+    }
+
+    /// What names the sweep on the command line, as shell words: the file,
+    /// or `--preset NAME`; `None` for a sweep given as text.
+    pub fn source_args(&self) -> Option<String> {
+        match (&self.file, &self.preset) {
+            (Some(file), _) => Some(shell_word(file)),
+            (None, Some(preset)) => Some(format!("--preset {}", shell_word(preset))),
+            (None, None) => None,
+        }
     }
 
     /// `sweep.json`'s text: pretty-printed, with a final newline.

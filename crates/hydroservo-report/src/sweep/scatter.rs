@@ -1,0 +1,330 @@
+//! Scatter figures of a sweep, drawn with plotters to PNG (desktop and
+//! phone) and SVG: stacked panels of one metric each against one varied
+//! key, a point per sample that ran, the samples that keep every limit in
+//! one colour and shape and those that break one in another, each limit
+//! on the metric a horizontal dashed line. An axis whose positive values
+//! spread over more than two decades ([`wide`]) is logarithmic. Text uses
+//! the DejaVu Sans font shipped in `assets/`, registered here under the
+//! family the plot module uses.
+
+use std::sync::Once;
+
+use anyhow::{Context, Result, anyhow};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::format::{sig, superscript};
+use crate::plot::style::FONT;
+use crate::plot::{COLORS, Size};
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+fn register_font() -> Result<()> {
+    static ONCE: Once = Once::new();
+    let mut result = Ok(());
+    ONCE.call_once(|| {
+        result = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES)
+            .map_err(|_| anyhow!("the bundled font does not load"));
+    });
+    result
+}
+
+/// Colour of the samples that keep every limit.
+const PASS: RGBColor = COLORS[0];
+/// Colour of the samples that break one.
+const FAIL: RGBColor = COLORS[1];
+
+/// Whether values spread wide enough for a log axis: all positive, the
+/// largest more than 100 times the smallest.
+pub fn wide(values: impl Iterator<Item = f64>) -> bool {
+    let (mut lo, mut hi, mut n) = (f64::INFINITY, 0.0_f64, 0);
+    for v in values.filter(|v| v.is_finite()) {
+        if v <= 0.0 {
+            return false;
+        }
+        lo = lo.min(v);
+        hi = hi.max(v);
+        n += 1;
+    }
+    n > 1 && hi > 100.0 * lo
+}
+
+/// One panel: a metric against the key.
+#[derive(Debug, Clone, Default)]
+pub struct ScatterPanel {
+    /// Label of the y axis, with its unit.
+    pub y_label: String,
+    /// `(key, metric)` of the samples that keep every limit.
+    pub pass: Vec<(f64, f64)>,
+    /// `(key, metric)` of the samples that break a limit.
+    pub fail: Vec<(f64, f64)>,
+    /// Bounds on the metric: `(value, legend entry)`.
+    pub limits: Vec<(f64, String)>,
+    /// Log scale on y.
+    pub log_y: bool,
+}
+
+/// A figure: a title over stacked scatter panels sharing the x axis.
+#[derive(Debug, Clone, Default)]
+pub struct Scatter {
+    /// Title.
+    pub title: String,
+    /// Label of the x axis (the key, with its unit).
+    pub x_label: String,
+    /// Log scale on x.
+    pub log_x: bool,
+    /// Panels, top to bottom.
+    pub panels: Vec<ScatterPanel>,
+}
+
+/// Pixel sizes of one rendering.
+#[derive(Debug, Clone, Copy)]
+struct Px {
+    width: u32,
+    scale: f64,
+    chart: u32,
+}
+
+impl Px {
+    fn new(size: Size) -> Px {
+        match size {
+            Size::Desktop => Px { width: 1200, scale: 1.0, chart: 300 },
+            Size::Phone => Px { width: 800, scale: 1.9, chart: 520 },
+        }
+    }
+    fn n(&self, v: u32) -> u32 {
+        (f64::from(v) * self.scale).round() as u32
+    }
+    fn title(&self) -> u32 {
+        self.n(44)
+    }
+    fn legend(&self) -> u32 {
+        self.n(30)
+    }
+    fn panel(&self) -> u32 {
+        self.legend() + self.chart + self.n(56)
+    }
+    fn height(&self, panels: usize) -> u32 {
+        self.title() + panels as u32 * self.panel() + self.n(8)
+    }
+}
+
+/// `v` on an axis: its log10 on a log axis (`None` for a value a log axis
+/// cannot show).
+fn coord(v: f64, log: bool) -> Option<f64> {
+    match (v.is_finite(), log) {
+        (false, _) => None,
+        (true, true) if v > 0.0 => Some(v.log10()),
+        (true, true) => None,
+        (true, false) => Some(v),
+    }
+}
+
+/// The drawn range of `values` (already on the axis), padded by 5 %; a
+/// linear axis of positive data starts at 0.
+fn range(values: &[f64], log: bool) -> (f64, f64) {
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let lo = if !log && lo > 0.0 && lo < 0.5 * hi { 0.0 } else { lo };
+    let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) * 0.1 };
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+/// A tick label: the quantity at a decade of a log axis (blank between),
+/// else the value with three significant digits.
+fn tick(v: f64, log: bool) -> String {
+    if log {
+        let k = v.round();
+        if (v - k).abs() > 1e-6 {
+            return String::new();
+        }
+        return match k as i32 {
+            k @ -3..=3 => sig(10f64.powi(k), 1),
+            k => format!("10{}", superscript(k)),
+        };
+    }
+    if v.abs() < 1e-12 { "0".into() } else { sig(v, 3).replace('-', "\u{2212}") }
+}
+
+impl Scatter {
+    /// The figure as PNG bytes.
+    pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
+        register_font()?;
+        let px = Px::new(size);
+        let (w, h) = (px.width, px.height(self.panels.len()));
+        let mut rgb = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            draw(&root, self, px).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+            root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+        }
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::Balanced);
+        let mut writer = enc.write_header().context("PNG header")?;
+        writer.write_image_data(&rgb).context("PNG data")?;
+        writer.finish().context("PNG end")?;
+        Ok(out)
+    }
+
+    /// The figure as an SVG document (desktop layout; it scales with its box).
+    pub fn svg(&self) -> Result<String> {
+        register_font()?;
+        let px = Px::new(Size::Desktop);
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, (px.width, px.height(self.panels.len()))).into_drawing_area();
+            draw(&root, self, px).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+            root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
+        }
+        Ok(text)
+    }
+}
+
+type Failure<DB> = DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>;
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Scatter, px: Px) -> Result<(), Failure<DB>> {
+    root.fill(&WHITE)?;
+    let (head, mut rest) = root.split_vertically(px.title());
+    let style = (FONT, px.n(22)).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
+    head.draw(&Text::new(s.title.clone(), ((px.width / 2) as i32, px.n(10) as i32), style))?;
+    let xs: Vec<f64> = s
+        .panels
+        .iter()
+        .flat_map(|p| p.pass.iter().chain(&p.fail).filter_map(|(x, _)| coord(*x, s.log_x)))
+        .collect();
+    let (x0, x1) = range(&xs, s.log_x);
+    for p in &s.panels {
+        let (area, below) = rest.split_vertically(px.panel());
+        rest = below;
+        let (strip, area) = area.split_vertically(px.legend());
+        legend(&strip, p, px)?;
+        let mut ys: Vec<f64> = p.pass.iter().chain(&p.fail).filter_map(|(_, y)| coord(*y, p.log_y)).collect();
+        ys.extend(p.limits.iter().filter_map(|(y, _)| coord(*y, p.log_y)));
+        let (y0, y1) = range(&ys, p.log_y);
+        let mut chart = ChartBuilder::on(&area)
+            .margin(px.n(8))
+            .margin_right(px.n(28))
+            .x_label_area_size(px.n(48))
+            .y_label_area_size(px.n(92))
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let (log_x, log_y) = (s.log_x, p.log_y);
+        let fx = move |v: &f64| tick(*v, log_x);
+        let fy = move |v: &f64| tick(*v, log_y);
+        chart
+            .configure_mesh()
+            .x_desc(s.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .label_style((FONT, px.n(16)))
+            .axis_desc_style((FONT, px.n(18)))
+            .x_labels(if px.scale > 1.0 { 6 } else { 10 })
+            .y_labels(6)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .light_line_style(RGBColor(238, 238, 238))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()?;
+        let at = |(x, y): &(f64, f64)| Some((coord(*x, log_x)?, coord(*y, log_y)?));
+        let r = px.n(3) as i32;
+        chart.draw_series(p.pass.iter().filter_map(at).map(|c| Circle::new(c, r, PASS.mix(0.75).filled())))?;
+        let style = FAIL.stroke_width(px.n(2));
+        chart.draw_series(p.fail.iter().filter_map(at).map(|c| Cross::new(c, r + 1, style)))?;
+        for (y, _) in &p.limits {
+            if let Some(y) = coord(*y, log_y) {
+                let line = DashedLineSeries::new(
+                    vec![(x0, y), (x1, y)],
+                    px.n(10) as i32,
+                    px.n(6) as i32,
+                    BLACK.stroke_width(px.n(2)),
+                );
+                chart.draw_series(line)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The panel's legend in a strip above it: the two kinds of point with
+/// their counts, and each limit.
+fn legend<DB: DrawingBackend>(strip: &DrawingArea<DB, Shift>, p: &ScatterPanel, px: Px) -> Result<(), Failure<DB>> {
+    let font = (FONT, px.n(16)).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+    let y = (px.legend() / 2) as i32;
+    let mut x = px.n(100) as i32;
+    let step = |label: &str| (label.chars().count() as f64 * f64::from(px.n(16)) * 0.58) as i32 + px.n(40) as i32;
+    let r = px.n(4) as i32;
+    let pass = format!("keeps every limit ({})", p.pass.len());
+    strip.draw(&Circle::new((x, y), r, PASS.filled()))?;
+    strip.draw(&Text::new(pass.clone(), (x + px.n(12) as i32, y), font.clone()))?;
+    x += step(&pass);
+    if !p.fail.is_empty() {
+        let fail = format!("breaks one ({})", p.fail.len());
+        strip.draw(&Cross::new((x, y), r + 1, FAIL.stroke_width(px.n(2))))?;
+        strip.draw(&Text::new(fail.clone(), (x + px.n(12) as i32, y), font.clone()))?;
+        x += step(&fail);
+    }
+    for (_, label) in &p.limits {
+        let dash = px.n(24) as i32;
+        strip.draw(&PathElement::new(vec![(x - r, y), (x - r + dash, y)], BLACK.stroke_width(px.n(2))))?;
+        strip.draw(&Text::new(label.clone(), (x + dash, y), font.clone()))?;
+        x += step(label) + dash;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wide_means_positive_over_two_decades() {
+        assert!(wide([0.01, 0.5, 2.0].into_iter()));
+        assert!(!wide([0.1, 5.0].into_iter()));
+        assert!(!wide([0.0, 0.01, 50.0].into_iter()));
+        assert!(!wide([f64::NAN, 3.0].into_iter()));
+        assert!(wide([f64::NAN, 1e-3, 1.0].into_iter()));
+    }
+
+    #[test]
+    fn ticks_read_as_the_quantity() {
+        assert_eq!(tick(2.0, true), "100");
+        assert_eq!(tick(-1.0, true), "0.1");
+        assert_eq!(tick(0.5, true), "");
+        assert_eq!(tick(5.0, true), "10⁵");
+        assert_eq!(tick(0.30000000000000004, false), "0.3");
+        assert_eq!(tick(-2e-17, false), "0");
+    }
+
+    #[test]
+    fn renders_points_limits_and_log_axes() {
+        let panel = |log_y| ScatterPanel {
+            y_label: "max |e| [mm]".into(),
+            pass: vec![(0.6, 0.1), (0.8, 0.2), (1.0, 0.3)],
+            fail: vec![(0.7, 60.0)],
+            limits: vec![(0.5, "claim 4a: ≤ 0.5 mm".into())],
+            log_y,
+        };
+        let s = Scatter {
+            title: "test".into(),
+            x_label: "bulk modulus [GPa]".into(),
+            log_x: false,
+            panels: vec![panel(false), panel(true)],
+        };
+        for size in [Size::Desktop, Size::Phone] {
+            let png = s.png_at(size).unwrap();
+            assert_eq!(&png[1..4], b"PNG");
+            let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
+            assert_eq!(width, Px::new(size).width);
+        }
+        let svg = s.svg().unwrap();
+        for text in ["bulk modulus [GPa]", "claim 4a", "keeps every limit (3)", "breaks one (1)", "\n10\n"] {
+            assert!(svg.contains(text), "{text} missing");
+        }
+        assert_eq!(svg.matches("<circle").count(), 2 * 3 + 2, "a circle per sample that keeps, and the legends'");
+    }
+}
