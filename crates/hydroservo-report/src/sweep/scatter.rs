@@ -36,19 +36,18 @@ const PASS: RGBColor = COLORS[0];
 /// Colour of the samples that break one.
 const FAIL: RGBColor = COLORS[1];
 
-/// Whether values spread wide enough for a log axis: all positive, the
-/// largest more than 100 times the smallest.
+/// Whether values spread wide enough for a log axis: all positive, and
+/// either the largest more than 100 times the smallest or two groups a
+/// decade apart, two values or more in each (no value between `v` and
+/// `10 v`: two modes, or a few samples that went far out).
 pub fn wide(values: impl Iterator<Item = f64>) -> bool {
-    let (mut lo, mut hi, mut n) = (f64::INFINITY, 0.0_f64, 0);
-    for v in values.filter(|v| v.is_finite()) {
-        if v <= 0.0 {
-            return false;
-        }
-        lo = lo.min(v);
-        hi = hi.max(v);
-        n += 1;
+    let mut v: Vec<f64> = values.filter(|v| v.is_finite()).collect();
+    if v.len() < 2 || v.iter().any(|x| *x <= 0.0) {
+        return false;
     }
-    n > 1 && hi > 100.0 * lo
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    v[n - 1] > 100.0 * v[0] || (2..n.saturating_sub(1)).any(|k| v[k] > 10.0 * v[k - 1])
 }
 
 /// One panel: a metric against the key.
@@ -97,18 +96,74 @@ impl Px {
     fn n(&self, v: u32) -> u32 {
         (f64::from(v) * self.scale).round() as u32
     }
-    fn title(&self) -> u32 {
-        self.n(44)
+    /// Estimated width of a text at desktop font size `font` \[px\]
+    /// (DejaVu Sans averages 0.58 em).
+    fn text_width(&self, text: &str, font: u32) -> u32 {
+        (text.chars().count() as f64 * f64::from(self.n(font)) * 0.58).ceil() as u32
     }
-    fn legend(&self) -> u32 {
+    /// The title broken into lines that fit the width.
+    fn title_lines(&self, title: &str) -> Vec<String> {
+        let mut lines: Vec<String> = Vec::new();
+        for word in title.split(' ') {
+            match lines.last_mut() {
+                Some(l) if self.text_width(&format!("{l} {word}"), 22) <= self.width - self.n(40) => {
+                    l.push(' ');
+                    l.push_str(word);
+                }
+                _ => lines.push(word.to_string()),
+            }
+        }
+        lines
+    }
+    fn title(&self, lines: usize) -> u32 {
+        lines as u32 * self.n(28) + self.n(16)
+    }
+    fn legend_row(&self) -> u32 {
         self.n(30)
     }
-    fn panel(&self) -> u32 {
-        self.legend() + self.chart + self.n(56)
+    fn panel(&self, rows: usize) -> u32 {
+        rows as u32 * self.legend_row() + self.chart + self.n(56)
     }
-    fn height(&self, panels: usize) -> u32 {
-        self.title() + panels as u32 * self.panel() + self.n(8)
+    fn height(&self, s: &Scatter) -> u32 {
+        self.title(self.title_lines(&s.title).len())
+            + s.panels.iter().map(|p| self.panel(legend_rows(p, *self).len())).sum::<u32>()
+            + self.n(8)
     }
+}
+
+/// A legend entry's mark.
+#[derive(Debug, Clone, Copy)]
+enum Mark {
+    Pass,
+    Fail,
+    Limit,
+}
+
+/// A panel's legend entries, in rows that fit the width.
+fn legend_rows(p: &ScatterPanel, px: Px) -> Vec<Vec<(Mark, String)>> {
+    let mut entries = vec![(Mark::Pass, format!("keeps every limit ({})", p.pass.len()))];
+    if !p.fail.is_empty() {
+        entries.push((Mark::Fail, format!("breaks one ({})", p.fail.len())));
+    }
+    entries.extend(p.limits.iter().map(|(_, l)| (Mark::Limit, l.clone())));
+    let mut rows: Vec<Vec<(Mark, String)>> = Vec::new();
+    let mut used = 0;
+    for e in entries {
+        let w = entry_width(&e.1, px);
+        match rows.last_mut() {
+            Some(row) if used + w <= px.width - px.n(100) => row.push(e),
+            _ => {
+                rows.push(vec![e]);
+                used = 0;
+            }
+        }
+        used += w;
+    }
+    rows
+}
+
+fn entry_width(label: &str, px: Px) -> u32 {
+    px.text_width(label, 16) + px.n(64)
 }
 
 /// `v` on an axis: its log10 on a log axis (`None` for a value a log axis
@@ -155,7 +210,7 @@ impl Scatter {
     pub fn png_at(&self, size: Size) -> Result<Vec<u8>> {
         register_font()?;
         let px = Px::new(size);
-        let (w, h) = (px.width, px.height(self.panels.len()));
+        let (w, h) = (px.width, px.height(self));
         let mut rgb = vec![0u8; (w * h * 3) as usize];
         {
             let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
@@ -179,7 +234,7 @@ impl Scatter {
         let px = Px::new(Size::Desktop);
         let mut text = String::new();
         {
-            let root = SVGBackend::with_string(&mut text, (px.width, px.height(self.panels.len()))).into_drawing_area();
+            let root = SVGBackend::with_string(&mut text, (px.width, px.height(self))).into_drawing_area();
             draw(&root, self, px).map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
             root.present().map_err(|e| anyhow!("drawing {:?}: {e}", self.title))?;
         }
@@ -191,9 +246,12 @@ type Failure<DB> = DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>;
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Scatter, px: Px) -> Result<(), Failure<DB>> {
     root.fill(&WHITE)?;
-    let (head, mut rest) = root.split_vertically(px.title());
+    let title = px.title_lines(&s.title);
+    let (head, mut rest) = root.split_vertically(px.title(title.len()));
     let style = (FONT, px.n(22)).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
-    head.draw(&Text::new(s.title.clone(), ((px.width / 2) as i32, px.n(10) as i32), style))?;
+    for (k, line) in title.into_iter().enumerate() {
+        head.draw(&Text::new(line, ((px.width / 2) as i32, (px.n(10) + k as u32 * px.n(28)) as i32), style.clone()))?;
+    }
     let xs: Vec<f64> = s
         .panels
         .iter()
@@ -201,10 +259,11 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Scatter, px: Px) 
         .collect();
     let (x0, x1) = range(&xs, s.log_x);
     for p in &s.panels {
-        let (area, below) = rest.split_vertically(px.panel());
+        let rows = legend_rows(p, px);
+        let (area, below) = rest.split_vertically(px.panel(rows.len()));
         rest = below;
-        let (strip, area) = area.split_vertically(px.legend());
-        legend(&strip, p, px)?;
+        let (strip, area) = area.split_vertically(rows.len() as u32 * px.legend_row());
+        legend(&strip, &rows, px)?;
         let mut ys: Vec<f64> = p.pass.iter().chain(&p.fail).filter_map(|(_, y)| coord(*y, p.log_y)).collect();
         ys.extend(p.limits.iter().filter_map(|(y, _)| coord(*y, p.log_y)));
         let (y0, y1) = range(&ys, p.log_y);
@@ -252,27 +311,26 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Scatter, px: Px) 
 
 /// The panel's legend in a strip above it: the two kinds of point with
 /// their counts, and each limit.
-fn legend<DB: DrawingBackend>(strip: &DrawingArea<DB, Shift>, p: &ScatterPanel, px: Px) -> Result<(), Failure<DB>> {
+fn legend<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    rows: &[Vec<(Mark, String)>],
+    px: Px,
+) -> Result<(), Failure<DB>> {
     let font = (FONT, px.n(16)).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-    let y = (px.legend() / 2) as i32;
-    let mut x = px.n(100) as i32;
-    let step = |label: &str| (label.chars().count() as f64 * f64::from(px.n(16)) * 0.58) as i32 + px.n(40) as i32;
     let r = px.n(4) as i32;
-    let pass = format!("keeps every limit ({})", p.pass.len());
-    strip.draw(&Circle::new((x, y), r, PASS.filled()))?;
-    strip.draw(&Text::new(pass.clone(), (x + px.n(12) as i32, y), font.clone()))?;
-    x += step(&pass);
-    if !p.fail.is_empty() {
-        let fail = format!("breaks one ({})", p.fail.len());
-        strip.draw(&Cross::new((x, y), r + 1, FAIL.stroke_width(px.n(2))))?;
-        strip.draw(&Text::new(fail.clone(), (x + px.n(12) as i32, y), font.clone()))?;
-        x += step(&fail);
-    }
-    for (_, label) in &p.limits {
-        let dash = px.n(24) as i32;
-        strip.draw(&PathElement::new(vec![(x - r, y), (x - r + dash, y)], BLACK.stroke_width(px.n(2))))?;
-        strip.draw(&Text::new(label.clone(), (x + dash, y), font.clone()))?;
-        x += step(label) + dash;
+    let dash = px.n(24) as i32;
+    for (k, row) in rows.iter().enumerate() {
+        let y = (k as u32 * px.legend_row() + px.legend_row() / 2) as i32;
+        let mut x = px.n(100) as i32;
+        for (mark, label) in row {
+            match mark {
+                Mark::Pass => strip.draw(&Circle::new((x + dash / 2, y), r, PASS.filled()))?,
+                Mark::Fail => strip.draw(&Cross::new((x + dash / 2, y), r + 1, FAIL.stroke_width(px.n(2))))?,
+                Mark::Limit => strip.draw(&PathElement::new(vec![(x, y), (x + dash, y)], BLACK.stroke_width(px.n(2))))?,
+            }
+            strip.draw(&Text::new(label.clone(), (x + dash + px.n(8) as i32, y), font.clone()))?;
+            x += entry_width(label, px) as i32;
+        }
     }
     Ok(())
 }
@@ -288,6 +346,9 @@ mod tests {
         assert!(!wide([0.0, 0.01, 50.0].into_iter()));
         assert!(!wide([f64::NAN, 3.0].into_iter()));
         assert!(wide([f64::NAN, 1e-3, 1.0].into_iter()));
+        assert!(wide([0.3, 0.4, 0.45, 12.6, 17.0].into_iter()), "two modes a decade apart");
+        assert!(!wide([0.3, 0.4, 2.0, 12.6, 17.0].into_iter()));
+        assert!(!wide([0.3, 0.4, 0.45, 17.0].into_iter()), "one value alone is not a mode");
     }
 
     #[test]
