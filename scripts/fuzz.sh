@@ -34,7 +34,8 @@ mkdir -p fuzz/artifacts
 rm -rf "$seeds" && mkdir -p "$seeds/scenario_loader" "$seeds/sweep_plan" "$seeds/signal_csv"
 # Scenarios: each preset as shipped and fully resolved (every key written out).
 hydroservo=${HYDROSERVO_BIN:-target/release/hydroservo}
-for name in $("$hydroservo" list | awk '{print $1}'); do
+# The scenarios: `list` ends them with a blank line, the sweeps follow.
+for name in $("$hydroservo" list | awk 'NF == 0 {exit} {print $1}'); do
   "$hydroservo" show "$name" > "$seeds/scenario_loader/$name.toml"
   "$hydroservo" run --preset "$name" --quiet --out "target/fuzz-resolve/$name" >/dev/null 2>&1 || true
   cp "target/fuzz-resolve/$name/scenario.toml" "$seeds/scenario_loader/$name.resolved.toml" 2>/dev/null || true

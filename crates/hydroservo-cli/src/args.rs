@@ -111,7 +111,7 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// List the built-in scenarios.
+    /// List the built-in scenarios, then, after a blank line, the built-in sweeps.
     List,
     /// Print every scenario key (unit, allowed values, default) as Markdown:
     /// docs/scenario-reference.md.

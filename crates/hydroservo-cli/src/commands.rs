@@ -28,6 +28,13 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             for (name, text) in presets::PRESETS {
                 println!("{name:<16} {}", scenario::description(text, name)?);
             }
+            // After a blank line, so that a reader of the scenarios' names
+            // (the first word of each line) stops before the sweeps.
+            println!("\nBuilt-in sweeps (hydroservo sweep --preset NAME):");
+            for (name, text) in sweep::presets::SWEEPS {
+                let spec = sweep::spec::parse(text, &format!("sweep {name}"), name, Path::new("."))?;
+                println!("{name:<16} {}", spec.description);
+            }
             Ok(())
         }
         Command::ScenarioReference => {

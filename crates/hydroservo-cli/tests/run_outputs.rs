@@ -151,8 +151,16 @@ file = "u.csv"
 fn list_and_show_print_presets_that_run_unchanged() {
     let o = hydroservo(&["list"]);
     assert!(o.status.success());
-    let names: Vec<String> = stdout(&o).lines().map(|l| l.split_whitespace().next().unwrap().to_string()).collect();
+    let text = stdout(&o);
+    // The scenarios, up to the blank line before the sweeps.
+    let (scenarios, sweeps) = text.split_once("\n\n").expect("a blank line before the sweeps");
+    let names: Vec<String> = scenarios.lines().map(|l| l.split_whitespace().next().unwrap().to_string()).collect();
     assert!(names.contains(&"open-loop-sine".to_string()), "{names:?}");
+    let mut sweeps = sweeps.lines();
+    assert_eq!(sweeps.next(), Some("Built-in sweeps (hydroservo sweep --preset NAME):"));
+    let sweep_names: Vec<&str> = sweeps.map(|l| l.split_whitespace().next().unwrap()).collect();
+    assert_eq!(sweep_names, ["fig7-robustness"]);
+    assert!(stdout(&hydroservo(&["show", "fig7-robustness"])).contains("[sweep]"));
     let dir = tempfile::tempdir().unwrap();
     for name in &names {
         let shown = hydroservo(&["show", name]);

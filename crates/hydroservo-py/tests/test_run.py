@@ -111,10 +111,12 @@ def test_metrics_are_shaped_like_metrics_json():
 def test_presets_and_show_match_the_cli(cli):
     listed = run_cli(cli, "list")
     assert listed.returncode == 0
-    names = [line.split()[0] for line in listed.stdout.splitlines()]
+    # the scenarios, up to the blank line before the built-in sweeps
+    scenarios = listed.stdout.split("\n\n")[0].splitlines()
+    names = [line.split()[0] for line in scenarios]
     p = hydroservo.presets()
     assert list(p) == names
-    for line in listed.stdout.splitlines():
+    for line in scenarios:
         name = line.split()[0]
         assert line[len(name):].strip() == p[name]
     shown = run_cli(cli, "show", "fig7-aflsc-lab")
