@@ -137,6 +137,7 @@ fn grids_give_the_cartesian_product_and_bad_draws_are_invalid_samples() {
     ok(&o);
     assert!(stderr(&o).contains("warning: sweep.vary key hss1.cylinder.coulomb_friction: 1 % of the draws or more"));
     let mut r = csv::Reader::from_path(t.path().join("o/samples.csv")).unwrap();
+    let header = r.headers().unwrap().clone();
     let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     let points: Vec<(f64, f64)> = rows.iter().map(|r| (r[2].parse().unwrap(), r[3].parse().unwrap())).collect();
     let mut expected = Vec::new();
@@ -152,7 +153,7 @@ fn grids_give_the_cartesian_product_and_bad_draws_are_invalid_samples() {
         assert_eq!(&r[1], if negative { "invalid" } else { "ok" });
         if negative {
             invalid += 1;
-            let detail = r.iter().next_back().unwrap();
+            let detail = &r[header.iter().position(|h| h == "detail").unwrap()];
             assert!(detail.contains(&format!("hss1.cylinder.coulomb_friction = {}", &r[4])), "{detail}");
         }
     }

@@ -86,9 +86,9 @@ fn windows_whose_names_slug_alike_get_figures_of_their_own() {
     let o = sweep(t.path(), &["s.toml", "--out", "o"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let figures = tree(&t.path().join("o/figures"));
-    // 6 windows (the whole run and five) x 2 statistics CDFs, and 6
-    // sensitivities, each a PNG and an SVG.
-    assert_eq!(figures.len(), 2 * (6 * 2 + 6), "{figures:?}");
+    // 6 windows (the whole run and five) x 2 statistics CDFs, and the
+    // scatter of the one key, each a PNG, a phone PNG and an SVG.
+    assert_eq!(figures.len(), 3 * (6 * 2 + 1), "{figures:?}");
     let page = fs::read_to_string(t.path().join("o/sweep.html")).unwrap();
     for f in figures.iter().filter(|f| f.ends_with(".png")) {
         assert_eq!(page.matches(&format!("figures/{f}")).count(), 1, "{f} on the page");
@@ -127,7 +127,7 @@ fn a_sweep_replaces_the_earlier_sweeps_files_whole() {
     assert!(o.status.success(), "{}", stderr(&o));
     let first = tree(&t.path().join("o"));
     assert!(first.iter().any(|f| f.starts_with("samples/000003/")));
-    assert!(first.iter().any(|f| f.contains("sens-hss1-cylinder-coulomb-friction")));
+    assert!(first.iter().any(|f| f.contains("scatter-hss1-cylinder-coulomb-friction")));
 
     let o = sweep(t.path(), &["second.toml", "--out", "o"]);
     assert!(o.status.success(), "{}", stderr(&o));

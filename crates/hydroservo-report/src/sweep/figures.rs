@@ -246,9 +246,9 @@ fn scatter_columns(meta: &Meta) -> Vec<usize> {
 fn keeps_all(meta: &Meta, r: &Row) -> bool {
     r.status == Status::Ok
         && meta.limits.iter().all(|l| {
-            l.metrics.iter().all(|name| {
-                meta.metrics.iter().position(|m| &m.name() == name).is_none_or(|k| r.metrics[k] <= l.max)
-            })
+            l.metrics
+                .iter()
+                .all(|name| meta.metrics.iter().position(|m| &m.name() == name).is_none_or(|k| r.metrics[k] <= l.max))
         })
 }
 
@@ -279,7 +279,11 @@ fn scatter(meta: &Meta, rows: &[Row], j: usize) -> Option<SweepFigure> {
     let log_x = wide(ran.iter().map(|r| x(r)));
     let shown: Vec<String> = cols.iter().map(|&k| meta.metrics[k].name()).collect();
     let failed = rows.len() - ran.len();
-    let left = if failed > 0 { format!("; {failed} samples that did not run are in the table of failed samples") } else { String::new() };
+    let left = if failed > 0 {
+        format!("; {failed} samples that did not run are in the table of failed samples")
+    } else {
+        String::new()
+    };
     Some(SweepFigure {
         stem: format!("scatter-{}", slug(&vary.key)),
         caption: format!(

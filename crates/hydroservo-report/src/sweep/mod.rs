@@ -54,7 +54,8 @@ impl SweepPages for Pages {
         let mut refs = Vec::with_capacity(figs.len());
         for (f, r) in figs.iter().zip(rendered) {
             let (desktop, phone, svg) = r?;
-            for (ext, bytes) in [("png", desktop.as_slice()), ("phone.png", phone.as_slice()), ("svg", svg.as_bytes())] {
+            for (ext, bytes) in [("png", desktop.as_slice()), ("phone.png", phone.as_slice()), ("svg", svg.as_bytes())]
+            {
                 let path = dir.join(format!("{}.{ext}", f.stem));
                 std::fs::write(&path, bytes).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
             }

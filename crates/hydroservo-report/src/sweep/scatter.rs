@@ -252,11 +252,8 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Scatter, px: Px) 
     for (k, line) in title.into_iter().enumerate() {
         head.draw(&Text::new(line, ((px.width / 2) as i32, (px.n(10) + k as u32 * px.n(28)) as i32), style.clone()))?;
     }
-    let xs: Vec<f64> = s
-        .panels
-        .iter()
-        .flat_map(|p| p.pass.iter().chain(&p.fail).filter_map(|(x, _)| coord(*x, s.log_x)))
-        .collect();
+    let xs: Vec<f64> =
+        s.panels.iter().flat_map(|p| p.pass.iter().chain(&p.fail).filter_map(|(x, _)| coord(*x, s.log_x))).collect();
     let (x0, x1) = range(&xs, s.log_x);
     for p in &s.panels {
         let rows = legend_rows(p, px);
@@ -326,7 +323,9 @@ fn legend<DB: DrawingBackend>(
             match mark {
                 Mark::Pass => strip.draw(&Circle::new((x + dash / 2, y), r, PASS.filled()))?,
                 Mark::Fail => strip.draw(&Cross::new((x + dash / 2, y), r + 1, FAIL.stroke_width(px.n(2))))?,
-                Mark::Limit => strip.draw(&PathElement::new(vec![(x, y), (x + dash, y)], BLACK.stroke_width(px.n(2))))?,
+                Mark::Limit => {
+                    strip.draw(&PathElement::new(vec![(x, y), (x + dash, y)], BLACK.stroke_width(px.n(2))))?
+                }
             }
             strip.draw(&Text::new(label.clone(), (x + dash + px.n(8) as i32, y), font.clone()))?;
             x += entry_width(label, px) as i32;

@@ -33,7 +33,8 @@ impl KeyUnit {
     /// value its distribution reaches.
     pub fn of(meta: &Meta, j: usize) -> KeyUnit {
         let declared = meta.units.get(j).map_or("", String::as_str);
-        let max = extent(&meta.vary[j].distribution).iter().map(|v| v.abs()).filter(|v| v.is_finite()).fold(0.0, f64::max);
+        let max =
+            extent(&meta.vary[j].distribution).iter().map(|v| v.abs()).filter(|v| v.is_finite()).fold(0.0, f64::max);
         let (size, name) = prefixed_unit(max, declared);
         KeyUnit { size, unit: unit(&name) }
     }
@@ -62,7 +63,9 @@ impl KeyUnit {
             Distribution::Uniform { low, high } => {
                 format!("uniform on {}", span(low / self.size, high / self.size, &self.unit))
             }
-            Distribution::Normal { mean, std } => format!("normal, mean {}, std {}", self.value(*mean), self.value(*std)),
+            Distribution::Normal { mean, std } => {
+                format!("normal, mean {}, std {}", self.value(*mean), self.value(*std))
+            }
             Distribution::LogNormal { median, sigma } => {
                 format!("log-normal, median {}, sigma of ln {}", self.value(*median), sig(*sigma, 4))
             }

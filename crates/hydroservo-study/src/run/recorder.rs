@@ -34,7 +34,16 @@ impl<'a, const A: usize> Recorder<'a, A> {
             .iter()
             .map(|(_, w)| std::array::from_fn(|i| (axes[i].reference.is_some()).then(|| WindowAccumulator::new(*w))))
             .collect();
-        Recorder { windows, saturated: [0; A], cavitated: [0; A], every: s.record_every, last: samples - 1, k: 0, written: 0, rows }
+        Recorder {
+            windows,
+            saturated: [0; A],
+            cavitated: [0; A],
+            every: s.record_every,
+            last: samples - 1,
+            k: 0,
+            written: 0,
+            rows,
+        }
     }
 
     pub(crate) fn metrics(&self, s: &Scenario, samples: usize, evaluations: usize) -> Metrics {

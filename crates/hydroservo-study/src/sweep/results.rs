@@ -195,11 +195,8 @@ pub fn warning_columns(meta: &Meta) -> Vec<String> {
     if meta.axes.is_empty() {
         return Vec::new();
     }
-    let mut h: Vec<String> = meta
-        .axes
-        .iter()
-        .flat_map(|a| [format!("{a}/valve_saturated_fraction"), format!("{a}/cavitation_s")])
-        .collect();
+    let mut h: Vec<String> =
+        meta.axes.iter().flat_map(|a| [format!("{a}/valve_saturated_fraction"), format!("{a}/cavitation_s")]).collect();
     h.push("diverged".into());
     h
 }
@@ -352,9 +349,8 @@ fn keeps(r: &Row, k: usize, max: f64) -> bool {
 }
 
 fn warning_counts(meta: &Meta, rows: &[Row]) -> WarningCounts {
-    let any = |f: &dyn Fn(&Row, usize) -> bool| {
-        rows.iter().filter(|r| (0..meta.axes.len()).any(|i| f(r, i))).count() as u64
-    };
+    let any =
+        |f: &dyn Fn(&Row, usize) -> bool| rows.iter().filter(|r| (0..meta.axes.len()).any(|i| f(r, i))).count() as u64;
     WarningCounts {
         valve_saturated: any(&|r, i| r.saturated(i) > VALVE_SATURATION_WARNING),
         cavitated: any(&|r, i| r.cavitation_s(i) > 0.0),
