@@ -88,7 +88,7 @@ fn the_page_reads_on_a_phone_and_names_the_keys_in_engineering_units() {
     );
     assert!(page.contains("uniform on 0.56…1.04 GPa"), "the bulk modulus in GPa");
     assert!(page.contains("uniform on 0…40 kg"), "the payload in kg");
-    assert!(page.contains("hss1.cylinder.bulk_modulus [GPa]"));
+    assert!(page.contains("hss1.<wbr>cylinder.<wbr>bulk_modulus [GPa]"));
     assert!(!page.contains("560000000"), "no bulk modulus in Pa");
     // Provenance: the version, the sweep file, the base, the seed.
     assert!(page.contains(&format!("hydroservo {}", env!("CARGO_PKG_VERSION"))));
@@ -188,6 +188,7 @@ fn the_warning_columns_are_counted_in_the_summary() {
     assert_eq!(w["diverged"].as_u64(), Some(diverged as u64));
     assert_eq!(s["diverged"].as_u64(), Some(diverged as u64));
     let page = fs::read_to_string(t.path().join("o/sweep.html")).unwrap();
-    assert!(page.contains(&format!("{saturated} samples with an axis's valve saturated")));
-    assert!(page.contains(&format!("{cavitated} samples with a chamber at the cavitation floor")));
+    let n = |k: usize| if k == 1 { "1 sample".to_string() } else { format!("{k} samples") };
+    assert!(page.contains(&format!("{} with an axis's valve saturated", n(saturated))));
+    assert!(page.contains(&format!("{} with a chamber at the cavitation floor", n(cavitated))));
 }

@@ -22,8 +22,20 @@ const LISTED_FAILURES: usize = 50;
 pub const WORST: usize = 5;
 
 /// What the sweep page adds to the report's stylesheet: a command that one
-/// tap selects whole and that does not wrap.
-const SWEEP_STYLE: &str = "code.cmd{white-space:nowrap;user-select:all;-webkit-user-select:all}\n";
+/// tap selects whole and that does not wrap (its box scrolls), and keys in
+/// table cells that break only after their dots.
+const SWEEP_STYLE: &str = "code.cmd{white-space:nowrap;user-select:all;-webkit-user-select:all}\n\
+td code,th code{overflow-wrap:normal}\n";
+
+/// A dotted key in HTML that may break after each dot (`hss1.` `cylinder.` `bulk_modulus`).
+fn key_html(key: &str) -> String {
+    esc(key).replace('.', ".<wbr>")
+}
+
+/// `n samples`, `1 sample`.
+fn samples(n: u64) -> String {
+    if n == 1 { "1 sample".into() } else { format!("{n} samples") }
+}
 
 fn num(v: Option<f64>) -> String {
     v.map_or_else(|| "&ndash;".into(), |x| format!("{x:.4}"))
@@ -65,7 +77,11 @@ fn provenance(h: &mut String, meta: &Meta) {
     );
     let whole = meta.source_args().map(|a| format!("hydroservo sweep {a} --out DIR"));
     if let Some(c) = whole {
-        let _ = writeln!(h, "<p class=\"note\">The whole sweep again: <code class=\"cmd\">{}</code></p>", esc(&c));
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">The whole sweep again:</p><div class=\"scroll\"><code class=\"cmd\">{}</code></div>",
+            esc(&c)
+        );
     }
 }
 
@@ -83,17 +99,17 @@ fn counts(h: &mut String, meta: &Meta, s: &Summary) {
     let w = &s.warnings;
     let _ = writeln!(
         h,
-        "<ul><li class=\"{}\">{} samples with an axis's valve saturated for more than 10&nbsp;% of the run \
+        "<ul><li class=\"{}\">{} with an axis's valve saturated for more than 10&nbsp;% of the run \
          (<code>AXIS/valve_saturated_fraction</code>)</li>\
-         <li class=\"{}\">{} samples with a chamber at the cavitation floor at some time \
+         <li class=\"{}\">{} with a chamber at the cavitation floor at some time \
          (<code>AXIS/cavitation_s</code>)</li>\
-         <li class=\"{}\">{} samples diverged (<code>diverged</code>)</li></ul>",
+         <li class=\"{}\">{} diverged (<code>diverged</code>)</li></ul>",
         if w.valve_saturated > 0 { "warning" } else { "" },
-        w.valve_saturated,
+        samples(w.valve_saturated),
         if w.cavitated > 0 { "warning" } else { "" },
-        w.cavitated,
+        samples(w.cavitated),
         if w.diverged > 0 { "error" } else { "" },
-        w.diverged
+        samples(w.diverged)
     );
 }
 
@@ -105,7 +121,7 @@ fn varied_keys(h: &mut String, meta: &Meta, rows: &[Row], units: &[KeyUnit]) {
         let _ = writeln!(
             h,
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"n\">{}</td></tr>",
-            esc(&v.key),
+            key_html(&v.key),
             if u.unit.is_empty() { "&ndash;".into() } else { esc(&u.unit) },
             esc(&u.distribution(&v.distribution)),
             esc(&u.drawn(rows, j))
@@ -164,7 +180,7 @@ fn key_cells(h: &mut String, r: &Row, units: &[KeyUnit]) {
 fn sample_columns(meta: &Meta, units: &[KeyUnit], first: &[&str]) -> Vec<String> {
     let mut cols: Vec<String> = first.iter().map(|c| (*c).to_string()).collect();
     for (v, u) in meta.vary.iter().zip(units) {
-        cols.push(format!("<code>{}</code>", esc(&u.label(&v.key))));
+        cols.push(format!("<code>{}</code>", key_html(&u.label(&v.key))));
     }
     for a in &meta.axes {
         cols.push(format!("{} valve saturated", esc(a)));
