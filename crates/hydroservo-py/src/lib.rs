@@ -323,8 +323,9 @@ struct SweepResult {
     #[pyo3(get)]
     name: String,
     /// `samples.csv` by column: `sample` (int64), `status` and `detail`
-    /// (lists of str), each varied key and each metric (float64, NaN where a
-    /// sample failed).
+    /// (lists of str), each varied key, each metric and each axis's
+    /// `valve_saturated_fraction` and `cavitation_s` (float64, NaN where a
+    /// sample failed), `diverged` (bool).
     #[pyo3(get)]
     samples: Py<PyDict>,
     /// `summary.json`: percentiles of every metric and the limits' pass fractions.
@@ -360,12 +361,23 @@ fn sample_columns<'py>(py: Python<'py>, meta: &Meta, rows: Vec<Row>) -> PyResult
     dict.set_item(&header[0], rows.iter().map(|r| r.sample as i64).collect::<Vec<_>>().into_pyarray(py))?;
     dict.set_item(&header[1], PyList::new(py, rows.iter().map(|r| r.status.name()))?)?;
     let values = meta.vary.len();
-    for (k, name) in header[2..header.len() - 1].iter().enumerate() {
+    let detail = 2 + values + meta.metrics.len();
+    for (k, name) in header[2..detail].iter().enumerate() {
         let column: Vec<f64> =
             rows.iter().map(|r| if k < values { r.values[k] } else { r.metrics[k - values] }).collect();
         dict.set_item(name, column.into_pyarray(py))?;
     }
-    dict.set_item(&header[header.len() - 1], PyList::new(py, rows.iter().map(|r| r.status.detail()))?)?;
+    dict.set_item(&header[detail], PyList::new(py, rows.iter().map(|r| r.status.detail()))?)?;
+    // The warning columns after `detail`: two per axis, then `diverged`.
+    let warnings = results::warning_columns(meta);
+    if let Some((diverged, per_axis)) = warnings.split_last() {
+        for (k, name) in per_axis.iter().enumerate() {
+            let column: Vec<f64> = rows.iter().map(|r| r.warnings.get(k).copied().unwrap_or(f64::NAN)).collect();
+            dict.set_item(name, column.into_pyarray(py))?;
+        }
+        let column: Vec<bool> = rows.iter().map(Row::diverged).collect();
+        dict.set_item(diverged, column.into_pyarray(py))?;
+    }
     Ok(dict)
 }
 

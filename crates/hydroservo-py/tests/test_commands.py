@@ -72,9 +72,21 @@ def test_sweep_gives_the_cli_samples_and_summary(cli, tmp_path):
     assert list(r.samples) == list(expected)
     assert r.samples["sample"].tolist() == [int(x) for x in expected["sample"]]
     assert r.samples["status"] == expected["status"] == ["ok"] * 4
-    for name in list(expected)[2:-1]:
+    columns = list(expected)
+    detail = columns.index("detail")
+    assert columns[detail + 1 :] == [
+        "hss1/valve_saturated_fraction",
+        "hss1/cavitation_s",
+        "hss2/valve_saturated_fraction",
+        "hss2/cavitation_s",
+        "diverged",
+    ]
+    for name in columns[2:detail] + columns[detail + 1 : -1]:
         got, want = r.samples[name], np.array([float(x) for x in expected[name]])
         assert np.array_equal(got, want, equal_nan=True), name
+    assert r.samples["detail"] == expected["detail"]
+    assert r.samples["diverged"].tolist() == [x == "true" for x in expected["diverged"]]
+    assert r.summary["warnings"]["diverged"] == sum(r.samples["diverged"])
     assert r.summary == summary
     assert r.meta == json.loads((tmp_path / "cli" / "sweep.json").read_text())
 
@@ -87,7 +99,8 @@ def test_sweep_gives_the_cli_samples_and_summary(cli, tmp_path):
     # a shard is its part of the samples
     half = hydroservo.sweep(sweep_file, shard="1/2")
     assert half.samples["sample"].tolist() == [2, 3]
-    assert math.isclose(half.samples[name][0], r.samples[name][2])
+    metric = columns[detail - 1]
+    assert math.isclose(half.samples[metric][0], r.samples[metric][2])
 
 
 def test_sweep_arguments_are_checked(tmp_path):

@@ -77,8 +77,9 @@ class SweepResult:
     """A sweep: samples.csv, summary.json and sweep.json."""
 
     name: str
-    samples: dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64] | list[str]]
-    """samples.csv by column: ``sample``, ``status``, the varied keys, the metrics, ``detail``."""
+    samples: dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64] | npt.NDArray[np.bool_] | list[str]]
+    """samples.csv by column: ``sample``, ``status``, the varied keys, the metrics, ``detail``,
+    each axis's ``valve_saturated_fraction`` and ``cavitation_s``, ``diverged``."""
     summary: dict[str, Any]
     """summary.json."""
     meta: dict[str, Any]
