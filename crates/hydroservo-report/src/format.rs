@@ -141,7 +141,7 @@ const PREFIXED: [&str; 7] = ["Pa", "N", "m", "s", "Hz", "W", "N/m"];
 /// times take no prefix above their unit; a unit that takes none, or no
 /// finite positive `max_abs`, gives `(1, unit)`.
 pub fn prefixed_unit(max_abs: f64, unit: &str) -> (f64, String) {
-    if !PREFIXED.contains(&unit) || !(max_abs.is_finite() && max_abs > 0.0) {
+    if !(PREFIXED.contains(&unit) && max_abs.is_finite() && max_abs > 0.0) {
         return (1.0, unit.to_string());
     }
     let up = !matches!(unit, "m" | "s");
