@@ -301,7 +301,7 @@ fn scatter(meta: &Meta, rows: &[Row], j: usize) -> Option<SweepFigure> {
     })
 }
 
-/// Every figure of a sweep: the limits, the CDFs, the sensitivities.
+/// Every figure of a sweep: the limits, the CDFs, the scatters against each key.
 pub fn figures(meta: &Meta, rows: &[Row]) -> Vec<SweepFigure> {
     let windows = windows(meta);
     let mut out: Vec<SweepFigure> = meta.limits.iter().filter_map(|l| limit_figure(meta, rows, l)).collect();
