@@ -1,13 +1,14 @@
-//! `report.html` and `analysis.html` in a real browser: headless Chromium, driven over the
+//! The pages in a real browser: headless Chromium, driven over the
 //! DevTools protocol by `scripts/report_browser.py`, at 390 px with phone
-//! emulation and at 1280 px, for the report with its files and for the
-//! `--single-file` report alone in an empty directory. The layout must be as
+//! emulation and at 1280 px: `report.html` with its files and the
+//! `--single-file` report alone in an empty directory, `analysis.html` and
+//! `sweep.html`. The layout must be as
 //! wide as the viewport and no wider, no table may overflow its own box at
 //! desktop width, the verdict strip must end on the first screen, every
 //! image must load (lazily), every interactive chart must draw on its
 //! canvases and a mouse drag across one must zoom all its panes, the console
-//! must stay clean and nothing may be fetched from the network. Printed, the
-//! report is A4 with vector figures only. Screenshots and the PDF go to
+//! must stay clean and nothing may be fetched from the network. Printed,
+//! each page is A4 with vector figures only. Screenshots and the PDF go to
 //! `target/report-screenshots/`, and the sizes are printed.
 //!
 //! Without Chromium the test says so and skips; under CI (`CI` set) a
@@ -122,6 +123,9 @@ fn check_page(chromium: &Path, page: &Path, name: &str, expect: &Expect) {
 fn check_charts(r: &serde_json::Value, name: &str, w: u64, expect: &Expect) {
     let charts = r["charts"].as_array().unwrap();
     assert!(charts.len() >= expect.charts, "{name} at {w} px: {} charts", charts.len());
+    if charts.is_empty() {
+        return;
+    }
     for c in charts {
         assert_eq!(c["drawn"], true, "{name} at {w} px: chart not drawn: {c}");
         assert!(c["panes"].as_u64().unwrap() >= expect.panes, "{name} at {w} px: {c}");
@@ -189,6 +193,38 @@ fn the_analysis_page_fits_a_phone_and_a_desktop_in_chromium() {
     assert!(o.status.success(), "{}", stderr(&o));
     let expect = Expect { images: 5, charts: 2, panes: 2, report: false };
     check_page(&chromium, &out.join("analysis.html"), "analysis", &expect);
+}
+
+/// The built-in fig7-robustness sweep on fig7-aflsc-lab cut to 1 s: its
+/// five keys and its limit, twelve samples.
+fn write_sweep(dir: &Path) {
+    let base = hydroservo_study::presets::get("fig7-aflsc-lab")
+        .unwrap()
+        .replace("duration = 12.0", "duration = 1.0")
+        .replace("start = 1.0\nend = 12.0", "start = 0.2\nend = 1.0")
+        .replace("start = 9.0\nend = 12.0", "start = 0.6\nend = 1.0");
+    assert!(base.contains("duration = 1.0"));
+    std::fs::write(dir.join("base.toml"), base).unwrap();
+    let sweep = hydroservo_study::sweep::presets::get("fig7-robustness")
+        .unwrap()
+        .replace("base = \"fig7-aflsc-lab\"", "base = \"base.toml\"")
+        .replace("samples = 200", "samples = 12");
+    assert!(sweep.contains("samples = 12") && sweep.contains("base.toml"));
+    std::fs::write(dir.join("robustness.toml"), sweep).unwrap();
+}
+
+#[test]
+fn the_sweep_page_fits_a_phone_and_a_desktop_in_chromium() {
+    let Some(chromium) = browser("the_sweep_page_fits_a_phone_and_a_desktop_in_chromium") else { return };
+    let dir = tempfile::tempdir().unwrap();
+    write_sweep(dir.path());
+    let o = hydroservo_in(dir.path(), &["sweep", "robustness.toml", "--out", "o", "--quiet", "--jobs", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let page = dir.path().join("o/sweep.html");
+    let figures = std::fs::read_to_string(&page).unwrap().matches("<figure").count();
+    assert!(figures >= 5, "{figures} figures");
+    let expect = Expect { images: figures, charts: 0, panes: 0, report: false };
+    check_page(&chromium, &page, "sweep", &expect);
 }
 
 #[test]

@@ -26,7 +26,10 @@ use super::style::{Dash, FONT, FONT_BYTES, GREY, Layout, linear_ticks, tick_labe
 /// Fraction of a linear panel's y range kept free above the data for marks.
 const HEADROOM: f64 = 0.14;
 
-fn register_font() -> Result<()> {
+/// Registers the bundled DejaVu Sans with plotters under [`FONT`], once;
+/// every figure drawn with plotters (and the sweep's scatters) needs it
+/// for its text metrics.
+pub fn register_font() -> Result<()> {
     static ONCE: Once = Once::new();
     let mut result = Ok(());
     ONCE.call_once(|| {

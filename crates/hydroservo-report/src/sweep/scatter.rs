@@ -1,35 +1,20 @@
 //! Scatter figures of a sweep, drawn with plotters to SVG (desktop and
-//! phone layout) and rasterised from it to PNG: stacked panels of one metric each against one varied
-//! key, a point per sample that ran, the samples that keep every limit in
+//! phone layout) and rasterised from it to PNG: stacked panels of one
+//! metric each against one varied key, a point per sample that ran, the samples that keep every limit in
 //! one colour and shape and those that break one in another, each limit
 //! on the metric a horizontal dashed line. An axis whose positive values
 //! spread over more than two decades ([`wide`]) is logarithmic. Text uses
-//! the DejaVu Sans font shipped in `assets/`, registered here under the
-//! family the plot module uses.
-
-use std::sync::Once;
+//! the DejaVu Sans font the plot module registers.
 
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::format::{sig, superscript};
+use crate::plot::render::register_font;
 use crate::plot::style::FONT;
 use crate::plot::{COLORS, Size};
-
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-fn register_font() -> Result<()> {
-    static ONCE: Once = Once::new();
-    let mut result = Ok(());
-    ONCE.call_once(|| {
-        result = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES)
-            .map_err(|_| anyhow!("the bundled font does not load"));
-    });
-    result
-}
 
 /// Colour of the samples that keep every limit.
 const PASS: RGBColor = COLORS[0];
@@ -369,7 +354,8 @@ mod tests {
             let png = s.png_at(size).unwrap();
             assert_eq!(&png[1..4], b"PNG");
             let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
-            assert_eq!(width, Px::new(size).width);
+            // Rasterised at the size's density (2 on a desktop, 1 for the phone layout).
+            assert_eq!(width, (Px::new(size).width as f32 * size.density()) as u32);
         }
         let svg = s.svg().unwrap();
         for text in ["bulk modulus [GPa]", "claim 4a", "keeps every limit (3)", "breaks one (1)", "\n10\n"] {
