@@ -54,11 +54,11 @@ pub fn running_rms(t: &[f64], y: &[f64], window: Window) -> (Vec<f64>, Vec<f64>)
     let mut acc = WindowAccumulator::new(window);
     let (mut xs, mut ys) = (Vec::new(), Vec::new());
     for (&tk, &yk) in t.iter().zip(y) {
+        // The accumulator decides what lies in the window: a sample counts
+        // when it raises the count.
+        let before = acc.stats().map_or(0, |s| s.samples);
         acc.push(tk, yk);
-        if tk >= window.start
-            && tk <= window.end + 1e-9 * window.end.abs().max(1.0)
-            && let Some(s) = acc.stats()
-        {
+        if let Some(s) = acc.stats().filter(|s| s.samples > before) {
             xs.push(tk);
             ys.push(s.rms);
         }

@@ -13,7 +13,8 @@ use hydroservo_study::run::RunOutput;
 
 use super::inputs::{Inputs, THIN_MARGIN};
 use super::provenance::Provenance;
-use super::{beyond, modes, paper_side, params, verdict};
+use super::verdict::{self, measured};
+use super::{beyond, modes, paper_side, params};
 use crate::figures::run::{measured_error_mm, stats_of};
 use crate::figures::run_chart::run_chart;
 use crate::format::{esc, sig, typeset};
@@ -95,10 +96,6 @@ fn claims_section(h: &mut String, r: &Inputs) {
          true error of that delay times the piston speed, about 0.5 mm at HSS 1's peak speed of 0.24 m/s.</p>",
         100.0 * THIN_MARGIN
     );
-}
-
-fn measured(claims: &[Claim], id: &str) -> Option<f64> {
-    claims.iter().find(|c| c.id == id).map(|c| c.measured)
 }
 
 /// The ratio behind each ratio claim, said plainly against the paper's words.

@@ -70,7 +70,8 @@ pub struct Verdict {
     pub deviation: Option<String>,
 }
 
-fn measured(claims: &[Claim], id: &str) -> Option<f64> {
+/// The measured value of claim `id`.
+pub fn measured(claims: &[Claim], id: &str) -> Option<f64> {
     claims.iter().find(|c| c.id == id).map(|c| c.measured)
 }
 
