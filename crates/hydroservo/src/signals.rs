@@ -48,6 +48,28 @@ pub struct Measurement {
     pub supply_pressure: Option<f64>,
 }
 
+impl From<&Measurement> for hydroservo_control::Measurement {
+    /// The measurement as a control law takes it: an absent signal is NaN.
+    #[inline]
+    fn from(m: &Measurement) -> Self {
+        hydroservo_control::Measurement {
+            position: m.position,
+            velocity: m.velocity,
+            acceleration: m.acceleration.unwrap_or(f64::NAN),
+            pressure_a: m.pressure_a,
+            pressure_b: m.pressure_b,
+            supply_pressure: m.supply_pressure.unwrap_or(f64::NAN),
+        }
+    }
+}
+
+impl From<RefSample> for hydroservo_control::Reference {
+    #[inline]
+    fn from(r: RefSample) -> Self {
+        hydroservo_control::Reference { position: r.position, velocity: r.velocity, acceleration: r.acceleration, jerk: r.jerk }
+    }
+}
+
 impl Measurement {
     /// Load pressure `p_L = p_A - p_B` \[Pa\].
     #[inline]

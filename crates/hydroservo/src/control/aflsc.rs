@@ -91,7 +91,24 @@ impl Aflsc {
     /// current `e w`.
     #[inline]
     pub fn estimates(&self, integral: &[f64; 3], e: f64, w: &[f64; 3]) -> [f64; 3] {
-        std::array::from_fn(|j| self.a_hat0[j] - self.gamma[j] * integral[j] - self.alpha[j] * e * w[j])
+        self.target_form().estimates(integral, e, w)
+    }
+
+    /// The law as it runs (`hydroservo_control::aflsc`): the update above,
+    /// the projection and the FLSC command.
+    #[inline]
+    pub fn target_form(&self) -> hydroservo_control::aflsc::Aflsc {
+        let (a_min, a_max) = self.bounds.unwrap_or(([0.0; 3], [0.0; 3]));
+        hydroservo_control::aflsc::Aflsc {
+            law: self.law.target_form(),
+            a_hat0: self.a_hat0,
+            gamma: self.gamma,
+            alpha: self.alpha,
+            sigma: self.sigma,
+            bounded: self.bounds.is_some(),
+            a_min,
+            a_max,
+        }
     }
 }
 
@@ -144,29 +161,18 @@ impl ControlLaw for Aflsc {
         Some(self.law.gains.to_vec())
     }
 
+    fn target(&self) -> Option<hydroservo_control::Law> {
+        Some(hydroservo_control::Law::Aflsc(self.target_form()))
+    }
+
     fn initial_state(&self) -> [f64; 3] {
         [0.0; 3]
     }
 
     #[inline]
     fn step(&self, integral: &[f64; 3], input: &ControlInput) -> ([f64; 3], ControlOutput) {
-        let m = &input.measured;
-        let (w, e) = self.law.regressor(m, &input.reference_or_hold());
-        let mut next = *integral;
-        for j in 0..3 {
-            next[j] += (e * w[j] - self.sigma[j] * integral[j]) * input.dt;
-        }
-        if let Some((lo, hi)) = &self.bounds {
-            for j in 0..3 {
-                if self.gamma[j] > 0.0 {
-                    let theta = (self.a_hat0[j] - self.gamma[j] * next[j]).clamp(lo[j], hi[j]);
-                    next[j] = (self.a_hat0[j] - theta) / self.gamma[j];
-                }
-            }
-        }
-        let a_hat = self.estimates(&next, e, &w);
-        let (u, nu) = self.law.command(&a_hat, &w, m);
-        (next, ControlOutput::with_channels(u, &[nu, a_hat[0], a_hat[1], a_hat[2]]))
+        let (m, r) = input.target();
+        self.target_form().step(integral, &m, &r, input.dt)
     }
 }
 

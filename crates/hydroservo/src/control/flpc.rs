@@ -40,6 +40,10 @@
 //! valve's null with both chambers at `(p_S + p_T)/2` and mid stroke: a
 //! measured pressure beyond supply or tank would otherwise flip or zero it,
 //! and the division would blow up; at the floor the command saturates.
+//!
+//! The law is designed here, on the controller's [`AxisModel`]; it runs as
+//! its target form ([`Flpc::target_form`], `hydroservo_control::flpc`),
+//! the code a rig runs.
 
 use nalgebra::Complex;
 
@@ -48,6 +52,7 @@ use crate::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput
 use crate::error::SimError;
 use crate::plant::supply::Supply;
 use crate::signals::{Measurement, RefSample, SignalSet};
+use hydroservo_control::flpc::Drift;
 
 /// Fraction of the nominal `L_g h` below which it is not trusted.
 pub const LGH_FLOOR_FRACTION: f64 = 1e-3;
@@ -113,34 +118,19 @@ impl Flpc {
     /// `L_f h` and the chamber volumes it was computed at.
     #[inline]
     fn drift(&self, x_p: f64, v: f64, p_a: f64, p_b: f64) -> Drift {
-        let c = &self.model.cylinder;
-        let (v_a, v_b) = c.volumes(x_p.clamp(0.0, c.stroke));
-        let ba = c.bulk_modulus * c.area_a;
-        let alpha = c.area_ratio();
-        let p_l = p_a - p_b;
-        let lf_h = -ba * (1.0 / v_a + alpha / v_b) * (c.area_a * v + c.leakage * p_l)
-            - ba * alpha * (c.area_b - c.area_a) * v / v_b;
-        Drift { lf_h, v_a, v_b }
+        self.target_form().drift(x_p, v, p_a, p_b)
     }
 
     /// `L_g h` on the valve's branch `extending`, at the volumes of `d`.
     #[inline]
     fn gain(&self, d: &Drift, p_a: f64, p_b: f64, extending: bool, supply: &Supply) -> f64 {
-        let m = &self.model;
-        let c = &m.cylinder;
-        let (h, i) = m.valve.edge_roots(extending, p_a, p_b, supply);
-        c.bulk_modulus * c.area_a * m.valve.k_v() * (h / d.v_a + c.area_ratio() * i / d.v_b)
+        self.target_form().input_gain(d, p_a, p_b, extending, &(*supply).into())
     }
 
     /// `nu = M^ (x_d''' - k_a e'' - k_v e' - k_p e) + B^ x_p'' + K^` \[N/s\].
     #[inline]
     pub fn virtual_input(&self, meas: &Measurement, r: &RefSample) -> f64 {
-        let [k_a, k_v, k_p] = self.gains;
-        let acceleration = meas.acceleration.unwrap_or(0.0);
-        let e = meas.position - r.position;
-        let de = meas.velocity - r.velocity;
-        let dde = acceleration - r.acceleration;
-        self.model.mass * (r.jerk - k_a * dde - k_v * de - k_p * e) + self.model.viscous * acceleration + self.k_hat
+        self.target_form().virtual_input(&meas.into(), &(*r).into())
     }
 
     /// `(u, nu)`: the command saturated to [-1, 1] and the virtual input.
@@ -148,23 +138,25 @@ impl Flpc {
     /// refuses that pairing before a run).
     #[inline]
     pub fn command(&self, meas: &Measurement, r: &RefSample) -> (f64, f64) {
-        let nu = self.virtual_input(meas, r);
-        let supply = self.model.supply_for(meas);
-        let (x, v, p_a, p_b) = (meas.position, meas.velocity, meas.pressure_a, meas.pressure_b);
-        // The drift first: its sign with nu chooses the valve's branch.
-        let drift = self.drift(x, v, p_a, p_b);
-        let demand = nu - drift.lf_h;
-        let lg_h = self.gain(&drift, p_a, p_b, demand >= 0.0, &supply).max(self.lgh_floor);
-        (self.model.valve.command_for_opening(demand / lg_h).clamp(-1.0, 1.0), nu)
+        self.target_form().command(&meas.into(), &(*r).into())
     }
-}
 
-/// `L_f h` at a state and the chamber volumes there, which `L_g h` shares.
-#[derive(Debug, Clone, Copy)]
-struct Drift {
-    lf_h: f64,
-    v_a: f64,
-    v_b: f64,
+    /// The law as it runs: gains, floor and the model's numbers it uses.
+    #[inline]
+    pub fn target_form(&self) -> hydroservo_control::flpc::Flpc {
+        let m = &self.model;
+        hydroservo_control::flpc::Flpc {
+            gains: self.gains,
+            k_hat: self.k_hat,
+            lgh_floor: self.lgh_floor,
+            mass: m.mass,
+            viscous: m.viscous,
+            cylinder: m.cylinder.controller_model(),
+            valve: m.target_valve(),
+            supply: m.supply.into(),
+            supply_source: m.supply_source,
+        }
+    }
 }
 
 /// The channels of [`Flpc`].
@@ -201,11 +193,15 @@ impl ControlLaw for Flpc {
         Some(self.gains.to_vec())
     }
 
+    fn target(&self) -> Option<hydroservo_control::Law> {
+        Some(hydroservo_control::Law::Flpc(self.target_form()))
+    }
+
     fn initial_state(&self) {}
 
     #[inline]
     fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
-        let (u, nu) = self.command(&input.measured, &input.reference_or_hold());
-        ((), ControlOutput::with_channels(u, &[nu]))
+        let (m, r) = input.target();
+        ((), self.target_form().step(&m, &r))
     }
 }

@@ -37,17 +37,20 @@
 //! [`RADICAND_FLOOR_FRACTION`] of `p_S - p_T`: at a load pressure the valve
 //! cannot overcome in that direction, the command saturates instead of
 //! dividing by zero.
+//!
+//! The law is designed here, on the controller's [`AxisModel`]; it runs as
+//! its target form ([`FlscLaw::target_form`], `hydroservo_control::flsc`),
+//! the code a rig runs.
 
 use nalgebra::Complex;
 
 use crate::control::poles::gains_from_poles;
 use crate::control::{AxisModel, Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
 use crate::error::{SimError, require_non_negative};
-use crate::math::sign_nonneg;
 use crate::signals::{Measurement, RefSample, SignalSet};
 
 /// Smallest radicand, as a fraction of `p_S - p_T`.
-pub const RADICAND_FLOOR_FRACTION: f64 = 1e-3;
+pub use hydroservo_control::flsc::RADICAND_FLOOR_FRACTION;
 
 /// The FLSC law: gains, pressure feedback and the model it inverts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,13 +98,25 @@ impl FlscLaw {
         ]
     }
 
+    /// The law as it runs: gains, lambda and what it inverts of the model.
+    #[inline]
+    pub fn target_form(&self) -> hydroservo_control::flsc::FlscLaw {
+        let m = &self.model;
+        hydroservo_control::flsc::FlscLaw {
+            gains: self.gains,
+            lambda: self.lambda,
+            area_a: m.cylinder.area_a,
+            area_ratio: m.cylinder.area_ratio(),
+            valve: m.target_valve(),
+            supply: m.supply.into(),
+            supply_source: m.supply_source,
+        }
+    }
+
     /// The regressor `w = [x_d'' - k_v e' - k_p e, x_p', 1]` and the error `e`.
     #[inline]
     pub fn regressor(&self, meas: &Measurement, r: &RefSample) -> ([f64; 3], f64) {
-        let [k_v, k_p] = self.gains;
-        let e = meas.position - r.position;
-        let de = meas.velocity - r.velocity;
-        ([r.acceleration - k_v * de - k_p * e, meas.velocity, 1.0], e)
+        self.target_form().regressor(&meas.into(), &(*r).into())
     }
 
     /// `(u, nu)` for estimates `a_hat`, regressor `w` and the measured
@@ -109,19 +124,7 @@ impl FlscLaw {
     /// `nu = a^ . w`.
     #[inline]
     pub fn command(&self, a_hat: &[f64; 3], w: &[f64; 3], meas: &Measurement) -> (f64, f64) {
-        let m = &self.model;
-        let alpha = m.cylinder.area_ratio();
-        let supply = m.supply_for(meas);
-        let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
-        let p_f = meas.pressure_a - alpha * meas.pressure_b;
-        let nu = a_hat[0] * w[0] + a_hat[1] * w[1] + a_hat[2] * w[2];
-        let demand = nu - self.lambda * p_f;
-        let span = ps - pt;
-        let radicand = if sign_nonneg(demand) > 0.0 { (ps - alpha * pt) - p_f } else { (alpha * ps - pt) + p_f };
-        let radicand = radicand.max(RADICAND_FLOOR_FRACTION * span);
-        let opening =
-            (1.0 + alpha * alpha * alpha).sqrt() * m.cylinder.area_a * demand / (m.valve.k_v() * radicand.sqrt());
-        (m.valve.command_for_opening(opening).clamp(-1.0, 1.0), nu)
+        self.target_form().command(a_hat, w, &meas.into())
     }
 }
 
@@ -138,6 +141,12 @@ impl Flsc {
     /// FLSC with the nominal estimates of Eq. 27.
     pub fn new(law: FlscLaw) -> Self {
         Flsc { a_hat: law.nominal_estimates(), law }
+    }
+
+    /// The law as it runs.
+    #[inline]
+    pub fn target_form(&self) -> hydroservo_control::flsc::Flsc {
+        hydroservo_control::flsc::Flsc { law: self.law.target_form(), a_hat: self.a_hat }
     }
 }
 
@@ -167,13 +176,15 @@ impl ControlLaw for Flsc {
         Some(self.law.gains.to_vec())
     }
 
+    fn target(&self) -> Option<hydroservo_control::Law> {
+        Some(hydroservo_control::Law::Flsc(self.target_form()))
+    }
+
     fn initial_state(&self) {}
 
     #[inline]
     fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
-        let m = &input.measured;
-        let (w, _) = self.law.regressor(m, &input.reference_or_hold());
-        let (u, nu) = self.law.command(&self.a_hat, &w, m);
-        ((), ControlOutput::with_channels(u, &[nu]))
+        let (m, r) = input.target();
+        ((), self.target_form().step(&m, &r))
     }
 }

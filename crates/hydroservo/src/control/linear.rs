@@ -18,14 +18,9 @@ use crate::control::linearised::LinearisedAxis;
 use crate::control::{AxisModel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
 use crate::error::SimError;
 
-/// Gains of the linear baseline.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LinearGains {
-    /// Proportional gain K_p \[1/m\].
-    pub k_p: f64,
-    /// Velocity feed-forward gain K_ff \[s/m\]; 0 for pure P control.
-    pub k_ff: f64,
-}
+/// Gains of the linear baseline, `K_p` \[1/m\] and `K_ff` \[s/m\]; the
+/// law's target form, the code a rig runs.
+pub use hydroservo_control::linear::LinearGains;
 
 /// How the proportional gain is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,20 +114,16 @@ impl ControlLaw for Linear {
         ]
     }
 
+    fn target(&self) -> Option<hydroservo_control::Law> {
+        Some(hydroservo_control::Law::Linear(self.gains))
+    }
+
     fn initial_state(&self) {}
 
     #[inline]
     fn step(&self, _state: &(), input: &ControlInput) -> ((), ControlOutput) {
-        let r = input.reference_or_hold();
-        ((), ControlOutput::command(self.gains.command(input.measured.position, r.position, r.velocity)))
-    }
-}
-
-impl LinearGains {
-    /// `u = K_p (x_d - x_p) + K_ff x_d'`, saturated to [-1, 1].
-    #[inline]
-    pub fn command(&self, position: f64, reference_position: f64, reference_velocity: f64) -> f64 {
-        (self.k_p * (reference_position - position) + self.k_ff * reference_velocity).clamp(-1.0, 1.0)
+        let (m, r) = input.target();
+        ((), self.gains.step(&m, &r))
     }
 }
 

@@ -31,6 +31,12 @@ use crate::signals::{Measurement, RefSample, SignalSet};
 
 pub use model::{AxisModel, SupplySource};
 
+/// What a controller returns at one sample: the command (the simulator
+/// saturates it to [-1, 1] and turns a non-finite one into 0) and the
+/// values of the law's [`ControlLaw::channels`], in their order, the rest 0.
+/// The type the target form of every law returns.
+pub use hydroservo_control::{MAX_CHANNELS, Output as ControlOutput};
+
 /// Everything a controller may use at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlInput {
@@ -51,10 +57,14 @@ impl ControlInput {
     pub fn reference_or_hold(&self) -> RefSample {
         self.reference.unwrap_or(RefSample { position: self.measured.position, ..Default::default() })
     }
-}
 
-/// Most internal signals one law publishes per sample.
-pub const MAX_CHANNELS: usize = 6;
+    /// The measurement and the reference (or the hold) as a law's target
+    /// form takes them.
+    #[inline]
+    pub fn target(&self) -> (hydroservo_control::Measurement, hydroservo_control::Reference) {
+        ((&self.measured).into(), self.reference_or_hold().into())
+    }
+}
 
 /// An internal signal of a law, logged at every sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,32 +75,6 @@ pub struct Channel {
     pub unit: &'static str,
     /// What it is, in words.
     pub description: &'static str,
-}
-
-/// What a controller returns at one sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControlOutput {
-    /// Valve command; the simulator saturates it to [-1, 1] and turns a
-    /// non-finite one into 0.
-    pub u: f64,
-    /// Values of the law's [`ControlLaw::channels`], in their order; the rest 0.
-    pub channels: [f64; MAX_CHANNELS],
-}
-
-impl ControlOutput {
-    /// A command with no channels.
-    #[inline]
-    pub fn command(u: f64) -> Self {
-        ControlOutput { u, channels: [0.0; MAX_CHANNELS] }
-    }
-
-    /// A command with channel values (at most [`MAX_CHANNELS`]).
-    #[inline]
-    pub fn with_channels(u: f64, values: &[f64]) -> Self {
-        let mut out = ControlOutput::command(u);
-        out.channels[..values.len()].copy_from_slice(values);
-        out
-    }
 }
 
 /// What a law needs to run.
@@ -157,6 +141,13 @@ pub trait ControlLaw {
     /// law imposes, `e^(n) + k_{n-1} e^(n-1) + ... + k_0 e = 0`, for a law
     /// that places them (the feedback-linearising laws); `None` for others.
     fn error_polynomial(&self) -> Option<Vec<f64>> {
+        None
+    }
+
+    /// The law as it runs on a rig (`hydroservo-control`), for code
+    /// generation; `None` for a law that has no target form (open loop, a
+    /// law of your own). A law that has one steps it in [`ControlLaw::step`].
+    fn target(&self) -> Option<hydroservo_control::Law> {
         None
     }
 
@@ -241,6 +232,10 @@ macro_rules! register_controllers {
 
             fn error_polynomial(&self) -> Option<Vec<f64>> {
                 match self { $(Controller::$variant(law) => law.error_polynomial(),)* }
+            }
+
+            fn target(&self) -> Option<hydroservo_control::Law> {
+                match self { $(Controller::$variant(law) => law.target(),)* }
             }
 
             fn initial_state(&self) -> ControllerState {

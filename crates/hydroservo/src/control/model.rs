@@ -11,17 +11,10 @@ use crate::plant::cylinder::CylinderParams;
 use crate::plant::supply::Supply;
 use crate::plant::valve::Valve;
 use crate::plant::{AxisLoad, Plant};
-use crate::signals::Measurement;
 
-/// Where a law takes the supply pressure p_S from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SupplySource {
-    /// The measured p_S, where the supply has a sensor; else the model's.
-    #[default]
-    Measured,
-    /// The model's nominal constant, always.
-    Model,
-}
+/// Where a law takes the supply pressure p_S from: the measured one where
+/// the supply has a sensor (the default), or the model's constant.
+pub use hydroservo_control::SupplySource;
 
 /// The controller's model of one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,16 +58,10 @@ impl AxisModel {
         std::array::from_fn(|i| AxisModel::nominal(plant.actuator(i), supply, loads[i]))
     }
 
-    /// The supply the law computes with at a sample: the measured p_S
-    /// where there is one and the model takes it, else the model's.
+    /// The valve as the law's target form sees it.
     #[inline]
-    pub fn supply_for(&self, meas: &Measurement) -> Supply {
-        match (self.supply_source, meas.supply_pressure) {
-            (SupplySource::Measured, Some(p)) => {
-                Supply { supply_pressure: p, tank_pressure: self.supply.tank_pressure }
-            }
-            _ => self.supply,
-        }
+    pub fn target_valve(&self) -> hydroservo_control::valve::ValveModel {
+        self.valve.controller_model()
     }
 
     /// Supply minus tank pressure `p_S - p_T` \[Pa\].

@@ -25,6 +25,10 @@
 use crate::control::{Channel, ControlInput, ControlLaw, ControlOutput, Needs, Parameter};
 use crate::error::{SimError, require_non_negative};
 
+/// The memory of [`Pid`]: integral and filtered derivative terms, the last
+/// error, whether a sample has been taken.
+pub use hydroservo_control::pid::PidState;
+
 /// The PID gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pid {
@@ -38,19 +42,6 @@ pub struct Pid {
     pub derivative_filter: f64,
     /// Conditional integration while saturated.
     pub anti_windup: bool,
-}
-
-/// The memory of [`Pid`].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PidState {
-    /// Integral term I \[-\].
-    pub integral: f64,
-    /// Filtered derivative term D \[-\].
-    pub derivative: f64,
-    /// Error of the previous sample \[m\].
-    pub last_error: f64,
-    /// Whether a sample has been taken.
-    pub started: bool,
 }
 
 impl Pid {
@@ -72,6 +63,20 @@ impl Pid {
             derivative_filter: require_non_negative("derivative_filter", derivative_filter, "s")?,
             anti_windup,
         })
+    }
+}
+
+impl Pid {
+    /// The law as it runs (`hydroservo_control::pid`).
+    #[inline]
+    pub fn target_form(&self) -> hydroservo_control::pid::Pid {
+        hydroservo_control::pid::Pid {
+            k_p: self.k_p,
+            k_i: self.k_i,
+            k_d: self.k_d,
+            derivative_filter: self.derivative_filter,
+            anti_windup: self.anti_windup,
+        }
     }
 }
 
@@ -105,25 +110,18 @@ impl ControlLaw for Pid {
         ]
     }
 
+    fn target(&self) -> Option<hydroservo_control::Law> {
+        Some(hydroservo_control::Law::Pid(self.target_form()))
+    }
+
     fn initial_state(&self) -> PidState {
         PidState::default()
     }
 
     #[inline]
     fn step(&self, state: &PidState, input: &ControlInput) -> (PidState, ControlOutput) {
-        let e = input.reference_or_hold().position - input.measured.position;
-        let last = if state.started { state.last_error } else { e };
-        let t_f = self.derivative_filter;
-        let derivative = (t_f * state.derivative + self.k_d * (e - last)) / (t_f + input.dt);
-        let proportional = self.k_p * e;
-        let mut integral = state.integral + self.k_i * e * input.dt;
-        let u = proportional + integral + derivative;
-        if self.anti_windup && u.abs() > 1.0 && e * u > 0.0 {
-            integral = state.integral;
-        }
-        let u = proportional + integral + derivative;
-        let next = PidState { integral, derivative, last_error: e, started: true };
-        (next, ControlOutput::with_channels(u, &[integral, derivative]))
+        let (m, r) = input.target();
+        self.target_form().step(state, &m, &r, input.dt)
     }
 }
 

@@ -47,8 +47,9 @@ pub const CAVITATION_PRESSURE: f64 = 10.0e5;
 
 /// Smallest chamber volume the model uses, as a fraction of the dead volume.
 /// Only reached when an end stop is penetrated far beyond any physical
-/// contact; it keeps `beta / V` finite.
-pub const MIN_VOLUME_FRACTION: f64 = 0.01;
+/// contact; it keeps `beta / V` finite. The volume law is the one the
+/// controllers' model uses ([`chamber_volumes`]).
+pub use hydroservo_control::cylinder::{MIN_VOLUME_FRACTION, chamber_volumes};
 
 /// Atmospheric pressure, where an air fraction is measured \[Pa\].
 pub const ATMOSPHERIC_PRESSURE: f64 = 1.013e5;
@@ -243,10 +244,21 @@ impl CylinderParams {
     /// below [`MIN_VOLUME_FRACTION`] of the dead volumes.
     #[inline]
     pub fn volumes(&self, x_p: f64) -> (f64, f64) {
-        let v_a = (self.dead_volume_a + self.area_a * x_p).max(MIN_VOLUME_FRACTION * self.dead_volume_a);
-        let v_b =
-            (self.dead_volume_b + self.area_b * (self.stroke - x_p)).max(MIN_VOLUME_FRACTION * self.dead_volume_b);
-        (v_a, v_b)
+        chamber_volumes(self.dead_volume_a, self.dead_volume_b, self.area_a, self.area_b, self.stroke, x_p)
+    }
+
+    /// The chambers as a control law sees them.
+    #[inline]
+    pub fn controller_model(&self) -> hydroservo_control::cylinder::CylinderModel {
+        hydroservo_control::cylinder::CylinderModel {
+            area_a: self.area_a,
+            area_b: self.area_b,
+            stroke: self.stroke,
+            dead_volume_a: self.dead_volume_a,
+            dead_volume_b: self.dead_volume_b,
+            bulk_modulus: self.bulk_modulus,
+            leakage: self.leakage,
+        }
     }
 
     /// The pressures `(p_A, p_B)` \[Pa\] chamber states `(p_a, p_b)` hold.

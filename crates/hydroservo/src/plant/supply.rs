@@ -53,6 +53,12 @@ impl Supply {
     }
 }
 
+impl From<Supply> for hydroservo_control::Supply {
+    fn from(s: Supply) -> Self {
+        hydroservo_control::Supply { supply_pressure: s.supply_pressure, tank_pressure: s.tank_pressure }
+    }
+}
+
 /// What the plant needs of a supply, whatever its kind: its states, its
 /// pressures at a state, and their rates given the valves' draw.
 pub trait SupplyModel: Clone + std::fmt::Debug {

@@ -74,13 +74,11 @@ pub struct FlowGains {
 }
 
 /// Signed square root with a linear laminar region below `dp_tr`:
-/// `dp / sqrt(dp_tr)` for `|dp| < dp_tr`, `sign(dp) sqrt(|dp|)` above.
-/// `sqrt_dp_tr` is `sqrt(dp_tr)`, passed in so the caller computes it once.
-#[inline]
-pub fn signed_sqrt(dp: f64, dp_tr: f64, sqrt_dp_tr: f64) -> f64 {
-    let a = dp.abs();
-    if a < dp_tr { dp / sqrt_dp_tr } else { a.sqrt().copysign(dp) }
-}
+/// `dp / sqrt(dp_tr)` for `|dp| < dp_tr`, `sign(dp) sqrt(|dp|)` above. The
+/// one definition, shared with the controllers' model of the valve
+/// ([`ValveModel`]), so that the law inverts exactly this root.
+pub use hydroservo_control::valve::signed_sqrt;
+use hydroservo_control::valve::ValveModel;
 
 impl ValveParams {
     /// Checks the parameters: rated flow, drop and transition > 0, lap in
@@ -125,6 +123,17 @@ impl Valve {
     #[inline]
     pub fn k_v(&self) -> f64 {
         self.k_v
+    }
+
+    /// The valve as a control law sees it: its flow law's constants and lap.
+    #[inline]
+    pub fn controller_model(&self) -> ValveModel {
+        ValveModel {
+            k_v: self.k_v,
+            lap: self.params.lap,
+            transition_pressure: self.params.transition_pressure,
+            sqrt_transition_pressure: self.sqrt_dp_tr,
+        }
     }
 
     /// `Q_A / u` and `Q_B / u` on the branch of `sign(u)` (`u = 0` takes the
@@ -205,8 +214,7 @@ impl Valve {
     /// underlapped valve is left to the feedback).
     #[inline]
     pub fn command_for_opening(&self, opening: f64) -> f64 {
-        let lap = self.params.lap;
-        if lap > 0.0 && opening != 0.0 { opening + lap.copysign(opening) } else { opening }
+        self.controller_model().command_for_opening(opening)
     }
 
     /// The opening of the metering edges at command `u`, the inverse of
@@ -214,8 +222,7 @@ impl Valve {
     /// inside it; `u` itself for zero lap or underlap.
     #[inline]
     pub fn opening_of_command(&self, u: f64) -> f64 {
-        let lap = self.params.lap;
-        if lap > 0.0 { (u.abs() - lap).max(0.0).copysign(u) } else { u }
+        self.controller_model().opening_of_command(u)
     }
 }
 

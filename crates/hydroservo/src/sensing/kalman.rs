@@ -64,15 +64,24 @@ impl KinematicKalman {
     }
 
     /// The state at rest at position `x` \[m\] moving at `v` \[m/s\].
-    pub fn settled(x: f64, v: f64) -> Vector3<f64> {
-        Vector3::new(x, v, 0.0)
+    pub fn settled(x: f64, v: f64) -> [f64; 3] {
+        [x, v, 0.0]
+    }
+
+    /// The filter as it runs (`hydroservo_control::kalman`): F by rows and K.
+    #[inline]
+    pub fn target_form(&self) -> hydroservo_control::kalman::Kalman {
+        let f = &self.transition;
+        hydroservo_control::kalman::Kalman {
+            transition: std::array::from_fn(|i| std::array::from_fn(|j| f[(i, j)])),
+            gain: [self.gain[0], self.gain[1], self.gain[2]],
+        }
     }
 
     /// One sample: predict, then correct with position sample `z` \[m\].
     #[inline]
-    pub fn step(&self, state: &mut Vector3<f64>, z: f64) {
-        let predicted = self.transition * *state;
-        *state = predicted + self.gain * (z - predicted[0]);
+    pub fn step(&self, state: &mut [f64; 3], z: f64) {
+        self.target_form().step(state, z);
     }
 }
 

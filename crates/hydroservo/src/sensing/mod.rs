@@ -30,7 +30,6 @@ use crate::error::SimError;
 use crate::signals::{CylinderSignals, Measurement, SignalSet};
 use filter::{Biquad, BiquadState};
 use kalman::KinematicKalman;
-use nalgebra::Vector3;
 
 /// The laboratory's sensors.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,7 +101,7 @@ struct AxisFilters {
     pressure_b: BiquadState,
     velocity: BiquadState,
     last_position: f64,
-    kalman: Vector3<f64>,
+    kalman: [f64; 3],
 }
 
 /// The sensors' memory between samples: filter states and the noise generator.
@@ -148,9 +147,9 @@ impl SensorModel {
             SensorModel::Ideal => (0.25 * sample_rate, 0.25 * sample_rate, 0.25 * sample_rate),
             SensorModel::Laboratory(l) => (l.filter_cutoff, l.velocity_filter_cutoff, l.pressure_filter_cutoff),
         };
-        let signal_filter = Biquad::butterworth_lowpass(cut, sample_rate)?;
-        let velocity_filter = Biquad::butterworth_lowpass(vcut, sample_rate)?;
-        let pressure_filter = if pcut > 0.0 { Some(Biquad::butterworth_lowpass(pcut, sample_rate)?) } else { None };
+        let signal_filter = filter::butterworth_lowpass(cut, sample_rate)?;
+        let velocity_filter = filter::butterworth_lowpass(vcut, sample_rate)?;
+        let pressure_filter = if pcut > 0.0 { Some(filter::butterworth_lowpass(pcut, sample_rate)?) } else { None };
         let kalman = match self {
             SensorModel::Laboratory(l) => match l.estimator {
                 Estimator::Kalman { process_noise } => {
