@@ -111,6 +111,22 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// C for the scenario's designed controllers, as a rig runs them:
+    /// hydroservo_control.h, params.h, replay.c (replays a trajectory.csv,
+    /// every command bit-identical) and a Makefile.
+    Codegen {
+        /// Scenario file (TOML).
+        file: Option<PathBuf>,
+        /// Generate for a built-in scenario instead of a file (see `list`).
+        #[arg(long, conflicts_with = "file")]
+        preset: Option<String>,
+        /// Output directory, created if missing.
+        #[arg(long, default_value = "codegen-out")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the built-in scenarios, then, after a blank line, the built-in sweeps.
     List,
     /// Print every scenario key (unit, allowed values, default) as Markdown:

@@ -10,6 +10,7 @@ use hydroservo::error::SimError;
 use hydroservo_report::sweep::Pages;
 use hydroservo_report::{analysis as analysis_page, reproduce};
 use hydroservo_study::analyze::{self, Points};
+use hydroservo_study::codegen;
 use hydroservo_study::paper::claims;
 use hydroservo_study::run::{self, Metrics, run_into};
 use hydroservo_study::scenario::{self, Scenario};
@@ -97,6 +98,20 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
                 print_sweep(&meta, &summary, &out, start.elapsed().as_secs_f64());
             }
             none_ran(&summary, &out)
+        }
+        Command::Codegen { file, preset, out, quiet } => {
+            let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
+            let origin = match (&file, &preset) {
+                (Some(f), _) => format!("file {}", f.display()),
+                (None, Some(p)) => format!("preset {p}"),
+                (None, None) => "no file".to_string(),
+            };
+            let written = codegen::write(&scenario, &origin, &out)?;
+            if !quiet {
+                println!("wrote {} in {}", written.join(", "), out.display());
+                println!("build: make -C {} LIB=$PWD/target/release/libhydroservo_control.a", out.display());
+            }
+            Ok(())
         }
         Command::Analyze { file, preset, positions, at, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;

@@ -41,7 +41,6 @@ pub mod poles;
 pub mod signals;
 pub mod valve;
 
-#[cfg(feature = "capi")]
 pub mod capi;
 
 pub use law::{Law, LawState};

@@ -8,6 +8,7 @@
 //! - [`analyze`]: the plant linearised across the stroke, margins, design
 //!   checks, the sine-dwell;
 //! - [`paper`]: the paper's scenarios, their runs and the claims;
+//! - [`codegen`]: C for a scenario's designed controllers, and its replay;
 //! - [`sweep`]: Monte-Carlo and grid studies, sharded and merged;
 //! - [`staging`]: output files written all or none;
 //! - [`error`], [`progress`], [`workers`]: what stops a study, how it
@@ -18,11 +19,13 @@
 //! the same functions. Pages and figures are `hydroservo-report`'s.
 //!
 //! Modules import one way: `error`, `progress`, `workers`, `table`, `csv`,
-//! `staging`, `presets` ← `scenario` ← `run` ← `analyze`, `paper`, `sweep`.
+//! `staging`, `presets` ← `scenario` ← `run` ← `analyze`, `paper`, `sweep`;
+//! `codegen` uses `scenario` and `table`.
 
 #![deny(missing_docs)]
 
 pub mod analyze;
+pub mod codegen;
 pub mod csv;
 pub mod error;
 pub mod interrupt;

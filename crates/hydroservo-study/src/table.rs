@@ -21,6 +21,12 @@ pub enum Quantity {
     Reference,
     /// Tracking error of the true position `e = x - x_ref` \[m\].
     Error,
+    /// The reference's velocity `v_ref` \[m/s\], as the controller got it.
+    ReferenceVelocity,
+    /// The reference's acceleration `a_ref` \[m/s^2\].
+    ReferenceAcceleration,
+    /// The reference's jerk `j_ref` \[m/s^3\].
+    ReferenceJerk,
     /// Spool position seen by the flow law `spool`.
     Spool,
     /// Piston acceleration `a` \[m/s^2\].
@@ -67,6 +73,9 @@ impl Quantity {
             Quantity::Command => format!("u{n}"),
             Quantity::Reference => format!("x{n}_ref"),
             Quantity::Error => format!("e{n}"),
+            Quantity::ReferenceVelocity => format!("v{n}_ref"),
+            Quantity::ReferenceAcceleration => format!("a{n}_ref"),
+            Quantity::ReferenceJerk => format!("j{n}_ref"),
             Quantity::Spool => format!("spool{n}"),
             Quantity::Acceleration => format!("a{n}"),
             Quantity::MeasuredPosition => format!("x{n}_meas"),

@@ -31,7 +31,8 @@ pub(crate) struct PlantColumns<const A: usize> {
 /// The columns of `trajectory.csv`, in order: time; true positions,
 /// velocities, pressures (A and B per axis) and commands; the supply
 /// pressure where the supply has a state; reference and error of the axes
-/// that have one; spool and acceleration; the chambers' cavitation
+/// that have one, then their reference's velocity, acceleration and jerk;
+/// spool and acceleration; the chambers' cavitation
 /// deficits; with laboratory sensors what the controller saw (`_meas`, or
 /// `_est` for the Kalman estimator's position, velocity and acceleration);
 /// the controllers' channels, one channel at a time across the axes.
@@ -68,6 +69,19 @@ pub(crate) fn layout<const A: usize>(
         if axis.reference.is_some() {
             add(Quantity::Reference, Some(i), Box::new(move |r| r.axes[i].reference.map_or(f64::NAN, |x| x.position)));
             add(Quantity::Error, Some(i), Box::new(move |r| r.axes[i].error.unwrap_or(f64::NAN)));
+        }
+    }
+    // The reference's derivatives, as the controller got them: with the
+    // measured columns they are every input of the law, so a log replays it.
+    for (i, axis) in axes.iter().enumerate() {
+        if axis.reference.is_some() {
+            let derivative = |f: fn(&hydroservo::signals::RefSample) -> f64| {
+                Box::new(move |r: &Record<A>| r.axes[i].reference.as_ref().map_or(f64::NAN, f))
+                    as Box<dyn Fn(&Record<A>) -> f64 + Send + Sync>
+            };
+            add(Quantity::ReferenceVelocity, Some(i), derivative(|x| x.velocity));
+            add(Quantity::ReferenceAcceleration, Some(i), derivative(|x| x.acceleration));
+            add(Quantity::ReferenceJerk, Some(i), derivative(|x| x.jerk));
         }
     }
     per_axis(&mut add, Quantity::Spool, |a| a.truth.spool);

@@ -5,14 +5,19 @@
 //! `prod (s - p_i)`. The pair `-100 ± 40i` gives `s^2 + 200 s + 11600`, so
 //! `k_v = 200` and `k_p = 11600`; adding `-150` gives
 //! `s^3 + 350 s^2 + 41600 s + 1740000` (`k_a, k_v, k_p`).
+//!
+//! The checks here name the poles in words; the product itself is the
+//! target's (`hydroservo_control::poles`), so gains designed on a rig from
+//! the same poles are the same numbers.
 
 pub use nalgebra::Complex;
 
 use crate::error::SimError;
+use hydroservo_control::poles::{MAX_ORDER, Pole};
 
 /// Largest imaginary part, relative to the pole's magnitude, still taken as
 /// a real pole.
-const REAL_POLE_TOLERANCE: f64 = 1e-12;
+use hydroservo_control::poles::REAL_POLE_TOLERANCE;
 
 /// Coefficients `[k_{n-1}, ..., k_0]` of the monic polynomial with roots
 /// `poles` (highest power first, leading 1 omitted). Poles must be finite,
@@ -48,17 +53,21 @@ pub fn characteristic_coefficients(key: &str, poles: &[Complex<f64>]) -> Result<
             format!("complete conjugate pairs ({} has no partner {})", format_pole(*p), format_pole(p.conj())),
         ));
     }
-    // Multiply out prod (s - p_i); coefficients highest power first.
-    let mut c = vec![Complex::new(1.0, 0.0)];
-    for p in poles {
-        let mut next = vec![Complex::new(0.0, 0.0); c.len() + 1];
-        for (i, ci) in c.iter().enumerate() {
-            next[i] += ci;
-            next[i + 1] -= ci * p;
-        }
-        c = next;
+    if poles.len() > MAX_ORDER {
+        return Err(SimError::invalid(
+            key,
+            format!("[{}]", list()),
+            format!("at most {MAX_ORDER} poles (the laws' error equations are of order 2 and 3)"),
+        ));
     }
-    Ok(c[1..].iter().map(|z| z.re).collect())
+    // Multiply out prod (s - p_i) as the target does; checked above, so
+    // the target's own check passes.
+    let target: Vec<Pole> = poles.iter().map(|p| Pole { re: p.re, im: p.im }).collect();
+    let mut gains = vec![0.0; poles.len()];
+    hydroservo_control::poles::gains_from_poles(&target, &mut gains).map_err(|e| {
+        SimError::invalid(key, format!("[{}]", list()), format!("poles the target accepts ({e:?})"))
+    })?;
+    Ok(gains)
 }
 
 fn is_real(p: Complex<f64>) -> bool {
