@@ -92,9 +92,9 @@ pub unsafe extern "C" fn hs_controller_step(
     u: *mut f64,
 ) -> HsStatus {
     // SAFETY: NULL or valid, as the caller promises.
-    let (Some(c), Some(m), Some(u)) = (unsafe { controller.as_mut() }, unsafe { measurement.as_ref() }, unsafe {
-        u.as_mut()
-    }) else {
+    let (Some(c), Some(m), Some(u)) =
+        (unsafe { controller.as_mut() }, unsafe { measurement.as_ref() }, unsafe { u.as_mut() })
+    else {
         return HsStatus::NullPointer;
     };
     // SAFETY: as above.
@@ -205,7 +205,11 @@ pub unsafe extern "C" fn hs_biquad_step(
 /// # Safety
 /// `filter` is NULL or valid, `state` NULL or three doubles.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn hs_kalman_step(filter: *const crate::kalman::Kalman, state: *mut [f64; 3], z: f64) -> HsStatus {
+pub unsafe extern "C" fn hs_kalman_step(
+    filter: *const crate::kalman::Kalman,
+    state: *mut [f64; 3],
+    z: f64,
+) -> HsStatus {
     // SAFETY: NULL or valid, as the caller promises.
     match (unsafe { filter.as_ref() }, unsafe { state.as_mut() }) {
         (Some(k), Some(s)) => {

@@ -73,8 +73,8 @@ impl FlscLaw {
         let span = ps - pt;
         let radicand = if sign_nonneg(demand) > 0.0 { (ps - alpha * pt) - p_f } else { (alpha * ps - pt) + p_f };
         let radicand = radicand.max(RADICAND_FLOOR_FRACTION * span);
-        let opening = libm::sqrt(1.0 + alpha * alpha * alpha) * self.area_a * demand
-            / (self.valve.k_v * libm::sqrt(radicand));
+        let opening =
+            libm::sqrt(1.0 + alpha * alpha * alpha) * self.area_a * demand / (self.valve.k_v * libm::sqrt(radicand));
         (self.valve.command_for_opening(opening).clamp(-1.0, 1.0), nu)
     }
 }

@@ -24,7 +24,8 @@ impl Kalman {
     #[inline]
     pub fn step(&self, state: &mut [f64; 3], z: f64) {
         let f = &self.transition;
-        let predicted: [f64; 3] = core::array::from_fn(|i| f[i][0] * state[0] + f[i][1] * state[1] + f[i][2] * state[2]);
+        let predicted: [f64; 3] =
+            core::array::from_fn(|i| f[i][0] * state[0] + f[i][1] * state[1] + f[i][2] * state[2]);
         let innovation = z - predicted[0];
         *state = core::array::from_fn(|i| predicted[i] + self.gain[i] * innovation);
     }

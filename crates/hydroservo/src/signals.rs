@@ -66,7 +66,12 @@ impl From<&Measurement> for hydroservo_control::Measurement {
 impl From<RefSample> for hydroservo_control::Reference {
     #[inline]
     fn from(r: RefSample) -> Self {
-        hydroservo_control::Reference { position: r.position, velocity: r.velocity, acceleration: r.acceleration, jerk: r.jerk }
+        hydroservo_control::Reference {
+            position: r.position,
+            velocity: r.velocity,
+            acceleration: r.acceleration,
+            jerk: r.jerk,
+        }
     }
 }
 

@@ -201,8 +201,11 @@ pub fn biquad(b: &Biquad) -> String {
 pub fn kalman(k: &Kalman) -> String {
     let rows: Vec<String> = k.transition.iter().map(|r| numbers(r)).collect();
     let mut i = Init::new(0);
-    i.field("transition", &format!("{{{}}}", rows.join(", ")), "F by rows")
-        .field("gain", &numbers(&k.gain), "K [-, 1/s, 1/s^2]");
+    i.field("transition", &format!("{{{}}}", rows.join(", ")), "F by rows").field(
+        "gain",
+        &numbers(&k.gain),
+        "K [-, 1/s, 1/s^2]",
+    );
     i.finish()
 }
 

@@ -120,6 +120,9 @@ pub fn params_h(s: &Scenario, origin: &str) -> Result<String, Error> {
         let _ = writeln!(h, "    {},", init::law(law, 1));
     }
     let _ = writeln!(h, "}};\n");
+    let law_names: Vec<Option<String>> = s.axes.iter().map(|a| Some(a.axis.controller.name().to_string())).collect();
+    let _ = writeln!(h, "/* The laws' names, for messages. */");
+    let _ = writeln!(h, "static const char *const HS_LAW_NAMES[HS_AXES] = {};\n", names(&law_names));
     estimator(&mut h, &s.sensors, fs)?;
     columns(&mut h, s, s.plant.visit(SupplyState));
     let _ = writeln!(h, "#endif /* HYDROSERVO_PARAMS_H */");
@@ -136,7 +139,8 @@ fn estimator(h: &mut String, sensors: &SensorModel, fs: f64) -> Result<(), Error
     match lab.estimator {
         Estimator::Butterworth => {
             let _ = writeln!(h, "/* The position estimator: Butterworth low-pass {} Hz, backward", lab.filter_cutoff);
-            let _ = writeln!(h, " * difference, velocity low-pass {} Hz (hs_biquad_step). */", lab.velocity_filter_cutoff);
+            let _ =
+                writeln!(h, " * difference, velocity low-pass {} Hz (hs_biquad_step). */", lab.velocity_filter_cutoff);
             let p = filter::butterworth_lowpass(lab.filter_cutoff, fs).map_err(design)?;
             let v = filter::butterworth_lowpass(lab.velocity_filter_cutoff, fs).map_err(design)?;
             let _ = writeln!(h, "static const HsBiquad HS_POSITION_FILTER = {};", init::biquad(&p));

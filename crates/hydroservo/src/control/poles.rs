@@ -64,9 +64,8 @@ pub fn characteristic_coefficients(key: &str, poles: &[Complex<f64>]) -> Result<
     // the target's own check passes.
     let target: Vec<Pole> = poles.iter().map(|p| Pole { re: p.re, im: p.im }).collect();
     let mut gains = vec![0.0; poles.len()];
-    hydroservo_control::poles::gains_from_poles(&target, &mut gains).map_err(|e| {
-        SimError::invalid(key, format!("[{}]", list()), format!("poles the target accepts ({e:?})"))
-    })?;
+    hydroservo_control::poles::gains_from_poles(&target, &mut gains)
+        .map_err(|e| SimError::invalid(key, format!("[{}]", list()), format!("poles the target accepts ({e:?})")))?;
     Ok(gains)
 }
 

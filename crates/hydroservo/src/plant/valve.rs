@@ -73,12 +73,12 @@ pub struct FlowGains {
     pub out_of_b: f64,
 }
 
+use hydroservo_control::valve::ValveModel;
 /// Signed square root with a linear laminar region below `dp_tr`:
 /// `dp / sqrt(dp_tr)` for `|dp| < dp_tr`, `sign(dp) sqrt(|dp|)` above. The
 /// one definition, shared with the controllers' model of the valve
 /// ([`ValveModel`]), so that the law inverts exactly this root.
 pub use hydroservo_control::valve::signed_sqrt;
-use hydroservo_control::valve::ValveModel;
 
 impl ValveParams {
     /// Checks the parameters: rated flow, drop and transition > 0, lap in
