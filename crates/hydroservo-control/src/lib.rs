@@ -20,7 +20,7 @@
 //! - [`filter`], [`kalman`]: the estimators (Butterworth biquad, steady-state
 //!   Kalman filter);
 //! - [`law`]: one law of any kind with its state, the form the C ABI and
-//!   generated code use; [`capi`] (feature `capi`): that C ABI.
+//!   generated code use; `capi` (feature `capi`): that C ABI.
 //!
 //! Floating point is IEEE 754 double throughout; square roots are
 //! [`libm::sqrt`], correctly rounded like the hardware instruction, so the

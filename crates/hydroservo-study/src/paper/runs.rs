@@ -20,7 +20,7 @@ use crate::progress::Progress;
 use crate::run::{RunOutput, run, stage_run};
 use crate::scenario::{Scenario, load_preset};
 use crate::staging::Staged;
-use crate::table::{Column, Table};
+use crate::table::{Column, Quantity, Table};
 use crate::workers::pool;
 
 /// Rate of the rows a reproduction writes to each `trajectory.csv` \[Hz\]:
@@ -73,13 +73,20 @@ pub fn evaluate_all(runs: &BTreeMap<String, RunOutput>) -> anyhow::Result<Vec<Cl
     Ok(all)
 }
 
-/// Every `every`-th row of `table`, from the first.
+/// Every `every`-th row of `table`, from the first. A thinned table goes
+/// without the reference's derivatives: they serve a replay of the
+/// controller, which needs every sample (`trajectory.csv` of a run keeps
+/// them when it keeps every sample).
 pub fn decimate(table: &Table, every: usize) -> Table {
     let every = every.max(1);
+    let replay_only = |q: Quantity| {
+        matches!(q, Quantity::ReferenceVelocity | Quantity::ReferenceAcceleration | Quantity::ReferenceJerk)
+    };
     Table {
         columns: table
             .columns
             .iter()
+            .filter(|c| every == 1 || !replay_only(c.quantity))
             .map(|c| Column { values: c.values.iter().copied().step_by(every).collect(), ..c.clone() })
             .collect(),
     }
