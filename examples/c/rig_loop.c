@@ -1,13 +1,15 @@
 /*
  * rig_loop.c: the loop a rig runs at the controller's sample period:
  *
- *   every T:  read the sensors -> hs_controller_step -> write the valve command
+ *   every T:  read the sensors -> estimate -> hs_controller_step -> write the valve command
  *
  * woken at absolute times by clock_nanosleep(CLOCK_MONOTONIC,
  * TIMER_ABSTIME), with SCHED_FIFO priority where the system allows it
  * (root, or CAP_SYS_NICE), and the memory locked with mlockall. The
  * sensors and the valve here are stand-ins (read_sensors, write_command):
- * a rig puts its I/O there. It measures the period jitter, the wake-up
+ * a rig puts its I/O there. The estimator is the one of params.h, the
+ * scenario's (the Butterworth chain, the Kalman filter, the pressure
+ * filters), so the controller sees what it saw in the simulator. It measures the period jitter, the wake-up
  * time minus the scheduled one, and prints p50, p99 and max.
  *
  *   rig_loop [seconds]          (default 60)
@@ -25,19 +27,74 @@
 
 #define NS_PER_S 1000000000L
 
-/* Stand-in for the rig's sensors: a piston that follows the last command
- * through a first-order lag, at rest pressures. */
-static HsMeasurement read_sensors(int axis, double u_last, double t) {
-    static double x[HS_AXES];
-    x[axis] += 0.05 * u_last * HS_SAMPLE_PERIOD;
-    HsMeasurement m = {
-        .position = 0.1 + x[axis],
-        .velocity = 0.05 * u_last,
-        .acceleration = 0.0,
+/* Stand-in for the rig's sensors: a piston that follows the last command,
+ * its position read by a 1 um encoder, pressures near rest. */
+typedef struct {
+    double position, pressure_a, pressure_b;
+} RawSensors;
+
+static double piston[HS_AXES];
+
+static RawSensors read_sensors(int axis, double u_last, double t) {
+    piston[axis] += 0.05 * u_last * HS_SAMPLE_PERIOD;
+    RawSensors raw = {
+        .position = round((0.1 + piston[axis]) * 1e6) / 1e6,
         .pressure_a = 64e5 + 1e5 * sin(t),
         .pressure_b = 57e5,
+    };
+    return raw;
+}
+
+/* The estimator of params.h: what the controller was designed and
+ * simulated with (the laboratory's chain or Kalman filter), or the raw
+ * samples for ideal sensors. */
+#if defined(HS_ESTIMATOR_BUTTERWORTH)
+static HsChainState chain[HS_AXES];
+#elif defined(HS_ESTIMATOR_KALMAN)
+static double kalman[HS_AXES][3];
+#endif
+#if defined(HS_HAS_PRESSURE_FILTER)
+static HsBiquadState pressure[HS_AXES][2];
+#endif
+
+static void settle(int axis, RawSensors raw) {
+#if defined(HS_ESTIMATOR_BUTTERWORTH)
+    hs_chain_settle(&HS_POSITION_CHAIN, &chain[axis], raw.position, 0.0);
+#elif defined(HS_ESTIMATOR_KALMAN)
+    kalman[axis][0] = raw.position;
+    kalman[axis][1] = 0.0;
+    kalman[axis][2] = 0.0;
+#endif
+#if defined(HS_HAS_PRESSURE_FILTER)
+    hs_biquad_settle(&HS_PRESSURE_FILTER, &pressure[axis][0], raw.pressure_a);
+    hs_biquad_settle(&HS_PRESSURE_FILTER, &pressure[axis][1], raw.pressure_b);
+#endif
+    (void)raw;
+    (void)axis;
+}
+
+static HsMeasurement estimate(int axis, RawSensors raw) {
+    HsMeasurement m = {
+        .position = raw.position,
+        .velocity = 0.0,
+        .acceleration = NAN,
+        .pressure_a = raw.pressure_a,
+        .pressure_b = raw.pressure_b,
         .supply_pressure = NAN,
     };
+#if defined(HS_ESTIMATOR_BUTTERWORTH)
+    hs_chain_step(&HS_POSITION_CHAIN, &chain[axis], raw.position, HS_SAMPLE_PERIOD, &m.position, &m.velocity);
+#elif defined(HS_ESTIMATOR_KALMAN)
+    hs_kalman_step(&HS_KALMAN, &kalman[axis], raw.position);
+    m.position = kalman[axis][0];
+    m.velocity = kalman[axis][1];
+    m.acceleration = kalman[axis][2];
+#endif
+#if defined(HS_HAS_PRESSURE_FILTER)
+    m.pressure_a = hs_biquad_step(&HS_PRESSURE_FILTER, &pressure[axis][0], raw.pressure_a);
+    m.pressure_b = hs_biquad_step(&HS_PRESSURE_FILTER, &pressure[axis][1], raw.pressure_b);
+#endif
+    (void)axis;
     return m;
 }
 
@@ -73,6 +130,7 @@ int main(int argc, char **argv) {
             fprintf(stderr, "axis %d: hs_controller_init failed\n", i + 1);
             return 1;
         }
+        settle(i, read_sensors(i, 0.0, 0.0));
     }
     memset(late, 0, (size_t)samples * sizeof *late);
     struct timespec next;
@@ -89,7 +147,7 @@ int main(int argc, char **argv) {
         late[k] = (woke.tv_sec - next.tv_sec) * NS_PER_S + (woke.tv_nsec - next.tv_nsec);
         double t = (double)k * HS_SAMPLE_PERIOD;
         for (int i = 0; i < HS_AXES; i++) {
-            HsMeasurement m = read_sensors(i, u[i], t);
+            HsMeasurement m = estimate(i, read_sensors(i, u[i], t));
             HsReference r = {.position = 0.1 + 0.01 * sin(t), .velocity = 0.01 * cos(t), .acceleration = -0.01 * sin(t), .jerk = 0.0};
             if (hs_controller_step(&c[i], &m, &r, NULL, &u[i]) != HS_STATUS_OK) {
                 u[i] = 0.0;

@@ -324,6 +324,25 @@ typedef struct HsBiquadState {
   double z2;
 } HsBiquadState;
 
+// The paper's position estimator: the position low-passed, differentiated
+// by the backward difference and low-passed again; no acceleration.
+typedef struct HsButterworthChain {
+  // The position filter.
+  struct HsBiquad position;
+  // The velocity filter.
+  struct HsBiquad velocity;
+} HsButterworthChain;
+
+// The memory of a [`ButterworthChain`].
+typedef struct HsChainState {
+  // The position filter's memory.
+  struct HsBiquadState position;
+  // The velocity filter's memory.
+  struct HsBiquadState velocity;
+  // The filtered position of the previous sample \[m\].
+  double last_position;
+} HsChainState;
+
 // The filter of one piston: transition and steady-state gain.
 typedef struct HsKalman {
   // F for the sample period, by rows.
@@ -391,6 +410,37 @@ enum HsStatus hs_gains_from_poles(const struct HsPole *poles, size_t count, doub
 // # Safety
 // Both pointers are valid (a NULL gives NaN).
 double hs_biquad_step(const struct HsBiquad *filter, struct HsBiquadState *state, double x);
+
+// Puts `*state` at rest on input `x`: the filter then outputs `x` for a
+// constant `x` (a filter of unit DC gain), without a start transient.
+//
+// # Safety
+// Both pointers are NULL or valid.
+enum HsStatus hs_biquad_settle(const struct HsBiquad *filter,
+                               struct HsBiquadState *state,
+                               double x);
+
+// Puts `*state` at rest at position `x` \[m\] moving at `v` \[m/s\].
+//
+// # Safety
+// Both pointers are NULL or valid.
+enum HsStatus hs_chain_settle(const struct HsButterworthChain *chain,
+                              struct HsChainState *state,
+                              double x,
+                              double v);
+
+// One position sample `x` \[m\] through the Butterworth chain, `dt` \[s\]
+// after the previous one: the estimated position into `*position`, the
+// velocity into `*velocity`.
+//
+// # Safety
+// Every pointer is NULL or valid.
+enum HsStatus hs_chain_step(const struct HsButterworthChain *chain,
+                            struct HsChainState *state,
+                            double x,
+                            double dt,
+                            double *position,
+                            double *velocity);
 
 // One sample of the steady-state Kalman filter: corrects `state[0..3]`
 // (`x, v, a`) with the position sample `z`.

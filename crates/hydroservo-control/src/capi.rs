@@ -199,6 +199,68 @@ pub unsafe extern "C" fn hs_biquad_step(
     }
 }
 
+/// Puts `*state` at rest on input `x`: the filter then outputs `x` for a
+/// constant `x` (a filter of unit DC gain), without a start transient.
+///
+/// # Safety
+/// Both pointers are NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn hs_biquad_settle(
+    filter: *const crate::filter::Biquad,
+    state: *mut crate::filter::BiquadState,
+    x: f64,
+) -> HsStatus {
+    // SAFETY: NULL or valid, as the caller promises.
+    let (Some(f), Some(s)) = (unsafe { filter.as_ref() }, unsafe { state.as_mut() }) else {
+        return HsStatus::NullPointer;
+    };
+    *s = f.settled(x);
+    HsStatus::Ok
+}
+
+/// Puts `*state` at rest at position `x` \[m\] moving at `v` \[m/s\].
+///
+/// # Safety
+/// Both pointers are NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn hs_chain_settle(
+    chain: *const crate::filter::ButterworthChain,
+    state: *mut crate::filter::ChainState,
+    x: f64,
+    v: f64,
+) -> HsStatus {
+    // SAFETY: NULL or valid, as the caller promises.
+    let (Some(c), Some(s)) = (unsafe { chain.as_ref() }, unsafe { state.as_mut() }) else {
+        return HsStatus::NullPointer;
+    };
+    *s = c.settled(x, v);
+    HsStatus::Ok
+}
+
+/// One position sample `x` \[m\] through the Butterworth chain, `dt` \[s\]
+/// after the previous one: the estimated position into `*position`, the
+/// velocity into `*velocity`.
+///
+/// # Safety
+/// Every pointer is NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn hs_chain_step(
+    chain: *const crate::filter::ButterworthChain,
+    state: *mut crate::filter::ChainState,
+    x: f64,
+    dt: f64,
+    position: *mut f64,
+    velocity: *mut f64,
+) -> HsStatus {
+    // SAFETY: NULL or valid, as the caller promises.
+    let refs = unsafe { (chain.as_ref(), state.as_mut(), position.as_mut(), velocity.as_mut()) };
+    let (Some(c), Some(s), Some(p), Some(v)) = refs else {
+        return HsStatus::NullPointer;
+    };
+    (*p, *v) = c.step(s, x, dt);
+    HsStatus::Ok
+}
+
 /// One sample of the steady-state Kalman filter: corrects `state[0..3]`
 /// (`x, v, a`) with the position sample `z`.
 ///

@@ -1,10 +1,12 @@
-//! A biquad in transposed direct form II: the estimators' low-pass filters
-//! (the second-order Butterworth of the paper's chain; its coefficients are
-//! designed by the simulator, `hydroservo::sensing::filter`).
+//! A biquad in transposed direct form II, the estimators' low-pass filter,
+//! and the paper's position chain built of two of them (the coefficients,
+//! second-order Butterworth, are designed by the simulator,
+//! `hydroservo::sensing::filter`).
 //!
 //! ```text
 //! H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)
 //! y_k = b0 x_k + z1;  z1 = b1 x_k - a1 y_k + z2;  z2 = b2 x_k - a2 y_k
+//! chain:  x^_k = H_x(x_k),   v^_k = H_v((x^_k - x^_{k-1}) / T)
 //! ```
 
 /// Coefficients of a biquad.
@@ -44,6 +46,46 @@ impl Biquad {
     }
 }
 
+/// The paper's position estimator: the position low-passed, differentiated
+/// by the backward difference and low-passed again; no acceleration.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ButterworthChain {
+    /// The position filter.
+    pub position: Biquad,
+    /// The velocity filter.
+    pub velocity: Biquad,
+}
+
+/// The memory of a [`ButterworthChain`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ChainState {
+    /// The position filter's memory.
+    pub position: BiquadState,
+    /// The velocity filter's memory.
+    pub velocity: BiquadState,
+    /// The filtered position of the previous sample \[m\].
+    pub last_position: f64,
+}
+
+impl ButterworthChain {
+    /// The state at rest at position `x` \[m\] moving at `v` \[m/s\].
+    pub fn settled(&self, x: f64, v: f64) -> ChainState {
+        ChainState { position: self.position.settled(x), velocity: self.velocity.settled(v), last_position: x }
+    }
+
+    /// One position sample `x` \[m\], `dt` \[s\] after the previous one:
+    /// the estimated position and velocity.
+    #[inline]
+    pub fn step(&self, s: &mut ChainState, x: f64, dt: f64) -> (f64, f64) {
+        let xf = self.position.step(&mut s.position, x);
+        let v_raw = (xf - s.last_position) / dt;
+        s.last_position = xf;
+        (xf, self.velocity.step(&mut s.velocity, v_raw))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -55,6 +97,18 @@ mod tests {
         let mut s = BiquadState::default();
         let y: [f64; 4] = core::array::from_fn(|k| f.step(&mut s, if k == 0 { 1.0 } else { 0.0 }));
         assert_eq!(y, [0.25, 0.5, 0.25, 0.0]);
+    }
+
+    /// With pass-through filters the chain's velocity is the backward
+    /// difference: (0.3 - 0.1) / 0.5 = 0.4.
+    #[test]
+    fn the_chain_differentiates_its_filtered_position() {
+        let through = Biquad { b: [1.0, 0.0, 0.0], a: [0.0, 0.0] };
+        let chain = ButterworthChain { position: through, velocity: through };
+        let mut s = chain.settled(0.1, 0.0);
+        let (x, v) = chain.step(&mut s, 0.3, 0.5);
+        assert_eq!(x, 0.3);
+        assert!((v - 0.4).abs() < 1e-15);
     }
 
     #[test]

@@ -11,7 +11,7 @@ use std::fmt::Write;
 
 use hydroservo_control::aflsc::Aflsc;
 use hydroservo_control::cylinder::CylinderModel;
-use hydroservo_control::filter::Biquad;
+use hydroservo_control::filter::{Biquad, ButterworthChain};
 use hydroservo_control::flpc::Flpc;
 use hydroservo_control::flsc::{Flsc, FlscLaw};
 use hydroservo_control::kalman::Kalman;
@@ -194,6 +194,26 @@ fn pid(i: &mut Init, p: &Pid) {
 pub fn biquad(b: &Biquad) -> String {
     let mut i = Init::new(0);
     i.field("b", &numbers(&b.b), "[b0, b1, b2]").field("a", &numbers(&b.a), "[a1, a2]");
+    i.finish()
+}
+
+/// The initialiser of an `HsButterworthChain`.
+pub fn chain(c: &ButterworthChain) -> String {
+    let mut i = Init::new(0);
+    i.nested("position", |p| {
+        p.field("b", &numbers(&c.position.b), "position filter [b0, b1, b2]").field(
+            "a",
+            &numbers(&c.position.a),
+            "[a1, a2]",
+        );
+    })
+    .nested("velocity", |v| {
+        v.field("b", &numbers(&c.velocity.b), "velocity filter [b0, b1, b2]").field(
+            "a",
+            &numbers(&c.velocity.a),
+            "[a1, a2]",
+        );
+    });
     i.finish()
 }
 

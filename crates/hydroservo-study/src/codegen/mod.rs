@@ -140,22 +140,25 @@ fn estimator(h: &mut String, sensors: &SensorModel, fs: f64) -> Result<(), Error
         Estimator::Butterworth => {
             let _ = writeln!(h, "/* The position estimator: Butterworth low-pass {} Hz, backward", lab.filter_cutoff);
             let _ =
-                writeln!(h, " * difference, velocity low-pass {} Hz (hs_biquad_step). */", lab.velocity_filter_cutoff);
+                writeln!(h, " * difference, velocity low-pass {} Hz (hs_chain_step). */", lab.velocity_filter_cutoff);
             let p = filter::butterworth_lowpass(lab.filter_cutoff, fs).map_err(design)?;
             let v = filter::butterworth_lowpass(lab.velocity_filter_cutoff, fs).map_err(design)?;
-            let _ = writeln!(h, "static const HsBiquad HS_POSITION_FILTER = {};", init::biquad(&p));
-            let _ = writeln!(h, "static const HsBiquad HS_VELOCITY_FILTER = {};\n", init::biquad(&v));
+            let chain = hydroservo_control::filter::ButterworthChain { position: p, velocity: v };
+            let _ = writeln!(h, "#define HS_ESTIMATOR_BUTTERWORTH 1");
+            let _ = writeln!(h, "static const HsButterworthChain HS_POSITION_CHAIN = {};\n", init::chain(&chain));
         }
         Estimator::Kalman { process_noise } => {
             let k = KinematicKalman::steady_state(process_noise, lab.position_variance(), 1.0 / fs).map_err(design)?;
             let _ = writeln!(h, "/* The position estimator: steady-state Kalman filter, jerk density");
             let _ = writeln!(h, " * {process_noise} m^2/s^5 (hs_kalman_step). */");
+            let _ = writeln!(h, "#define HS_ESTIMATOR_KALMAN 1");
             let _ = writeln!(h, "static const HsKalman HS_KALMAN = {};\n", init::kalman(&k.target_form()));
         }
     }
     if lab.pressure_filter_cutoff > 0.0 {
         let p = filter::butterworth_lowpass(lab.pressure_filter_cutoff, fs).map_err(design)?;
         let _ = writeln!(h, "/* The pressure filters: Butterworth low-pass {} Hz. */", lab.pressure_filter_cutoff);
+        let _ = writeln!(h, "#define HS_HAS_PRESSURE_FILTER 1");
         let _ = writeln!(h, "static const HsBiquad HS_PRESSURE_FILTER = {};\n", init::biquad(&p));
     }
     Ok(())

@@ -73,10 +73,10 @@ pub fn evaluate_all(runs: &BTreeMap<String, RunOutput>) -> anyhow::Result<Vec<Cl
     Ok(all)
 }
 
-/// Every `every`-th row of `table`, from the first. A thinned table goes
-/// without the reference's derivatives: they serve a replay of the
-/// controller, which needs every sample (`trajectory.csv` of a run keeps
-/// them when it keeps every sample).
+/// Every `every`-th row of `table`, from the first. A reproduction's
+/// thinned table goes without the reference's derivatives: they serve a
+/// replay of the controller, which needs every sample (`hydroservo run`
+/// writes them).
 pub fn decimate(table: &Table, every: usize) -> Table {
     let every = every.max(1);
     let replay_only = |q: Quantity| {

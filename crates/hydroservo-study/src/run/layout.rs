@@ -31,8 +31,8 @@ pub(crate) struct PlantColumns<const A: usize> {
 /// The columns of `trajectory.csv`, in order: time; true positions,
 /// velocities, pressures (A and B per axis) and commands; the supply
 /// pressure where the supply has a state; reference and error of the axes
-/// that have one, then (in a log of every sample) their reference's
-/// velocity, acceleration and jerk; spool and acceleration; the chambers' cavitation
+/// that have one, then their reference's velocity, acceleration and jerk;
+/// spool and acceleration; the chambers' cavitation
 /// deficits; with laboratory sensors what the controller saw (`_meas`, or
 /// `_est` for the Kalman estimator's position, velocity and acceleration);
 /// the controllers' channels, one channel at a time across the axes.
@@ -40,7 +40,6 @@ pub(crate) fn layout<const A: usize>(
     axes: &[Axis; A],
     sensors: &SensorModel,
     plant: PlantColumns<A>,
-    every_sample: bool,
 ) -> Vec<LayoutColumn<A>> {
     let mut cols: Vec<LayoutColumn<A>> = Vec::new();
     let mut add = |quantity, axis, value: Box<dyn Fn(&Record<A>) -> f64 + Send + Sync>| {
@@ -74,9 +73,9 @@ pub(crate) fn layout<const A: usize>(
     }
     // The reference's derivatives, as the controller got them: with the
     // measured columns they are every input of the law, so a log of every
-    // sample replays it (a thinned log cannot, and goes without them).
+    // sample replays it.
     for (i, axis) in axes.iter().enumerate() {
-        if axis.reference.is_some() && every_sample {
+        if axis.reference.is_some() {
             let derivative = |f: fn(&hydroservo::signals::RefSample) -> f64| {
                 Box::new(move |r: &Record<A>| r.axes[i].reference.as_ref().map_or(f64::NAN, f))
                     as Box<dyn Fn(&Record<A>) -> f64 + Send + Sync>

@@ -75,7 +75,7 @@ impl PlantVisitor for Runner<'_> {
             supply_state: !plant.supply_states().is_empty(),
             deficits: std::array::from_fn(|i| plant.actuator(i).cylinder.cavitation.model == CavitationModel::Deficit),
         };
-        let layout = layout(&axes, &s.sensors, columns, s.record_every == 1);
+        let layout = layout(&axes, &s.sensors, columns);
         let samples = s.config.intervals() + 1;
         let sim = |rows| {
             let mut rec = Recorder::new(s, &axes, samples, rows);

@@ -29,6 +29,7 @@ use rand_distr::StandardNormal;
 use crate::error::SimError;
 use crate::signals::{CylinderSignals, Measurement, SignalSet};
 use filter::{Biquad, BiquadState};
+use hydroservo_control::filter::{ButterworthChain, ChainState};
 use kalman::KinematicKalman;
 
 /// The laboratory's sensors.
@@ -96,11 +97,9 @@ pub enum SensorModel {
 /// Filter memories of one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct AxisFilters {
-    position: BiquadState,
+    chain: ChainState,
     pressure_a: BiquadState,
     pressure_b: BiquadState,
-    velocity: BiquadState,
-    last_position: f64,
     kalman: [f64; 3],
 }
 
@@ -108,8 +107,7 @@ struct AxisFilters {
 #[derive(Debug, Clone)]
 pub struct SensorState<const A: usize> {
     rng: ChaCha8Rng,
-    signal_filter: Biquad,
-    velocity_filter: Biquad,
+    chain: ButterworthChain,
     pressure_filter: Option<Biquad>,
     kalman: Option<KinematicKalman>,
     axes: [AxisFilters; A],
@@ -160,18 +158,16 @@ impl SensorModel {
             SensorModel::Ideal => None,
         };
         let pressure = pressure_filter.unwrap_or(signal_filter);
+        let chain = ButterworthChain { position: signal_filter, velocity: velocity_filter };
         let axes = truth.map(|s| AxisFilters {
-            position: signal_filter.settled(s.position),
+            chain: chain.settled(s.position, s.velocity),
             pressure_a: pressure.settled(s.pressure_a),
             pressure_b: pressure.settled(s.pressure_b),
-            velocity: velocity_filter.settled(s.velocity),
-            last_position: s.position,
             kalman: KinematicKalman::settled(s.position, s.velocity),
         });
         Ok(SensorState {
             rng: ChaCha8Rng::seed_from_u64(seed),
-            signal_filter,
-            velocity_filter,
+            chain,
             pressure_filter,
             kalman,
             axes,
@@ -217,10 +213,8 @@ impl SensorModel {
                             (f.kalman[0], f.kalman[1], Some(f.kalman[2]))
                         }
                         None => {
-                            let xf = state.signal_filter.step(&mut f.position, x);
-                            let v_raw = (xf - f.last_position) / dt;
-                            f.last_position = xf;
-                            (xf, state.velocity_filter.step(&mut f.velocity, v_raw), None)
+                            let (xf, v) = state.chain.step(&mut f.chain, x, dt);
+                            (xf, v, None)
                         }
                     };
                     let (p_a, p_b) =
