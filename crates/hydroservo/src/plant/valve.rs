@@ -150,13 +150,8 @@ impl Valve {
     /// [`Valve::flow_gains`] is `K_v` times these.
     #[inline]
     pub fn edge_roots(&self, extending: bool, p_a: f64, p_b: f64, supply: &Supply) -> (f64, f64) {
-        let (dp_tr, sq) = (self.params.transition_pressure, self.sqrt_dp_tr);
-        let (ps, pt) = (supply.supply_pressure, supply.tank_pressure);
-        if extending {
-            (signed_sqrt(ps - p_a, dp_tr, sq), signed_sqrt(p_b - pt, dp_tr, sq))
-        } else {
-            (signed_sqrt(p_a - pt, dp_tr, sq), signed_sqrt(ps - p_b, dp_tr, sq))
-        }
+        // The controllers' model computes them: the law inverts these roots.
+        self.controller_model().edge_roots(extending, p_a, p_b, &(*supply).into())
     }
 
     /// Flows `(Q_A, Q_B)` \[m^3/s\] at spool position `u` (clamped to [-1, 1]).
