@@ -8,7 +8,9 @@
  * warm-up of 10^4 steps; the inputs move along a slow sine so that no
  * step repeats the previous one. Prints, per axis, the median and the
  * maximum over `steps` steps, and the timer's own cost (an empty pair of
- * clock_gettime calls, median), which each figure includes. It runs
+ * clock_gettime calls, median), which each figure includes; then the mean
+ * of a batch of the same steps with one clock pair around it, which
+ * includes making the inputs (a few sin and cos). It runs
  * under SCHED_FIFO where the system allows it, so that the maximum is the
  * step's and not another process's time slice.
  */
@@ -84,10 +86,29 @@ int main(int argc, char **argv) {
                 cost[k] = dt;
             }
         }
+        /* The mean, one clock pair around all the steps: below the timer's resolution. */
+        hs_controller_reset(&c);
+        double batch0 = now_ns();
+        for (long k = 0; k < steps; k++) {
+            double t = (double)k * HS_SAMPLE_PERIOD;
+            HsMeasurement m = {
+                .position = 0.1 + 0.02 * sin(t),
+                .velocity = 0.02 * cos(t),
+                .acceleration = -0.02 * sin(t),
+                .pressure_a = 64e5 + 5e5 * sin(3.0 * t),
+                .pressure_b = 57e5 - 5e5 * sin(3.0 * t),
+                .supply_pressure = NAN,
+            };
+            HsReference r = {.position = 0.1 + 0.021 * sin(t), .velocity = 0.021 * cos(t), .acceleration = 0.0, .jerk = 0.0};
+            double u;
+            hs_controller_step(&c, &m, &r, NULL, &u);
+            sink += u;
+        }
+        double mean = (now_ns() - batch0) / (double)steps;
         qsort(cost, (size_t)steps, sizeof *cost, by_value);
-        printf("axis %d (%s): median %.0f ns, p99 %.0f ns, max %.0f ns over %ld steps (u sum %.3g)\n", i + 1,
-               HS_LAW_NAMES[i], cost[steps / 2], cost[(long)(0.99 * (double)(steps - 1))], cost[steps - 1], steps,
-               sink);
+        printf("axis %d (%s): median %.0f ns, p99 %.0f ns, max %.0f ns over %ld steps; mean with its inputs %.1f ns (u sum %.3g)\n",
+               i + 1, HS_LAW_NAMES[i], cost[steps / 2], cost[(long)(0.99 * (double)(steps - 1))], cost[steps - 1], steps,
+               mean, sink);
     }
     free(cost);
     return 0;
