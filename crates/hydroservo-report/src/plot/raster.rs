@@ -1,22 +1,17 @@
 //! SVG to PNG: a figure's SVG rasterised by resvg, its text shaped and
 //! kerned with the DejaVu Sans font shipped in `assets/` (never a system
-//! font), then encoded as a small PNG.
+//! font), then encoded as a small PNG by [`super::encode`].
 //!
-//! A figure is mostly white with strokes of a few colours, so its pixels
-//! take few distinct values: where they fit a 256-colour palette the PNG
-//! is indexed, losslessly; otherwise the antialiasing shades are rounded
-//! a little until they do (a change of at most a few levels in 255, not
-//! visible on a line's edge), and only a figure that still has more
-//! colours stays RGB.
+//! Before rasterising, the SVG is spared work that changes no pixel (see
+//! [`for_raster`]), and its canvas is kept for the next figure.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::{Arc, LazyLock};
 
 use anyhow::{Context, Result, anyhow};
-use resvg::tiny_skia::{Pixmap, Transform};
+use resvg::tiny_skia::{PixmapMut, Transform};
 use resvg::usvg::{self, FontdbResolver, fontdb};
 
+use super::encode::{Pool, encode};
 use super::style::FONT_BYTES;
 
 /// The family the bundled font is known by.
@@ -43,154 +38,116 @@ pub fn parse(svg: &str) -> Result<usvg::Tree> {
     usvg::Tree::from_str(svg, &options, &resolvers).context("reading the figure's SVG")
 }
 
+/// The canvases figures are drawn on, kept for the next figure.
+static CANVASES: Pool = Pool::new();
+
 /// `svg` drawn at `scale` device pixels per SVG pixel on white, as PNG bytes.
 pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>> {
+    rasterise(&for_raster(svg, scale), scale, encode)
+}
+
+/// `svg` drawn at `scale` on white, its premultiplied RGBA pixels and
+/// size handed to `then`.
+fn rasterise<T>(svg: &str, scale: f32, then: impl FnOnce(&[u8], u32, u32) -> Result<T>) -> Result<T> {
     let tree = parse(svg)?;
     let size = tree.size();
     let (w, h) = ((size.width() * scale).round() as u32, (size.height() * scale).round() as u32);
-    let mut pixmap = Pixmap::new(w.max(1), h.max(1)).ok_or_else(|| anyhow!("no {w}×{h} image"))?;
-    pixmap.fill(resvg::tiny_skia::Color::WHITE);
-    resvg::render(&tree, Transform::from_scale(scale, scale), &mut pixmap.as_mut());
-    encode(pixmap.data(), pixmap.width(), pixmap.height())
+    let (w, h) = (w.max(1), h.max(1));
+    CANVASES.with(|canvas| {
+        canvas.clear();
+        // Opaque white, premultiplied.
+        canvas.resize(4 * w as usize * h as usize, 255);
+        let mut pixmap = PixmapMut::from_bytes(canvas, w, h).ok_or_else(|| anyhow!("no {w}×{h} image"))?;
+        resvg::render(&tree, Transform::from_scale(scale, scale), &mut pixmap);
+        then(canvas, w, h)
+    })
 }
 
-/// PNG bytes of an opaque image, RGBA (premultiplied, which opaque is
-/// plain), indexed where its colours allow.
-pub fn encode(rgba: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
-    match palette(rgba) {
-        Some((colours, indices)) => write_png(w, h, Some(&colours), &indices),
-        None => {
-            let rgb: Vec<u8> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-            write_png(w, h, None, &rgb)
+/// `svg` as plotters writes it, with what changes no pixel at `scale` on
+/// a white canvas left out or made cheaper:
+///
+/// - a white background as the first thing drawn, white on white;
+/// - the antialiasing of a horizontal or vertical line (grid, axis, tick,
+///   a dash of a level, a legend's sample) or of a `<rect>` (shading,
+///   legend swatch) whose edges all fall on device pixels' boundaries: it
+///   covers whole pixels, which it draws the same without antialiasing,
+///   in a fraction of the time (a figure has hundreds of such lines).
+pub fn for_raster(svg: &str, scale: f32) -> String {
+    let mut out = String::with_capacity(svg.len() + svg.len() / 8);
+    for (k, element) in svg.lines().enumerate() {
+        if k == 1
+            && element.starts_with("<rect ")
+            && element.ends_with(r##" opacity="1" fill="#FFFFFF" stroke="none"/>"##)
+        {
+            continue;
         }
+        let tag = ["<line ", "<rect ", "<polyline "].into_iter().find(|t| element.starts_with(t));
+        match tag {
+            Some(tag) if pixel_aligned(element, scale) => {
+                let rest = &element[tag.len()..];
+                out.push_str(tag);
+                out.push_str(r#"shape-rendering="crispEdges" "#);
+                out.push_str(rest);
+            }
+            _ => out.push_str(element),
+        }
+        out.push('\n');
     }
+    out
 }
 
-/// The image as at most 256 colours and one index per pixel: exact if it
-/// has that few, else with each channel rounded to a coarser step (2, 4,
-/// then 8 levels) until it does; `None` if even that has more.
-fn palette(rgba: &[u8]) -> Option<(Vec<[u8; 3]>, Vec<u8>)> {
-    // Each pixel's exact colour, by number; runs of one colour (most of a
-    // figure is white) cost no look-up.
-    let mut ids: HashMap<u32, u16, BuildHasherDefault<Mix>> = HashMap::default();
-    let mut exact: Vec<[u8; 3]> = Vec::new();
-    let mut of_pixel: Vec<u16> = Vec::with_capacity(rgba.len() / 4);
-    let mut last = (u32::MAX, 0u16);
-    for p in rgba.chunks_exact(4) {
-        let key = u32::from_le_bytes([p[0], p[1], p[2], 0]);
-        if key != last.0 {
-            let next = u16::try_from(exact.len()).ok()?;
-            let id = *ids.entry(key).or_insert_with(|| {
-                exact.push([p[0], p[1], p[2]]);
-                next
-            });
-            last = (key, id);
-        }
-        of_pixel.push(last.1);
+/// Whether a `<line …/>` or a two-point `<polyline …/>` with butt caps is
+/// horizontal or vertical, or a `<rect …/>` without a stroke, with every
+/// edge on a whole pixel at `scale`.
+fn pixel_aligned(element: &str, scale: f32) -> bool {
+    let attr = |name: &str| -> Option<f32> {
+        let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
+        element[at..].split('"').next()?.parse().ok()
+    };
+    let whole = |v: f32| v.is_finite() && v.fract() == 0.0;
+    let all_whole = |vs: &[Option<f32>]| vs.iter().all(|v| v.is_some_and(|v| whole(scale * v)));
+    if !element.ends_with("/>")
+        || ["stroke-linecap", "transform", "stroke-dasharray", "style", "rx", "ry"]
+            .iter()
+            .any(|a| element.contains(&format!(" {a}=")))
+    {
+        return false;
     }
-    'coarser: for shift in 0..=3u32 {
-        let round = |c: u8| -> u8 {
-            let step = 1u16 << shift;
-            // To the nearest multiple of the step, 255 kept as 255.
-            ((u16::from(c) + step / 2) / step * step).min(255) as u8
+    if element.starts_with("<rect ") {
+        let no_stroke = !element.contains(" stroke=") || element.contains(r#" stroke="none""#);
+        return no_stroke && all_whole(&[attr("x"), attr("y"), attr("width"), attr("height")]);
+    }
+    let ends = if element.starts_with("<polyline ") {
+        let Some(points) = element.split(r#" points=""#).nth(1).and_then(|p| p.split('"').next()) else {
+            return false;
         };
-        let mut index: HashMap<[u8; 3], u8> = HashMap::with_capacity(256);
-        let mut colours: Vec<[u8; 3]> = Vec::with_capacity(256);
-        let mut lut = Vec::with_capacity(exact.len());
-        for c in &exact {
-            let q = c.map(round);
-            let i = match index.get(&q) {
-                Some(i) => *i,
-                None if colours.len() < 256 => {
-                    index.insert(q, colours.len() as u8);
-                    colours.push(q);
-                    (colours.len() - 1) as u8
-                }
-                None => continue 'coarser,
-            };
-            lut.push(i);
+        let xy: Vec<Option<f32>> = points.split([' ', ',']).filter(|v| !v.is_empty()).map(|v| v.parse().ok()).collect();
+        let fill_none = element.contains(r#" fill="none""#);
+        match xy[..] {
+            [x1, y1, x2, y2] if fill_none => (x1, y1, x2, y2),
+            _ => return false,
         }
-        return Some((colours, of_pixel.iter().map(|i| lut[usize::from(*i)]).collect()));
-    }
-    None
-}
-
-/// A hasher for the colour look-up: one multiply and a shift, where the
-/// standard one spent a tenth of `reproduce`'s time.
-#[derive(Default)]
-struct Mix(u64);
-
-impl Hasher for Mix {
-    fn finish(&self) -> u64 {
-        self.0 ^ (self.0 >> 29)
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.write_u32(u32::from(*b));
-        }
-    }
-
-    fn write_u32(&mut self, v: u32) {
-        self.0 = (self.0 ^ u64::from(v)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    }
-}
-
-fn write_png(w: u32, h: u32, palette: Option<&[[u8; 3]]>, data: &[u8]) -> Result<Vec<u8>> {
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, w, h);
-    match palette {
-        Some(p) => {
-            enc.set_color(png::ColorType::Indexed);
-            enc.set_palette(p.as_flattened().to_vec());
-        }
-        None => enc.set_color(png::ColorType::Rgb),
-    }
-    enc.set_depth(png::BitDepth::Eight);
-    // Level 3 of 9: for these figures 4 % larger than level 6, in two
-    // thirds of the time (deflate is most of the rasterising).
-    enc.set_deflate_compression(png::DeflateCompression::Level(3));
-    enc.set_filter(png::Filter::Adaptive);
-    let mut writer = enc.write_header().context("PNG header")?;
-    writer.write_image_data(data).context("PNG data")?;
-    writer.finish().context("PNG end")?;
-    Ok(out)
+    } else {
+        (attr("x1"), attr("y1"), attr("x2"), attr("y2"))
+    };
+    let ((Some(x1), Some(y1), Some(x2), Some(y2)), Some(width)) = (ends, attr("stroke-width")) else {
+        return false;
+    };
+    let across = if x1 == x2 {
+        x1
+    } else if y1 == y2 {
+        y1
+    } else {
+        return false;
+    };
+    let half = width / 2.0;
+    width > 0.0 && all_whole(&[Some(x1), Some(y1), Some(x2), Some(y2), Some(across - half), Some(across + half)])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn rgba(rgb: &[[u8; 3]]) -> Vec<u8> {
-        rgb.iter().flat_map(|p| [p[0], p[1], p[2], 255]).collect()
-    }
-
-    #[test]
-    fn too_many_colours_stay_rgb() {
-        let rgb: Vec<[u8; 3]> = (0..65536u32).map(|i| [(i % 256) as u8, (i / 256) as u8, (i % 7) as u8 * 40]).collect();
-        assert!(palette(&rgba(&rgb)).is_none());
-        let png = encode(&rgba(&rgb), 256, 256).unwrap();
-        assert_eq!(png[25], 2, "colour type RGB");
-    }
-
-    #[test]
-    fn few_colours_are_indexed_exactly() {
-        let rgb: Vec<[u8; 3]> = (0..100u8).map(|i| [i, 255 - i, 7]).collect();
-        let (colours, indices) = palette(&rgba(&rgb)).unwrap();
-        assert_eq!(colours.len(), 100);
-        assert!(rgb.iter().zip(&indices).all(|(p, i)| colours[*i as usize] == *p));
-    }
-
-    #[test]
-    fn many_colours_are_rounded_a_little() {
-        let rgb: Vec<[u8; 3]> = (0..2048u32).map(|i| [(i % 64) as u8 * 4, (i / 64) as u8, 0]).collect();
-        let (colours, indices) = palette(&rgba(&rgb)).unwrap();
-        assert!(colours.len() <= 256);
-        for (p, i) in rgb.iter().zip(&indices) {
-            let q = colours[*i as usize];
-            assert!((0..3).all(|k| (i16::from(p[k]) - i16::from(q[k])).abs() <= 4), "{p:?} became {q:?}");
-        }
-    }
+    use crate::plot::{Band, COLORS, Dash, Figure, Level, Line, Panel, Size, Span};
 
     #[test]
     fn text_renders_with_the_bundled_font() {
@@ -202,5 +159,70 @@ mod tests {
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!((info.width, info.height), (160, 40));
         assert!(buf.iter().any(|b| *b != buf[0]), "some text is drawn");
+    }
+
+    #[test]
+    fn lines_on_pixel_boundaries_are_found() {
+        let line = |w: &str, c: [&str; 4]| {
+            format!(
+                r##"<line opacity="1" stroke="#EEEEEE" stroke-width="{w}" x1="{}" y1="{}" x2="{}" y2="{}"/>"##,
+                c[0], c[1], c[2], c[3]
+            )
+        };
+        assert!(pixel_aligned(&line("1", ["100", "343", "100", "86"]), 2.0));
+        assert!(pixel_aligned(&line("1", ["10", "5", "90", "5"]), 2.0));
+        assert!(!pixel_aligned(&line("1", ["100", "343", "100", "86"]), 1.0), "edges at half pixels");
+        assert!(pixel_aligned(&line("2", ["100", "343", "100", "86"]), 1.0));
+        assert!(!pixel_aligned(&line("1", ["0", "0", "10", "10"]), 2.0), "slanted");
+        assert!(!pixel_aligned(&line("1", ["0.25", "0", "0.25", "10"]), 2.0));
+        let polyline = |points: &str| {
+            format!(r##"<polyline fill="none" opacity="1" stroke="#5A5A5A" stroke-width="2" points="{points}"/>"##)
+        };
+        assert!(pixel_aligned(&polyline("615,60 625,60 "), 1.0));
+        assert!(!pixel_aligned(&polyline("100,355 101,356 "), 2.0), "slanted");
+        assert!(!pixel_aligned(&polyline("100,355 101,355 102,355"), 2.0), "joins");
+        let rect = |x: &str, stroke: &str| {
+            format!(
+                r##"<rect x="{x}" y="118" width="982" height="225" opacity="0.1" fill="#5A5A5A" stroke="{stroke}"/>"##
+            )
+        };
+        assert!(pixel_aligned(&rect("189", "none"), 1.0));
+        assert!(pixel_aligned(&rect("189.5", "none"), 2.0));
+        assert!(!pixel_aligned(&rect("189.5", "none"), 1.0));
+        assert!(!pixel_aligned(&rect("189", "#000000"), 2.0), "a stroke straddles the edge");
+    }
+
+    /// Every pixel of a figure, with its SVG as written and as given to the
+    /// rasteriser, at both sizes: the same.
+    #[test]
+    fn the_raster_svg_draws_the_same_pixels() {
+        let x: Vec<f64> = (0..2000).map(|i| i as f64 * 0.01).collect();
+        let fig = Figure {
+            title: "grid, ticks, axes, a level, a span".into(),
+            x_label: "t [s]".into(),
+            panels: vec![Panel {
+                y_label: "e [mm]".into(),
+                lines: vec![Line::new("a", x.clone(), x.iter().map(|v| (3.0 * v).sin()).collect(), COLORS[0], 1)],
+                levels: vec![Level { y: 0.5, label: "limit".into(), color: COLORS[1], dash: Dash::Dashed }],
+                bands: vec![Band { lo: -0.2, hi: 0.2, label: "±0.2 mm".into(), color: COLORS[2] }],
+                spans: vec![Span { start: 2.0, end: 4.0, label: "window".into() }],
+                ..Default::default()
+            }],
+        };
+        let pixels = |svg: &str, scale: f32| rasterise(svg, scale, |rgba, _, _| Ok(rgba.to_vec())).unwrap();
+        for size in [Size::Desktop, Size::Phone] {
+            let svg = fig.svg_at(size).unwrap();
+            let raster = for_raster(&svg, size.density());
+            assert!(raster.len() < svg.len() + svg.len() / 4);
+            if size == Size::Desktop {
+                assert!(
+                    raster.matches("<line shape-rendering=\"crispEdges\"").count() > 50,
+                    "the grid without antialiasing"
+                );
+            }
+            assert!(raster.matches("<rect shape-rendering=\"crispEdges\"").count() >= 2, "the band and span");
+            assert!(raster.matches("<polyline shape-rendering=\"crispEdges\"").count() > 20, "the level's dashes");
+            assert!(pixels(&svg, size.density()) == pixels(&raster, size.density()), "{size:?}: pixels differ");
+        }
     }
 }
