@@ -87,7 +87,12 @@ pub fn decimate(table: &Table, every: usize) -> Table {
             .columns
             .iter()
             .filter(|c| every == 1 || !replay_only(c.quantity))
-            .map(|c| Column { values: c.values.iter().copied().step_by(every).collect(), ..c.clone() })
+            .map(|c| Column {
+                name: c.name.clone(),
+                quantity: c.quantity,
+                axis: c.axis,
+                values: c.values.iter().copied().step_by(every).collect(),
+            })
             .collect(),
     }
 }
@@ -105,7 +110,9 @@ pub fn stage_run_files(staged: &mut Staged, dir: &Path, s: &Scenario, result: &R
     if beyond::SCENARIOS.contains(&s.name.as_str()) {
         stride = stride.max(result.table.rows().div_ceil(BEYOND_ROWS));
     }
-    let thin = RunOutput { table: decimate(&result.table, stride), ..result.clone() };
+    // Thinned straight from the run's table: no copy of its every sample.
+    let thin =
+        RunOutput { table: decimate(&result.table, stride), metrics: result.metrics.clone(), elapsed: result.elapsed };
     stage_run(staged, dir, s, &thin)?;
     Ok(thin.table.rows())
 }
