@@ -29,6 +29,21 @@ static double now_ns(void) {
     return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
 }
 
+/* The inputs at time t: a slow sine, so that no step repeats the last. */
+static void inputs(double t, HsMeasurement *m, HsReference *r) {
+    HsMeasurement measured = {
+        .position = 0.1 + 0.02 * sin(t),
+        .velocity = 0.02 * cos(t),
+        .acceleration = -0.02 * sin(t),
+        .pressure_a = 64e5 + 5e5 * sin(3.0 * t),
+        .pressure_b = 57e5 - 5e5 * sin(3.0 * t),
+        .supply_pressure = NAN,
+    };
+    HsReference reference = {.position = 0.1 + 0.021 * sin(t), .velocity = 0.021 * cos(t), .acceleration = 0.0, .jerk = 0.0};
+    *m = measured;
+    *r = reference;
+}
+
 static int by_value(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
@@ -64,15 +79,9 @@ int main(int argc, char **argv) {
         double sink = 0.0;
         for (long k = -10000; k < steps; k++) {
             double t = (double)(k + 10000) * HS_SAMPLE_PERIOD;
-            HsMeasurement m = {
-                .position = 0.1 + 0.02 * sin(t),
-                .velocity = 0.02 * cos(t),
-                .acceleration = -0.02 * sin(t),
-                .pressure_a = 64e5 + 5e5 * sin(3.0 * t),
-                .pressure_b = 57e5 - 5e5 * sin(3.0 * t),
-                .supply_pressure = NAN,
-            };
-            HsReference r = {.position = 0.1 + 0.021 * sin(t), .velocity = 0.021 * cos(t), .acceleration = 0.0, .jerk = 0.0};
+            HsMeasurement m;
+            HsReference r;
+            inputs(t, &m, &r);
             double u;
             double t0 = now_ns();
             HsStatus status = hs_controller_step(&c, &m, &r, NULL, &u);
@@ -91,15 +100,9 @@ int main(int argc, char **argv) {
         double batch0 = now_ns();
         for (long k = 0; k < steps; k++) {
             double t = (double)k * HS_SAMPLE_PERIOD;
-            HsMeasurement m = {
-                .position = 0.1 + 0.02 * sin(t),
-                .velocity = 0.02 * cos(t),
-                .acceleration = -0.02 * sin(t),
-                .pressure_a = 64e5 + 5e5 * sin(3.0 * t),
-                .pressure_b = 57e5 - 5e5 * sin(3.0 * t),
-                .supply_pressure = NAN,
-            };
-            HsReference r = {.position = 0.1 + 0.021 * sin(t), .velocity = 0.021 * cos(t), .acceleration = 0.0, .jerk = 0.0};
+            HsMeasurement m;
+            HsReference r;
+            inputs(t, &m, &r);
             double u;
             hs_controller_step(&c, &m, &r, NULL, &u);
             sink += u;
