@@ -12,12 +12,19 @@
 //! them all in a buffer reserved up front, [`simulate_into`] hands each to
 //! the caller's sink as it is made (a file writer, running metrics), so that
 //! memory need not grow with the duration. The loop itself allocates nothing.
+//!
+//! Both step [`ClosedLoop`], the loop one sample at a time over a
+//! [`LoopState`] (a value: a copy rolls it back): [`ClosedLoop::measure`]
+//! (1), [`ClosedLoop::control`] (2), [`ClosedLoop::advance`] (3, 4), and
+//! [`ClosedLoop::sample`] for 1 and 2 on every axis. A co-simulation
+//! master steps the same functions, the whole loop or its plant or laws
+//! alone.
 
 use crate::control::{ControlInput, ControlLaw, ControlOutput, Controller, check_pairing};
 use crate::error::{SimError, require_non_negative, require_positive};
 use crate::math::StateVec;
 use crate::plant::Plant;
-use crate::sensing::SensorModel;
+use crate::sensing::{SensorModel, SensorState};
 use crate::signals::{CylinderSignals, Measurement, RefSample};
 use crate::sim::integrator::{Integrator, Stepper};
 use crate::time_signal::Signal;
@@ -194,7 +201,8 @@ where
 }
 
 /// Runs the closed loop from `x0`, handing each record to `sink` as it is
-/// made; fails as [`simulate`] does, or with the sink's error.
+/// made; fails as [`simulate`] does, or with the sink's error. It is
+/// [`ClosedLoop`] stepped sample by sample to the end.
 pub fn simulate_into<P, C, S, const N: usize, const A: usize>(
     plant: &P,
     x0: StateVec<N>,
@@ -208,49 +216,160 @@ where
     C: ControlLaw,
     S: RecordSink<A>,
 {
-    config.validate()?;
-    plant.validate()?;
-    for (i, axis) in axes.iter().enumerate() {
-        if let Some(r) = &axis.reference {
-            r.validate().map_err(|e| e.within(&format!("axes[{i}].reference")))?;
-        }
-        axis.controller.validate().map_err(|e| e.within(&format!("axes[{i}].controller")))?;
-    }
-    let dt = 1.0 / config.sample_rate;
+    let cl = ClosedLoop::new(plant, axes, sensors, config)?;
+    let mut state = cl.start(x0)?;
+    let mut stepper = cl.stepper();
     let n = config.intervals();
-    let mut stepper = Stepper::new(config.integrator, plant.state_scales());
-    let mut ctrl_state: [C::State; A] = std::array::from_fn(|i| axes[i].controller.initial_state());
-    let mut x = x0;
-    check_finite(plant, 0.0, &x)?;
-    let mut u = [0.0; A];
-    let mut sensor_state = sensors.initial_state(
-        &plant.signals(0.0, &x, &u),
-        plant.supply_pressure(&x),
-        config.seed,
-        config.sample_rate,
-    )?;
-    for (i, axis) in axes.iter().enumerate() {
-        let key = format!("axis {} controller", i + 1);
-        check_pairing(&key, &axis.controller, axis.reference.is_some(), sensors.provides())?;
+    loop {
+        sink.record(&cl.sample(&mut state)?)?;
+        if state.k == n {
+            break;
+        }
+        cl.advance(&mut stepper, &mut state)?;
+    }
+    Ok(RunEnd { final_state: state.x, evaluations: stepper.evaluations, samples: n + 1 })
+}
+
+/// What changes as the closed loop runs: the sample index, the plant's
+/// state, the commands held since the last sample, the sensors' and the
+/// laws' memories. A value: copy it to roll the loop back.
+#[derive(Debug, Clone)]
+pub struct LoopState<S, const N: usize, const A: usize> {
+    /// Index k of the sample at `t_k = k / f_s` the state is at.
+    pub k: usize,
+    /// Plant state x(t_k).
+    pub x: StateVec<N>,
+    /// Valve commands held over the interval that ends at `t_k` (0 before
+    /// the first sample), then over the next once [`ClosedLoop::sample`] ran.
+    pub u: [f64; A],
+    /// Filter states and noise generator of the sensors.
+    pub sensors: SensorState<A>,
+    /// Each axis's law memory.
+    pub controllers: [S; A],
+}
+
+/// The closed loop one sample at a time: the model (plant, axes, sensors,
+/// sample period), checked once, and the steps that advance a [`LoopState`].
+/// [`simulate_into`] is this stepped to the end; a co-simulation master
+/// steps it, or only its plant or its laws, one communication step at a
+/// time. No step allocates.
+#[derive(Debug, Clone, Copy)]
+pub struct ClosedLoop<'a, P, C, const N: usize, const A: usize> {
+    /// The plant.
+    pub plant: &'a P,
+    /// Each axis's law and reference.
+    pub axes: &'a [Axis<C>; A],
+    /// The sensor model.
+    pub sensors: &'a SensorModel,
+    /// Timing and numerics.
+    pub config: &'a SimConfig,
+    /// Sample period `1 / f_s` \[s\].
+    pub dt: f64,
+}
+
+impl<'a, P, C, const N: usize, const A: usize> ClosedLoop<'a, P, C, N, A>
+where
+    P: Plant<N, A>,
+    C: ControlLaw,
+{
+    /// Checks the configuration, the plant, each reference and law; errors
+    /// name the field.
+    pub fn new(
+        plant: &'a P,
+        axes: &'a [Axis<C>; A],
+        sensors: &'a SensorModel,
+        config: &'a SimConfig,
+    ) -> Result<Self, SimError> {
+        config.validate()?;
+        plant.validate()?;
+        for (i, axis) in axes.iter().enumerate() {
+            if let Some(r) = &axis.reference {
+                r.validate().map_err(|e| e.within(&format!("axes[{i}].reference")))?;
+            }
+            axis.controller.validate().map_err(|e| e.within(&format!("axes[{i}].controller")))?;
+        }
+        Ok(ClosedLoop { plant, axes, sensors, config, dt: 1.0 / config.sample_rate })
     }
 
-    for k in 0..=n {
-        let t = k as f64 * dt;
+    /// The integrator between samples, with no evaluation spent yet.
+    pub fn stepper(&self) -> Stepper<N> {
+        Stepper::new(self.config.integrator, self.plant.state_scales())
+    }
+
+    /// The loop at `t = 0` from `x0`: sensors settled on the plant's
+    /// signals, laws at their initial state, commands 0. Fails when `x0` is
+    /// not finite, a filter cannot be designed at the sample rate or a law
+    /// lacks a reference or a signal it needs.
+    pub fn start(&self, x0: StateVec<N>) -> Result<LoopState<C::State, N, A>, SimError> {
+        check_finite(self.plant, 0.0, &x0)?;
+        let u = [0.0; A];
+        let sensors = self.sensors.initial_state(
+            &self.plant.signals(0.0, &x0, &u),
+            self.plant.supply_pressure(&x0),
+            self.config.seed,
+            self.config.sample_rate,
+        )?;
+        for (i, axis) in self.axes.iter().enumerate() {
+            let key = format!("axis {} controller", i + 1);
+            check_pairing(&key, &axis.controller, axis.reference.is_some(), self.sensors.provides())?;
+        }
+        let controllers = std::array::from_fn(|i| self.axes[i].controller.initial_state());
+        Ok(LoopState { k: 0, x: x0, u, sensors, controllers })
+    }
+
+    /// Sample time `t_k` \[s\] of sample `k`.
+    #[inline]
+    pub fn time(&self, k: usize) -> f64 {
+        k as f64 * self.dt
+    }
+
+    /// The plant's true signals at `t_k`, its supply pressure, and what the
+    /// sensors read (which advances their filters and noise).
+    #[inline]
+    pub fn measure(&self, state: &mut LoopState<C::State, N, A>) -> Measured<A> {
+        let t = self.time(state.k);
         // Acceleration depends on the state only, so the held command of the
         // previous interval gives the right signals here.
-        let truth = plant.signals(t, &x, &u);
-        let supply = plant.supply_pressure(&x);
-        let measured = sensors.measure(&mut sensor_state, &truth, supply, dt);
-        let mut axis_records = [AxisRecord::default(); A];
+        let truth = self.plant.signals(t, &state.x, &state.u);
+        let supply = self.plant.supply_pressure(&state.x);
+        let measured = self.sensors.measure(&mut state.sensors, &truth, supply, self.dt);
+        Measured { truth, supply, measured }
+    }
+
+    /// One law's sample at `t_k`: its output, command saturated
+    /// ([`valve_command`]), and its next memory in `law`. Fails when an
+    /// output is not finite.
+    #[inline]
+    pub fn control(
+        &self,
+        axis: usize,
+        law: &mut C::State,
+        k: usize,
+        reference: Option<RefSample>,
+        measured: Measurement,
+    ) -> Result<ControlOutput, SimError> {
+        let t = self.time(k);
+        let controller = &self.axes[axis].controller;
+        let input = ControlInput { t, dt: self.dt, reference, measured };
+        let (next, mut out) = controller.step(law, &input);
+        law_output_finite(controller, axis, t, &out)?;
+        out.u = valve_command(out.u);
+        *law = next;
+        Ok(out)
+    }
+
+    /// Sample `k` of the loop: measure, run each law on its reference and
+    /// the measurement, hold its command in `state.u`; the record of it.
+    #[inline]
+    pub fn sample(&self, state: &mut LoopState<C::State, N, A>) -> Result<Record<A>, SimError> {
+        let t = self.time(state.k);
+        let Measured { truth, supply, measured } = self.measure(state);
+        let mut axes = [AxisRecord::default(); A];
         for i in 0..A {
-            let reference = axes[i].reference.as_ref().map(|r| r.sample(t));
-            let input = ControlInput { t, dt, reference, measured: measured[i] };
-            let (next, mut out) = axes[i].controller.step(&ctrl_state[i], &input);
-            law_output_finite(&axes[i].controller, i, t, &out)?;
-            out.u = valve_command(out.u);
-            ctrl_state[i] = next;
-            u[i] = out.u;
-            axis_records[i] = AxisRecord {
+            let reference = self.axes[i].reference.as_ref().map(|r| r.sample(t));
+            let out = self.control(i, &mut state.controllers[i], state.k, reference, measured[i])?;
+            state.u[i] = out.u;
+            axes[i] = AxisRecord {
                 truth: truth[i],
                 measured: measured[i],
                 reference,
@@ -258,14 +377,30 @@ where
                 control: out,
             };
         }
-        sink.record(&Record { t, axes: axis_records, supply_pressure: supply })?;
-        if k == n {
-            break;
-        }
-        x = stepper.advance(plant, t, t + dt, &x, &u)?;
-        check_finite(plant, t + dt, &x)?;
+        Ok(Record { t, axes, supply_pressure: supply })
     }
-    Ok(RunEnd { final_state: x, evaluations: stepper.evaluations, samples: n + 1 })
+
+    /// The plant from `t_k` to `t_k+1` with `state.u` held; fails when the
+    /// state there is not finite or the adaptive integrator gives up.
+    #[inline]
+    pub fn advance(&self, stepper: &mut Stepper<N>, state: &mut LoopState<C::State, N, A>) -> Result<(), SimError> {
+        let t = self.time(state.k);
+        state.x = stepper.advance(self.plant, t, t + self.dt, &state.x, &state.u)?;
+        check_finite(self.plant, t + self.dt, &state.x)?;
+        state.k += 1;
+        Ok(())
+    }
+}
+
+/// What the plant and its sensors give at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured<const A: usize> {
+    /// The plant's true signals.
+    pub truth: [CylinderSignals; A],
+    /// The true supply pressure p_S \[Pa\], where the supply has a state.
+    pub supply: Option<f64>,
+    /// What each axis's controller sees.
+    pub measured: [Measurement; A],
 }
 
 fn check_finite<P, const N: usize, const A: usize>(plant: &P, t: f64, x: &StateVec<N>) -> Result<(), SimError>
