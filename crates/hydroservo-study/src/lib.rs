@@ -28,6 +28,7 @@ pub mod analyze;
 pub mod codegen;
 pub mod csv;
 pub mod error;
+pub mod fmu;
 pub mod interrupt;
 pub mod paper;
 pub mod presets;

@@ -12,7 +12,7 @@
 
 pub mod error;
 pub mod files;
-mod layout;
+pub(crate) mod layout;
 pub mod metrics;
 mod recorder;
 mod rows;
