@@ -127,6 +127,27 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// An FMI co-simulation FMU of the scenario for Simulink, Modelica tools
+    /// and any FMI master: the closed loop, the plant or the controller.
+    Fmu {
+        /// Scenario file (TOML).
+        file: Option<PathBuf>,
+        /// Export a built-in scenario instead of a file (see `list`).
+        #[arg(long, conflicts_with = "file")]
+        preset: Option<String>,
+        /// The .fmu to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// FMI version: 2 or 3.
+        #[arg(long, default_value = "2")]
+        fmi: String,
+        /// What the FMU holds: closed-loop, plant or controller.
+        #[arg(long, default_value = "closed-loop")]
+        part: String,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the built-in scenarios, then, after a blank line, the built-in sweeps.
     List,
     /// Print every scenario key (unit, allowed values, default) as Markdown:

@@ -99,6 +99,9 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             }
             none_ran(&summary, &out)
         }
+        Command::Fmu { file, preset, out, fmi, part, quiet } => {
+            crate::fmu::export(file, preset, &out, &fmi, &part, quiet)
+        }
         Command::Codegen { file, preset, out, quiet } => {
             let scenario = scenario::load(file.as_deref(), preset.as_deref())?;
             let origin = match (&file, &preset) {

@@ -4,6 +4,7 @@
 mod args;
 mod commands;
 mod exit;
+mod fmu;
 mod progress;
 mod signals;
 
