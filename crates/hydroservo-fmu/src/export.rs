@@ -128,7 +128,7 @@ fn write(s: &Scenario, model: &Model, version: FmiVersion, library: &Path, out: 
     let description = model_description(model, version, &Header { date: &date, ..content }, &guid);
     let zipped = archive(&[
         ("modelDescription.xml", description.as_bytes()),
-        (&format!("binaries/linux64/{identifier}.so"), &binary),
+        (&format!("binaries/{}/{identifier}.so", platform(version)), &binary),
         (&format!("resources/{SCENARIO_FILE}"), scenario.as_bytes()),
         (&format!("resources/{PART_FILE}"), format!("{}\n", part.name()).as_bytes()),
         (&format!("resources/{GUID_FILE}"), format!("{guid}\n").as_bytes()),
@@ -136,6 +136,14 @@ fn write(s: &Scenario, model: &Model, version: FmiVersion, library: &Path, out: 
     let mut staged = Staged::default();
     staged.write(out, &zipped)?;
     staged.commit()
+}
+
+/// The binaries' directory: FMI 2's platform name, FMI 3's platform tuple.
+fn platform(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::Two => "linux64",
+        FmiVersion::Three => "x86_64-linux",
+    }
 }
 
 fn archive(files: &[(&str, &[u8])]) -> Result<Vec<u8>> {

@@ -16,7 +16,7 @@
 pub mod description;
 pub mod export;
 mod fmi2;
-// FMI3
+mod fmi3;
 pub mod resources;
 
 pub use description::FmiVersion;

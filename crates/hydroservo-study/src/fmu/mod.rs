@@ -15,7 +15,7 @@ pub mod part;
 mod state;
 pub mod units;
 
-pub use model::{Model, REFERENCE_FROM_SCENARIO, Snapshot};
+pub use model::{COMMAND_DELAY, Model, REFERENCE_FROM_SCENARIO, Snapshot};
 pub use part::{Causality, Part, VarType, Variable};
 
 #[cfg(test)]

@@ -21,6 +21,9 @@ const TIME_TOLERANCE: f64 = 1e-6;
 /// The name of the controller's flag that chooses its reference.
 pub const REFERENCE_FROM_SCENARIO: &str = "reference_from_scenario";
 
+/// The name of the closed loop's command delay in samples (0 or 1).
+pub const COMMAND_DELAY: &str = "command_delay_samples";
+
 /// A part of a scenario, stepped one communication step at a time.
 pub struct Model {
     part: Part,
@@ -35,6 +38,8 @@ pub struct Model {
     slots: Vec<InputSlot>,
     /// Index of the controller's reference flag.
     reference_flag: Option<usize>,
+    /// Index of the closed loop's command delay.
+    delay: Option<usize>,
     /// Index of the first scenario parameter, and the parameters.
     first_parameter: usize,
     parameters: Vec<Parameter>,
@@ -101,6 +106,17 @@ impl Model {
                 });
                 variables.len() - 1
             });
+        let delay = (part == Part::ClosedLoop).then(|| {
+            variables.push(Variable {
+                name: COMMAND_DELAY.into(),
+                kind: VarType::Integer,
+                causality: Causality::Parameter,
+                unit: String::new(),
+                description: "Samples each command waits before it reaches the valve: 0 as in run, or 1".into(),
+                start: 0.0,
+            });
+            variables.len() - 1
+        });
         let first_parameter = variables.len();
         let (parameters, vars): (Vec<_>, Vec<_>) = parameters(&scenario).into_iter().unzip();
         variables.extend(vars);
@@ -115,6 +131,7 @@ impl Model {
             outputs,
             slots,
             reference_flag,
+            delay,
             first_parameter,
             parameters,
             state: started.state,
@@ -180,6 +197,9 @@ impl Model {
         }
         if !value.is_finite() {
             return Err(format!("{} = {value} is not a finite number", v.name));
+        }
+        if Some(vr) == self.delay && !(value == 0.0 || value == 1.0) {
+            return Err(format!("{COMMAND_DELAY} = {value}: allowed are 0 and 1"));
         }
         self.values[vr] = value;
         Ok(())
@@ -251,6 +271,7 @@ impl Model {
             slots: &self.slots,
             samples: samples as usize,
             reference_from_scenario,
+            delay_commands: self.delay.is_some_and(|vr| self.values[vr] != 0.0),
         };
         self.scenario.plant.visit(step).map_err(|e| e.to_string())?;
         self.state.outputs(&mut self.values[..self.outputs]);

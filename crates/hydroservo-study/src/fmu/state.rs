@@ -5,7 +5,10 @@
 //!
 //! With `t_k = k dt`, `dt = 1 / f_s` and a communication step of `m dt`:
 //! - closed loop: `m` times advance the plant to `t_k+1`, then sample
-//!   (measure, control): the outputs are the loop's at `t_k+m`;
+//!   (measure, control): the outputs are the loop's at `t_k+m`; with
+//!   `command_delay_samples = 1` the plant gets each command one sample
+//!   late, what a master's exchange at every sample does to a plant and a
+//!   controller run as two FMUs;
 //! - plant: `m` times hold the input commands over `[t_k, t_k+1)`, advance,
 //!   measure: the outputs are the plant's at `t_k+m`;
 //! - controller: `m` times run each law at `t_k` on the inputs (held over
@@ -46,6 +49,9 @@ pub(crate) trait ErasedState: Send {
 struct Run<const N: usize, const A: usize> {
     state: LoopState<ControllerState, N, A>,
     last: Record<A>,
+    /// The laws' commands of the last sample, held back one sample when
+    /// the closed loop delays its commands.
+    pending: [f64; A],
 }
 
 /// A part on a plant with `N` states and `A` axes.
@@ -123,7 +129,7 @@ impl PlantVisitor for Start<'_> {
         let inputs = inputs(self.part, &axes, &s.sensors, supply_state);
         let names = outputs.iter().map(|o| (o.name.clone(), o.unit)).collect();
         let stepper = cl.stepper();
-        let part = PartState { axes, outputs, stepper, run: Run { state, last } };
+        let part = PartState { axes, outputs, stepper, run: Run { state, last, pending: [0.0; A] } };
         Ok(Started { state: Box::new(part), outputs: names, inputs })
     }
 }
@@ -167,6 +173,10 @@ pub(crate) struct Step<'a> {
     /// Whether the controller follows the scenario's references rather
     /// than its reference inputs.
     pub(crate) reference_from_scenario: bool,
+    /// Whether the closed loop holds each command one sample longer: the
+    /// plant gets `u_k-1` over `[t_k, t_k+1)`, as when a co-simulation
+    /// master exchanges the controller's output at communication points.
+    pub(crate) delay_commands: bool,
 }
 
 impl PlantVisitor for Step<'_> {
@@ -183,6 +193,9 @@ impl PlantVisitor for Step<'_> {
         match self.part {
             Part::ClosedLoop => {
                 for _ in 0..self.samples {
+                    if self.delay_commands {
+                        std::mem::swap(&mut run.state.u, &mut run.pending);
+                    }
                     cl.advance(stepper, &mut run.state)?;
                     run.last = cl.sample(&mut run.state)?;
                 }

@@ -97,3 +97,43 @@ fn the_controller_part_refuses_an_open_loop_scenario() {
     let e = Model::new(s, Part::Controller, Path::new(".")).err().unwrap();
     assert!(e.contains("open-loop") && e.contains("allowed"), "{e}");
 }
+
+/// A master's exchange at every sample: the controller steps on the
+/// plant's outputs at `t_k` while the plant steps on the controller's
+/// outputs of the step before. That is the closed loop with each command
+/// one sample late, bit for bit.
+#[test]
+fn plant_and_controller_exchanged_at_each_step_are_the_loop_with_commands_one_sample_late() {
+    let s = short("fig3-flsc-sim", 0.05);
+    let mut plant = Model::new(s.clone(), Part::Plant, Path::new(".")).unwrap();
+    let mut law = Model::new(s.clone(), Part::Controller, Path::new(".")).unwrap();
+    let mut delayed = Model::new(s, Part::ClosedLoop, Path::new(".")).unwrap();
+    delayed.set(index(&delayed, super::COMMAND_DELAY), 1.0).unwrap();
+    assert!(delayed.set(index(&delayed, super::COMMAND_DELAY), 2.0).unwrap_err().contains("allowed are 0 and 1"));
+    for m in [&mut plant, &mut law, &mut delayed] {
+        m.initialise().unwrap();
+    }
+    let dt = plant.sample_period();
+    let measured: Vec<(usize, usize)> = (0..law.variables().len())
+        .filter(|&i| law.variables()[i].causality == Causality::Input)
+        .filter_map(|i| plant.variables().iter().position(|v| v.name == law.variables()[i].name).map(|j| (i, j)))
+        .collect();
+    assert!(!measured.is_empty());
+    for k in 0..250 {
+        let t = k as f64 * dt;
+        let held: Vec<f64> = (1..=2).map(|a| law.get(index(&law, &format!("u{a}"))).unwrap()).collect();
+        for &(i, j) in &measured {
+            law.set(i, plant.get(j).unwrap()).unwrap();
+        }
+        for (a, u) in held.iter().enumerate() {
+            plant.set(index(&plant, &format!("u{}", a + 1)), *u).unwrap();
+        }
+        law.step(t, dt).unwrap();
+        plant.step(t, dt).unwrap();
+        delayed.step(t, dt).unwrap();
+        for name in ["x1", "v2", "pA1", "pB2"] {
+            let (a, b) = (plant.get(index(&plant, name)).unwrap(), delayed.get(index(&delayed, name)).unwrap());
+            assert_eq!(a.to_bits(), b.to_bits(), "{name} at sample {}", k + 1);
+        }
+    }
+}
