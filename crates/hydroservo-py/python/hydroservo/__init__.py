@@ -34,6 +34,7 @@ from ._hydroservo import (
 
 # The calls, their arguments' types checked so that a wrong one is named.
 analyze = _checked(_hydroservo.analyze)
+export_fmu = _checked(_hydroservo.export_fmu)
 reproduce = _checked(_hydroservo.reproduce)
 run = _checked(_hydroservo.run)
 show = _checked(_hydroservo.show)
@@ -50,6 +51,7 @@ __all__ = [
     "SweepResult",
     "__version__",
     "analyze",
+    "export_fmu",
     "presets",
     "reproduce",
     "run",

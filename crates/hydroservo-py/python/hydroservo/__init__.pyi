@@ -130,6 +130,20 @@ def analyze(
 ) -> dict[str, Any]:
     """The plant linearised at rest (``hydroservo analyze``): modes, margins, design checks, a sine-dwell; shaped like analysis.json."""
 
+def export_fmu(
+    out: str | os.PathLike[str],
+    scenario: Scenario | None = None,
+    *,
+    preset: str | None = None,
+    part: Literal["closed-loop", "plant", "controller"] = "closed-loop",
+    fmi: int = 2,
+    library: str | os.PathLike[str] | None = None,
+) -> os.PathLike[str]:
+    """An FMI co-simulation FMU of the scenario's part (``hydroservo fmu``), written to ``out`` all or none; returns ``out``.
+
+    ``library`` is libhydroservo_fmu.so (``cargo build --release -p hydroservo-fmu``), by default ``$HYDROSERVO_FMU_LIBRARY``.
+    """
+
 __all__ = [
     "ClaimsFailed",
     "HydroservoError",
@@ -141,6 +155,7 @@ __all__ = [
     "SweepResult",
     "__version__",
     "analyze",
+    "export_fmu",
     "presets",
     "reproduce",
     "run",
