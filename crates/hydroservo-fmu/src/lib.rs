@@ -4,7 +4,7 @@
 //!
 //! - [`description`]: `modelDescription.xml` for FMI 2.0 and 3.0, and the
 //!   GUID (instantiation token), a hash of the content;
-//! - [`export`]: the `.fmu` archive, written all or none;
+//! - [`mod@export`]: the `.fmu` archive, written all or none;
 //! - [`resources`]: what an instance reads from the FMU's `resources/`;
 //! - `fmi2`, `fmi3`: the C interface an importer loads from
 //!   `binaries/linux64/<modelIdentifier>.so` (this crate's cdylib), every
