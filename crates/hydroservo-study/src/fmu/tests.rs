@@ -40,32 +40,38 @@ fn the_closed_loop_gives_the_trajectory_bit_for_bit() {
 
 #[test]
 fn plant_and_controller_chained_give_the_trajectory() {
-    let s = short("fig4-flsc-lab", 0.1);
-    let table = run(&s).unwrap().table;
-    let mut plant = Model::new(s.clone(), Part::Plant, Path::new(".")).unwrap();
-    let mut law = Model::new(s.clone(), Part::Controller, Path::new(".")).unwrap();
-    plant.initialise().unwrap();
-    law.initialise().unwrap();
-    let dt = plant.sample_period();
-    let law_inputs: Vec<usize> =
-        (0..law.variables().len()).filter(|&i| law.variables()[i].causality == Causality::Input).collect();
-    for k in 0..table.rows() - 1 {
-        let t = k as f64 * dt;
-        for &i in &law_inputs {
-            let name = &law.variables()[i].name;
-            if let Some(j) = plant.variables().iter().position(|v| &v.name == name) {
-                law.set(i, plant.get(j).unwrap()).unwrap();
+    // Laboratory sensors; a pump-fed supply with its pressure measured; the
+    // Kalman estimator (an acceleration input).
+    for preset in ["fig4-flsc-lab", "pump-servo-flsc-lab", "fig7-aflsc-lab-kalman"] {
+        let s = short(preset, 0.1);
+        let axes = s.axes.len();
+        let table = run(&s).unwrap().table;
+        let mut plant = Model::new(s.clone(), Part::Plant, Path::new(".")).unwrap();
+        let mut law = Model::new(s.clone(), Part::Controller, Path::new(".")).unwrap();
+        plant.initialise().unwrap();
+        law.initialise().unwrap();
+        let dt = plant.sample_period();
+        let law_inputs: Vec<usize> =
+            (0..law.variables().len()).filter(|&i| law.variables()[i].causality == Causality::Input).collect();
+        for k in 0..table.rows() - 1 {
+            let t = k as f64 * dt;
+            for &i in &law_inputs {
+                let name = &law.variables()[i].name;
+                if let Some(j) = plant.variables().iter().position(|v| &v.name == name) {
+                    law.set(i, plant.get(j).unwrap()).unwrap();
+                }
             }
-        }
-        law.step(t, dt).unwrap();
-        for axis in 1..=2 {
-            let u = law.get(index(&law, &format!("u{axis}"))).unwrap();
-            assert_eq!(u, table.get(&format!("u{axis}")).unwrap()[k], "u{axis} at sample {k}");
-            plant.set(index(&plant, &format!("u{axis}")), u).unwrap();
-        }
-        plant.step(t, dt).unwrap();
-        for name in ["x1", "v2", "pA1", "pB2"] {
-            assert_eq!(plant.get(index(&plant, name)).unwrap(), table.get(name).unwrap()[k + 1], "{name}");
+            law.step(t, dt).unwrap();
+            for axis in 1..=axes {
+                let u = law.get(index(&law, &format!("u{axis}"))).unwrap();
+                assert_eq!(u, table.get(&format!("u{axis}")).unwrap()[k], "{preset}: u{axis} at sample {k}");
+                plant.set(index(&plant, &format!("u{axis}")), u).unwrap();
+            }
+            plant.step(t, dt).unwrap();
+            for name in ["x1".to_string(), format!("v{axes}"), "pA1".into(), format!("pB{axes}")] {
+                let got = plant.get(index(&plant, &name)).unwrap();
+                assert_eq!(got, table.get(&name).unwrap()[k + 1], "{preset}: {name}");
+            }
         }
     }
 }
