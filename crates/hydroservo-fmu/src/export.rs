@@ -26,8 +26,11 @@ pub const LIBRARY_ENV: &str = "HYDROSERVO_FMU_LIBRARY";
 
 /// The FMU library: `$HYDROSERVO_FMU_LIBRARY` if set, else
 /// `libhydroservo_fmu.so` in `beside` (the running executable's
-/// directory: `cargo build --release` puts both in `target/release`). The
-/// error names what was looked for and the command that builds it.
+/// directory: `cargo build --release` puts both in `target/release`), else
+/// in `beside/deps`, where cargo leaves it when it builds the library only
+/// as the command line's dependency (`cargo build --release -p
+/// hydroservo-cli`); the newer of the two if both are there. The error names what was looked for and the command
+/// that builds it.
 pub fn find_library(beside: Option<&Path>) -> Result<PathBuf> {
     if let Some(path) = std::env::var_os(LIBRARY_ENV) {
         let path = PathBuf::from(path);
@@ -37,15 +40,22 @@ pub fn find_library(beside: Option<&Path>) -> Result<PathBuf> {
             Err(anyhow!("{LIBRARY_ENV} = {}: no such file (it names the FMU library, {LIBRARY_FILE})", path.display()))
         };
     }
-    let candidate = beside.map(|d| d.join(LIBRARY_FILE));
-    match candidate {
-        Some(p) if p.is_file() => Ok(p),
-        _ => Err(anyhow!(
-            "the FMU library {LIBRARY_FILE} is not {}: build it with `cargo build --release -p hydroservo-fmu` \
-             (it lands beside target/release/hydroservo), or set {LIBRARY_ENV} to its path",
-            beside.map_or("found".to_string(), |d| format!("in {}", d.display()))
-        )),
+    let candidates = beside.map(|d| [d.join(LIBRARY_FILE), d.join("deps").join(LIBRARY_FILE)]);
+    // The newer of the two, when both are there: the other is left from an
+    // earlier build.
+    let newest = candidates
+        .iter()
+        .flatten()
+        .filter_map(|p| Some((std::fs::metadata(p).ok().filter(|m| m.is_file())?.modified().ok()?, p)))
+        .max_by_key(|(modified, _)| *modified);
+    if let Some((_, found)) = newest {
+        return Ok(found.clone());
     }
+    Err(anyhow!(
+        "the FMU library {LIBRARY_FILE} is not {}: build it with `cargo build --release -p hydroservo-fmu` \
+         (it lands beside target/release/hydroservo), or set {LIBRARY_ENV} to its path",
+        beside.map_or("found".to_string(), |d| format!("in {} nor in {}", d.display(), d.join("deps").display()))
+    ))
 }
 
 /// The FMU's `modelIdentifier`: the scenario's name and the part as a C
@@ -159,6 +169,27 @@ fn archive(files: &[(&str, &[u8])]) -> Result<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Beside the executable, else in deps/, the newer of the two; the
+    /// error names both places and the build command.
+    #[test]
+    fn the_library_is_found_beside_the_executable_or_in_deps() {
+        if std::env::var_os(LIBRARY_ENV).is_some() {
+            return; // the variable decides, as it should
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let e = find_library(Some(dir.path())).unwrap_err().to_string();
+        assert!(e.contains("cargo build --release -p hydroservo-fmu") && e.contains("deps"), "{e}");
+        std::fs::create_dir(dir.path().join("deps")).unwrap();
+        let in_deps = dir.path().join("deps").join(LIBRARY_FILE);
+        std::fs::write(&in_deps, b"x").unwrap();
+        assert_eq!(find_library(Some(dir.path())).unwrap(), in_deps);
+        let beside = dir.path().join(LIBRARY_FILE);
+        std::fs::write(&beside, b"x").unwrap();
+        let later = std::time::SystemTime::now() + std::time::Duration::from_secs(60);
+        std::fs::File::options().write(true).open(&beside).unwrap().set_modified(later).unwrap();
+        assert_eq!(find_library(Some(dir.path())).unwrap(), beside);
+    }
 
     #[test]
     fn identifiers_and_dates() {

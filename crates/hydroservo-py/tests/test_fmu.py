@@ -36,10 +36,16 @@ LIBRARY = "libhydroservo_fmu.so"
 
 @pytest.fixture(scope="session")
 def library(cli: Path) -> Path:
-    """The FMU library: $HYDROSERVO_FMU_LIBRARY, else beside the binary."""
-    path = Path(os.environ.get("HYDROSERVO_FMU_LIBRARY", cli.parent / LIBRARY))
-    assert path.is_file(), f"{path}: build it with `cargo build --release -p hydroservo-fmu`"
-    return path
+    """The FMU library: $HYDROSERVO_FMU_LIBRARY, else where `hydroservo fmu`
+    looks for it: beside the binary, or in deps/ there (the release build
+    of the command line leaves it there), the newer of the two."""
+    if "HYDROSERVO_FMU_LIBRARY" in os.environ:
+        candidates = [Path(os.environ["HYDROSERVO_FMU_LIBRARY"])]
+    else:
+        candidates = [cli.parent / LIBRARY, cli.parent / "deps" / LIBRARY]
+    found = sorted((p for p in candidates if p.is_file()), key=lambda p: p.stat().st_mtime)
+    assert found, f"{candidates}: build it with `cargo build --release -p hydroservo-fmu`"
+    return found[-1]
 
 
 @pytest.fixture(scope="session")
