@@ -10,6 +10,7 @@
 //! - [`paper`]: the paper's scenarios, their runs and the claims;
 //! - [`codegen`]: C for a scenario's designed controllers, and its replay;
 //! - [`sweep`]: Monte-Carlo and grid studies, sharded and merged;
+//! - [`identify`]: a drive's parameters fitted to measured logs;
 //! - [`staging`]: output files written all or none;
 //! - [`error`], [`progress`], [`workers`]: what stops a study, how it
 //!   reports its progress, its worker threads.
@@ -19,7 +20,7 @@
 //! the same functions. Pages and figures are `hydroservo-report`'s.
 //!
 //! Modules import one way: `error`, `progress`, `workers`, `table`, `csv`,
-//! `staging`, `presets` ← `scenario` ← `run` ← `analyze`, `paper`, `sweep`;
+//! `staging`, `presets` ← `scenario` ← `run` ← `analyze`, `paper`, `sweep` ← `identify`;
 //! `codegen` uses `scenario` and `table`.
 
 #![deny(missing_docs)]
@@ -28,6 +29,7 @@ pub mod analyze;
 pub mod codegen;
 pub mod csv;
 pub mod error;
+pub mod identify;
 pub mod interrupt;
 pub mod paper;
 pub mod presets;

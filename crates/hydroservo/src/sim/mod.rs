@@ -4,3 +4,4 @@
 pub mod closed_loop;
 pub mod integrator;
 pub mod metrics;
+pub mod replay;
