@@ -50,6 +50,9 @@ pub enum Command {
         #[arg(long)]
         single_file: bool,
     },
+    /// A drive's parameters fitted to measured logs: identify.json,
+    /// fitted.toml and identify.html (docs/identify.md).
+    Identify(crate::identify::IdentifyArgs),
     /// Monte-Carlo and grid studies of a scenario: samples.csv, summary.json,
     /// figures and sweep.html.
     Sweep {

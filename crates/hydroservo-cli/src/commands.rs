@@ -38,6 +38,7 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             }
             Ok(())
         }
+        Command::Identify(a) => crate::identify::identify(&a),
         Command::ScenarioReference => {
             print!("{}", scenario::reference_page::markdown());
             Ok(())

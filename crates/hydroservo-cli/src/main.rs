@@ -4,6 +4,7 @@
 mod args;
 mod commands;
 mod exit;
+mod identify;
 mod progress;
 mod signals;
 

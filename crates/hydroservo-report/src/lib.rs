@@ -10,10 +10,11 @@
 //!   scale and the AFLSC block diagram;
 //! - [`reproduction`]: `report.html`; [`reproduce`]: the whole reproduction;
 //! - [`analysis`]: `analysis.html` and its figures;
-//! - [`sweep`]: a sweep's figures and `sweep.html`.
+//! - [`sweep`]: a sweep's figures and `sweep.html`;
+//! - [`identify`]: `identify.html`, with `identify.json` and `fitted.toml`.
 //!
 //! Modules import one way: `format` ← `plot`, `html`, `style`, `interactive` ← `figures`,
-//! `schematic` ← `reproduction`, `analysis`, `sweep` ← `reproduce`.
+//! `schematic` ← `reproduction`, `analysis`, `sweep`, `identify` ← `reproduce`.
 
 #![deny(missing_docs)]
 
@@ -21,6 +22,7 @@ pub mod analysis;
 pub mod figures;
 pub mod format;
 pub mod html;
+pub mod identify;
 pub mod interactive;
 pub mod plot;
 pub mod reproduce;
