@@ -171,6 +171,18 @@ pub fn identify(request: &Request, progress: &dyn Progress) -> Result<Outcome, E
     let all_names: Vec<String> = names.iter().cloned().chain(exp.start_names()).collect();
     let u = stats::uncertainty(&all_names, &fit.jacobian, &fit.residuals, exp.offsets()).of_first(p);
     let parameters = parameters(&keys, &fit.theta, &u);
+    let mut findings = u.findings.clone();
+    for (i, p) in parameters.iter().enumerate().filter(|(_, p)| p.at_bound) {
+        let (bound, side) = if p.estimate <= p.initial { (p.low, "lower") } else { (p.high, "upper") };
+        findings.push(stats::Finding {
+            key: p.key.clone(),
+            index: i,
+            reason: format!(
+                "ended at its {side} bound {bound} {}: the log asks for a value beyond it (on the log scale no key reaches 0, so an effect the rig does not have, a Coulomb friction or a leakage of 0, ends on its lower bound)",
+                p.unit
+            ),
+        });
+    }
     let signals = signal_rms(&exp, &exp.rms(&initial), &exp.rms(&fitted));
     let validation = match &request.validate {
         None => None,
@@ -205,7 +217,7 @@ pub fn identify(request: &Request, progress: &dyn Progress) -> Result<Outcome, E
         evaluations: fit.evaluations,
         converged: fit.converged,
         wall_time_s: started.elapsed().as_secs_f64(),
-        not_identifiable: u.findings,
+        not_identifiable: findings,
         validation,
         warnings,
     };
