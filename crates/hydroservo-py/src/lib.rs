@@ -12,6 +12,7 @@
 mod call;
 mod convert;
 mod error;
+mod identify;
 
 use std::path::{Path, PathBuf};
 
@@ -468,6 +469,7 @@ fn _hydroservo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reproduce, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add_function(wrap_pyfunction!(_join_pending, m)?)?;
     // No partial file outlives the interpreter: its exit waits for the

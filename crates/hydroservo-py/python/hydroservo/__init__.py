@@ -8,7 +8,8 @@ system", and get numpy arrays and dicts instead of files.
 >>> r.metrics["windows"][0]     # as in metrics.json
 
 The functions mirror the command line: ``run`` (``hydroservo run``),
-``presets`` (``list``), ``show``, ``reproduce``, ``sweep`` and ``analyze``.
+``presets`` (``list``), ``show``, ``reproduce``, ``sweep``, ``analyze`` and
+``identify``.
 """
 
 # numpy first: the arrays need it, and importing it here keeps its one-off
@@ -34,6 +35,7 @@ from ._hydroservo import (
 
 # The calls, their arguments' types checked so that a wrong one is named.
 analyze = _checked(_hydroservo.analyze)
+identify = _checked(_hydroservo.identify)
 reproduce = _checked(_hydroservo.reproduce)
 run = _checked(_hydroservo.run)
 show = _checked(_hydroservo.show)
@@ -50,6 +52,7 @@ __all__ = [
     "SweepResult",
     "__version__",
     "analyze",
+    "identify",
     "presets",
     "reproduce",
     "run",

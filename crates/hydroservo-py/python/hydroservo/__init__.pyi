@@ -130,6 +130,18 @@ def analyze(
 ) -> dict[str, Any]:
     """The plant linearised at rest (``hydroservo analyze``): modes, margins, design checks, a sine-dwell; shaped like analysis.json."""
 
+def identify(
+    base: str | os.PathLike[str],
+    data: list[str | os.PathLike[str]],
+    fit: list[str],
+    *,
+    out: str | os.PathLike[str] | None = None,
+    jobs: int | None = None,
+    validate: str | os.PathLike[str] | None = None,
+    segment: float | None = None,
+) -> dict[str, Any]:
+    """Fits scenario keys to measured logs (``hydroservo identify``); shaped like identify.json, with ``out`` its three files written there."""
+
 __all__ = [
     "ClaimsFailed",
     "HydroservoError",
@@ -141,6 +153,7 @@ __all__ = [
     "SweepResult",
     "__version__",
     "analyze",
+    "identify",
     "presets",
     "reproduce",
     "run",

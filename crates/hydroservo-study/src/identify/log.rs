@@ -47,7 +47,7 @@ pub struct Log {
     pub axes: Vec<AxisLog>,
     /// Supply pressure p_S \[Pa\], where logged.
     pub supply_pressure: Option<Vec<f64>>,
-    /// The columns that were read, in the order of [`Log::signals`]'s names.
+    /// The columns that were read, in the order they were looked for.
     pub columns: Vec<String>,
     /// Columns the log has and the fit does not use, named.
     pub warnings: Vec<String>,
