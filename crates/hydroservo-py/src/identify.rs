@@ -25,7 +25,7 @@ const MAX_JOBS: usize = 1024;
 /// or `KEY=LOW..HIGH`. With `validate`, the fitted model's prediction
 /// error on that held-out log; with `out`, `identify.json`, `fitted.toml`
 /// and `identify.html` there. `jobs` worker threads, `segment` the segment
-/// length [s]. Returns identify.json's content as a dict.
+/// length in seconds. Returns identify.json's content as a dict.
 #[pyfunction]
 #[pyo3(signature = (base, data, fit, *, out=None, jobs=None, validate=None, segment=None))]
 #[allow(clippy::too_many_arguments)]

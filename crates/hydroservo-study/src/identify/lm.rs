@@ -5,7 +5,9 @@
 //! Jacobian `J = dr/dtheta` by forward differences (its columns evaluated
 //! in parallel), the step solves Marquardt's scaled normal equations
 //!
-//!     (J^T J + mu diag(J^T J)) delta = -J^T r
+//! ```text
+//! (J^T J + mu diag(J^T J)) delta = -J^T r
+//! ```
 //!
 //! and `theta + delta` is projected onto the box. A step that lowers `S`
 //! is taken and `mu` shrinks tenfold; one that does not (or whose

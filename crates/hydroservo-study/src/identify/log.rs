@@ -1,10 +1,10 @@
 //! A measured log: the CSV a rig's data logger (or `hydroservo run`)
 //! writes, with `trajectory.csv`'s column names.
 //!
-//! - required: `t` [s], and per axis `i` (1-based) the valve command `u<i>`
-//!   and the piston position `x<i>` [m];
-//! - optional: the chamber pressures `pA<i>`, `pB<i>` [Pa], the supply
-//!   pressure `pS` [Pa] and the piston velocity `v<i>` [m/s];
+//! - required: `t` \[s\], and per axis `i` (1-based) the valve command `u<i>`
+//!   and the piston position `x<i>` \[m\];
+//! - optional: the chamber pressures `pA<i>`, `pB<i>` \[Pa\], the supply
+//!   pressure `pS` \[Pa\] and the piston velocity `v<i>` \[m/s\];
 //! - a `<name>_meas` column is the measured signal and is read in place of
 //!   `<name>`, so that a laboratory run's `trajectory.csv` is a log;
 //! - any other column is named in a warning and ignored.

@@ -6,11 +6,13 @@
 //! residuals and `q` free values (the fitted keys and the eliminated
 //! segment offsets):
 //!
-//!     s^2 = r^T r / (n - q)                 (residual variance; 1 when the weights are the noise)
-//!     C   = s^2 (J^T J)^-1                  (covariance of theta)
-//!     se(p_i)   = p_i sqrt(C_ii)            (first order: dp = p dtheta)
-//!     ci95(p_i) = p_i exp(+-1.96 sqrt(C_ii))
-//!     rho_ij    = C_ij / sqrt(C_ii C_jj)
+//! ```text
+//! s^2 = r^T r / (n - q)                 (residual variance; 1 when the weights are the noise)
+//! C   = s^2 (J^T J)^-1                  (covariance of theta)
+//! se(p_i)   = p_i sqrt(C_ii)            (first order: dp = p dtheta)
+//! ci95(p_i) = p_i exp(+-1.96 sqrt(C_ii))
+//! rho_ij    = C_ij / sqrt(C_ii C_jj)
+//! ```
 //!
 //! The interval is symmetric in `ln p`, so it stays positive. A parameter
 //! is reported as not identifiable from this experiment when the

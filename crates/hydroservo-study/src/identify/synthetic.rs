@@ -7,7 +7,9 @@
 //! laboratory's sensor errors of its `[measurement]` (model.md section 5)
 //! as raw readings, before any filter:
 //!
-//!     x_meas = Delta round((x + sigma_x n) / Delta)     p_meas = p + sigma_p n,   n ~ N(0, 1)
+//! ```text
+//! x_meas = Delta round((x + sigma_x n) / Delta)     p_meas = p + sigma_p n,   n ~ N(0, 1)
+//! ```
 //!
 //! The log has `t`, `u<i>`, `x<i>_meas`, `pA<i>_meas`, `pB<i>_meas`.
 //! (A laboratory run's own `_meas` columns are what its controller saw,

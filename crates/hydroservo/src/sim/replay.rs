@@ -5,7 +5,9 @@
 //! `[t_k, t_k+1)` (zero-order hold, as the closed loop holds its law's
 //! output) and the integrator advances the plant:
 //!
-//!     x_{k+1} = Phi(x_k, u_k; t_k, t_k + T),    t_k = t_0 + k T
+//! ```text
+//! x_{k+1} = Phi(x_k, u_k; t_k, t_k + T),    t_k = t_0 + k T
+//! ```
 //!
 //! The plant's true signals at each `t_k` go to the caller, so that a model
 //! can be compared with a measured log sample by sample (output error).
