@@ -5,6 +5,7 @@ mod args;
 mod commands;
 mod exit;
 mod fmu;
+mod identify;
 mod progress;
 mod signals;
 

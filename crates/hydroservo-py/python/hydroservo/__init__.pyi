@@ -143,6 +143,17 @@ def export_fmu(
 
     ``library`` is libhydroservo_fmu.so (``cargo build --release -p hydroservo-fmu``), by default ``$HYDROSERVO_FMU_LIBRARY``.
     """
+def identify(
+    base: str | os.PathLike[str],
+    data: list[str | os.PathLike[str]],
+    fit: list[str],
+    *,
+    out: str | os.PathLike[str] | None = None,
+    jobs: int | None = None,
+    validate: str | os.PathLike[str] | None = None,
+    segment: float | None = None,
+) -> dict[str, Any]:
+    """Fits scenario keys to measured logs (``hydroservo identify``); shaped like identify.json, with ``out`` its three files written there."""
 
 __all__ = [
     "ClaimsFailed",
@@ -156,6 +167,7 @@ __all__ = [
     "__version__",
     "analyze",
     "export_fmu",
+    "identify",
     "presets",
     "reproduce",
     "run",
