@@ -179,3 +179,22 @@ fn a_key_without_effect_is_reported_not_identifiable() {
     let flow = r.parameters.iter().find(|p| p.key.ends_with("rated_flow_lpm")).unwrap();
     assert!(flow.identified && (flow.estimate / 40.0 - 1.0).abs() < 1e-3, "{flow:?}");
 }
+
+/// The laboratory runs of docs/identify.md, cut to 4 s: FLSC and AFLSC
+/// designed on the identified model track the rig better than designed on
+/// the nominal one, in RMS and at their worst, on both axes.
+#[test]
+fn laws_designed_on_the_identified_model_track_better_in_the_laboratory() {
+    for law in ["flsc", "aflsc"] {
+        let metrics = |model: &str| {
+            let s = truth(&format!("robot-{law}-lab-{model}.toml"), 4.0);
+            let m = run::run_metrics(&s).unwrap();
+            let settled = m.windows.iter().find(|w| w.name == "settled").unwrap();
+            settled.axes.iter().map(|a| (a.rms_mm.unwrap(), a.max_abs_mm.unwrap())).collect::<Vec<_>>()
+        };
+        let (nominal, identified) = (metrics("nominal"), metrics("identified"));
+        for (i, (n, f)) in nominal.iter().zip(&identified).enumerate() {
+            assert!(f.0 < n.0 && f.1 < n.1, "{law}, axis {}: identified {f:?} against nominal {n:?}", i + 1);
+        }
+    }
+}
