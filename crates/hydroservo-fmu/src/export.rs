@@ -128,24 +128,52 @@ fn write(s: &Scenario, model: &Model, version: FmiVersion, library: &Path, out: 
     let part = model.part();
     let binary =
         std::fs::read(library).with_context(|| format!("cannot read the FMU library {}", library.display()))?;
-    let scenario = to_toml(&s.resolved);
+    let mut resolved = s.resolved.clone();
+    let mut signals = Vec::new();
+    bundle_files(&mut resolved, &mut signals)?;
+    let scenario = to_toml(&resolved);
     let identifier = model_identifier(s, part);
     let tool = format!("hydroservo {}", env!("CARGO_PKG_VERSION"));
     let content = Header { model_identifier: &identifier, tool: &tool, date: "" };
     let placeholder = model_description(model, version, &content, "");
-    let guid = guid(&[placeholder.as_bytes(), scenario.as_bytes(), part.name().as_bytes(), &binary]);
+    let mut hashed: Vec<&[u8]> = vec![placeholder.as_bytes(), scenario.as_bytes(), part.name().as_bytes(), &binary];
+    hashed.extend(signals.iter().map(|(_, bytes)| bytes.as_slice()));
+    let guid = guid(&hashed);
     let date = generation_date();
     let description = model_description(model, version, &Header { date: &date, ..content }, &guid);
-    let zipped = archive(&[
-        ("modelDescription.xml", description.as_bytes()),
-        (&format!("binaries/{}/{identifier}.so", platform(version)), &binary),
-        (&format!("resources/{SCENARIO_FILE}"), scenario.as_bytes()),
-        (&format!("resources/{PART_FILE}"), format!("{}\n", part.name()).as_bytes()),
-        (&format!("resources/{GUID_FILE}"), format!("{guid}\n").as_bytes()),
-    ])?;
+    let mut files: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), description.into_bytes()),
+        (format!("binaries/{}/{identifier}.so", platform(version)), binary),
+        (format!("resources/{SCENARIO_FILE}"), scenario.into_bytes()),
+        (format!("resources/{PART_FILE}"), format!("{}\n", part.name()).into_bytes()),
+        (format!("resources/{GUID_FILE}"), format!("{guid}\n").into_bytes()),
+    ];
+    files.extend(signals.into_iter().map(|(name, bytes)| (format!("resources/{name}"), bytes)));
+    let zipped = archive(&files)?;
     let mut staged = Staged::default();
     staged.write(out, &zipped)?;
     staged.commit()
+}
+
+/// The CSV signals the scenario reads (`file` of an open-loop command, named
+/// absolutely in the resolved scenario), into `signals` as
+/// `signals/<n>-<name>` and named so in `resolved`, relative to the
+/// resources directory an instance resolves the scenario from.
+fn bundle_files(resolved: &mut toml::Table, signals: &mut Vec<(String, Vec<u8>)>) -> Result<()> {
+    for (key, value) in resolved.iter_mut() {
+        match value {
+            toml::Value::Table(inner) => bundle_files(inner, signals)?,
+            toml::Value::String(path) if key == "file" => {
+                let bytes = std::fs::read(&*path).with_context(|| format!("cannot read the signal file {path}"))?;
+                let stem = Path::new(&*path).file_name().and_then(|n| n.to_str()).unwrap_or("signal.csv");
+                let name = format!("signals/{}-{stem}", signals.len() + 1);
+                *path = name.clone();
+                signals.push((name, bytes));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// The binaries' directory: FMI 2's platform name, FMI 3's platform tuple.
@@ -156,11 +184,11 @@ fn platform(version: FmiVersion) -> &'static str {
     }
 }
 
-fn archive(files: &[(&str, &[u8])]) -> Result<Vec<u8>> {
+fn archive(files: &[(String, Vec<u8>)]) -> Result<Vec<u8>> {
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     for (name, bytes) in files {
-        zip.start_file(*name, options).with_context(|| format!("cannot add {name} to the FMU"))?;
+        zip.start_file(name.as_str(), options).with_context(|| format!("cannot add {name} to the FMU"))?;
         zip.write_all(bytes).with_context(|| format!("cannot add {name} to the FMU"))?;
     }
     Ok(zip.finish().context("cannot finish the FMU archive")?.into_inner())

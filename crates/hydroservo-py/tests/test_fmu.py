@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import os
 import shutil
+import subprocess
 import time
 import zipfile
 from pathlib import Path
@@ -59,8 +60,6 @@ def export(cli: Path, library: Path, tmp_path_factory):
         if key not in made:
             path = out / f"{preset}-{part}-fmi{fmi}.fmu"
             env = {**os.environ, "HYDROSERVO_FMU_LIBRARY": str(library)}
-            import subprocess
-
             r = subprocess.run(
                 [str(cli), "fmu", "--preset", preset, "--part", part, "--fmi", str(fmi), "--out", str(path), "--quiet"],
                 capture_output=True,
@@ -278,3 +277,32 @@ def test_export_fmu_from_python(library: Path, export, tmp_path) -> None:
     with pytest.raises(hydroservo.HydroservoError, match="open-loop"):
         hydroservo.export_fmu(tmp_path / "q.fmu", preset="open-loop-sine", part="controller", library=library)
     assert not (tmp_path / "q.fmu").exists()
+
+
+def test_an_fmu_holds_the_csv_signals_its_scenario_reads(cli, library, tmp_path) -> None:
+    """The open-loop command from a CSV file travels in resources/: the FMU
+    gives `run`'s trajectory wherever it is unpacked."""
+    import math
+
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "u.csv").write_text("".join(f"{k * 1e-3},{0.3 * math.sin(0.05 * k)}\n" for k in range(201)))
+    (src / "s.toml").write_text(
+        'duration = 0.2\n[plant]\nkind = "actuator"\n[hss1.reference]\nkind = "none"\n'
+        '[hss1.control]\nkind = "open-loop"\nsignal = "csv"\nfile = "u.csv"\n'
+    )
+    r = run_cli(cli, "run", "s.toml", "--out", str(tmp_path / "o"), "--quiet", cwd=src)
+    assert r.returncode == 0, r.stderr
+    with open(tmp_path / "o" / "trajectory.csv") as f:
+        rows = list(csv.reader(f))
+    run = np.array(rows[1:], dtype=float)
+    env = {**os.environ, "HYDROSERVO_FMU_LIBRARY": str(library)}
+    fmu = tmp_path / "s.fmu"
+    r = subprocess.run([str(cli), "fmu", "s.toml", "--out", str(fmu)], cwd=src, capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    with zipfile.ZipFile(fmu) as z:
+        assert "resources/signals/1-u.csv" in z.namelist()
+    shutil.rmtree(src)
+    result = fmpy.simulate_fmu(str(fmu), output_interval=run[1, 0] - run[0, 0], stop_time=0.2)
+    for j, name in enumerate(rows[0]):
+        assert np.max(np.abs(result[name] - run[:, j])) <= 1e-9, name
