@@ -48,7 +48,7 @@ pub struct IdentifyArgs {
     /// (default: 5 with laboratory sensors, 0 with ideal ones).
     #[arg(long, value_parser = clap::value_parser!(u64).range(0..=1000))]
     pub start_window: Option<u64>,
-    /// Fit each segment's start velocity and pressures too: yes or no
+    /// Fit each segment's start state (velocity, pressures, position) too: yes or no
     /// (default: yes with laboratory sensors where the pressures are logged).
     #[arg(long)]
     pub free_starts: Option<bool>,

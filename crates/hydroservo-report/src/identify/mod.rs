@@ -76,7 +76,7 @@ fn html(o: &Outcome) -> String {
         esc(&r.logs.join(", ")),
         r.segments,
         sig(r.segment_s, 3),
-        if r.free_starts { ", each segment's start velocity and pressures fitted too" } else { "" },
+        if r.free_starts { ", each segment's start state (velocity, pressures, position) fitted too" } else { "" },
         r.residuals,
         sig(r.position_sigma * 1e6, 3),
         sig(r.pressure_sigma * 1e-5, 3),
@@ -128,7 +128,7 @@ fn html(o: &Outcome) -> String {
         let cells: String = row.iter().map(|v| format!("<td>{}</td>", sig(*v, 3))).collect();
         let _ = writeln!(h, "<tr><th scope=\"row\">{k}</th>{cells}</tr>");
     }
-    h.push_str("</table>\n<h2 id=\"residuals\">Residuals</h2>\n<p>Per signal, after each segment's first sample, each segment's position offset removed.</p>\n");
+    h.push_str("</table>\n<h2 id=\"residuals\">Residuals</h2>\n<p>Per signal, after each segment's first sample (without fitted start states, each segment's position offset removed).</p>\n");
     rms_table(&mut h, &r.signals);
     if let Some(v) = &r.validation {
         let _ = writeln!(

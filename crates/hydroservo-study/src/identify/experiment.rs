@@ -20,20 +20,25 @@
 //! - supply: at rest.
 //!
 //! With free starts (`free_starts`, where the pressures are logged), each
-//! segment's start velocity and chamber pressures are fitted too, as
-//! corrections `c` to the estimates above in units of [`START_UNITS`]: in
-//! a drive of little damping a start pressure off by the sensor's noise
-//! rings through the whole segment, and the fit would bend the bulk
-//! modulus to follow it.
+//! segment's whole start state is fitted too, as corrections `c` to the
+//! estimates above in units of [`START_UNITS`]: in a drive of little
+//! damping a start pressure off by the sensor's noise rings through the
+//! whole segment, and the fit would bend the bulk modulus to follow it;
+//! and a start position off by the sensor's noise is not only an offset
+//! of the replayed positions but a start in another place, with other
+//! chamber volumes and another load, which the fit would take for a
+//! valve gain off by some 1e-5 (the rated flows scattered twice as far
+//! as their intervals said before the position was fitted too).
 //!
 //! **Output error.** Per sample after a segment's first, per axis, the
 //! residual of the position and, where every log has them, of both chamber
 //! pressures, each divided by its measurement's standard deviation
 //! (`Weights`). A position error at a segment's start stays as an offset
-//! for the whole segment (the cylinder integrates), so each segment's
-//! position residuals have their mean removed: the offset is a free value
-//! per segment and axis, eliminated in closed form (its least-squares
-//! value is the mean residual).
+//! for the whole segment (the cylinder integrates). With free starts the
+//! start position is fitted; without, each segment's position residuals
+//! have their mean removed: the offset is a free value per segment and
+//! axis, eliminated in closed form (its least-squares value is the mean
+//! residual).
 
 use rayon::prelude::*;
 
@@ -57,11 +62,12 @@ pub const IDEAL_POSITION_SIGMA: f64 = 1e-6;
 /// Pressure standard deviation when the scenario's sensors are ideal \[Pa\].
 pub const IDEAL_PRESSURE_SIGMA: f64 = 1e4;
 
-/// Units of the start corrections: velocity \[m/s\], pressure A, pressure B \[Pa\].
-pub const START_UNITS: [f64; 3] = [1e-3, 1e5, 1e5];
+/// Units of the start corrections: velocity \[m/s\], pressure A, pressure B
+/// \[Pa\], position \[m\].
+pub const START_UNITS: [f64; 4] = [1e-3, 1e5, 1e5, 1e-5];
 
-/// Start corrections per axis of a segment: velocity and both pressures.
-pub const STARTS_PER_AXIS: usize = 3;
+/// Start corrections per axis of a segment: velocity, both pressures, position.
+pub const STARTS_PER_AXIS: usize = 4;
 
 /// The standard deviations the residuals are divided by.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -150,7 +156,7 @@ pub struct Experiment {
     /// (`m`); 0 takes the logged values as they are (velocity by the
     /// central difference).
     pub start_half_width: usize,
-    /// Whether each segment's start velocity and pressures are fitted.
+    /// Whether each segment's start state (velocity, pressures, position) is fitted.
     pub free_starts: bool,
 }
 
@@ -168,7 +174,7 @@ impl Experiment {
         self
     }
 
-    /// Number of start corrections fitted: per segment and axis, velocity and both pressures.
+    /// Number of start corrections fitted: per segment and axis, velocity, both pressures and position.
     pub fn start_parameters(&self) -> usize {
         if self.free_starts { self.segments.len() * self.axes * STARTS_PER_AXIS } else { 0 }
     }
@@ -179,7 +185,7 @@ impl Experiment {
         if self.free_starts {
             for (j, seg) in self.segments.iter().enumerate() {
                 for i in 1..=self.axes {
-                    for what in ["v", "pA", "pB"] {
+                    for what in ["v", "pA", "pB", "x"] {
                         out.push(format!(
                             "segment {} (log {}, from row {}) start {what}{i}",
                             j + 1,
@@ -206,9 +212,10 @@ impl Experiment {
         names
     }
 
-    /// Free values eliminated from the residuals: a position offset per segment and axis.
+    /// Free values eliminated from the residuals: a position offset per
+    /// segment and axis, unless the start position is fitted.
     pub fn offsets(&self) -> usize {
-        self.segments.len() * self.axes
+        if self.free_starts { 0 } else { self.segments.len() * self.axes }
     }
 
     /// Replays every segment through `s`'s plant, in parallel; per log, per
@@ -219,7 +226,8 @@ impl Experiment {
     }
 
     /// Per segment and signal, the unweighted residuals `measured - simulated`
-    /// after a segment's first sample, position offsets removed; calls
+    /// after a segment's first sample, position offsets removed (unless the
+    /// start position is fitted); calls
     /// `each(signal, residual)` in the order of [`Experiment::residuals`].
     fn for_each_residual(&self, sim: &[Vec<AxisSeries>], mut each: impl FnMut(usize, f64)) {
         let per_axis = if self.pressures { 3 } else { 1 };
@@ -227,6 +235,9 @@ impl Experiment {
             let log = &self.logs[seg.log];
             let means: Vec<f64> = (0..self.axes)
                 .map(|i| {
+                    if self.free_starts {
+                        return 0.0;
+                    }
                     let (m, y) = (&log.axes[i].position, &sim[seg.log][i].position);
                     (seg.start + 1..=seg.end).map(|k| m[k] - y[k]).sum::<f64>() / (seg.end - seg.start) as f64
                 })
@@ -327,7 +338,7 @@ struct SegmentReplay<'a> {
     log: &'a Log,
     seg: Segment,
     half_width: usize,
-    /// Per axis: velocity, pressure A, pressure B corrections (empty for none).
+    /// Per axis: velocity, pressure A, pressure B, position corrections (empty for none).
     correction: &'a [f64],
 }
 
@@ -344,7 +355,7 @@ impl PlantVisitor for SegmentReplay<'_> {
         let starts: [AxisStart; A] = std::array::from_fn(|i| {
             let a = &log.axes[i];
             AxisStart {
-                position: a.position[k0],
+                position: a.position[k0] + c(i, 3),
                 velocity: a.velocity.as_ref().map_or_else(|| velocity_estimate(&a.position, k0, period, m), |v| v[k0])
                     + c(i, 0),
                 pressure_a: a.pressure_a.as_ref().map(|p| smoothed(p, k0, m) + c(i, 1)),

@@ -42,7 +42,7 @@ use keys::{FitKey, Model};
 pub use output::Outcome;
 use output::{Identification, Parameter, SignalRms, Validation};
 
-/// Largest start correction, in `experiment::START_UNITS` (0.1 m/s, 100 bar).
+/// Largest start correction, in `experiment::START_UNITS` (0.1 m/s, 100 bar, 1 mm).
 pub const MAX_START_CORRECTION: f64 = 100.0;
 
 /// Candidate segment lengths \[s\], longest first.
@@ -73,7 +73,7 @@ pub struct Request {
     /// from; `None`: `NOISY_START_HALF_WIDTH` with the laboratory's
     /// sensors, 0 with ideal ones.
     pub start_half_width: Option<usize>,
-    /// Whether each segment's start velocity and pressures are fitted;
+    /// Whether each segment's start state (velocity, pressures, position) is fitted;
     /// `None`: with the laboratory's sensors, where the pressures are logged.
     pub free_starts: Option<bool>,
     /// Most Levenberg-Marquardt iterations; `None` for the default.

@@ -79,13 +79,13 @@ pub struct Identification {
     pub parameters: Vec<Parameter>,
     /// Their correlations.
     pub correlation: Correlation,
-    /// Per signal, the residual RMS before and after (position offsets per segment removed).
+    /// Per signal, the residual RMS before and after (position offsets per segment removed where the start position is not fitted).
     pub signals: Vec<SignalRms>,
     /// Segment length \[s\].
     pub segment_s: f64,
     /// Number of segments.
     pub segments: usize,
-    /// Whether each segment's start velocity and pressures were fitted too.
+    /// Whether each segment's start state (velocity, pressures, position) was fitted too.
     pub free_starts: bool,
     /// Number of weighted residuals.
     pub residuals: usize,

@@ -3,7 +3,7 @@
 //!
 //! With `J` the weighted residuals' Jacobian in the log-scale coordinates
 //! `theta = ln(p / p_0)` at the optimum, `r` the weighted residuals, `n`
-//! residuals and `q` free values (the fitted keys and the eliminated
+//! residuals and `q` free values (the fitted keys, the start corrections and the eliminated
 //! segment offsets):
 //!
 //! ```text
