@@ -403,7 +403,13 @@ pub struct Measured<const A: usize> {
     pub measured: [Measurement; A],
 }
 
-fn check_finite<P, const N: usize, const A: usize>(plant: &P, t: f64, x: &StateVec<N>) -> Result<(), SimError>
+/// Fails with [`SimError::NonFinite`], naming the first state variable of
+/// `x` that is not finite at time `t`.
+pub(crate) fn check_finite<P, const N: usize, const A: usize>(
+    plant: &P,
+    t: f64,
+    x: &StateVec<N>,
+) -> Result<(), SimError>
 where
     P: Plant<N, A>,
 {

@@ -18,6 +18,7 @@ use crate::error::SimError;
 use crate::math::StateVec;
 use crate::plant::Plant;
 use crate::signals::CylinderSignals;
+use crate::sim::closed_loop::check_finite;
 use crate::sim::integrator::{Integrator, Stepper};
 
 /// Replays `commands` (one per sample, held to the next) from `x0` at
@@ -51,16 +52,6 @@ where
         visit(k + 1, &plant.signals(t_next, &x, u));
     }
     Ok(x)
-}
-
-fn check_finite<P, const N: usize, const A: usize>(plant: &P, t: f64, x: &StateVec<N>) -> Result<(), SimError>
-where
-    P: Plant<N, A>,
-{
-    match x.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(i) => Err(SimError::NonFinite { t_s: t, variable: plant.state_name(i), value: x[i] }),
-    }
 }
 
 #[cfg(test)]
