@@ -114,6 +114,21 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// How accurately each fixed-step method integrates the scenario's plant,
+    /// and the cheapest steps per sample within an accuracy target.
+    Integrator {
+        /// Scenario file (TOML).
+        file: Option<PathBuf>,
+        /// Check a built-in scenario instead of a file (see `list`).
+        #[arg(long, conflicts_with = "file")]
+        preset: Option<String>,
+        /// Largest position difference from RK4 with ten times the steps [um].
+        #[arg(long, default_value = "1")]
+        position_um: f64,
+        /// Largest pressure difference from RK4 with ten times the steps [bar].
+        #[arg(long, default_value = "0.01")]
+        pressure_bar: f64,
+    },
     /// C for the scenario's designed controllers, as a rig runs them:
     /// hydroservo_control.h, params.h, replay.c (replays a trajectory.csv,
     /// every command bit-identical) and a Makefile.

@@ -100,6 +100,9 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             }
             none_ran(&summary, &out)
         }
+        Command::Integrator { file, preset, position_um, pressure_bar } => {
+            crate::integrator::report(file, preset, position_um, pressure_bar)
+        }
         Command::Fmu { file, preset, out, fmi, part, quiet } => {
             crate::fmu::export(file, preset, &out, &fmi, &part, quiet)
         }
@@ -143,18 +146,25 @@ pub fn dispatch(command: Command) -> Result<(), Error> {
             for w in &scenario.warnings {
                 eprintln!("warning: {w}");
             }
-            // The loops' checks across the stroke, as analyze makes them: a
-            // loop the linearisation calls unstable is said before it runs.
-            match analyze::loop_findings(&scenario) {
-                Ok(findings) => {
-                    for f in findings {
-                        eprintln!("{}: {}", f.level, f.message);
+            // The loops' checks across the stroke, as analyze makes them (ten
+            // operating points, 4000 frequencies each: 20 ms for a PID axis,
+            // as long as a 30 s run). They run on the second core beside the
+            // simulation and are said as soon as they are known, so a loop
+            // the linearisation calls unstable is still said early in a long
+            // run, and always before its summary.
+            let (result, ()) = std::thread::scope(|scope| {
+                let checks = scope.spawn(|| match analyze::loop_findings(&scenario) {
+                    Ok(findings) => {
+                        for f in findings {
+                            eprintln!("{}: {}", f.level, f.message);
+                        }
                     }
-                }
-                Err(e) => eprintln!("warning: the loops were not checked: {e}"),
-            }
-            let (metrics, elapsed) =
-                run_into(&out, &scenario).map_err(|e| Error::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
+                    Err(e) => eprintln!("warning: the loops were not checked: {e}"),
+                });
+                let result = run_into(&out, &scenario);
+                (result, checks.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            });
+            let (metrics, elapsed) = result.map_err(|e| Error::Run(anyhow!("scenario {}: {e}", scenario.name)))?;
             for w in run::warnings(&scenario, &metrics) {
                 eprintln!("warning: {w}");
             }

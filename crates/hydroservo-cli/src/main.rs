@@ -6,6 +6,7 @@ mod commands;
 mod exit;
 mod fmu;
 mod identify;
+mod integrator;
 mod progress;
 mod signals;
 

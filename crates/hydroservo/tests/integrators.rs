@@ -1,5 +1,6 @@
-//! The integrators: RK4's order of convergence and its agreement with the
-//! adaptive Dormand-Prince method.
+//! The integrators: the fixed-step methods' orders of convergence (Heun 2,
+//! SSPRK3 3, RK4 4), their stability polynomials, their times inside a step,
+//! and RK4's agreement with the adaptive Dormand-Prince method.
 
 use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
@@ -50,6 +51,86 @@ fn rk4_converges_with_fourth_order() {
             let ok = if pressure { (3.6..4.4).contains(&order) } else { order >= 3.6 };
             assert!(ok, "{}: observed order {order} from errors {errors:?}", robot.state_name(i));
         }
+    }
+}
+
+/// Halving the step divides Heun's error by 4 and SSPRK3's by 8 on the full
+/// robot's first axis's chamber pressures: orders 2 and 3 (SSPRK3's
+/// position error is at rounding already).
+/// The reference is RK4 with 256 substeps, far more accurate than either;
+/// from 16 substeps (62.5 us) on, both are in their asymptotic range (at 4
+/// and 8 the second axis's pressures still show errors cancelling at the
+/// final time, which proves nothing about the order).
+#[test]
+fn heun_and_ssprk3_converge_with_orders_two_and_three() {
+    let (rate, duration) = (1000.0, 0.4);
+    let reference = final_state(Integrator::Rk4 { substeps: 256 }, rate, duration);
+    let robot = reference::robot();
+    for (make, order) in [
+        ((|n| Integrator::Heun { substeps: n }) as fn(usize) -> Integrator, 2.0),
+        (|n| Integrator::Ssprk3 { substeps: n }, 3.0),
+    ] {
+        let runs: Vec<StateVec<12>> = [16, 32, 64].iter().map(|&n| final_state(make(n), rate, duration)).collect();
+        for i in [4, 5] {
+            let errors: Vec<f64> = runs.iter().map(|x| (x[i] - reference[i]).abs()).collect();
+            for w in errors.windows(2) {
+                let observed = (w[0] / w[1]).log2();
+                assert!(
+                    (observed - order).abs() < 0.4,
+                    "{:?} {}: observed order {observed} from errors {errors:?}, expected {order}",
+                    make(1),
+                    robot.state_name(i)
+                );
+            }
+        }
+    }
+}
+
+/// The stability polynomials by hand: Heun's `1 + z + z^2/2` is 1 at
+/// `z = -2` (the end of its real interval), 1/2 at `z = -1` and
+/// `sqrt(1 + y^4/4)` on the imaginary axis; SSPRK3's adds `z^3/6` and is 1
+/// at `z = i sqrt(3)`; RK4's is 1 at `z = 2 sqrt(2) i`.
+#[test]
+fn the_stability_polynomials_are_those_of_the_methods() {
+    use nalgebra::Complex;
+    let heun = Integrator::Heun { substeps: 1 };
+    let ssprk3 = Integrator::Ssprk3 { substeps: 1 };
+    let rk4 = Integrator::Rk4 { substeps: 1 };
+    let g = |m: Integrator, re: f64, im: f64| m.amplification(Complex::new(re, im)).unwrap();
+    assert!((g(heun, -2.0, 0.0) - 1.0).abs() < 1e-15);
+    assert!((g(heun, -1.0, 0.0) - 0.5).abs() < 1e-15);
+    assert!((g(heun, 0.0, 0.5) - (1.0 + 0.5f64.powi(4) / 4.0).sqrt()).abs() < 1e-15);
+    assert!((g(ssprk3, 0.0, 3f64.sqrt()) - 1.0).abs() < 1e-14);
+    assert!((g(ssprk3, -1.0, 0.0) - (0.5 - 1.0 / 6.0)).abs() < 1e-15);
+    assert!((g(rk4, 0.0, 2.0 * 2f64.sqrt()) - 1.0).abs() < 1e-14);
+    assert_eq!(Integrator::Dopri5 { rtol: 1e-6 }.amplification(Complex::new(-1.0, 0.0)), None);
+    assert_eq!((heun.stages(), ssprk3.stages(), rk4.stages()), (Some(2), Some(3), Some(4)));
+}
+
+/// On `x' = f(t)` a Runge-Kutta step is a quadrature rule: Heun's is the
+/// trapezoid `h (f(t) + f(t + h)) / 2`, SSPRK3's is Simpson's
+/// `h (f(t) + 4 f(t + h/2) + f(t + h)) / 6` (its weights 1/6, 1/6, 2/3 at
+/// `t`, `t + h`, `t + h/2`). Checked on `f = 4 t^3`, where a stage taken at
+/// a wrong time misses; Simpson's rule is exact for the cubic over any
+/// number of substeps, the trapezoid not. Each counts its evaluations.
+#[test]
+fn heun_and_ssprk3_take_their_stages_at_the_right_times() {
+    use hydroservo::sim::integrator::{Stepper, heun_step, ssprk3_step};
+    let clock = clock(false);
+    let (t0, h) = (0.3, 0.4);
+    let f = |t: f64| 4.0 * t * t * t;
+    let heun = heun_step(&clock, t0, &StateVec::<1>::zeros(), &[0.0], h)[0];
+    assert!((heun - h * (f(t0) + f(t0 + h)) / 2.0).abs() < 1e-15, "Heun is the trapezoid rule: {heun}");
+    let ssp = ssprk3_step(&clock, t0, &StateVec::<1>::zeros(), &[0.0], h)[0];
+    let simpson = h * (f(t0) + 4.0 * f(t0 + h / 2.0) + f(t0 + h)) / 6.0;
+    assert!((ssp - simpson).abs() < 1e-15, "SSPRK3 is Simpson's rule on x' = f(t): {ssp} against {simpson}");
+    let exact = 0.7f64.powi(4) - 0.3f64.powi(4);
+    for (integrator, per_step) in [(Integrator::Heun { substeps: 3 }, 2), (Integrator::Ssprk3 { substeps: 3 }, 3)] {
+        let mut stepper = Stepper::new(integrator, clock.state_scales());
+        let x = stepper.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
+        assert_eq!(stepper.evaluations, 3 * per_step, "{integrator:?}");
+        let error = (x[0] - exact).abs();
+        assert!(if per_step == 3 { error < 1e-15 } else { error > 1e-4 }, "{integrator:?}: error {error}");
     }
 }
 

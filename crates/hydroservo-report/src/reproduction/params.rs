@@ -178,6 +178,12 @@ pub fn solvers(h: &mut String, scenarios: &BTreeMap<String, Scenario>) {
         let Some(s) = scenarios.get(id) else { continue };
         let fs = s.config.sample_rate;
         let (method, step) = match s.config.integrator {
+            Integrator::Heun { substeps } => {
+                (format!("Heun, {substeps} substeps per sample"), Some(1.0 / (fs * substeps as f64)))
+            }
+            Integrator::Ssprk3 { substeps } => {
+                (format!("SSPRK3, {substeps} substeps per sample"), Some(1.0 / (fs * substeps as f64)))
+            }
             Integrator::Rk4 { substeps } => {
                 (format!("RK4, {substeps} substeps per sample"), Some(1.0 / (fs * substeps as f64)))
             }

@@ -8,8 +8,11 @@
 //! - `layout`, `rows`: the columns, and where the rows go (the CSV
 //!   writer thread);
 //! - [`metrics`]: `metrics.json` and the warnings of a finished run;
-//! - [`files`]: the three files of a run, all or none.
+//! - [`files`]: the three files of a run, all or none;
+//! - [`accuracy`]: a fixed-step method's integration error on a scenario,
+//!   and the cheapest method within a target.
 
+pub mod accuracy;
 pub mod error;
 pub mod files;
 pub(crate) mod layout;

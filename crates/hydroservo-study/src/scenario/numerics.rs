@@ -1,5 +1,5 @@
 //! `[integrator]`: how the plant is integrated between samples, and the
-//! check that an RK4 step is short enough for the plant's fastest mode.
+//! check that a fixed-step method's step is short enough for the plant's fastest mode.
 
 use hydroservo::control::AxisModel;
 use hydroservo::control::linearised::LinearisedAxis;
@@ -18,6 +18,33 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
     choose: Key::text("method", Text("rk4"), "the integration method between control samples"),
     what: "integrator method",
     kinds: &[
+        KindSpec {
+            name: "heun",
+            spec: TableSpec {
+                path: "integrator",
+                defaults: None,
+                doc: "Heun's explicit trapezoid, second order, two evaluations per step",
+                groups: &[&[Key::integer("substeps", Integers(1, 100_000), Si(10.0), "Heun steps per control sample")]],
+            },
+            sub: None,
+            resolve: |t| Ok(Integrator::Heun { substeps: t.integer("substeps")? as usize }),
+        },
+        KindSpec {
+            name: "ssprk3",
+            spec: TableSpec {
+                path: "integrator",
+                defaults: None,
+                doc: "Shu-Osher strong-stability-preserving Runge-Kutta, third order, three evaluations per step",
+                groups: &[&[Key::integer(
+                    "substeps",
+                    Integers(1, 100_000),
+                    Si(10.0),
+                    "SSPRK3 steps per control sample",
+                )]],
+            },
+            sub: None,
+            resolve: |t| Ok(Integrator::Ssprk3 { substeps: t.integer("substeps")? as usize }),
+        },
         KindSpec {
             name: "rk4",
             spec: TableSpec {
@@ -55,24 +82,34 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
     ],
 };
 
-/// RK4 is stable on a mode `lambda` for `|lambda| h` up to 2.8 (2 sqrt(2)
-/// on the imaginary axis, 2.79 on the real one): a mode too fast for the
-/// step diverges in the first samples. Checked at mid stroke on the nominal
-/// models, with a little margin.
-/// `axes` are the axes' tables (`hss1`, `axis.boom`), `mass_from` the keys
-/// an axis's mass comes from (`AXIS` for the axis's table).
-pub fn check_rk4_step(
+/// Whether a fixed-step method's step is short enough for the plant's
+/// fastest mode, checked at mid stroke on the nominal models: a mode too
+/// fast for the step diverges in the first samples.
+///
+/// - RK4 is stable on a mode `lambda` for `|lambda| h` up to 2.8 (2 sqrt(2)
+///   on the imaginary axis, 2.79 on the real one); it is held to
+///   `|lambda| h < 2.5`.
+/// - Heun and SSPRK3 have smaller regions, and Heun none on the imaginary
+///   axis, so a disc says little: each mode's own growth per step
+///   `|R(1.1 lambda h)|` (see [`Integrator::amplification`]) must be at
+///   most 1, a tenth of margin on the step.
+///
+/// The adaptive method needs no check. `axes` are the axes' tables (`hss1`,
+/// `axis.boom`), `mass_from` the keys an axis's mass comes from (`AXIS` for
+/// the axis's table).
+pub fn check_step(
     nominal: &[AxisModel],
     axes: &[String],
     mass_from: &str,
     sample_rate: f64,
-    substeps: usize,
+    integrator: Integrator,
 ) -> Res<()> {
-    const STABLE: f64 = 2.5;
+    const RK4_STABLE: f64 = 2.5;
+    const MARGIN: f64 = 1.1;
+    let Some(substeps) = integrator.substeps() else { return Ok(()) };
     for (i, model) in nominal.iter().enumerate() {
         let lin = LinearisedAxis::at(model, 0.5 * model.cylinder.stroke);
         let rate = lin.fastest_rate();
-        let h = 1.0 / (sample_rate * substeps as f64);
         if !rate.is_finite() {
             return Err(InputError::Message(format!(
                 "{}: the plant linearised at mid stroke is not finite: {}; an input is far outside a drive's range",
@@ -80,27 +117,60 @@ pub fn check_rk4_step(
                 model_inputs(&axes[i], model, mass_from)
             )));
         }
-        if rate * h >= STABLE {
-            let needed = (rate / (STABLE * sample_rate)).ceil();
-            return Err(bad(
-                "integrator.substeps",
-                substeps,
-                format!(
-                    "at least {} for {}'s fastest mode at mid stroke, {} 1/s ({}; {}): \
-                     RK4 needs |lambda| h < {STABLE} with h = 1 / (sample_rate substeps); or use method \"dopri5\"",
-                    short(needed),
-                    axes[i],
-                    short(rate.round()),
-                    match lin.natural_frequency() {
-                        0.0 => "real modes: friction over mass".to_string(),
-                        w_h => format!("w_h = {} rad/s", short(w_h.round())),
-                    },
-                    model_inputs(&axes[i], model, mass_from)
-                ),
-            ));
+        let modes = lin.eigenvalues();
+        let stable = |n: usize| {
+            let h = 1.0 / (sample_rate * n as f64);
+            match integrator {
+                Integrator::Rk4 { .. } => rate * h < RK4_STABLE,
+                _ => modes.iter().all(|l| integrator.amplification(l * (MARGIN * h)).is_some_and(|g| g <= 1.0)),
+            }
+        };
+        if stable(substeps) {
+            continue;
         }
+        let (rule, needed) = match integrator {
+            Integrator::Rk4 { .. } => {
+                (format!("RK4 needs |lambda| h < {RK4_STABLE}"), (rate / (RK4_STABLE * sample_rate)).ceil() as usize)
+            }
+            _ => (
+                format!("{} needs |R(1.1 lambda h)| <= 1 on every mode", integrator.name()),
+                fewest_stable(substeps, &stable),
+            ),
+        };
+        return Err(bad(
+            "integrator.substeps",
+            substeps,
+            format!(
+                "at least {needed} for {}'s fastest mode at mid stroke, {} 1/s ({}; {}): \
+                 {rule} with h = 1 / (sample_rate substeps); or use method \"dopri5\"",
+                axes[i],
+                short(rate.round()),
+                match lin.natural_frequency() {
+                    0.0 => "real modes: friction over mass".to_string(),
+                    w_h => format!("w_h = {} rad/s", short(w_h.round())),
+                },
+                model_inputs(&axes[i], model, mass_from)
+            ),
+        ));
     }
     Ok(())
+}
+
+/// The fewest steps per sample above `unstable` that `stable` accepts:
+/// doubling, then bisecting (a mode with damping is stable for every step
+/// below some length). Capped at the key's largest value.
+fn fewest_stable(unstable: usize, stable: &impl Fn(usize) -> bool) -> usize {
+    const MOST: usize = 100_000;
+    let (mut low, mut high) = (unstable, unstable.max(1));
+    while !stable(high) && high < MOST {
+        low = high;
+        high = (2 * high).min(MOST);
+    }
+    while high - low > 1 {
+        let mid = (low + high) / 2;
+        if stable(mid) { high = mid } else { low = mid }
+    }
+    high
 }
 
 /// The inputs a mode of axis `i` comes from, with the keys that set them.

@@ -15,7 +15,6 @@ use hydroservo::plant::{AxisStart, Plant, PlantVisitor};
 use hydroservo::reference;
 use hydroservo::sensing::SensorModel;
 use hydroservo::sim::closed_loop::{Axis, SimConfig};
-use hydroservo::sim::integrator::Integrator;
 use hydroservo::sim::metrics::Window;
 use hydroservo::time_signal::Signal;
 
@@ -23,7 +22,7 @@ use super::control::{self, AxisContext, CONTROL_KINDS};
 use super::document::{Document, Path as KeyPath};
 use super::hydraulics::{self, CYLINDER, MOUNT, VALVE};
 use super::keys::{DefaultValue::*, IN_BAR, Key, Range::*, TableSpec, si};
-use super::numerics::{INTEGRATOR_KINDS, check_rk4_step};
+use super::numerics::{INTEGRATOR_KINDS, check_step};
 use super::plant::{AXIS_NAMES, LOAD, PLANT_KINDS, PlantKind};
 use super::references::REFERENCE_KINDS;
 use super::sensors::MEASUREMENT_KINDS;
@@ -200,9 +199,7 @@ pub fn resolve(doc: &Document, name: &str, base_dir: &Path) -> Res<Scenario> {
     }
 
     let warnings = RefCell::new(Vec::new());
-    if let Integrator::Rk4 { substeps } = config.integrator {
-        check_rk4_step(&nominal, &paths, kind.resolve.mass_from, sample_rate, substeps)?;
-    }
+    check_step(&nominal, &paths, kind.resolve.mass_from, sample_rate, config.integrator)?;
     let mut axes = Vec::new();
     for (i, (name, a)) in axes_t.iter_mut().enumerate() {
         let key = a.path().to_string();

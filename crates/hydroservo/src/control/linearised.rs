@@ -128,7 +128,7 @@ impl LinearisedAxis {
 
     /// The eigenvalues of the velocity-pressure dynamics (the position's
     /// integrator aside), balanced first (a similarity, same eigenvalues).
-    fn eigenvalues(&self) -> Vec<Complex<f64>> {
+    pub fn eigenvalues(&self) -> Vec<Complex<f64>> {
         let (mut a, _) = self.system();
         let scale = self.pressure_scale();
         for j in 1..3 {

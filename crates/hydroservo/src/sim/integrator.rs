@@ -1,10 +1,21 @@
 //! Integration of the plant between two control samples, with the valve
 //! commands held (zero-order hold).
 //!
-//! Two methods:
-//! - [`Integrator::Rk4`]: classical fourth-order Runge-Kutta with a fixed
-//!   number of substeps per sample; reproducible cost, fourth-order
-//!   convergence.
+//! Four methods, three of them explicit Runge-Kutta with a fixed number of
+//! substeps per sample (reproducible cost) and one adaptive:
+//! - [`Integrator::Heun`]: the explicit trapezoidal rule, two evaluations
+//!   per step, second order: `k1 = f(t, x)`, `k2 = f(t + h, x + h k1)`,
+//!   `x + h (k1 + k2) / 2`. Stable on a real mode for `|lambda| h <= 2`; on
+//!   an undamped oscillation it gains `(omega h)^4 / 8` of amplitude per
+//!   step, which a hydraulic mode's own damping outweighs by orders of
+//!   magnitude at the steps it is used with.
+//! - [`Integrator::Ssprk3`]: the strong-stability-preserving three-stage
+//!   third-order method of Shu and Osher, three evaluations per step:
+//!   `x1 = x + h f(t, x)`, `x2 = 3/4 x + 1/4 (x1 + h f(t + h, x1))`,
+//!   `x + ... = 1/3 x + 2/3 (x2 + h f(t + h/2, x2))`. Stable on the
+//!   imaginary axis up to `omega h = sqrt(3)`, on the real one to 2.51.
+//! - [`Integrator::Rk4`]: classical fourth-order Runge-Kutta, four
+//!   evaluations per step, fourth-order convergence.
 //! - [`Integrator::Dopri5`]: the Dormand-Prince 5(4) pair of the
 //!   `differential-equations` crate with error control. The absolute
 //!   tolerance of each state is `rtol` times its typical magnitude
@@ -26,6 +37,16 @@ use crate::plant::Plant;
 /// How the plant is integrated between control samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
+    /// Fixed-step Heun (explicit trapezoid) with `substeps` steps per sample.
+    Heun {
+        /// Steps per sample, >= 1.
+        substeps: usize,
+    },
+    /// Fixed-step SSPRK3 (Shu-Osher) with `substeps` steps per sample.
+    Ssprk3 {
+        /// Steps per sample, >= 1.
+        substeps: usize,
+    },
     /// Fixed-step RK4 with `substeps` steps per control sample.
     Rk4 {
         /// Steps per sample, >= 1.
@@ -60,13 +81,96 @@ where
     x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
 }
 
+/// One Heun step of length `h` from `(t, x)` with the command held.
+#[inline]
+pub fn heun_step<P, const N: usize, const A: usize>(
+    plant: &P,
+    t: f64,
+    x: &StateVec<N>,
+    u: &[f64; A],
+    h: f64,
+) -> StateVec<N>
+where
+    P: Plant<N, A>,
+{
+    let k1 = plant.derivatives(t, x, u);
+    let k2 = plant.derivatives(t + h, &(x + k1 * h), u);
+    x + (k1 + k2) * (0.5 * h)
+}
+
+/// One SSPRK3 step of length `h` from `(t, x)` with the command held, in
+/// the Shu-Osher form (each stage a convex combination of Euler steps).
+#[inline]
+pub fn ssprk3_step<P, const N: usize, const A: usize>(
+    plant: &P,
+    t: f64,
+    x: &StateVec<N>,
+    u: &[f64; A],
+    h: f64,
+) -> StateVec<N>
+where
+    P: Plant<N, A>,
+{
+    let x1 = x + plant.derivatives(t, x, u) * h;
+    let x2 = x * 0.75 + (x1 + plant.derivatives(t + h, &x1, u) * h) * 0.25;
+    x * (1.0 / 3.0) + (x2 + plant.derivatives(t + 0.5 * h, &x2, u) * h) * (2.0 / 3.0)
+}
+
 impl Integrator {
-    /// Checks the method's parameter: at least one RK4 step per sample, a
+    /// Right-hand-side evaluations per step of a fixed-step method, `None`
+    /// for the adaptive one.
+    pub fn stages(&self) -> Option<usize> {
+        match self {
+            Integrator::Heun { .. } => Some(2),
+            Integrator::Ssprk3 { .. } => Some(3),
+            Integrator::Rk4 { .. } => Some(4),
+            Integrator::Dopri5 { .. } => None,
+        }
+    }
+
+    /// Steps per sample of a fixed-step method, `None` for the adaptive one.
+    pub fn substeps(&self) -> Option<usize> {
+        match *self {
+            Integrator::Heun { substeps } | Integrator::Ssprk3 { substeps } | Integrator::Rk4 { substeps } => {
+                Some(substeps)
+            }
+            Integrator::Dopri5 { .. } => None,
+        }
+    }
+
+    /// `|R(z)|`, the growth per step of a fixed-step method on the linear
+    /// mode `x' = lambda x` with `z = lambda h`: the stability polynomial
+    /// `R(z) = sum_{j <= s} z^j / j!` of an explicit `s`-stage method of
+    /// order `s` (all three are). The step is stable on the mode when it is
+    /// at most 1. `None` for the adaptive method.
+    pub fn amplification(&self, z: nalgebra::Complex<f64>) -> Option<f64> {
+        let stages = self.stages()?;
+        let (mut term, mut sum) = (nalgebra::Complex::new(1.0, 0.0), nalgebra::Complex::new(1.0, 0.0));
+        for j in 1..=stages {
+            term = term * z / j as f64;
+            sum += term;
+        }
+        Some(sum.norm())
+    }
+
+    /// The method's name as the scenario file spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Heun { .. } => "heun",
+            Integrator::Ssprk3 { .. } => "ssprk3",
+            Integrator::Rk4 { .. } => "rk4",
+            Integrator::Dopri5 { .. } => "dopri5",
+        }
+    }
+
+    /// Checks the method's parameter: at least one step per sample, a
     /// relative tolerance in (0, 1).
     pub fn validate(&self) -> Result<(), SimError> {
         match *self {
-            Integrator::Rk4 { substeps: 0 } => Err(SimError::invalid("substeps", 0, ">= 1")),
-            Integrator::Rk4 { .. } => Ok(()),
+            Integrator::Heun { substeps: 0 } | Integrator::Ssprk3 { substeps: 0 } | Integrator::Rk4 { substeps: 0 } => {
+                Err(SimError::invalid("substeps", 0, ">= 1"))
+            }
+            Integrator::Heun { .. } | Integrator::Ssprk3 { .. } | Integrator::Rk4 { .. } => Ok(()),
             Integrator::Dopri5 { rtol } if !(rtol > 0.0 && rtol < 1.0) => {
                 Err(SimError::invalid("rtol", rtol, "in (0, 1)"))
             }
@@ -93,6 +197,25 @@ where
 
 type Dopri5Solver<const N: usize> = ExplicitRungeKutta<Ordinary, DormandPrince, f64, StateVec<N>, 5, 7, 7>;
 
+/// `substeps` equal steps of `step` from `x` at `t0` to `t1`; the step's
+/// start time is computed from `t0` each time, not accumulated, so that it
+/// does not drift.
+#[inline]
+fn fixed_steps<const N: usize>(
+    substeps: usize,
+    t0: f64,
+    t1: f64,
+    x: &StateVec<N>,
+    step: impl Fn(f64, &StateVec<N>, f64) -> StateVec<N>,
+) -> StateVec<N> {
+    let h = (t1 - t0) / substeps as f64;
+    let mut y = *x;
+    for i in 0..substeps {
+        y = step(t0 + i as f64 * h, &y, h);
+    }
+    y
+}
+
 /// Advances a plant's state from sample to sample.
 pub struct Stepper<const N: usize> {
     method: Method<N>,
@@ -101,6 +224,8 @@ pub struct Stepper<const N: usize> {
 }
 
 enum Method<const N: usize> {
+    Heun { substeps: usize },
+    Ssprk3 { substeps: usize },
     Rk4 { substeps: usize },
     Dopri5 { solver: Box<Dopri5Solver<N>>, h: f64 },
 }
@@ -110,6 +235,8 @@ impl<const N: usize> Stepper<N> {
     /// states (for the adaptive method's absolute tolerances).
     pub fn new(integrator: Integrator, scales: [f64; N]) -> Self {
         let method = match integrator {
+            Integrator::Heun { substeps } => Method::Heun { substeps: substeps.max(1) },
+            Integrator::Ssprk3 { substeps } => Method::Ssprk3 { substeps: substeps.max(1) },
             Integrator::Rk4 { substeps } => Method::Rk4 { substeps: substeps.max(1) },
             Integrator::Dopri5 { rtol } => {
                 let atol: Vec<f64> = scales.iter().map(|s| rtol * s).collect();
@@ -135,14 +262,17 @@ impl<const N: usize> Stepper<N> {
         P: Plant<N, A>,
     {
         match &mut self.method {
+            Method::Heun { substeps } => {
+                self.evaluations += 2 * *substeps;
+                Ok(fixed_steps(*substeps, t0, t1, x, |t, y, h| heun_step(plant, t, y, u, h)))
+            }
+            Method::Ssprk3 { substeps } => {
+                self.evaluations += 3 * *substeps;
+                Ok(fixed_steps(*substeps, t0, t1, x, |t, y, h| ssprk3_step(plant, t, y, u, h)))
+            }
             Method::Rk4 { substeps } => {
-                let h = (t1 - t0) / *substeps as f64;
-                let mut y = *x;
-                for i in 0..*substeps {
-                    y = rk4_step(plant, t0 + i as f64 * h, &y, u, h);
-                }
                 self.evaluations += 4 * *substeps;
-                Ok(y)
+                Ok(fixed_steps(*substeps, t0, t1, x, |t, y, h| rk4_step(plant, t, y, u, h)))
             }
             Method::Dopri5 { solver, h } => {
                 let ode = Held { plant, u: *u };
