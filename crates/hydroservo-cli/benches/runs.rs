@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydroservo::sim::integrator::Integrator;
-use hydroservo_study::run::run;
+use hydroservo_study::run::{run, run_metrics};
 use hydroservo_study::scenario::load_preset;
 
 fn open_loop_sine_12s(c: &mut Criterion) {
@@ -28,5 +28,29 @@ fn paper_runs(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, open_loop_sine_12s, paper_runs);
+/// pump-servo-step stretched to 30 s at a 1e-4 s step (1 kHz, 10 substeps),
+/// metrics only: the simulation per simulated second, by method. Heun at
+/// that step is outside 0.01 bar (0.033 bar); SSPRK3 and RK4 are within.
+/// RK4 with 2 substeps (5e-4 s) is the cheapest within the target.
+fn pump_servo_30s(c: &mut Criterion) {
+    let mut s = load_preset("pump-servo-step").expect("the preset is valid");
+    s.config.duration = 30.0;
+    for (_, w) in &mut s.windows {
+        w.end = 30.0;
+    }
+    let mut g = c.benchmark_group("pump-servo-step 30 s");
+    g.sample_size(20);
+    for (name, method) in [
+        ("RK4 at 1e-4 s", Integrator::Rk4 { substeps: 10 }),
+        ("SSPRK3 at 1e-4 s", Integrator::Ssprk3 { substeps: 10 }),
+        ("Heun at 1e-4 s", Integrator::Heun { substeps: 10 }),
+        ("RK4 at 5e-4 s", Integrator::Rk4 { substeps: 2 }),
+    ] {
+        s.config.integrator = method;
+        g.bench_function(name, |b| b.iter(|| run_metrics(&s).expect("runs")));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, open_loop_sine_12s, paper_runs, pump_servo_30s);
 criterion_main!(benches);

@@ -1,6 +1,6 @@
 //! Inner-loop benchmarks: one right-hand side of the robot (also with
 //! single-rod cylinders, lap, a pump supply) and of the three-link arm, one
-//! RK4 step, one step of each controller, one laboratory sensor sample.
+//! Heun, SSPRK3 and RK4 step, one step of each controller, one laboratory sensor sample.
 
 use std::hint::black_box;
 
@@ -18,7 +18,7 @@ use hydroservo::plant::two_link::TwoLinkArm;
 use hydroservo::reference;
 use hydroservo::sensing::{LabSensors, SensorModel};
 use hydroservo::signals::{Measurement, RefSample};
-use hydroservo::sim::integrator::rk4_step;
+use hydroservo::sim::integrator::{heun_step, rk4_step, ssprk3_step};
 
 fn plant(c: &mut Criterion) {
     let robot = reference::robot();
@@ -28,6 +28,12 @@ fn plant(c: &mut Criterion) {
     let u = [0.2, -0.1];
     c.bench_function("robot right-hand side", |b| {
         b.iter(|| robot.derivatives(black_box(0.5), black_box(&x), black_box(&u)))
+    });
+    c.bench_function("robot Heun step", |b| {
+        b.iter(|| heun_step(&robot, black_box(0.5), black_box(&x), black_box(&u), 1e-4))
+    });
+    c.bench_function("robot SSPRK3 step", |b| {
+        b.iter(|| ssprk3_step(&robot, black_box(0.5), black_box(&x), black_box(&u), 1e-4))
     });
     c.bench_function("robot RK4 step", |b| {
         b.iter(|| rk4_step(&robot, black_box(0.5), black_box(&x), black_box(&u), 1e-4))

@@ -7,8 +7,6 @@
 use std::any::Any;
 use std::path::{Path, PathBuf};
 
-use hydroservo::sim::integrator::Integrator;
-
 use super::columns::{InputSlot, axis_is_open_loop};
 use super::parameters::{Parameter, parameters, with_values};
 use super::part::{Causality, Part, VarType, Variable};
@@ -161,10 +159,10 @@ impl Model {
         1.0 / self.scenario.config.sample_rate
     }
 
-    /// Whether a state can be saved and restored: the fixed-step integrator
-    /// keeps nothing between samples, the adaptive one its step size.
+    /// Whether a state can be saved and restored: the fixed-step integrators
+    /// keep nothing between samples, the adaptive one its step size.
     pub fn can_roll_back(&self) -> bool {
-        matches!(self.base.config.integrator, Integrator::Rk4 { .. })
+        self.base.config.integrator.substeps().is_some()
     }
 
     /// The part's time `t_k` \[s\].
@@ -282,7 +280,7 @@ impl Model {
     /// integrator (see [`Model::can_roll_back`]).
     pub fn snapshot(&self) -> Result<Snapshot, String> {
         if !self.can_roll_back() {
-            return Err("the FMU state cannot be saved with integrator.method = \"dopri5\": allowed is \"rk4\"".into());
+            return Err("the FMU state cannot be saved with integrator.method = \"dopri5\": allowed are \"heun\", \"ssprk3\" and \"rk4\"".into());
         }
         Ok(Snapshot { values: self.values.clone(), state: self.state.snapshot(), initialised: self.initialised })
     }

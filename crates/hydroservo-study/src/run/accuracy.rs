@@ -161,19 +161,26 @@ pub struct Choice {
 const MOST_SUBSTEPS: usize = 1000;
 
 /// For each fixed-step method, the fewest steps per sample whose error on
-/// `s` is within `target`, cheapest first. A method that does not meet it
-/// with up to 1000 steps is left out. Steps are searched upward from one,
-/// doubling until the target is met (a step too long for the plant's
+/// `s` is within `target`, cheapest first. Steps are searched upward from
+/// one, doubling until the target is met (a step too long for the plant's
 /// fastest mode diverges, an infinite error) and then bisecting: the error
 /// falls with the step on every plant tried, so the first that meets it is
-/// the fewest.
+/// the fewest. RK4 is searched first; a method is then searched only up to
+/// the cost of the cheapest found so far, and left out when it does not
+/// meet the target within it (or within 1000 steps).
 pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
-    let mut choices = Vec::new();
+    let mut choices: Vec<Choice> = Vec::new();
     for make in [
-        (|n| Integrator::Heun { substeps: n }) as fn(usize) -> Integrator,
+        (|n| Integrator::Rk4 { substeps: n }) as fn(usize) -> Integrator,
         |n| Integrator::Ssprk3 { substeps: n },
-        |n| Integrator::Rk4 { substeps: n },
+        |n| Integrator::Heun { substeps: n },
     ] {
+        let stages = make(1).stages().unwrap_or(1);
+        let budget = choices.iter().map(|c| c.evaluations_per_sample).min().unwrap_or(usize::MAX);
+        let most = MOST_SUBSTEPS.min(budget / stages);
+        if most == 0 {
+            continue;
+        }
         let mut cache: Vec<(usize, Accuracy)> = Vec::new();
         let mut measure = |n: usize| -> anyhow::Result<Accuracy> {
             if let Some((_, a)) = cache.iter().find(|(m, _)| *m == n) {
@@ -183,19 +190,13 @@ pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
             cache.push((n, a));
             Ok(a)
         };
-        let mut low = 1;
-        if measure(low)?.meets(target) {
-            let a = measure(low)?;
-            choices.push(Choice { accuracy: a, evaluations_per_sample: low * a.method.stages().unwrap_or(0) });
-            continue;
-        }
-        let mut high = low;
-        while high < MOST_SUBSTEPS {
-            high = (2 * high).min(MOST_SUBSTEPS);
-            if measure(high)?.meets(target) {
+        let (mut low, mut high) = (0, 1);
+        while !measure(high)?.meets(target) {
+            if high == most {
                 break;
             }
             low = high;
+            high = (2 * high).min(most);
         }
         if !measure(high)?.meets(target) {
             continue;
@@ -204,9 +205,125 @@ pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
             let mid = (low + high) / 2;
             if measure(mid)?.meets(target) { high = mid } else { low = mid }
         }
-        let a = measure(high)?;
-        choices.push(Choice { accuracy: a, evaluations_per_sample: high * a.method.stages().unwrap_or(0) });
+        choices.push(Choice { accuracy: measure(high)?, evaluations_per_sample: high * stages });
     }
     choices.sort_by_key(|c| c.evaluations_per_sample);
     Ok(choices)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::load_preset;
+
+    fn short(preset: &str, duration: f64) -> Scenario {
+        let mut s = load_preset(preset).unwrap();
+        s.config.duration = duration;
+        for (_, w) in &mut s.windows {
+            w.start = w.start.min(0.5 * duration);
+            w.end = w.end.min(duration);
+        }
+        s
+    }
+
+    /// The commands are those the plant saw: replayed with the run's own
+    /// method they give the run's positions and pressures bit for bit, and
+    /// a method measured against itself has no error.
+    #[test]
+    fn the_replayed_commands_give_the_runs_own_trajectory() {
+        for preset in ["fig7-aflsc-lab", "pump-servo-step", "single-rod-pid-step"] {
+            let s = short(preset, 0.5);
+            let method = Integrator::Rk4 { substeps: 3 };
+            let u = commands(&s, method).unwrap();
+            assert_eq!(accuracy_on(&s, method, method, &u).unwrap().position, 0.0, "{preset}");
+            assert_eq!(accuracy_on(&s, method, method, &u).unwrap().pressure, 0.0, "{preset}");
+            let mut r = s.clone();
+            r.config.integrator = method;
+            r.record_every = 1;
+            let run = run(&r).unwrap();
+            let x1 = run.table.get("x1").unwrap();
+            let p_a1 = run.table.get("pA1").unwrap();
+            let x0 = s.plant.visit(StartOf(&s)).unwrap();
+            let mut k_seen = 0;
+            s.plant
+                .visit(Replayed {
+                    s: &s,
+                    method,
+                    u: &u,
+                    x0: &x0,
+                    visit: &mut |k, x, p| {
+                        assert_eq!((x, p), (x1[k], p_a1[k]), "{preset}: sample {k}");
+                        k_seen = k;
+                    },
+                })
+                .unwrap();
+            assert_eq!(k_seen, s.config.intervals(), "{preset}: every sample compared");
+        }
+    }
+
+    /// RK4's error on a smooth open-loop run falls 16-fold per halving of
+    /// the step (within a factor of 2 either way), and `cheapest` gives, for
+    /// each method, steps that meet the target where one fewer does not.
+    #[test]
+    fn errors_fall_with_the_step_and_the_cheapest_is_the_fewest() {
+        let s = short("open-loop-sine", 1.0);
+        let e = |n| accuracy(&s, Integrator::Rk4 { substeps: n }).unwrap().pressure;
+        let ratio = e(1) / e(2);
+        assert!((8.0..32.0).contains(&ratio), "RK4 pressure error ratio {ratio}");
+        let target = Target { position: 1e-9, pressure: 1.0 };
+        let choices = cheapest(&s, target).unwrap();
+        assert!(!choices.is_empty());
+        assert!(choices.windows(2).all(|w| w[0].evaluations_per_sample <= w[1].evaluations_per_sample));
+        for c in &choices {
+            assert!(c.accuracy.meets(target), "{c:?}");
+            let n = c.accuracy.method.substeps().unwrap();
+            assert_eq!(c.evaluations_per_sample, n * c.accuracy.method.stages().unwrap());
+            if n > 1 {
+                let fewer = match c.accuracy.method {
+                    Integrator::Heun { .. } => Integrator::Heun { substeps: n - 1 },
+                    Integrator::Ssprk3 { .. } => Integrator::Ssprk3 { substeps: n - 1 },
+                    _ => Integrator::Rk4 { substeps: n - 1 },
+                };
+                assert!(!accuracy(&s, fewer).unwrap().meets(target), "{fewer:?} meets it too");
+            }
+        }
+    }
+
+    /// The adaptive method has no steps to choose: said, with the methods that do.
+    #[test]
+    fn the_adaptive_method_is_refused_with_the_fixed_step_ones_named() {
+        let s = short("open-loop-sine", 0.1);
+        let err = accuracy(&s, Integrator::Dopri5 { rtol: 1e-6 }).unwrap_err().to_string();
+        assert!(err.contains("\"dopri5\"") && err.contains("\"heun\", \"ssprk3\" and \"rk4\""), "{err}");
+    }
+
+    struct StartOf<'a>(&'a Scenario);
+    impl PlantVisitor for StartOf<'_> {
+        type Output = Result<Vec<f64>, RunError>;
+        fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
+            let start: [AxisStart; A] = std::array::from_fn(|i| self.0.axes[i].start);
+            Ok(plant.start_state(0.0, &start)?.iter().copied().collect())
+        }
+    }
+
+    /// The first axis's position and pressure A at each sample of a replay.
+    struct Replayed<'a, F: FnMut(usize, f64, f64)> {
+        s: &'a Scenario,
+        method: Integrator,
+        u: &'a [Vec<f64>],
+        x0: &'a [f64],
+        visit: &'a mut F,
+    }
+    impl<F: FnMut(usize, f64, f64)> PlantVisitor for Replayed<'_, F> {
+        type Output = Result<(), RunError>;
+        fn visit<P: Plant<N, A>, const N: usize, const A: usize>(self, plant: &P) -> Self::Output {
+            let x0 = hydroservo::math::StateVec::<N>::from_iterator(self.x0.iter().copied());
+            let commands: Vec<[f64; A]> = (0..self.u[0].len()).map(|k| std::array::from_fn(|i| self.u[i][k])).collect();
+            let period = 1.0 / self.s.config.sample_rate;
+            replay(plant, self.method, 0.0, period, x0, &commands, |k, sig| {
+                (self.visit)(k, sig[0].position, sig[0].pressure_a)
+            })?;
+            Ok(())
+        }
+    }
 }
