@@ -11,6 +11,9 @@ fn open_loop_sine_12s(c: &mut Criterion) {
     s.config.duration = 12.0;
     let mut g = c.benchmark_group("open-loop-sine 12 s at 1 kHz");
     g.sample_size(20);
+    // The preset's own: RK4 with 3 substeps, within 1 um and 0.01 bar.
+    g.bench_function("RK4, 3 substeps", |b| b.iter(|| run(&s).expect("runs")));
+    s.config.integrator = Integrator::Rk4 { substeps: 10 };
     g.bench_function("RK4, 10 substeps", |b| b.iter(|| run(&s).expect("runs")));
     // At rtol 1e-4 every step spans one sample; positions stay within 0.1 um of RK4.
     s.config.integrator = Integrator::Dopri5 { rtol: 1e-4 };
@@ -25,6 +28,10 @@ fn paper_runs(c: &mut Criterion) {
         let s = load_preset(name).expect("the preset is valid");
         g.bench_function(name, |b| b.iter(|| run(&s).expect("runs")));
     }
+    // fig3's integration before it became Heun with one step per sample.
+    let mut s = load_preset("fig3-flsc-sim").expect("the preset is valid");
+    s.config.integrator = Integrator::Rk4 { substeps: 2 };
+    g.bench_function("fig3-flsc-sim, RK4 with 2 substeps", |b| b.iter(|| run(&s).expect("runs")));
     g.finish();
 }
 

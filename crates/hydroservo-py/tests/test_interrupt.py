@@ -15,12 +15,13 @@ from pathlib import Path
 
 import hydroservo
 
-# A 2400 s single-axis run: minutes to the end, so an interruption after
-# a second is one in the middle.
+# A 24,000 s single-axis run: many seconds to the end even at the preset's
+# one RK4 step per sample, so an interruption after a second is one in the
+# middle.
 LONG_RUN = """
 import time, hydroservo
-s = hydroservo.show("single-rod-pid-step").replace("duration = 6.0", "duration = 2400.0")
-s = s.replace('name = "single-rod-pid-step"', 'name = "long"\\nrecord_every = 1000')
+s = hydroservo.show("single-rod-pid-step").replace("duration = 6.0", "duration = 24000.0")
+s = s.replace('name = "single-rod-pid-step"', 'name = "long"\\nrecord_every = 10000')
 print("start", flush=True)
 try:
     hydroservo.run(s)

@@ -103,7 +103,7 @@ mod tests {
         let params = parameters(&s);
         let find = |n: &str| params.iter().find(|(p, _)| p.path == n).map(|(_, v)| v.clone());
         let substeps = find("integrator.substeps").unwrap();
-        assert_eq!((substeps.kind, substeps.start), (VarType::Integer, 2.0));
+        assert_eq!((substeps.kind, substeps.start), (VarType::Integer, 1.0));
         assert_eq!(find("sample_rate").unwrap().start, 5000.0);
         assert!(params.iter().any(|(_, v)| v.unit == "bar"), "supply pressure in bar");
         let p = params.iter().find(|(p, _)| p.path == "sample_rate").unwrap();
