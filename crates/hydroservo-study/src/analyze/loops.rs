@@ -46,16 +46,18 @@ pub struct LoopResult {
     pub step_info: Option<StepInfoJson>,
 }
 
-/// The loop of `law` around `lin` sampled at `sample_rate` \[Hz\].
-pub fn sampled_loop(lin: &LinearisedAxis, law: &LoopLaw, sample_rate: f64) -> LoopResult {
+/// The loop of `law` around `lin` sampled at `sample_rate` \[Hz\]; its
+/// step response only `with_step` (the findings do not need it, and a
+/// slow loop's step is most of the work).
+pub fn sampled_loop(lin: &LinearisedAxis, law: &LoopLaw, sample_rate: f64, with_step: bool) -> LoopResult {
     let sampled = SampledAxis::new(lin, sample_rate);
     let margins = sampled.margins(law, 1e-3 * lin.textbook_frequency());
     let open = sampled.open_loop_state_space(law);
     let closed = open.closed();
     let samples = closed.settling_samples((STEP_SPAN.0 * sample_rate) as usize, (STEP_SPAN.1 * sample_rate) as usize);
     let samples = if margins.stable { samples } else { (0.5 * sample_rate) as usize };
-    let step = closed.step(samples);
-    let info = margins.stable.then(|| step_info(&step, closed.dc_gain())).flatten();
+    let step = if with_step { closed.step(samples) } else { Vec::new() };
+    let info = (margins.stable && with_step).then(|| step_info(&step, closed.dc_gain())).flatten();
     let n = open.a.nrows();
     LoopResult {
         margins,

@@ -71,6 +71,7 @@ fn axis_info<P: Plant<N, A>, const N: usize, const A: usize>(
     i: usize,
     op: &OperatingPoint<N, A>,
     slowest_coupled: Option<f64>,
+    full: bool,
 ) -> (AxisInfo, Option<loops::LoopResult>) {
     let positions = &op.positions;
     let loads = plant.axis_loads(0.0, positions);
@@ -78,7 +79,7 @@ fn axis_info<P: Plant<N, A>, const N: usize, const A: usize>(
     let lin = LinearisedAxis::at(&model, positions[i]);
     let controller = &s.axes[i].axis.controller;
     let law = LoopLaw::of(controller);
-    let result = law.map(|l| loops::sampled_loop(&lin, &l, s.config.sample_rate));
+    let result = law.map(|l| loops::sampled_loop(&lin, &l, s.config.sample_rate, full));
     let margins = result.as_ref().map(|r| r.margins);
     let design_gm = loops::design_gain_margin(controller);
     let fastest_error_pole = design_checks(controller, &model, s.config.sample_rate).map(|c| c.fastest_pole);
@@ -149,7 +150,7 @@ impl PlantVisitor for Analyzer<'_> {
             let slowest = modes.first().map(|m| m.natural_frequency_rad_s);
             let mut axes = Vec::new();
             for i in 0..A {
-                let (info, result) = axis_info(s, plant, i, &op, slowest);
+                let (info, result) = axis_info(s, plant, i, &op, slowest, self.full);
                 if self.full {
                     bode.push(bode_of(s, plant, i, &op, point, result.as_ref()));
                 }

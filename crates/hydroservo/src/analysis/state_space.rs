@@ -94,11 +94,18 @@ impl StateSpace {
 
     /// The response from rest to `u_k = 1`, `samples` samples: `(t_k, y_k)`.
     pub fn step(&self, samples: usize) -> Vec<(f64, f64)> {
+        // Two state buffers swapped each sample: a slow loop's step is tens
+        // of thousands of samples, and a new vector for each was most of
+        // its time. `A x` by gemv into the spare buffer, then `+ b`: the same
+        // operations, in the same order, as `&A * &x + &b`.
         let mut x = DVector::zeros(self.a.nrows());
+        let mut next = DVector::zeros(self.a.nrows());
         let mut out = Vec::with_capacity(samples);
         for k in 0..samples {
             out.push((k as f64 * self.period, self.c.dot(&x) + self.d));
-            x = &self.a * &x + &self.b;
+            next.gemv(1.0, &self.a, &x, 0.0);
+            next += &self.b;
+            std::mem::swap(&mut x, &mut next);
         }
         out
     }
