@@ -123,10 +123,10 @@ pub enum Command {
         #[arg(long, conflicts_with = "file")]
         preset: Option<String>,
         /// Largest position difference from RK4 with ten times the steps [um].
-        #[arg(long, default_value = "1")]
+        #[arg(long, default_value = "1", allow_hyphen_values = true)]
         position_um: f64,
         /// Largest pressure difference from RK4 with ten times the steps [bar].
-        #[arg(long, default_value = "0.01")]
+        #[arg(long, default_value = "0.01", allow_hyphen_values = true)]
         pressure_bar: f64,
     },
     /// C for the scenario's designed controllers, as a rig runs them:
