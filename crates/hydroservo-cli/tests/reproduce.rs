@@ -112,7 +112,15 @@ fn reproduce_check_passes_and_writes_a_complete_report() {
     assert_eq!(strip.matches("<td class=").count(), 20, "{strip}");
     assert_eq!(strip.matches("<td class=\"amber\"").count(), 2, "claim 3 on both cylinders: {strip}");
     assert!(strip.contains("<td class=\"thin\""), "claim 4a on HSS 1 is thin");
-    for w in ["1.0 % to spare", "<b>366×</b>", "<b>193×</b>", "rad/s", "RK4, 2 substeps per sample"] {
+    for w in [
+        "1.0 % to spare",
+        "<b>366×</b>",
+        "<b>193×</b>",
+        "rad/s",
+        "RK4, 2 steps per sample",
+        "Heun, 1 step per sample",
+        "SSPRK3, 1 step per sample",
+    ] {
         assert!(html.contains(w), "the report lacks {w:?}");
     }
     let linked = links(&html);

@@ -178,14 +178,14 @@ pub fn solvers(h: &mut String, scenarios: &BTreeMap<String, Scenario>) {
         let Some(s) = scenarios.get(id) else { continue };
         let fs = s.config.sample_rate;
         let (method, step) = match s.config.integrator {
-            Integrator::Heun { substeps } => {
-                (format!("Heun, {substeps} substeps per sample"), Some(1.0 / (fs * substeps as f64)))
-            }
-            Integrator::Ssprk3 { substeps } => {
-                (format!("SSPRK3, {substeps} substeps per sample"), Some(1.0 / (fs * substeps as f64)))
-            }
-            Integrator::Rk4 { substeps } => {
-                (format!("RK4, {substeps} substeps per sample"), Some(1.0 / (fs * substeps as f64)))
+            Integrator::Heun { substeps } | Integrator::Ssprk3 { substeps } | Integrator::Rk4 { substeps } => {
+                let name = match s.config.integrator {
+                    Integrator::Heun { .. } => "Heun",
+                    Integrator::Ssprk3 { .. } => "SSPRK3",
+                    _ => "RK4",
+                };
+                let steps = if substeps == 1 { "1 step".to_string() } else { format!("{substeps} steps") };
+                (format!("{name}, {steps} per sample"), Some(1.0 / (fs * substeps as f64)))
             }
             Integrator::Dopri5 { rtol } => (format!("Dormand–Prince 5(4), rtol {}", sig(rtol, 2)), None),
         };
@@ -203,7 +203,8 @@ pub fn solvers(h: &mut String, scenarios: &BTreeMap<String, Scenario>) {
     }
     h.push_str(
         "</tbody></table></div>\n<p class=\"note\">ω<sub>h</sub> h is the hydraulic mode's phase advance per \
-                integration step; RK4 is accurate for it well below 1 (its stability limit is 2.8).</p>\n",
+                integration step; a fixed-step method is accurate for it well below 1 (the stability limits on an \
+                undamped mode: RK4 2.8, SSPRK3 1.7; Heun has none, and is held to each mode's own damping).</p>\n",
     );
 }
 
