@@ -5,10 +5,13 @@
 //! - [`figure`]: what a figure is (panels, lines, levels, bands, spans);
 //! - [`render`]: drawing it to SVG, and to PNG through [`raster`];
 //! - [`raster`]: SVG to PNG with the DejaVu Sans font shipped in `assets/`;
+//! - [`crisp`]: the rasteriser's drawing, shapes on whole pixels filled
+//!   directly;
 //! - [`encode`]: the rasterised figure as a small, mostly indexed PNG;
 //! - [`legend`]: each panel's legend, in a strip above its data;
 //! - [`style`]: palette, dash patterns, tick labels, the pixel layout.
 
+pub mod crisp;
 pub mod encode;
 pub mod figure;
 pub mod legend;

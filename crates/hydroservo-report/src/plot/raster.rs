@@ -3,14 +3,17 @@
 //! font), then encoded as a small PNG by [`super::encode`].
 //!
 //! Before rasterising, the SVG is spared work that changes no pixel (see
-//! [`for_raster`]), and its canvas is kept for the next figure.
+//! [`for_raster`]); its lines and rectangles on whole pixels are then
+//! filled directly (see [`super::crisp`]), and its canvas is kept for the
+//! next figure.
 
 use std::sync::{Arc, LazyLock};
 
 use anyhow::{Context, Result, anyhow};
-use resvg::tiny_skia::{PixmapMut, Transform};
+use resvg::tiny_skia::PixmapMut;
 use resvg::usvg::{self, FontdbResolver, fontdb};
 
+use super::crisp::render;
 use super::encode::{Pool, encode};
 use super::style::FONT_BYTES;
 
@@ -58,7 +61,7 @@ fn rasterise<T>(svg: &str, scale: f32, then: impl FnOnce(&[u8], u32, u32) -> Res
         // Opaque white, premultiplied.
         canvas.resize(4 * w as usize * h as usize, 255);
         let mut pixmap = PixmapMut::from_bytes(canvas, w, h).ok_or_else(|| anyhow!("no {w}×{h} image"))?;
-        resvg::render(&tree, Transform::from_scale(scale, scale), &mut pixmap);
+        render(&tree, scale, &mut pixmap);
         then(canvas, w, h)
     })
 }
