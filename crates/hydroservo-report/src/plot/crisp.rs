@@ -12,8 +12,8 @@ use resvg::tiny_skia::{FillRule, PathSegment, PixmapMut, Rect, Transform};
 use resvg::usvg::{self, LineCap, Node, Paint, PaintOrder, ShapeRendering};
 
 /// Draws `tree` at `scale` device pixels per SVG pixel onto `pixmap`, as
-/// `resvg::render` would; a tree with anything [`drawn_here`] cannot
-/// place exactly is left to resvg whole.
+/// `resvg::render` would; a tree with a node this module cannot place
+/// exactly (an image, a gradient, a moved path) is left to resvg whole.
 pub fn render(tree: &usvg::Tree, scale: f32, pixmap: &mut PixmapMut) {
     let transform = Transform::from_scale(scale, scale);
     if tree.root().children().iter().all(drawn_here) {
