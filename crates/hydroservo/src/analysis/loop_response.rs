@@ -147,15 +147,61 @@ impl SampledAxis {
 
     /// `x_p / u` at `w` \[rad/s\]: `G(exp(j w T))`.
     pub fn response(&self, w: f64) -> Complex<f64> {
-        let z = Complex::from_polar(1.0, w * self.period);
-        let lhs = Matrix4::from_fn(|r, k| Complex::new(if r == k { 1.0 } else { 0.0 }, 0.0) * z - self.phi[(r, k)]);
-        let rhs = self.gamma.map(|g| Complex::new(g, 0.0));
-        lhs.lu().solve(&rhs).map_or(Complex::new(f64::NAN, f64::NAN), |x| x[0])
+        self.response_at(Complex::from_polar(1.0, w * self.period))
+    }
+
+    /// `G(z) = e_1^T (z I - Phi)^-1 Gamma`: the first unknown of
+    /// `(z I - Phi) x = Gamma`, by Gaussian elimination with partial
+    /// pivoting (the row of largest `|re| + |im|`, as LAPACK's `izamax`
+    /// picks it) on the stack. The margins evaluate this at thousands of
+    /// frequencies per operating point, and before every run of a linear
+    /// or PID law; a general LU of a 4 x 4 complex matrix was most of a
+    /// short run's time. NaN where the matrix is singular (`z` a pole).
+    pub fn response_at(&self, z: Complex<f64>) -> Complex<f64> {
+        let zero = Complex::new(0.0, 0.0);
+        let mut m = [[zero; 5]; 4];
+        for (r, row) in m.iter_mut().enumerate() {
+            for (k, e) in row.iter_mut().take(4).enumerate() {
+                *e = if r == k { z - self.phi[(r, k)] } else { Complex::new(-self.phi[(r, k)], 0.0) };
+            }
+            row[4] = Complex::new(self.gamma[r], 0.0);
+        }
+        let norm1 = |c: Complex<f64>| c.re.abs() + c.im.abs();
+        for col in 0..4 {
+            let mut p = col;
+            for r in col + 1..4 {
+                if norm1(m[r][col]) > norm1(m[p][col]) {
+                    p = r;
+                }
+            }
+            if norm1(m[p][col]) == 0.0 {
+                return Complex::new(f64::NAN, f64::NAN);
+            }
+            m.swap(col, p);
+            let inverse = m[col][col].inv();
+            for r in col + 1..4 {
+                let f = m[r][col] * inverse;
+                for k in col + 1..5 {
+                    let sub = f * m[col][k];
+                    m[r][k] -= sub;
+                }
+            }
+        }
+        let mut x = [zero; 4];
+        for r in (0..4).rev() {
+            let mut sum = m[r][4];
+            for k in r + 1..4 {
+                sum -= m[r][k] * x[k];
+            }
+            x[r] = sum / m[r][r];
+        }
+        x[0]
     }
 
     /// The open loop `L = C(z) G(z)` at `w` \[rad/s\].
     pub fn open_loop(&self, law: &LoopLaw, w: f64) -> Complex<f64> {
-        law.response(Complex::from_polar(1.0, w * self.period), self.period) * self.response(w)
+        let z = Complex::from_polar(1.0, w * self.period);
+        law.response(z, self.period) * self.response_at(z)
     }
 
     /// The open loop from `e` to `x_p` as one state space: the plant's
@@ -212,5 +258,36 @@ impl SampledAxis {
     /// Returns `(t_k, x_k)`.
     pub fn step_response(&self, law: &LoopLaw, samples: usize) -> Vec<(f64, f64)> {
         self.open_loop_state_space(law).closed().step(samples)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::AxisModel;
+    use crate::plant::Plant;
+
+    /// The elimination on the stack gives what a general LU solve gives, to
+    /// rounding, from far below the resonance to Nyquist and at the
+    /// resonance itself; and NaN where `z I - Phi` is singular.
+    #[test]
+    fn the_response_is_the_lu_solution() {
+        let robot = crate::reference::robot();
+        let model =
+            AxisModel::nominal(robot.actuator(0), crate::reference::supply(), robot.axis_loads(0.0, &[0.125, 0.06])[0]);
+        let lin = LinearisedAxis::at(&model, 0.125);
+        let axis = SampledAxis::new(&lin, 1000.0);
+        let w_h = lin.natural_frequency();
+        for w in [1e-3 * w_h, 0.5 * w_h, w_h, 2.0 * w_h, std::f64::consts::PI * 1000.0] {
+            let z = Complex::from_polar(1.0, w * axis.period);
+            let lhs = Matrix4::from_fn(|r, k| Complex::new(if r == k { 1.0 } else { 0.0 }, 0.0) * z - axis.phi[(r, k)]);
+            let lu = lhs.lu().solve(&axis.gamma.map(|g| Complex::new(g, 0.0))).unwrap()[0];
+            let ours = axis.response(w);
+            assert!((ours - lu).norm() <= 1e-12 * lu.norm(), "w = {w}: {ours} against {lu}");
+        }
+        // Phi = I: every z = 1 is a pole of all four states.
+        let identity = SampledAxis { phi: Matrix4::identity(), gamma: Vector4::new(1.0, 0.0, 0.0, 0.0), period: 1e-3 };
+        assert!(identity.response_at(Complex::new(1.0, 0.0)).re.is_nan());
+        assert!((identity.response_at(Complex::new(3.0, 0.0)) - Complex::new(0.5, 0.0)).norm() < 1e-15);
     }
 }
