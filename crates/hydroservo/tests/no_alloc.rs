@@ -99,7 +99,12 @@ fn inner_loop_allocates_nothing() {
     let robot = reference::robot();
     let lab = SensorModel::Laboratory(LabSensors::paper());
     for (kind, sensors) in [(1, SensorModel::Ideal), (3, lab.clone()), (2, lab)] {
-        for integrator in [Integrator::Rk4 { substeps: 4 }, Integrator::Dopri5 { rtol: 1e-6 }] {
+        for integrator in [
+            Integrator::Heun { substeps: 4 },
+            Integrator::Ssprk3 { substeps: 4 },
+            Integrator::Rk4 { substeps: 4 },
+            Integrator::Dopri5 { rtol: 1e-6 },
+        ] {
             let a = axes(kind);
             let start = a.each_ref().map(|x| x.reference.as_ref().unwrap().sample(0.0).position);
             let x0 = robot.rest_state(0.0, &start).unwrap();
