@@ -170,12 +170,11 @@ const MOST_SUBSTEPS: usize = 1000;
 /// meet the target within it (or within 1000 steps).
 pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
     let mut choices: Vec<Choice> = Vec::new();
-    for make in [
-        (|n| Integrator::Rk4 { substeps: n }) as fn(usize) -> Integrator,
-        |n| Integrator::Ssprk3 { substeps: n },
-        |n| Integrator::Heun { substeps: n },
-    ] {
-        let stages = make(1).stages().unwrap_or(1);
+    for method in
+        [Integrator::Rk4 { substeps: 1 }, Integrator::Ssprk3 { substeps: 1 }, Integrator::Heun { substeps: 1 }]
+    {
+        let make = |n| method.with_substeps(n).unwrap_or(method);
+        let stages = method.stages().unwrap_or(1);
         let budget = choices.iter().map(|c| c.evaluations_per_sample).min().unwrap_or(usize::MAX);
         let most = MOST_SUBSTEPS.min(budget / stages);
         if most == 0 {
@@ -279,11 +278,7 @@ mod tests {
             let n = c.accuracy.method.substeps().unwrap();
             assert_eq!(c.evaluations_per_sample, n * c.accuracy.method.stages().unwrap());
             if n > 1 {
-                let fewer = match c.accuracy.method {
-                    Integrator::Heun { .. } => Integrator::Heun { substeps: n - 1 },
-                    Integrator::Ssprk3 { .. } => Integrator::Ssprk3 { substeps: n - 1 },
-                    _ => Integrator::Rk4 { substeps: n - 1 },
-                };
+                let fewer = c.accuracy.method.with_substeps(n - 1).unwrap();
                 assert!(!accuracy(&s, fewer).unwrap().meets(target), "{fewer:?} meets it too");
             }
         }

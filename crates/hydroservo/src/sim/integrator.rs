@@ -138,6 +138,17 @@ impl Integrator {
         }
     }
 
+    /// The same fixed-step method with `substeps` steps per sample, `None`
+    /// for the adaptive one.
+    pub fn with_substeps(&self, substeps: usize) -> Option<Integrator> {
+        match self {
+            Integrator::Heun { .. } => Some(Integrator::Heun { substeps }),
+            Integrator::Ssprk3 { .. } => Some(Integrator::Ssprk3 { substeps }),
+            Integrator::Rk4 { .. } => Some(Integrator::Rk4 { substeps }),
+            Integrator::Dopri5 { .. } => None,
+        }
+    }
+
     /// `|R(z)|`, the growth per step of a fixed-step method on the linear
     /// mode `x' = lambda x` with `z = lambda h`: the stability polynomial
     /// `R(z) = sum_{j <= s} z^j / j!` of an explicit `s`-stage method of
@@ -167,14 +178,11 @@ impl Integrator {
     /// relative tolerance in (0, 1).
     pub fn validate(&self) -> Result<(), SimError> {
         match *self {
-            Integrator::Heun { substeps: 0 } | Integrator::Ssprk3 { substeps: 0 } | Integrator::Rk4 { substeps: 0 } => {
-                Err(SimError::invalid("substeps", 0, ">= 1"))
-            }
-            Integrator::Heun { .. } | Integrator::Ssprk3 { .. } | Integrator::Rk4 { .. } => Ok(()),
+            _ if self.substeps() == Some(0) => Err(SimError::invalid("substeps", 0, ">= 1")),
             Integrator::Dopri5 { rtol } if !(rtol > 0.0 && rtol < 1.0) => {
                 Err(SimError::invalid("rtol", rtol, "in (0, 1)"))
             }
-            Integrator::Dopri5 { .. } => Ok(()),
+            _ => Ok(()),
         }
     }
 }
