@@ -13,7 +13,7 @@ use hydroservo::control::{AxisModel, ControlInput, ControlLaw, Controller};
 use hydroservo::math::{BAR, LITRE_PER_MINUTE};
 use hydroservo::plant::Plant;
 use hydroservo::plant::assembly::Assembly;
-use hydroservo::plant::supply::{Accumulator, PumpSupply, ReliefValve};
+use hydroservo::plant::supply::{Accumulator, PumpParams, PumpSupply, ReliefValve};
 use hydroservo::plant::two_link::TwoLinkArm;
 use hydroservo::reference;
 use hydroservo::sensing::{LabSensors, SensorModel};
@@ -56,7 +56,7 @@ fn plant(c: &mut Criterion) {
         b.iter(|| lapped.derivatives(black_box(0.5), black_box(&xs), black_box(&u)))
     });
     // The robot fed by a pump (p_S a state), and the three-link arm.
-    let pump = PumpSupply {
+    let pump = PumpSupply::new(PumpParams {
         pump_flow: 30.0 * LITRE_PER_MINUTE,
         volume: 1e-3,
         bulk_modulus: 1e9,
@@ -69,7 +69,7 @@ fn plant(c: &mut Criterion) {
         },
         accumulator: Some(Accumulator { precharge: 60.0 * BAR, gas_volume: 1e-3, polytropic_exponent: 1.4 }),
         initial_pressure: None,
-    };
+    });
     let pumped: Assembly<TwoLinkArm, PumpSupply, 2, 14> =
         Assembly::of(robot.mechanism.clone(), robot.axes, pump).expect("the robot on a pump");
     let xp = pumped.rest_state(0.0, &[0.125, 0.06]).expect("mid stroke is reachable");

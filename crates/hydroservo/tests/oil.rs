@@ -17,7 +17,9 @@ use hydroservo::plant::actuator::Actuator;
 use hydroservo::plant::assembly::Assembly;
 use hydroservo::plant::cylinder::{Cavitation, CavitationModel};
 use hydroservo::plant::masses::{Body, Masses};
-use hydroservo::plant::supply::{Accumulator, ConstantSupply, PumpSupply, ReliefValve, Supply, SupplyModel};
+use hydroservo::plant::supply::{
+    Accumulator, ConstantSupply, PumpParams, PumpSupply, ReliefValve, Supply, SupplyModel,
+};
 use hydroservo::plant::{AxisStart, Plant};
 use hydroservo::reference;
 
@@ -50,7 +52,7 @@ fn command(t: f64) -> f64 {
 }
 
 fn pump(accumulator: Option<Accumulator>) -> PumpSupply {
-    PumpSupply {
+    PumpSupply::new(PumpParams {
         // A quarter of what the valve passes wide open at 120 bar.
         pump_flow: 10.0 * LITRE_PER_MINUTE,
         volume: 0.5e-3,
@@ -64,7 +66,7 @@ fn pump(accumulator: Option<Accumulator>) -> PumpSupply {
         },
         accumulator,
         initial_pressure: None,
-    }
+    })
 }
 
 /// The supply node's oil: what it holds changes by what flows in minus
@@ -87,8 +89,8 @@ fn the_supply_node_balances_its_oil() {
             let u = [command(n as f64 * h)];
             let f = |x: &StateVec<8>| {
                 let s = &x.as_slice()[at..];
-                let net = supply.pump_flow - supply.relief_flow(s) - plant.supply_draw(x, &u);
-                (plant.derivatives(0.0, x, &u), [net, supply.pump_flow])
+                let net = supply.params().pump_flow - supply.relief_flow(s) - plant.supply_draw(x, &u);
+                (plant.derivatives(0.0, x, &u), [net, supply.params().pump_flow])
             };
             rk4(&f, &mut x, &mut w, h);
             lowest = lowest.min(x[at]);
@@ -245,6 +247,6 @@ fn the_pump_supply_rests_on_its_relief() {
     let supply = pump(None);
     let mut s = [0.0; 2];
     supply.rest(0.0, &mut s).unwrap();
-    assert!((supply.relief.static_flow(s[0]) - supply.pump_flow).abs() < 1e-15);
+    assert!((supply.params().relief.static_flow(s[0]) - supply.params().pump_flow).abs() < 1e-15);
     assert!((s[0] - (120.0 * BAR + 10.0 * BAR * 0.5)).abs() < 1e-6, "{} bar", s[0] / BAR);
 }

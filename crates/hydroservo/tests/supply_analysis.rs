@@ -18,9 +18,9 @@ fn the_supply_pressure_is_a_state_of_the_linearisation() {
     use hydroservo::math::{BAR, LITRE_PER_MINUTE};
     use hydroservo::plant::assembly::Assembly;
     use hydroservo::plant::masses::{Body, Masses};
-    use hydroservo::plant::supply::{PumpSupply, ReliefValve};
+    use hydroservo::plant::supply::{PumpParams, PumpSupply, ReliefValve};
     for tau in [0.0, 5e-3] {
-        let supply = PumpSupply {
+        let supply = PumpSupply::new(PumpParams {
             pump_flow: 10.0 * LITRE_PER_MINUTE,
             volume: 1e-3,
             bulk_modulus: 1.0e9,
@@ -33,7 +33,7 @@ fn the_supply_pressure_is_a_state_of_the_linearisation() {
             },
             accumulator: None,
             initial_pressure: None,
-        };
+        });
         let bodies = [Body::new(680.0, 1500.0), Body::new(300.0, 0.0)];
         let plant: Assembly<Masses<2>, PumpSupply, 2, 14> =
             Assembly::of(Masses { bodies }, [reference::actuator(0), reference::actuator(1)], supply).unwrap();
@@ -45,7 +45,7 @@ fn the_supply_pressure_is_a_state_of_the_linearisation() {
         // At rest the supply makes up the holding commands' leakage.
         let dx = plant.derivatives(0.0, &op.state, &op.commands);
         assert!(dx[at].abs() < 1e-6 * BAR, "p_S' = {} Pa/s at the operating point", dx[at]);
-        let (g, c) = (supply.relief.gradient(), supply.volume / supply.bulk_modulus);
+        let (g, c) = (supply.params().relief.gradient(), supply.params().volume / supply.params().bulk_modulus);
         let eig = hydroservo::math::eigenvalues(model.a.clone());
         let expected: Vec<nalgebra::Complex<f64>> = if tau == 0.0 {
             vec![nalgebra::Complex::new(-g / c, 0.0)]

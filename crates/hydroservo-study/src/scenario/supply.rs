@@ -8,7 +8,7 @@
 //! them there or in `[supply]`, not both.
 
 use hydroservo::math::{BAR, LITRE_PER_MINUTE};
-use hydroservo::plant::supply::{Accumulator, PumpSupply, ReliefValve, Supply};
+use hydroservo::plant::supply::{Accumulator, PumpParams, PumpSupply, ReliefValve, Supply};
 use hydroservo::reference;
 
 use super::hydraulics::{self, SUPPLY};
@@ -244,7 +244,7 @@ fn pump(t: &mut Table) -> Res<SupplyChoice> {
     } else {
         None
     };
-    Ok(SupplyChoice::Pump(PumpSupply {
+    Ok(SupplyChoice::Pump(PumpSupply::new(PumpParams {
         pump_flow,
         volume,
         bulk_modulus,
@@ -257,5 +257,5 @@ fn pump(t: &mut Table) -> Res<SupplyChoice> {
         },
         accumulator,
         initial_pressure: initial,
-    }))
+    })))
 }

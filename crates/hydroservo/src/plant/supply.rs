@@ -238,9 +238,10 @@ impl ReliefValve {
     }
 }
 
-/// A fixed-displacement pump into a supply volume, held by a relief valve.
+/// The parameters of a fixed-displacement pump into a supply volume, held
+/// by a relief valve.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PumpSupply {
+pub struct PumpParams {
     /// The pump's flow Q_pump \[m^3/s\] (displacement times speed).
     pub pump_flow: f64,
     /// Oil volume V_S of the supply line and manifold \[m^3\].
@@ -259,12 +260,44 @@ pub struct PumpSupply {
     pub initial_pressure: Option<f64>,
 }
 
+/// A pump supply with the constants of its rates computed once: the line's
+/// compliance `V_S / beta`, its inverse and the relief's gradient `G`. The
+/// right-hand side of a line without an accumulator then multiplies by
+/// `beta / V_S` where it divided three times; `p_S'` is on the dependent
+/// chain from one stage to the next, and a division costs several times a
+/// multiplication. The parameters are read-only, so that the constants
+/// stay in step with them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PumpSupply {
+    params: PumpParams,
+    line_compliance: f64,
+    line_stiffness: f64,
+    relief_gradient: f64,
+}
+
 impl PumpSupply {
+    /// Precomputes the constants of `params` (checked with the plant,
+    /// [`SupplyModel::validate`]).
+    pub fn new(params: PumpParams) -> Self {
+        PumpSupply {
+            params,
+            line_compliance: params.volume / params.bulk_modulus,
+            line_stiffness: params.bulk_modulus / params.volume,
+            relief_gradient: params.relief.gradient(),
+        }
+    }
+
+    /// The pump's parameters.
+    #[inline]
+    pub fn params(&self) -> &PumpParams {
+        &self.params
+    }
+
     /// The node's compliance `C(p) = V_S / beta + V_g(p) / (n p)` \[m^3/Pa\].
     #[inline]
     pub fn compliance(&self, p: f64) -> f64 {
-        let line = self.volume / self.bulk_modulus;
-        match &self.accumulator {
+        let line = self.line_compliance;
+        match &self.params.accumulator {
             Some(a) => line + a.compliance(p),
             None => line,
         }
@@ -273,14 +306,20 @@ impl PumpSupply {
     /// The oil the node holds at pressure `p`, `W(p) = V_S p / beta + V_g0 -
     /// V_g(p)` \[m^3\], up to a constant: its rate is the net inflow.
     pub fn stored_oil(&self, p: f64) -> f64 {
-        self.volume * p / self.bulk_modulus + self.accumulator.map_or(0.0, |a| a.oil_volume_at(p))
+        self.params.volume * p / self.params.bulk_modulus + self.params.accumulator.map_or(0.0, |a| a.oil_volume_at(p))
     }
 
     /// The relief's flow at supply state `x` \[m^3/s\]: its state with
     /// dynamics, its static characteristic without.
     #[inline]
     pub fn relief_flow(&self, x: &[f64]) -> f64 {
-        if self.relief.time_constant > 0.0 { x[1] } else { self.relief.static_flow(x[0]) }
+        if self.params.relief.time_constant > 0.0 { x[1] } else { self.relief_static_flow(x[0]) }
+    }
+
+    /// [`ReliefValve::static_flow`] with the gradient computed once.
+    #[inline]
+    fn relief_static_flow(&self, p: f64) -> f64 {
+        self.relief_gradient * (p - self.params.relief.cracking_pressure).max(0.0)
     }
 }
 
@@ -290,44 +329,51 @@ impl SupplyModel for PumpSupply {
 
     #[inline]
     fn pressures(&self, x: &[f64]) -> Supply {
-        Supply { supply_pressure: x[0], tank_pressure: self.tank_pressure }
+        Supply { supply_pressure: x[0], tank_pressure: self.params.tank_pressure }
     }
 
     #[inline]
     fn rates(&self, x: &[f64], draw: f64, dx: &mut [f64]) {
         let p = x[0];
         let relief = self.relief_flow(x);
-        dx[0] = (self.pump_flow - relief - draw) / self.compliance(p);
-        dx[1] = if self.relief.time_constant > 0.0 {
-            (self.relief.static_flow(p) - x[1]) / self.relief.time_constant
+        let net = self.params.pump_flow - relief - draw;
+        dx[0] = match &self.params.accumulator {
+            None => net * self.line_stiffness,
+            Some(a) => net / (self.line_compliance + a.compliance(p)),
+        };
+        dx[1] = if self.params.relief.time_constant > 0.0 {
+            (self.relief_static_flow(p) - x[1]) / self.params.relief.time_constant
         } else {
             0.0
         };
     }
 
     fn nominal(&self) -> Supply {
-        Supply { supply_pressure: self.relief.pressure_for(self.pump_flow), tank_pressure: self.tank_pressure }
+        Supply {
+            supply_pressure: self.params.relief.pressure_for(self.params.pump_flow),
+            tank_pressure: self.params.tank_pressure,
+        }
     }
 
     fn rest(&self, draw: f64, x: &mut [f64]) -> Result<(), SimError> {
-        let spare = self.pump_flow - draw;
+        let spare = self.params.pump_flow - draw;
         if spare < 0.0 {
             return Err(SimError::invalid(
                 "pump_flow",
-                self.pump_flow,
+                self.params.pump_flow,
                 format!(">= {draw} m^3/s, the leakage the valves make up at rest"),
             ));
         }
-        x[0] = self.relief.pressure_for(spare);
+        x[0] = self.params.relief.pressure_for(spare);
         x[1] = spare;
         Ok(())
     }
 
     fn start(&self, draw: f64, x: &mut [f64]) -> Result<(), SimError> {
         self.rest(draw, x)?;
-        if let Some(p) = self.initial_pressure {
+        if let Some(p) = self.params.initial_pressure {
             x[0] = p;
-            x[1] = self.relief.static_flow(p);
+            x[1] = self.params.relief.static_flow(p);
         }
         Ok(())
     }
@@ -337,32 +383,36 @@ impl SupplyModel for PumpSupply {
     }
 
     fn state_scale(&self, k: usize) -> f64 {
-        if k == 0 { self.relief.cracking_pressure } else { self.pump_flow.max(self.relief.full_flow) }
+        if k == 0 {
+            self.params.relief.cracking_pressure
+        } else {
+            self.params.pump_flow.max(self.params.relief.full_flow)
+        }
     }
 
     fn validate(&self) -> Result<(), SimError> {
-        require_non_negative("pump_flow", self.pump_flow, "m^3/s")?;
-        require_positive("volume", self.volume, "m^3")?;
-        require_positive("bulk_modulus", self.bulk_modulus, "Pa")?;
-        require_non_negative("tank_pressure", self.tank_pressure, "Pa")?;
-        self.relief.validate().map_err(|e| e.within("relief"))?;
-        if self.relief.cracking_pressure <= self.tank_pressure {
+        require_non_negative("pump_flow", self.params.pump_flow, "m^3/s")?;
+        require_positive("volume", self.params.volume, "m^3")?;
+        require_positive("bulk_modulus", self.params.bulk_modulus, "Pa")?;
+        require_non_negative("tank_pressure", self.params.tank_pressure, "Pa")?;
+        self.params.relief.validate().map_err(|e| e.within("relief"))?;
+        if self.params.relief.cracking_pressure <= self.params.tank_pressure {
             return Err(SimError::invalid(
                 "relief.cracking_pressure",
-                self.relief.cracking_pressure,
-                format!("> tank_pressure = {} Pa", self.tank_pressure),
+                self.params.relief.cracking_pressure,
+                format!("> tank_pressure = {} Pa", self.params.tank_pressure),
             ));
         }
-        if let Some(a) = &self.accumulator {
+        if let Some(a) = &self.params.accumulator {
             a.validate().map_err(|e| e.within("accumulator"))?;
         }
-        if let Some(p) = self.initial_pressure {
+        if let Some(p) = self.params.initial_pressure {
             require_finite("initial_pressure", p, "Pa")?;
-            if p <= self.tank_pressure {
+            if p <= self.params.tank_pressure {
                 return Err(SimError::invalid(
                     "initial_pressure",
                     p,
-                    format!("> tank_pressure = {} Pa", self.tank_pressure),
+                    format!("> tank_pressure = {} Pa", self.params.tank_pressure),
                 ));
             }
         }
@@ -418,7 +468,32 @@ mod tests {
     /// the pressure its characteristic gives; the rates there vanish.
     #[test]
     fn the_pump_rests_where_the_relief_passes_the_spare_flow() {
-        let s = PumpSupply {
+        let s = PumpSupply::new(PumpParams {
+            pump_flow: 12.0 * LITRE_PER_MINUTE,
+            volume: 1e-3,
+            bulk_modulus: 1.5e9,
+            tank_pressure: BAR,
+            relief: relief(),
+            accumulator: None,
+            initial_pressure: None,
+        });
+        let mut x = [0.0; 2];
+        s.rest(2.0 * LITRE_PER_MINUTE, &mut x).unwrap();
+        assert!((x[0] - 105.0 * BAR).abs() < 1e-6, "{} bar", x[0] / BAR);
+        let mut dx = [1.0; 2];
+        s.rates(&x, 2.0 * LITRE_PER_MINUTE, &mut dx);
+        assert!(dx[0].abs() < 1e-6 && dx[1] == 0.0, "{dx:?}");
+        assert!(s.rest(13.0 * LITRE_PER_MINUTE, &mut x).is_err());
+    }
+
+    /// Off rest, by hand: at 107 bar the relief passes 2 L/min per bar over
+    /// 100 bar, 14 L/min; with 12 L/min pumped and 2 drawn the line loses
+    /// 4 L/min = 6.667e-5 m^3/s, which on its stiffness beta / V_S =
+    /// 1.5e9 / 1e-3 Pa/m^3 is -1e8 Pa/s. An accumulator adds its
+    /// compliance `V_g(p) / (n p)` to the line's `V_S / beta`.
+    #[test]
+    fn the_supply_pressure_falls_by_the_net_outflow_over_the_compliance() {
+        let params = PumpParams {
             pump_flow: 12.0 * LITRE_PER_MINUTE,
             volume: 1e-3,
             bulk_modulus: 1.5e9,
@@ -427,12 +502,14 @@ mod tests {
             accumulator: None,
             initial_pressure: None,
         };
-        let mut x = [0.0; 2];
-        s.rest(2.0 * LITRE_PER_MINUTE, &mut x).unwrap();
-        assert!((x[0] - 105.0 * BAR).abs() < 1e-6, "{} bar", x[0] / BAR);
-        let mut dx = [1.0; 2];
-        s.rates(&x, 2.0 * LITRE_PER_MINUTE, &mut dx);
-        assert!(dx[0].abs() < 1e-6 && dx[1] == 0.0, "{dx:?}");
-        assert!(s.rest(13.0 * LITRE_PER_MINUTE, &mut x).is_err());
+        let mut dx = [0.0; 2];
+        PumpSupply::new(params).rates(&[107.0 * BAR, 0.0], 2.0 * LITRE_PER_MINUTE, &mut dx);
+        assert!((dx[0] + 1e8).abs() < 1e-6 * 1e8, "{} Pa/s, by hand -1e8", dx[0]);
+        let a = Accumulator { precharge: 50.0 * BAR, gas_volume: 1e-3, polytropic_exponent: 1.4 };
+        let with = PumpSupply::new(PumpParams { accumulator: Some(a), ..params });
+        with.rates(&[107.0 * BAR, 0.0], 2.0 * LITRE_PER_MINUTE, &mut dx);
+        let c = 1e-3 / 1.5e9 + a.gas_volume_at(107.0 * BAR) / (1.4 * 107.0 * BAR);
+        let by_hand = -4.0 * LITRE_PER_MINUTE / c;
+        assert!((dx[0] - by_hand).abs() < 1e-12 * by_hand.abs(), "{} Pa/s, by hand {by_hand}", dx[0]);
     }
 }
