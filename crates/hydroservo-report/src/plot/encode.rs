@@ -9,8 +9,10 @@
 //!
 //! Rows are filtered against the row above (most rows repeat most of the
 //! one above, which the filter turns into runs of zeros) and deflated at
-//! level 4 by zlib-rs: for these figures within 3 % of the size that
-//! adaptive filtering and miniz's level 3 gave, in a quarter of its time.
+//! level 2 by zlib-rs, its fast matcher: the 72 figures of `reproduce` take
+//! 5.6 MB, 5 % more than at level 4 and 7 % more than adaptive filtering
+//! and miniz's level 3 gave, and deflating them takes 6.5 % of
+//! `reproduce`'s CPU where level 4 took 11 %.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -206,7 +208,7 @@ fn write_png(w: u32, h: u32, palette: Option<&[[u8; 3]]>, data: &[u8]) -> Result
         None => enc.set_color(png::ColorType::Rgb),
     }
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_deflate_compression(png::DeflateCompression::Level(4));
+    enc.set_deflate_compression(png::DeflateCompression::Level(2));
     enc.set_filter(png::Filter::Up);
     let mut writer = enc.write_header().context("PNG header")?;
     writer.write_image_data(data).context("PNG data")?;
