@@ -77,12 +77,23 @@ pub fn wrap_deg(d: f64) -> f64 {
 }
 
 /// Bisection on log frequency for the sign change of `f` in `[lo, hi]`.
+/// A step that leaves the bracket as it was (its ends a float apart, some
+/// 45 steps in) would leave it so at every step after: the search stops
+/// there, with the answer all [`BISECTIONS`] steps give.
 fn refine(lo: f64, hi: f64, f: &dyn Fn(f64) -> f64) -> f64 {
     let (mut a, mut b) = (lo, hi);
     let low_sign = f(a) > 0.0;
     for _ in 0..BISECTIONS {
         let m = (a * b).sqrt();
-        if (f(m) > 0.0) == low_sign { a = m } else { b = m }
+        let (was_a, was_b) = (a, b);
+        if (f(m) > 0.0) == low_sign {
+            a = m
+        } else {
+            b = m
+        }
+        if (a, b) == (was_a, was_b) {
+            break;
+        }
     }
     (a * b).sqrt()
 }
@@ -138,11 +149,10 @@ impl SampledAxis {
         let closed = open.closed();
         let dc = closed.dc_gain().abs();
         let threshold = dc * 10f64.powf(BANDWIDTH_DROP_DB / 20.0);
-        let t_mag = |w: f64| {
-            let z = l(w);
-            (z / (z + 1.0)).norm() - threshold
-        };
-        let below: Vec<f64> = grid.iter().map(|&w| t_mag(w)).collect();
+        let closed_magnitude = |z: Complex<f64>| (z / (z + 1.0)).norm() - threshold;
+        let t_mag = |w: f64| closed_magnitude(l(w));
+        // On the grid from the open loop's values already computed.
+        let below: Vec<f64> = values.iter().map(|&z| closed_magnitude(z)).collect();
         let bandwidth = (dc.is_finite() && below[0] > 0.0)
             .then(|| below.iter().position(|v| *v <= 0.0).map(|k| refine(grid[k - 1], grid[k], &t_mag)))
             .flatten();
@@ -174,7 +184,40 @@ fn closed_loop_radius(axis: &SampledAxis, closed: &StateSpace) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::wrap_deg;
+    use super::{BISECTIONS, refine, wrap_deg};
+
+    /// Stopping where the bracket stops moving gives the root all
+    /// `BISECTIONS` steps give, bit for bit, in fewer evaluations of `f`;
+    /// here `w^2 = 2`, `w^3 = 10` and a crossover at 123.456 rad/s between
+    /// grid points 0.2 % apart.
+    #[test]
+    fn the_bisection_stops_at_its_fixed_point_with_the_same_root() {
+        let every_step = |lo: f64, hi: f64, f: &dyn Fn(f64) -> f64| {
+            let (mut a, mut b) = (lo, hi);
+            let low_sign = f(a) > 0.0;
+            for _ in 0..BISECTIONS {
+                let m = (a * b).sqrt();
+                if (f(m) > 0.0) == low_sign { a = m } else { b = m }
+            }
+            (a * b).sqrt()
+        };
+        let cases: [(f64, f64, &dyn Fn(f64) -> f64); 3] = [
+            (1.0, 2.0, &|w| w * w - 2.0),
+            (1.0, 3.0, &|w| 10.0 - w * w * w),
+            (123.3, 123.3 * 1.002, &|w| 1.0 - w / 123.456),
+        ];
+        for (lo, hi, f) in cases {
+            let calls = std::cell::Cell::new(0);
+            let counted = |w: f64| {
+                calls.set(calls.get() + 1);
+                f(w)
+            };
+            let w = refine(lo, hi, &counted);
+            assert_eq!(w.to_bits(), every_step(lo, hi, f).to_bits(), "[{lo}, {hi}]");
+            assert!(calls.get() < BISECTIONS, "{} evaluations", calls.get());
+        }
+        assert!((refine(1.0, 2.0, &|w| w * w - 2.0) - 2f64.sqrt()).abs() < 4e-16);
+    }
 
     #[test]
     fn phases_wrap_into_the_half_open_circle() {
