@@ -190,6 +190,9 @@ mod tests {
     /// `BISECTIONS` steps give, bit for bit, in fewer evaluations of `f`;
     /// here `w^2 = 2`, `w^3 = 10` and a crossover at 123.456 rad/s between
     /// grid points 0.2 % apart.
+    /// A bracket and the function whose sign change it holds.
+    type Case<'a> = (f64, f64, &'a dyn Fn(f64) -> f64);
+
     #[test]
     fn the_bisection_stops_at_its_fixed_point_with_the_same_root() {
         let every_step = |lo: f64, hi: f64, f: &dyn Fn(f64) -> f64| {
@@ -201,7 +204,7 @@ mod tests {
             }
             (a * b).sqrt()
         };
-        let cases: [(f64, f64, &dyn Fn(f64) -> f64); 3] = [
+        let cases: [Case; 3] = [
             (1.0, 2.0, &|w| w * w - 2.0),
             (1.0, 3.0, &|w| 10.0 - w * w * w),
             (123.3, 123.3 * 1.002, &|w| 1.0 - w / 123.456),
