@@ -7,6 +7,7 @@
 //! parameter set with pure functions of the state. [`Plant`] is what the
 //! simulator needs of one.
 
+pub mod accumulator;
 pub mod actuator;
 pub mod arm;
 pub mod assembly;
