@@ -392,11 +392,9 @@ mod tests {
         assert!((r.pressure_for(10.0 * LITRE_PER_MINUTE) - 105.0 * BAR).abs() < 1e-6);
     }
 
-    /// At rest the relief passes the pump's flow less the valves' draw, at
-    /// the pressure its characteristic gives; the rates there vanish.
-    #[test]
-    fn the_pump_rests_where_the_relief_passes_the_spare_flow() {
-        let s = PumpSupply::new(PumpParams {
+    /// 12 L/min into 1 L of line at 1.5e9 Pa, held by [`relief`].
+    fn pump() -> PumpParams {
+        PumpParams {
             pump_flow: 12.0 * LITRE_PER_MINUTE,
             volume: 1e-3,
             bulk_modulus: 1.5e9,
@@ -404,7 +402,14 @@ mod tests {
             relief: relief(),
             accumulator: None,
             initial_pressure: None,
-        });
+        }
+    }
+
+    /// At rest the relief passes the pump's flow less the valves' draw, at
+    /// the pressure its characteristic gives; the rates there vanish.
+    #[test]
+    fn the_pump_rests_where_the_relief_passes_the_spare_flow() {
+        let s = PumpSupply::new(pump());
         let mut x = [0.0; 2];
         s.rest(2.0 * LITRE_PER_MINUTE, &mut x).unwrap();
         assert!((x[0] - 105.0 * BAR).abs() < 1e-6, "{} bar", x[0] / BAR);
@@ -421,15 +426,7 @@ mod tests {
     /// compliance `V_g(p) / (n p)` to the line's `V_S / beta`.
     #[test]
     fn the_supply_pressure_falls_by_the_net_outflow_over_the_compliance() {
-        let params = PumpParams {
-            pump_flow: 12.0 * LITRE_PER_MINUTE,
-            volume: 1e-3,
-            bulk_modulus: 1.5e9,
-            tank_pressure: BAR,
-            relief: relief(),
-            accumulator: None,
-            initial_pressure: None,
-        };
+        let params = pump();
         let mut dx = [0.0; 2];
         PumpSupply::new(params).rates(&[107.0 * BAR, 0.0], 2.0 * LITRE_PER_MINUTE, &mut dx);
         assert!((dx[0] + 1e8).abs() < 1e-6 * 1e8, "{} Pa/s, by hand -1e8", dx[0]);
