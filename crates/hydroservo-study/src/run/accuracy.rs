@@ -173,7 +173,7 @@ pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
     for method in
         [Integrator::Rk4 { substeps: 1 }, Integrator::Ssprk3 { substeps: 1 }, Integrator::Heun { substeps: 1 }]
     {
-        let make = |n| method.with_substeps(n).unwrap_or(method);
+        let make = |n| method.with_substeps(n).expect("a fixed-step method");
         let stages = method.stages().unwrap_or(1);
         let budget = choices.iter().map(|c| c.evaluations_per_sample).min().unwrap_or(usize::MAX);
         let most = MOST_SUBSTEPS.min(budget / stages);

@@ -186,13 +186,13 @@ fn closed_loop_radius(axis: &SampledAxis, closed: &StateSpace) -> f64 {
 mod tests {
     use super::{BISECTIONS, refine, wrap_deg};
 
+    /// A bracket and the function whose sign change it holds.
+    type Case<'a> = (f64, f64, &'a dyn Fn(f64) -> f64);
+
     /// Stopping where the bracket stops moving gives the root all
     /// `BISECTIONS` steps give, bit for bit, in fewer evaluations of `f`;
     /// here `w^2 = 2`, `w^3 = 10` and a crossover at 123.456 rad/s between
     /// grid points 0.2 % apart.
-    /// A bracket and the function whose sign change it holds.
-    type Case<'a> = (f64, f64, &'a dyn Fn(f64) -> f64);
-
     #[test]
     fn the_bisection_stops_at_its_fixed_point_with_the_same_root() {
         let every_step = |lo: f64, hi: f64, f: &dyn Fn(f64) -> f64| {

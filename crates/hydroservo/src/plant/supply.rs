@@ -285,7 +285,7 @@ impl SupplyModel for PumpSupply {
         let net = self.params.pump_flow - relief - draw;
         dx[0] = match &self.params.accumulator {
             None => net * self.line_stiffness,
-            Some(a) => net / (self.line_compliance + a.compliance(p)),
+            Some(_) => net / self.compliance(p),
         };
         dx[1] = if self.params.relief.time_constant > 0.0 {
             (self.relief_static_flow(p) - x[1]) / self.params.relief.time_constant
