@@ -118,6 +118,9 @@ fn write_run(s: &Scenario, result: RunOutput, out: &Path) -> anyhow::Result<Done
 /// paper's first, then those beyond it.
 pub fn reproduce(opts: &Options, progress: &dyn Progress) -> Result<Vec<Claim>, Error> {
     let _lock = prepare_out_dir(&opts.out)?;
+    // Two `git` processes read the source tree's commit: started now, they
+    // finish beside the runs instead of after the last figure.
+    let provenance = std::thread::spawn(Provenance::collect);
     let scenarios = claim_scenarios()?;
     progress.start(scenarios.len() as u64 + 1, "reproduce");
     let done = run_all(&scenarios, opts.jobs, progress, |s, run| write_run(s, run, &opts.out))?;
@@ -170,6 +173,7 @@ pub fn reproduce(opts: &Options, progress: &dyn Progress) -> Result<Vec<Claim>, 
             .get("fig3-flsc-sim")
             .and_then(|s| s.plant.robot())
             .map(|r| schematic::robot_svg(&r.mechanism, hydroservo::plant::Plant::strokes(r)));
+        let provenance = provenance.join().unwrap_or_else(|_| Provenance::collect());
         let links = if opts.single_file { Links::SingleFile(std::mem::take(&mut images)) } else { Links::Files };
         let html = reproduction::render(&reproduction::Inputs {
             scenarios: &scenarios,
@@ -181,7 +185,7 @@ pub fn reproduce(opts: &Options, progress: &dyn Progress) -> Result<Vec<Claim>, 
             comparisons: &comparisons,
             links: &links,
             decimation: &decimation,
-            provenance: &Provenance::collect(),
+            provenance: &provenance,
             robot_svg: robot_svg.as_deref().unwrap_or(""),
             block_svg: &schematic::aflsc_block_svg(),
         });

@@ -45,6 +45,10 @@ pub fn claim_scenarios() -> Res<BTreeMap<String, Scenario>> {
 /// Runs every scenario on `jobs` worker threads (one per core for `None`).
 /// `after` gets each finished run on the worker that ran it and returns
 /// what is kept of it; the first failure in name order is the one reported.
+///
+/// The runs start longest first, each worker taking the next as it comes
+/// free: started in name order, the 60 s run beyond the paper began near
+/// the end and ran alone while the other core waited for it.
 pub fn run_all<T: Send>(
     scenarios: &BTreeMap<String, Scenario>,
     jobs: Option<usize>,
@@ -52,9 +56,12 @@ pub fn run_all<T: Send>(
     after: impl Fn(&Scenario, RunOutput) -> anyhow::Result<T> + Sync,
 ) -> Result<BTreeMap<String, T>, Error> {
     let pool = pool(jobs)?;
-    let results: Vec<(String, anyhow::Result<T>)> = pool.install(|| {
-        scenarios
-            .par_iter()
+    let mut longest_first: Vec<(&String, &Scenario)> = scenarios.iter().collect();
+    longest_first.sort_by(|a, b| right_hand_sides(b.1).total_cmp(&right_hand_sides(a.1)));
+    let mut results: Vec<(String, anyhow::Result<T>)> = pool.install(|| {
+        longest_first
+            .into_iter()
+            .par_bridge()
             .map(|(id, s)| {
                 let done = run(s).map_err(|e| anyhow!("scenario {}: {e}", s.name)).and_then(|r| after(s, r));
                 progress.advance();
@@ -63,7 +70,20 @@ pub fn run_all<T: Send>(
             })
             .collect()
     });
+    results.sort_by(|a, b| a.0.cmp(&b.0));
     results.into_iter().map(|(id, r)| r.map(|t| (id, t)).map_err(Error::Run)).collect()
+}
+
+/// A run's cost in right-hand sides of its plant, to order the runs by:
+/// samples times evaluations per sample, the adaptive method counted at
+/// its six per step and one step per sample (its fewest).
+fn right_hand_sides(s: &Scenario) -> f64 {
+    let c = &s.config;
+    let per_sample = match (c.integrator.stages(), c.integrator.substeps()) {
+        (Some(stages), Some(substeps)) => stages * substeps,
+        _ => 6,
+    };
+    c.duration * c.sample_rate * per_sample as f64
 }
 
 /// Every claim, the paper's first, then those beyond it.
@@ -134,5 +154,17 @@ mod tests {
         assert_eq!(csv_stride(5000.0), 25);
         assert_eq!(csv_stride(1000.0), 5);
         assert_eq!(csv_stride(100.0), 1);
+    }
+
+    #[test]
+    fn runs_are_costed_by_their_right_hand_sides() {
+        let all = claim_scenarios().unwrap();
+        // fig7: 12 s at 1 kHz, RK4 with 5 substeps, 4 x 5 per sample.
+        assert_eq!(right_hand_sides(&all["fig7-aflsc-lab"]), 12.0 * 1000.0 * 20.0);
+        // fig3: 12 s at 5 kHz, Heun with one step, 2 per sample.
+        assert_eq!(right_hand_sides(&all["fig3-flsc-sim"]), 12.0 * 5000.0 * 2.0);
+        // The 60 s run beyond the paper is the longest: it starts first.
+        let longest = all.iter().max_by(|a, b| right_hand_sides(a.1).total_cmp(&right_hand_sides(b.1))).unwrap();
+        assert_eq!(longest.0, "fig7-aflsc-lab-60s");
     }
 }
