@@ -108,7 +108,9 @@ mod avx2 {
         let c = &a.cylinder;
         let k = |x: f64| _mm256_set1_pd(x);
         let (sign, zero) = (k(-0.0), k(0.0));
-        let (dp_tr, sq) = (k(a.valve.params.transition_pressure), k(a.valve.params.transition_pressure.sqrt()));
+        // The valve's own constants, as its scalar flows use them.
+        let model = a.valve.controller_model();
+        let (dp_tr, sq) = (k(model.transition_pressure), k(model.sqrt_transition_pressure));
         let (ps, pt, kv) = (k(a.supply.supply_pressure), k(a.supply.tank_pressure), k(a.valve.k_v()));
         let (area_a, area_b, leak, beta, floor) =
             (k(c.area_a), k(c.area_b), k(c.leakage), k(c.bulk_modulus), k(c.cavitation.floor));
