@@ -1,12 +1,29 @@
 //! A figure's tree drawn node by node, in document order: each opaque,
 //! axis-aligned line or rectangle whose edges fall on device pixels'
 //! boundaries (the grid, axes, ticks, dashes of a level, legend samples)
-//! filled straight into the canvas, everything else drawn by resvg.
+//! filled straight into the canvas, and each such rectangle under an
+//! element opacity (a shaded window or band, its legend swatch) blended
+//! straight into it; everything else drawn by resvg.
 //!
 //! Such a shape covers whole pixels and paints them its colour, which
 //! resvg does too, but only after stroking it to a path, building and
 //! sorting its edges and scanning them row by row: a figure has hundreds of
 //! these shapes, which were a good part of its drawing time.
+//!
+//! Under an opacity `o`, resvg draws the rectangle into a layer of its own
+//! (allocated and cleared, 2 px wider on each side) and composites the
+//! layer source-over in tiny-skia's `f32` pipeline. Here each channel of
+//! each covered pixel becomes what that pipeline stores, in the same `f32`
+//! operations and order:
+//!
+//! ```text
+//! s_k = (c_k / 255) o,  s_a = (255 / 255) o      the layer's texel, scaled
+//! d'_k = round_even(255 clamp01((d_k / 255)(1 - s_a) + s_k))
+//! ```
+//!
+//! (`x / 255` is `x * (1/255)` there, and so it is here.) The layer's
+//! transparent margin stores each pixel back unchanged, which a test checks
+//! for every byte value.
 
 use resvg::tiny_skia::{FillRule, PathSegment, PixmapMut, Rect, Transform};
 use resvg::usvg::{self, LineCap, Node, Paint, PaintOrder, ShapeRendering};
@@ -33,6 +50,9 @@ fn draw_nodes(group: &usvg::Group, scale: f32, transform: Transform, pixmap: &mu
             },
             Node::Group(inner) if !inner.should_isolate() && inner.transform().is_identity() => {
                 draw_nodes(inner, scale, transform, pixmap);
+            }
+            Node::Group(inner) if let Some((area, colour, opacity)) = translucent_box(inner, scale) => {
+                blend_area(pixmap, area, colour, opacity);
             }
             _ => {
                 // `render_node` draws a node at its own bounding box's
@@ -148,6 +168,60 @@ fn crisp_box(path: &usvg::Path, scale: f32) -> Option<(Area, [u8; 3])> {
     Some((area, [c.red, c.green, c.blue]))
 }
 
+/// The pixels, colour and opacity of a group that holds one crisp box
+/// ([`crisp_box`]) and is set apart only by its opacity: no clip, mask,
+/// filter, blend mode, isolation or transform.
+fn translucent_box(group: &usvg::Group, scale: f32) -> Option<(Area, [u8; 3], f32)> {
+    let opacity = group.opacity().get();
+    let apart_by_opacity_only = opacity < 1.0
+        && group.clip_path().is_none()
+        && group.mask().is_none()
+        && group.filters().is_empty()
+        && group.blend_mode() == usvg::BlendMode::Normal
+        && !group.isolate()
+        && group.transform().is_identity();
+    match group.children() {
+        [Node::Path(path)] if apart_by_opacity_only => {
+            crisp_box(path, scale).map(|(area, colour)| (area, colour, opacity))
+        }
+        _ => None,
+    }
+}
+
+/// tiny-skia's `f32` pipeline's `1/255`, by which it multiplies a byte.
+const FROM_BYTE: f32 = 1.0 / 255.0;
+
+/// A channel in [0, 1] stored as a byte, as tiny-skia's pipeline stores
+/// it: clamped, scaled and rounded to the nearest, ties to even.
+fn to_byte(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8
+}
+
+/// Blends `area`, clipped to the canvas, with opaque `colour` under
+/// `opacity`, source-over, as resvg's layer for it does (module doc). The
+/// source is the same at every pixel, so each channel is a table of the
+/// 256 bytes it can meet.
+fn blend_area(pixmap: &mut PixmapMut, area: Area, colour: [u8; 3], opacity: f32) {
+    let (w, h) = (i64::from(pixmap.width()), i64::from(pixmap.height()));
+    let [x0, y0, x1, y1] = [area[0].clamp(0, w), area[1].clamp(0, h), area[2].clamp(0, w), area[3].clamp(0, h)];
+    if x0 >= x1 || y0 >= y1 {
+        return;
+    }
+    let [r, g, b] = colour;
+    let source = [r, g, b, 255].map(|c| f32::from(c) * FROM_BYTE * opacity);
+    let keep = 1.0 - source[3];
+    let tables: [[u8; 256]; 4] =
+        std::array::from_fn(|k| std::array::from_fn(|d| to_byte(d as f32 * FROM_BYTE * keep + source[k])));
+    let (row, from, to) = (4 * w as usize, 4 * x0 as usize, 4 * x1 as usize);
+    for y in y0 as usize..y1 as usize {
+        for p in pixmap.data_mut()[y * row + from..y * row + to].chunks_exact_mut(4) {
+            for (k, c) in p.iter_mut().enumerate() {
+                *c = tables[k][usize::from(*c)];
+            }
+        }
+    }
+}
+
 /// Whether a path is one axis-aligned rectangle, as usvg makes of a
 /// `<rect>` without rounded corners.
 fn is_rectangle(data: &resvg::tiny_skia::Path) -> bool {
@@ -222,9 +296,17 @@ mod tests {
                 .iter()
                 .filter(|n| matches!(n, Node::Path(p) if crisp_box(p, scale).is_some()))
                 .count();
+            let translucent = tree
+                .root()
+                .children()
+                .iter()
+                .filter(|n| matches!(n, Node::Group(g) if translucent_box(g, scale).is_some()))
+                .count();
             if size == Size::Desktop {
                 assert!(crisp > 100, "{crisp} shapes filled directly");
             }
+            // The band, the span and their legend swatches.
+            assert!(translucent >= 4, "{size:?}: {translucent} shapes blended directly");
             assert!(tree.root().children().iter().all(drawn_here));
             let mut ours = Pixmap::new(w, h).unwrap();
             let mut theirs = ours.clone();
@@ -232,5 +314,51 @@ mod tests {
             resvg::render(&tree, Transform::from_scale(scale, scale), &mut theirs.as_mut());
             assert!(ours.data() == theirs.data(), "{size:?}: pixels differ");
         }
+    }
+
+    /// A layer's transparent texel composited source-over leaves every
+    /// byte as it was: the margin resvg's layer adds around a blended box
+    /// changes no pixel, so [`blend_area`] need not visit it.
+    #[test]
+    fn a_transparent_texel_stores_each_byte_back() {
+        for d in 0..=255u8 {
+            assert_eq!(to_byte(f32::from(d) * FROM_BYTE * (1.0 - 0.0) + 0.0), d);
+        }
+    }
+
+    /// Blended boxes over every colour the canvas can hold beneath them,
+    /// at several opacities and colours, against resvg pixel for pixel.
+    #[test]
+    fn blends_what_resvg_blends() {
+        // A gradient of every byte in each channel under the boxes.
+        let mut svg =
+            String::from(r#"<svg width="256" height="64" viewBox="0 0 256 64" xmlns="http://www.w3.org/2000/svg">"#);
+        for x in 0..256 {
+            let (r, g, b) = (x, 255 - x, (x * 7) % 256);
+            svg += &format!(
+                r#"<rect x="{x}" y="0" width="1" height="64" fill="rgb({r},{g},{b})" shape-rendering="crispEdges"/>"#
+            );
+        }
+        for (k, (opacity, fill)) in
+            [(0.1, "#5A5A5A"), (0.25, "#5A5A5A"), (0.5, "#0072B2"), (0.9, "#E69F00"), (0.33, "#000000")]
+                .iter()
+                .enumerate()
+        {
+            let y = 4 + 12 * k;
+            svg += &format!(
+                r#"<rect x="3" y="{y}" width="250" height="10" opacity="{opacity}" fill="{fill}" stroke="none" shape-rendering="crispEdges"/>"#
+            );
+        }
+        svg += "</svg>";
+        let tree = parse(&svg).unwrap();
+        let groups =
+            tree.root().children().iter().filter(|n| matches!(n, Node::Group(g) if translucent_box(g, 1.0).is_some()));
+        assert_eq!(groups.count(), 5);
+        let mut ours = Pixmap::new(256, 64).unwrap();
+        ours.fill(resvg::tiny_skia::Color::WHITE);
+        let mut theirs = ours.clone();
+        render(&tree, 1.0, &mut ours.as_mut());
+        resvg::render(&tree, Transform::identity(), &mut theirs.as_mut());
+        assert!(ours.data() == theirs.data(), "pixels differ");
     }
 }
