@@ -5,7 +5,8 @@
 //! ```
 //!
 //! The Coulomb term is smoothed with `tanh` over the velocity scale `v_s`, so
-//! that the right-hand side stays Lipschitz. The end stops at `x_p = 0` and
+//! that the right-hand side stays Lipschitz. It is evaluated at every stage
+//! of every step, so [`tanh`] computes it from `exp` (see there). The end stops at `x_p = 0` and
 //! `x_p = S` are Kelvin-Voigt contacts: over a penetration `d > 0` they push
 //! back with `max(0, k d + c d')`, and never pull.
 
@@ -57,9 +58,35 @@ impl FrictionParams {
     /// Friction force `B_t v + F_c0 tanh(v / v_s)` \[N\], opposing `v`.
     #[inline]
     pub fn force(&self, v: f64) -> f64 {
-        let coulomb = if self.coulomb == 0.0 { 0.0 } else { self.coulomb * (v / self.coulomb_velocity).tanh() };
+        let coulomb = if self.coulomb == 0.0 { 0.0 } else { self.coulomb * tanh(v / self.coulomb_velocity) };
         self.viscous * v + coulomb
     }
+}
+
+/// Where `tanh` rounds to ±1: `1 - tanh(x) ≈ 2 e^(-2x)` is below half an
+/// ulp of 1 (`2^-54`) from `x = 19.06` on.
+const TANH_IS_ONE: f64 = 19.1;
+
+/// `tanh(x)` as `1 - 2 / (e^(2|x|) + 1)` with the sign of `x`, for
+/// `1 <= |x| < 19.1`; the library's `tanh` below, exactly ±1 above.
+///
+/// This is the formula the C library uses there, with `exp` in place of
+/// `expm1` (`e^(2|x|) + 1 = expm1(2|x|) + 2`). There is no cancellation: the
+/// result is at least 0.76 in size, and it is within one ulp of the
+/// library's (a test checks it). It takes half the time: the C library's
+/// `tanh` and `expm1` were a tenth of a sweep of the laboratory robot,
+/// whose Coulomb scale is 1 mm/s.
+#[inline]
+fn tanh(x: f64) -> f64 {
+    let size = x.abs();
+    if size < 1.0 {
+        // Here `1 - 2 / (e + 1)` would cancel; the library's `expm1` form does not.
+        return x.tanh();
+    }
+    if size >= TANH_IS_ONE {
+        return 1f64.copysign(x);
+    }
+    (1.0 - 2.0 / ((2.0 * size).exp() + 1.0)).copysign(x)
 }
 
 impl EndStopParams {
@@ -80,6 +107,30 @@ impl EndStopParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Within one ulp of the C library's `tanh` everywhere, and the same
+    /// bits below 1 and from 19.1 on (where the library gives exactly ±1).
+    #[test]
+    fn tanh_is_the_library_tanh_within_one_ulp() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).abs();
+        let mut differ = 0;
+        let n = 2_000_000;
+        for i in 0..=n {
+            let x = -25.0 + 50.0 * i as f64 / n as f64;
+            let (ours, library) = (tanh(x), x.tanh());
+            assert!(ulps(ours, library) <= 1, "tanh({x}) = {ours:e}, the library's {library:e}");
+            if x.abs() < 1.0 || x.abs() >= TANH_IS_ONE {
+                assert_eq!(ours.to_bits(), library.to_bits(), "tanh({x})");
+            }
+            assert_eq!(tanh(-x), -ours);
+            differ += usize::from(ours != library);
+        }
+        // Most values are the same bits; the rest differ by the last one.
+        assert!(differ < n / 100, "{differ} of {n} differ");
+        // The library's own tanh reaches 1 just past 19.06, below the threshold.
+        assert_eq!(19.05f64.tanh(), 1.0 - f64::EPSILON / 2.0);
+        assert_eq!(19.07f64.tanh(), 1.0);
+    }
 
     #[test]
     fn friction_opposes_motion_and_is_odd() {
