@@ -76,7 +76,12 @@ const TANH_IS_ONE: f64 = 19.1;
 /// library's (a test checks it). It takes half the time: the C library's
 /// `tanh` and `expm1` were a tenth of a sweep of the laboratory robot,
 /// whose Coulomb scale is 1 mm/s.
-#[inline]
+///
+/// Not inlined: inlined, the compiler computes the `exp` before the tests
+/// that make it unneeded (`exp` has no side effects), and a run without
+/// Coulomb friction paid for it at every stage (1.45 times the time of a
+/// pump-servo run).
+#[inline(never)]
 fn tanh(x: f64) -> f64 {
     let size = x.abs();
     if size < 1.0 {
