@@ -290,18 +290,9 @@ mod tests {
             let scale = size.density();
             let tree = parse(&for_raster(&fig.svg_at(size).unwrap(), scale)).unwrap();
             let (w, h) = ((tree.size().width() * scale) as u32, (tree.size().height() * scale) as u32);
-            let crisp = tree
-                .root()
-                .children()
-                .iter()
-                .filter(|n| matches!(n, Node::Path(p) if crisp_box(p, scale).is_some()))
-                .count();
-            let translucent = tree
-                .root()
-                .children()
-                .iter()
-                .filter(|n| matches!(n, Node::Group(g) if translucent_box(g, scale).is_some()))
-                .count();
+            let count = |drawn: &dyn Fn(&Node) -> bool| tree.root().children().iter().filter(|n| drawn(n)).count();
+            let crisp = count(&|n| matches!(n, Node::Path(p) if crisp_box(p, scale).is_some()));
+            let translucent = count(&|n| matches!(n, Node::Group(g) if translucent_box(g, scale).is_some()));
             if size == Size::Desktop {
                 assert!(crisp > 100, "{crisp} shapes filled directly");
             }

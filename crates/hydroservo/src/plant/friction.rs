@@ -6,9 +6,10 @@
 //!
 //! The Coulomb term is smoothed with `tanh` over the velocity scale `v_s`, so
 //! that the right-hand side stays Lipschitz. It is evaluated at every stage
-//! of every step, so [`tanh`] computes it from `exp` (see there). The end stops at `x_p = 0` and
-//! `x_p = S` are Kelvin-Voigt contacts: over a penetration `d > 0` they push
-//! back with `max(0, k d + c d')`, and never pull.
+//! of every step, so this module computes it from `exp` (see its `tanh`).
+//! The end stops at `x_p = 0` and `x_p = S` are Kelvin-Voigt contacts: over
+//! a penetration `d > 0` they push back with `max(0, k d + c d')`, and never
+//! pull.
 
 use crate::error::{SimError, require_non_negative, require_positive};
 
