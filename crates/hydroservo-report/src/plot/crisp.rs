@@ -202,24 +202,16 @@ fn to_byte(v: f32) -> u8 {
 /// source is the same at every pixel, so each channel is a table of the
 /// 256 bytes it can meet.
 fn blend_area(pixmap: &mut PixmapMut, area: Area, colour: [u8; 3], opacity: f32) {
-    let (w, h) = (i64::from(pixmap.width()), i64::from(pixmap.height()));
-    let [x0, y0, x1, y1] = [area[0].clamp(0, w), area[1].clamp(0, h), area[2].clamp(0, w), area[3].clamp(0, h)];
-    if x0 >= x1 || y0 >= y1 {
-        return;
-    }
     let [r, g, b] = colour;
     let source = [r, g, b, 255].map(|c| f32::from(c) * FROM_BYTE * opacity);
     let keep = 1.0 - source[3];
     let tables: [[u8; 256]; 4] =
         std::array::from_fn(|k| std::array::from_fn(|d| to_byte(d as f32 * FROM_BYTE * keep + source[k])));
-    let (row, from, to) = (4 * w as usize, 4 * x0 as usize, 4 * x1 as usize);
-    for y in y0 as usize..y1 as usize {
-        for p in pixmap.data_mut()[y * row + from..y * row + to].chunks_exact_mut(4) {
-            for (k, c) in p.iter_mut().enumerate() {
-                *c = tables[k][usize::from(*c)];
-            }
+    for_each_pixel(pixmap, area, |p| {
+        for (k, c) in p.iter_mut().enumerate() {
+            *c = tables[k][usize::from(*c)];
         }
-    }
+    });
 }
 
 /// Whether a path is one axis-aligned rectangle, as usvg makes of a
@@ -243,17 +235,22 @@ fn is_rectangle(data: &resvg::tiny_skia::Path) -> bool {
 
 /// Paints `area`, clipped to the canvas, opaque `colour`.
 fn paint_area(pixmap: &mut PixmapMut, area: Area, colour: [u8; 3]) {
+    let pixel = [colour[0], colour[1], colour[2], 255];
+    for_each_pixel(pixmap, area, |p| p.copy_from_slice(&pixel));
+}
+
+/// `paint` on each pixel's four bytes (premultiplied RGBA) of `area`,
+/// clipped to the canvas.
+#[inline(always)]
+fn for_each_pixel(pixmap: &mut PixmapMut, area: Area, mut paint: impl FnMut(&mut [u8])) {
     let (w, h) = (i64::from(pixmap.width()), i64::from(pixmap.height()));
     let [x0, y0, x1, y1] = [area[0].clamp(0, w), area[1].clamp(0, h), area[2].clamp(0, w), area[3].clamp(0, h)];
     if x0 >= x1 || y0 >= y1 {
         return;
     }
-    let pixel = [colour[0], colour[1], colour[2], 255];
     let (row, from, to) = (4 * w as usize, 4 * x0 as usize, 4 * x1 as usize);
     for y in y0 as usize..y1 as usize {
-        for p in pixmap.data_mut()[y * row + from..y * row + to].chunks_exact_mut(4) {
-            p.copy_from_slice(&pixel);
-        }
+        pixmap.data_mut()[y * row + from..y * row + to].chunks_exact_mut(4).for_each(&mut paint);
     }
 }
 
