@@ -37,8 +37,9 @@ fn paper_runs(c: &mut Criterion) {
 
 /// pump-servo-step stretched to 30 s at a 1e-4 s step (1 kHz, 10 substeps),
 /// metrics only: the simulation per simulated second, by method. Heun at
-/// that step is outside 0.01 bar (0.033 bar); SSPRK3 and RK4 are within.
-/// RK4 with 2 substeps (5e-4 s) is the cheapest within the target.
+/// that step is outside 0.01 bar (0.033 bar); SSPRK3, AB3 (14 evaluations
+/// per sample against SSPRK3's 30) and RK4 are within. RK4 with 2 substeps
+/// (5e-4 s) is the cheapest within the target.
 fn pump_servo_30s(c: &mut Criterion) {
     let mut s = load_preset("pump-servo-step").expect("the preset is valid");
     s.config.duration = 30.0;
@@ -50,6 +51,7 @@ fn pump_servo_30s(c: &mut Criterion) {
     for (name, method) in [
         ("RK4 at 1e-4 s", Integrator::Rk4 { substeps: 10 }),
         ("SSPRK3 at 1e-4 s", Integrator::Ssprk3 { substeps: 10 }),
+        ("AB3 at 1e-4 s", Integrator::Ab3 { substeps: 10 }),
         ("Heun at 1e-4 s", Integrator::Heun { substeps: 10 }),
         ("RK4 at 5e-4 s", Integrator::Rk4 { substeps: 2 }),
     ] {

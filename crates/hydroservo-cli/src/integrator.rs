@@ -40,7 +40,7 @@ pub fn report(file: Option<PathBuf>, preset: Option<String>, position_um: f64, p
     println!("method  steps   position    pressure     rhs/sample");
     if own.substeps().is_some() {
         let a = accuracy(&s, own).map_err(|e| Error::Run(anyhow!("scenario {}: {e:#}", s.name)))?;
-        println!("{}   (the scenario's own)", line(&a, own.substeps().unwrap_or(0) * own.stages().unwrap_or(0)));
+        println!("{}   (the scenario's own)", line(&a, own.evaluations_per_sample().unwrap_or(0)));
     }
     let choices = cheapest(&s, target).map_err(|e| Error::Run(anyhow!("scenario {}: {e:#}", s.name)))?;
     for c in &choices {

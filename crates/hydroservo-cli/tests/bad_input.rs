@@ -117,19 +117,22 @@ fn a_diverging_run_exits_1_naming_time_and_variable() {
     let (code, err) = run_text("duration = 2.0\nsample_rate = 10.0\n[integrator]\nsubsteps = 1\n");
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("integrator.substeps = 1: must be at least 8 for hss1's fastest mode"), "{err}");
-    // Heun and SSPRK3 are held to each mode's own growth per step: the
-    // lightly damped 198 rad/s mode of hss1 needs 51 and 13 substeps, hss2's
-    // 240 rad/s one 62 and 15, and the numbers named are the first the
-    // check accepts. (The check sees the modes at the valve's null; one the
-    // open valve adds can still diverge, and is then named with its time.)
-    for (method, hss1, hss2) in [("heun", 51, 62), ("ssprk3", 13, 15)] {
+    // Heun, SSPRK3 and AB3 are held to each mode's own growth per step:
+    // the lightly damped 198 rad/s mode of hss1 needs 51, 13 and 31
+    // substeps, hss2's 240 rad/s one 62, 15 and 37 (AB3's region reaches
+    // about 0.72 up the imaginary axis: 0.1 s / 37 x 1.1 x 240 rad/s =
+    // 0.71), and the numbers named are the first the check accepts. (The
+    // check sees the modes at the valve's null; one the open valve adds
+    // can still diverge, and is then named with its time.)
+    for (method, hss1, hss2) in [("heun", 51, 62), ("ssprk3", 13, 15), ("ab3", 31, 37)] {
         let text = |n: usize| {
             format!("duration = 0.2\nsample_rate = 10.0\n[integrator]\nmethod = \"{method}\"\nsubsteps = {n}\n")
         };
         let (code, err) = run_text(&text(1));
         assert_eq!(code, 2, "{err}");
         assert!(err.contains(&format!("integrator.substeps = 1: must be at least {hss1} for hss1")), "{err}");
-        assert!(err.contains(&format!("{method} needs |R(1.1 lambda h)| <= 1 on every mode")), "{err}");
+        assert!(err.contains(&format!("{method} needs |R(1.1 lambda h)|")), "{err}");
+        assert!(err.contains("<= 1 on every mode"), "{err}");
         let (_, err) = run_text(&text(hss1));
         assert!(err.contains(&format!("must be at least {hss2} for hss2")), "{err}");
         let (_, err) = run_text(&text(hss2 - 1));

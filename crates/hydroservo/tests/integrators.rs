@@ -1,6 +1,7 @@
 //! The integrators: the fixed-step methods' orders of convergence (Heun 2,
-//! SSPRK3 3, RK4 4), their stability polynomials, their times inside a step,
-//! and RK4's agreement with the adaptive Dormand-Prince method.
+//! SSPRK3 and AB3 3, RK4 4), their stability polynomials and AB3's roots,
+//! their times inside a step, and RK4's agreement with the adaptive
+//! Dormand-Prince method.
 
 use hydroservo::control::Controller;
 use hydroservo::control::open_loop::OpenLoop;
@@ -54,21 +55,22 @@ fn rk4_converges_with_fourth_order() {
     }
 }
 
-/// Halving the step divides Heun's error by 4 and SSPRK3's by 8 on the full
-/// robot's first axis's chamber pressures: orders 2 and 3 (SSPRK3's
-/// position error is at rounding already).
+/// Halving the step divides Heun's error by 4 and SSPRK3's and AB3's by 8
+/// on the full robot's first axis's chamber pressures: orders 2 and 3
+/// (SSPRK3's position error is at rounding already).
 /// The reference is RK4 with 256 substeps, far more accurate than either;
 /// from 16 substeps (62.5 us) on, both are in their asymptotic range (at 4
 /// and 8 the second axis's pressures still show errors cancelling at the
 /// final time, which proves nothing about the order).
 #[test]
-fn heun_and_ssprk3_converge_with_orders_two_and_three() {
+fn heun_ssprk3_and_ab3_converge_with_orders_two_three_and_three() {
     let (rate, duration) = (1000.0, 0.4);
     let reference = final_state(Integrator::Rk4 { substeps: 256 }, rate, duration);
     let robot = reference::robot();
     for (make, order) in [
         ((|n| Integrator::Heun { substeps: n }) as fn(usize) -> Integrator, 2.0),
         (|n| Integrator::Ssprk3 { substeps: n }, 3.0),
+        (|n| Integrator::Ab3 { substeps: n }, 3.0),
     ] {
         let runs: Vec<StateVec<12>> = [16, 32, 64].iter().map(|&n| final_state(make(n), rate, duration)).collect();
         for i in [4, 5] {
@@ -104,7 +106,39 @@ fn the_stability_polynomials_are_those_of_the_methods() {
     assert!((g(ssprk3, -1.0, 0.0) - (0.5 - 1.0 / 6.0)).abs() < 1e-15);
     assert!((g(rk4, 0.0, 2.0 * 2f64.sqrt()) - 1.0).abs() < 1e-14);
     assert_eq!(Integrator::Dopri5 { rtol: 1e-6 }.amplification(Complex::new(-1.0, 0.0)), None);
-    assert_eq!((heun.stages(), ssprk3.stages(), rk4.stages()), (Some(2), Some(3), Some(4)));
+    let per_sample = [heun, ssprk3, rk4, Integrator::Ab3 { substeps: 1 }].map(|m| m.evaluations_per_sample());
+    assert_eq!(per_sample, [Some(2), Some(3), Some(4), Some(3)]);
+    assert_eq!(Integrator::Ab3 { substeps: 10 }.evaluations_per_sample(), Some(14));
+}
+
+/// AB3's characteristic polynomial `r^3 - (1 + 23 z/12) r^2 + 4 z/3 r -
+/// 5 z/12` by hand: at `z = 0` its roots are 1, 0, 0; at `z = -6/11` it
+/// has the root -1 (`-2 - 11 z / 3 = 0`), the end of the real interval, so
+/// the growth is 1 there, below 1 inside and above 1 beyond. Along the
+/// boundary locus `z = 12 (r^3 - r^2) / (23 r^2 - 16 r + 5)`, `r = e^(i
+/// theta)`, the polynomial has a root on the unit circle by construction,
+/// so the growth found is at least 1. The method's amplification is also
+/// at least its SSPRK3 start's.
+#[test]
+fn ab3s_growth_is_the_largest_root_of_its_polynomial() {
+    use hydroservo::sim::integrator::ab3_growth;
+    use nalgebra::Complex;
+    let g = |re: f64, im: f64| ab3_growth(Complex::new(re, im));
+    assert!((g(0.0, 0.0) - 1.0).abs() < 1e-12, "{}", g(0.0, 0.0));
+    assert!((g(-6.0 / 11.0, 0.0) - 1.0).abs() < 1e-12, "{}", g(-6.0 / 11.0, 0.0));
+    assert!(g(-0.5, 0.0) < 1.0 && g(-0.6, 0.0) > 1.0 && g(-0.1, 0.0) < 1.0);
+    assert!(g(0.0, 0.7) < 1.0 && g(0.0, 0.75) > 1.0, "imaginary axis: {} {}", g(0.0, 0.7), g(0.0, 0.75));
+    for k in 1..360 {
+        let r = Complex::from_polar(1.0, k as f64 * std::f64::consts::PI / 180.0);
+        let z = (r * r * r - r * r) * 12.0 / (r * r * 23.0 - r * 16.0 + 5.0);
+        assert!(ab3_growth(z) > 1.0 - 1e-9, "theta {k} deg: z {z}, growth {}", ab3_growth(z));
+    }
+    let ab3 = Integrator::Ab3 { substeps: 1 };
+    let ssprk3 = Integrator::Ssprk3 { substeps: 1 };
+    for z in [Complex::new(-0.3, 0.2), Complex::new(-1.0, 0.0), Complex::new(-2.6, 0.0)] {
+        let (a, s) = (ab3.amplification(z).unwrap(), ssprk3.amplification(z).unwrap());
+        assert!(a >= s && a >= ab3_growth(z) && (a == s || a == ab3_growth(z)), "{z}: {a} {s}");
+    }
 }
 
 /// On `x' = f(t)` a Runge-Kutta step is a quadrature rule: Heun's is the
@@ -132,6 +166,30 @@ fn heun_and_ssprk3_take_their_stages_at_the_right_times() {
         let error = (x[0] - exact).abs();
         assert!(if per_step == 3 { error < 1e-15 } else { error > 1e-4 }, "{integrator:?}: error {error}");
     }
+}
+
+/// AB3 on `x' = 4 t^3` from 0.3 s to 0.7 s in five steps: its two SSPRK3
+/// start steps are Simpson's rule, exact on the cubic; each of the three
+/// AB3 steps after misses by its local error `3/8 h^4 x''''` exactly, since
+/// `x'''' = f''' = 24` is constant and every higher derivative is zero:
+/// `9 h^4` a step, `27 h^4` in all (1.10592e-3 at h = 0.08) under the
+/// exact value. A history value taken at a wrong time, or in the wrong
+/// order, misses by another amount. Nine evaluations: 3 + 3 + 1 + 1 + 1.
+#[test]
+fn ab3_misses_a_quartic_by_its_error_constant_after_an_exact_start() {
+    use hydroservo::sim::integrator::Stepper;
+    let clock = clock(false);
+    let mut stepper = Stepper::new(Integrator::Ab3 { substeps: 5 }, clock.state_scales());
+    let x = stepper.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
+    assert_eq!((stepper.evaluations, clock.calls.get()), (9, 9));
+    let h: f64 = 0.08;
+    let exact = 0.7f64.powi(4) - 0.3f64.powi(4);
+    let expected = exact - 27.0 * h.powi(4);
+    assert!((x[0] - expected).abs() < 1e-15, "{} against {expected} (exact {exact})", x[0]);
+    // Two steps are the SSPRK3 start alone, and exact.
+    let mut two = Stepper::new(Integrator::Ab3 { substeps: 2 }, clock.state_scales());
+    let x = two.advance(&clock, 0.3, 0.7, &StateVec::<1>::zeros(), &[0.0]).unwrap();
+    assert!((x[0] - exact).abs() < 1e-15 && two.evaluations == 6, "{} after {}", x[0], two.evaluations);
 }
 
 /// RK4 (10 substeps at 1 kHz) and Dopri5 agree on open-loop-sine within 1 um.

@@ -102,6 +102,7 @@ fn inner_loop_allocates_nothing() {
         for integrator in [
             Integrator::Heun { substeps: 4 },
             Integrator::Ssprk3 { substeps: 4 },
+            Integrator::Ab3 { substeps: 4 },
             Integrator::Rk4 { substeps: 4 },
             Integrator::Dopri5 { rtol: 1e-6 },
         ] {

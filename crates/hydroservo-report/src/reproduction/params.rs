@@ -177,17 +177,19 @@ pub fn solvers(h: &mut String, scenarios: &BTreeMap<String, Scenario>) {
     for id in SCENARIOS.map(|p| p.id) {
         let Some(s) = scenarios.get(id) else { continue };
         let fs = s.config.sample_rate;
-        let (method, step) = match s.config.integrator {
-            Integrator::Heun { substeps } | Integrator::Ssprk3 { substeps } | Integrator::Rk4 { substeps } => {
-                let name = match s.config.integrator {
+        let (method, step) = match (s.config.integrator, s.config.integrator.substeps()) {
+            (Integrator::Dopri5 { rtol }, _) => (format!("Dormand–Prince 5(4), rtol {}", sig(rtol, 2)), None),
+            (fixed, substeps) => {
+                let substeps = substeps.unwrap_or(1);
+                let name = match fixed {
                     Integrator::Heun { .. } => "Heun",
                     Integrator::Ssprk3 { .. } => "SSPRK3",
+                    Integrator::Ab3 { .. } => "AB3",
                     _ => "RK4",
                 };
                 let steps = if substeps == 1 { "1 step".to_string() } else { format!("{substeps} steps") };
                 (format!("{name}, {steps} per sample"), Some(1.0 / (fs * substeps as f64)))
             }
-            Integrator::Dopri5 { rtol } => (format!("Dormand–Prince 5(4), rtol {}", sig(rtol, 2)), None),
         };
         let w = natural_frequencies(s);
         let wh = |i: usize| w.get(i).map_or("&ndash;".into(), |w| format!("{} rad/s", sig(*w, 3)));

@@ -79,10 +79,7 @@ pub fn run_all<T: Send>(
 /// its six per step and one step per sample (its fewest).
 fn right_hand_sides(s: &Scenario) -> f64 {
     let c = &s.config;
-    let per_sample = match (c.integrator.stages(), c.integrator.substeps()) {
-        (Some(stages), Some(substeps)) => stages * substeps,
-        _ => 6,
-    };
+    let per_sample = c.integrator.evaluations_per_sample().unwrap_or(6);
     c.duration * c.sample_rate * per_sample as f64
 }
 

@@ -170,13 +170,17 @@ const MOST_SUBSTEPS: usize = 1000;
 /// meet the target within it (or within 1000 steps).
 pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
     let mut choices: Vec<Choice> = Vec::new();
-    for method in
-        [Integrator::Rk4 { substeps: 1 }, Integrator::Ssprk3 { substeps: 1 }, Integrator::Heun { substeps: 1 }]
-    {
+    for method in [
+        Integrator::Rk4 { substeps: 1 },
+        Integrator::Ssprk3 { substeps: 1 },
+        Integrator::Ab3 { substeps: 1 },
+        Integrator::Heun { substeps: 1 },
+    ] {
         let make = |n| method.with_substeps(n).expect("a fixed-step method");
-        let stages = method.stages().unwrap_or(1);
+        let cost = |n: usize| make(n).evaluations_per_sample().expect("a fixed-step method");
         let budget = choices.iter().map(|c| c.evaluations_per_sample).min().unwrap_or(usize::MAX);
-        let most = MOST_SUBSTEPS.min(budget / stages);
+        // The cost grows with the steps: the most within the budget.
+        let most = (1..=MOST_SUBSTEPS).take_while(|&n| cost(n) <= budget).last().unwrap_or(0);
         if most == 0 {
             continue;
         }
@@ -204,7 +208,7 @@ pub fn cheapest(s: &Scenario, target: Target) -> anyhow::Result<Vec<Choice>> {
             let mid = (low + high) / 2;
             if measure(mid)?.meets(target) { high = mid } else { low = mid }
         }
-        choices.push(Choice { accuracy: measure(high)?, evaluations_per_sample: high * stages });
+        choices.push(Choice { accuracy: measure(high)?, evaluations_per_sample: cost(high) });
     }
     choices.sort_by_key(|c| c.evaluations_per_sample);
     Ok(choices)
@@ -276,7 +280,7 @@ mod tests {
         for c in &choices {
             assert!(c.accuracy.meets(target), "{c:?}");
             let n = c.accuracy.method.substeps().unwrap();
-            assert_eq!(c.evaluations_per_sample, n * c.accuracy.method.stages().unwrap());
+            assert_eq!(Some(c.evaluations_per_sample), c.accuracy.method.evaluations_per_sample());
             if n > 1 {
                 let fewer = c.accuracy.method.with_substeps(n - 1).unwrap();
                 assert!(!accuracy(&s, fewer).unwrap().meets(target), "{fewer:?} meets it too");

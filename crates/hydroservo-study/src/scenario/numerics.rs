@@ -46,6 +46,17 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
             resolve: |t| Ok(Integrator::Ssprk3 { substeps: t.integer("substeps")? as usize }),
         },
         KindSpec {
+            name: "ab3",
+            spec: TableSpec {
+                path: "integrator",
+                defaults: None,
+                doc: "third-order Adams-Bashforth, one evaluation per step, started at each sample by two SSPRK3 steps",
+                groups: &[&[Key::integer("substeps", Integers(1, 100_000), Si(10.0), "AB3 steps per control sample")]],
+            },
+            sub: None,
+            resolve: |t| Ok(Integrator::Ab3 { substeps: t.integer("substeps")? as usize }),
+        },
+        KindSpec {
             name: "rk4",
             spec: TableSpec {
                 path: "integrator",
@@ -89,10 +100,11 @@ pub static INTEGRATOR_KINDS: Kinds<IntegratorKind> = Kinds {
 /// - RK4 is stable on a mode `lambda` for `|lambda| h` up to 2.8 (2 sqrt(2)
 ///   on the imaginary axis, 2.79 on the real one); it is held to
 ///   `|lambda| h < 2.5`.
-/// - Heun and SSPRK3 have smaller regions, and Heun none on the imaginary
-///   axis, so a disc says little: each mode's own growth per step
-///   `|R(1.1 lambda h)|` (see [`Integrator::amplification`]) must be at
-///   most 1, a tenth of margin on the step.
+/// - Heun, SSPRK3 and AB3 have smaller regions, Heun none on the
+///   imaginary axis, so a disc says little: each mode's own growth per
+///   step at `1.1 lambda h` (see [`Integrator::amplification`]: `|R|`,
+///   and for AB3 its recurrence's largest root too) must be at most 1, a
+///   tenth of margin on the step.
 ///
 /// The adaptive method needs no check. `axes` are the axes' tables (`hss1`,
 /// `axis.boom`), `mass_from` the keys an axis's mass comes from (`AXIS` for
@@ -133,7 +145,15 @@ pub fn check_step(
                 (format!("RK4 needs |lambda| h < {RK4_STABLE}"), (rate / (RK4_STABLE * sample_rate)).ceil() as usize)
             }
             _ => (
-                format!("{} needs |R(1.1 lambda h)| <= 1 on every mode", integrator.name()),
+                format!(
+                    "{} needs {} <= 1 on every mode",
+                    integrator.name(),
+                    match integrator {
+                        Integrator::Ab3 { .. } =>
+                            "|R(1.1 lambda h)| (its SSPRK3 start) and the largest root of its recurrence at 1.1 lambda h",
+                        _ => "|R(1.1 lambda h)|",
+                    }
+                ),
                 fewest_stable(substeps, &stable),
             ),
         };

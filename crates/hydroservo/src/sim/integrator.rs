@@ -1,8 +1,8 @@
 //! Integration of the plant between two control samples, with the valve
 //! commands held (zero-order hold).
 //!
-//! Four methods, three of them explicit Runge-Kutta with a fixed number of
-//! substeps per sample (reproducible cost) and one adaptive:
+//! Five methods, four of them explicit with a fixed number of substeps per
+//! sample (reproducible cost) and one adaptive:
 //! - [`Integrator::Heun`]: the explicit trapezoidal rule, two evaluations
 //!   per step, second order: `k1 = f(t, x)`, `k2 = f(t + h, x + h k1)`,
 //!   `x + h (k1 + k2) / 2`. Stable on a real mode for `|lambda| h <= 2`; on
@@ -14,6 +14,18 @@
 //!   `x1 = x + h f(t, x)`, `x2 = 3/4 x + 1/4 (x1 + h f(t + h, x1))`,
 //!   `x + ... = 1/3 x + 2/3 (x2 + h f(t + h/2, x2))`. Stable on the
 //!   imaginary axis up to `omega h = sqrt(3)`, on the real one to 2.51.
+//! - [`Integrator::Ab3`]: the third-order Adams-Bashforth method, one
+//!   evaluation per step once it has a history:
+//!   `x_{n+1} = x_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12`. The
+//!   command is held within a sample and jumps at the next, so the history
+//!   never reaches across a sample: each sample starts afresh with two
+//!   SSPRK3 steps, whose first stages are the history's first two values
+//!   (`6 + (n - 2)` evaluations for `n >= 2` steps, 14 for 10 against
+//!   SSPRK3's 30). Its region is small, stable on a real mode for
+//!   `|lambda| h <= 6/11` and on the imaginary axis to about 0.72, and its
+//!   error constant is 3/8 (SSPRK3's 1/24), so it pays where the step is
+//!   short for accuracy or for the input's own time scale rather than for
+//!   the plant's fastest mode.
 //! - [`Integrator::Rk4`]: classical fourth-order Runge-Kutta, four
 //!   evaluations per step, fourth-order convergence.
 //! - [`Integrator::Dopri5`]: the Dormand-Prince 5(4) pair of the
@@ -44,6 +56,12 @@ pub enum Integrator {
     },
     /// Fixed-step SSPRK3 (Shu-Osher) with `substeps` steps per sample.
     Ssprk3 {
+        /// Steps per sample, >= 1.
+        substeps: usize,
+    },
+    /// Fixed-step AB3 with `substeps` steps per sample, started afresh at
+    /// each sample by two SSPRK3 steps.
+    Ab3 {
         /// Steps per sample, >= 1.
         substeps: usize,
     },
@@ -111,29 +129,48 @@ pub fn ssprk3_step<P, const N: usize, const A: usize>(
 where
     P: Plant<N, A>,
 {
-    let x1 = x + plant.derivatives(t, x, u) * h;
+    ssprk3_from(plant, t, x, &plant.derivatives(t, x, u), u, h)
+}
+
+/// The SSPRK3 step of [`ssprk3_step`] with its first stage `f = f(t, x)`
+/// given: the two evaluations after it.
+#[inline(always)]
+fn ssprk3_from<P, const N: usize, const A: usize>(
+    plant: &P,
+    t: f64,
+    x: &StateVec<N>,
+    f: &StateVec<N>,
+    u: &[f64; A],
+    h: f64,
+) -> StateVec<N>
+where
+    P: Plant<N, A>,
+{
+    let x1 = x + f * h;
     let x2 = x * 0.75 + (x1 + plant.derivatives(t + h, &x1, u) * h) * 0.25;
     x * (1.0 / 3.0) + (x2 + plant.derivatives(t + 0.5 * h, &x2, u) * h) * (2.0 / 3.0)
 }
 
 impl Integrator {
-    /// Right-hand-side evaluations per step of a fixed-step method, `None`
-    /// for the adaptive one.
-    pub fn stages(&self) -> Option<usize> {
-        match self {
-            Integrator::Heun { .. } => Some(2),
-            Integrator::Ssprk3 { .. } => Some(3),
-            Integrator::Rk4 { .. } => Some(4),
-            Integrator::Dopri5 { .. } => None,
-        }
+    /// Right-hand-side evaluations per sample of a fixed-step method (the
+    /// cost), `None` for the adaptive one.
+    pub fn evaluations_per_sample(&self) -> Option<usize> {
+        let substeps = self.substeps()?;
+        Some(match self {
+            Integrator::Heun { .. } => 2 * substeps,
+            Integrator::Ssprk3 { .. } => 3 * substeps,
+            Integrator::Ab3 { .. } => ab3_evaluations(substeps),
+            _ => 4 * substeps,
+        })
     }
 
     /// Steps per sample of a fixed-step method, `None` for the adaptive one.
     pub fn substeps(&self) -> Option<usize> {
         match *self {
-            Integrator::Heun { substeps } | Integrator::Ssprk3 { substeps } | Integrator::Rk4 { substeps } => {
-                Some(substeps)
-            }
+            Integrator::Heun { substeps }
+            | Integrator::Ssprk3 { substeps }
+            | Integrator::Ab3 { substeps }
+            | Integrator::Rk4 { substeps } => Some(substeps),
             Integrator::Dopri5 { .. } => None,
         }
     }
@@ -144,24 +181,37 @@ impl Integrator {
         match self {
             Integrator::Heun { .. } => Some(Integrator::Heun { substeps }),
             Integrator::Ssprk3 { .. } => Some(Integrator::Ssprk3 { substeps }),
+            Integrator::Ab3 { .. } => Some(Integrator::Ab3 { substeps }),
             Integrator::Rk4 { .. } => Some(Integrator::Rk4 { substeps }),
             Integrator::Dopri5 { .. } => None,
         }
     }
 
-    /// `|R(z)|`, the growth per step of a fixed-step method on the linear
-    /// mode `x' = lambda x` with `z = lambda h`: the stability polynomial
-    /// `R(z) = sum_{j <= s} z^j / j!` of an explicit `s`-stage method of
-    /// order `s` (all three are). The step is stable on the mode when it is
-    /// at most 1. `None` for the adaptive method.
+    /// The growth per step of a fixed-step method on the linear mode
+    /// `x' = lambda x` with `z = lambda h`; the step is stable on the mode
+    /// when it is at most 1. `None` for the adaptive method.
+    /// - The Runge-Kutta methods: `|R(z)|`, the stability polynomial
+    ///   `R(z) = sum_{j <= s} z^j / j!` of an explicit `s`-stage method of
+    ///   order `s` (all three are).
+    /// - AB3: the larger of its start's (SSPRK3's `|R(z)|`) and the largest
+    ///   root modulus of its recurrence, `r^3 - (1 + 23 z/12) r^2 + 4 z/3 r
+    ///   - 5 z/12` (see [`ab3_growth`]).
     pub fn amplification(&self, z: nalgebra::Complex<f64>) -> Option<f64> {
-        let stages = self.stages()?;
+        let stages = match self {
+            Integrator::Heun { .. } => 2,
+            Integrator::Ssprk3 { .. } | Integrator::Ab3 { .. } => 3,
+            Integrator::Rk4 { .. } => 4,
+            Integrator::Dopri5 { .. } => return None,
+        };
         let (mut term, mut sum) = (nalgebra::Complex::new(1.0, 0.0), nalgebra::Complex::new(1.0, 0.0));
         for j in 1..=stages {
             term = term * z / j as f64;
             sum += term;
         }
-        Some(sum.norm())
+        Some(match self {
+            Integrator::Ab3 { .. } => sum.norm().max(ab3_growth(z)),
+            _ => sum.norm(),
+        })
     }
 
     /// The method's name as the scenario file spells it.
@@ -169,6 +219,7 @@ impl Integrator {
         match self {
             Integrator::Heun { .. } => "heun",
             Integrator::Ssprk3 { .. } => "ssprk3",
+            Integrator::Ab3 { .. } => "ab3",
             Integrator::Rk4 { .. } => "rk4",
             Integrator::Dopri5 { .. } => "dopri5",
         }
@@ -185,6 +236,69 @@ impl Integrator {
             _ => Ok(()),
         }
     }
+}
+
+/// Evaluations per sample of AB3 with `substeps` steps: three for each of
+/// the (at most two) SSPRK3 steps that start it, one for each step after.
+pub fn ab3_evaluations(substeps: usize) -> usize {
+    let start = substeps.min(2);
+    3 * start + (substeps - start)
+}
+
+/// The largest modulus of the roots of AB3's characteristic polynomial
+/// `r^3 - (1 + 23 z/12) r^2 + 4 z/3 r - 5 z/12` on `x' = lambda x`,
+/// `z = lambda h`: how much the recurrence grows per step once its start
+/// has died out. The three roots by the Durand-Kerner (Weierstrass)
+/// iteration, which converges for a cubic from these starting points; 1 at
+/// `z = 0` (the roots 1, 0, 0) and at `z = -6/11` (the root -1).
+pub fn ab3_growth(z: nalgebra::Complex<f64>) -> f64 {
+    use nalgebra::Complex;
+    let one = Complex::new(1.0, 0.0);
+    let (c2, c1, c0) = (one + z * (23.0 / 12.0), z * (4.0 / 3.0), z * (5.0 / 12.0));
+    let p = |r: Complex<f64>| ((r - c2) * r + c1) * r - c0;
+    let seed = Complex::new(0.4, 0.9);
+    let mut roots = [one, seed, seed * seed];
+    for _ in 0..100 {
+        for i in 0..3 {
+            let d = (0..3).filter(|&j| j != i).fold(one, |d, j| d * (roots[i] - roots[j]));
+            if d != Complex::new(0.0, 0.0) {
+                roots[i] -= p(roots[i]) / d;
+            }
+        }
+    }
+    roots.iter().map(|r| r.norm()).fold(0.0, f64::max)
+}
+
+/// `substeps` AB3 steps from `x` at `t0` to `t1`: the first two by
+/// SSPRK3 ([`ssprk3_step`]), whose first stages
+/// are kept as the history `f_{n-1}`, `f_{n-2}`; each step after costs one
+/// evaluation, `f_n` at its own start.
+#[inline]
+fn ab3_steps<P, const N: usize, const A: usize>(
+    plant: &P,
+    substeps: usize,
+    t0: f64,
+    t1: f64,
+    x: &StateVec<N>,
+    u: &[f64; A],
+) -> StateVec<N>
+where
+    P: Plant<N, A>,
+{
+    let h = (t1 - t0) / substeps as f64;
+    let mut y = *x;
+    let (mut f_2, mut f_1) = (StateVec::<N>::zeros(), StateVec::<N>::zeros());
+    for i in 0..substeps {
+        let t = t0 + i as f64 * h;
+        let f = plant.derivatives(t, &y, u);
+        if i < 2 {
+            y = ssprk3_from(plant, t, &y, &f, u, h);
+        } else {
+            y += (f * 23.0 - f_1 * 16.0 + f_2 * 5.0) * (h / 12.0);
+        }
+        (f_2, f_1) = (f_1, f);
+    }
+    y
 }
 
 /// The plant with its command frozen: the ODE the adaptive solver sees.
@@ -234,6 +348,7 @@ pub struct Stepper<const N: usize> {
 enum Method<const N: usize> {
     Heun { substeps: usize },
     Ssprk3 { substeps: usize },
+    Ab3 { substeps: usize },
     Rk4 { substeps: usize },
     Dopri5 { solver: Box<Dopri5Solver<N>>, h: f64 },
 }
@@ -245,6 +360,7 @@ impl<const N: usize> Stepper<N> {
         let method = match integrator {
             Integrator::Heun { substeps } => Method::Heun { substeps: substeps.max(1) },
             Integrator::Ssprk3 { substeps } => Method::Ssprk3 { substeps: substeps.max(1) },
+            Integrator::Ab3 { substeps } => Method::Ab3 { substeps: substeps.max(1) },
             Integrator::Rk4 { substeps } => Method::Rk4 { substeps: substeps.max(1) },
             Integrator::Dopri5 { rtol } => {
                 let atol: Vec<f64> = scales.iter().map(|s| rtol * s).collect();
@@ -277,6 +393,10 @@ impl<const N: usize> Stepper<N> {
             Method::Ssprk3 { substeps } => {
                 self.evaluations += 3 * *substeps;
                 Ok(fixed_steps(*substeps, t0, t1, x, |t, y, h| ssprk3_step(plant, t, y, u, h)))
+            }
+            Method::Ab3 { substeps } => {
+                self.evaluations += ab3_evaluations(*substeps);
+                Ok(ab3_steps(plant, *substeps, t0, t1, x, u))
             }
             Method::Rk4 { substeps } => {
                 self.evaluations += 4 * *substeps;
