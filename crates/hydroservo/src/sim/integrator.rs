@@ -248,9 +248,11 @@ pub fn ab3_evaluations(substeps: usize) -> usize {
 /// The largest modulus of the roots of AB3's characteristic polynomial
 /// `r^3 - (1 + 23 z/12) r^2 + 4 z/3 r - 5 z/12` on `x' = lambda x`,
 /// `z = lambda h`: how much the recurrence grows per step once its start
-/// has died out. The three roots by the Durand-Kerner (Weierstrass)
-/// iteration, which converges for a cubic from these starting points; 1 at
-/// `z = 0` (the roots 1, 0, 0) and at `z = -6/11` (the root -1).
+/// has died out; 1 at `z = 0` (the roots 1, 0, 0) and at `z = -6/11`
+/// (the root -1). The three roots come from the Durand-Kerner
+/// (Weierstrass) iteration from the usual starting points `(0.4 + 0.9i)^k`;
+/// a cubic needs a few tens of its sweeps, and it makes 100 (the tests
+/// check the roots by hand and along the region's boundary locus).
 pub fn ab3_growth(z: nalgebra::Complex<f64>) -> f64 {
     use nalgebra::Complex;
     let one = Complex::new(1.0, 0.0);
@@ -269,10 +271,10 @@ pub fn ab3_growth(z: nalgebra::Complex<f64>) -> f64 {
     roots.iter().map(|r| r.norm()).fold(0.0, f64::max)
 }
 
-/// `substeps` AB3 steps from `x` at `t0` to `t1`: the first two by
-/// SSPRK3 ([`ssprk3_step`]), whose first stages
-/// are kept as the history `f_{n-1}`, `f_{n-2}`; each step after costs one
-/// evaluation, `f_n` at its own start.
+/// `substeps` AB3 steps from `x` at `t0` to `t1`: the first two by SSPRK3
+/// ([`ssprk3_step`]), whose first stages are kept as the history
+/// `f_{n-1}`, `f_{n-2}`; each step after costs one evaluation, `f_n` at
+/// its own start (computed from `t0`, as in [`fixed_steps`]).
 #[inline]
 fn ab3_steps<P, const N: usize, const A: usize>(
     plant: &P,
