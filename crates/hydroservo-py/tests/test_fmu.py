@@ -209,6 +209,20 @@ def test_a_parameter_changes_the_scenario_as_the_file_would(export) -> None:
         assert np.max(np.abs(result[name] - r.trajectory[name])) <= 1e-9, name
 
 
+def test_an_ab3_fmu_steps_as_run_does(library: Path, tmp_path) -> None:
+    """A closed loop integrated by AB3 (two SSPRK3 steps, then one
+    evaluation a step, started afresh in each communication step) gives
+    `run`'s trajectory under FMPy: the history never spans a doStep."""
+    s = shortened("pump-servo-step", 0.5)
+    s["integrator"] = {"method": "ab3", "substeps": 10}
+    r = hydroservo.run(s)
+    assert r.metrics["rhs_evaluations"] == 14 * 500
+    fmu = hydroservo.export_fmu(tmp_path / "ab3.fmu", s, library=library)
+    result = fmpy.simulate_fmu(str(fmu), output_interval=1 / 1000, stop_time=0.5)
+    for name in ["x1", "pA1", "pS", "u1"]:
+        assert np.max(np.abs(result[name] - r.trajectory[name])) <= 1e-9, name
+
+
 def cosimulation(plant: Path, controller: Path, steps: int, dt: float, names: list[str]) -> np.ndarray:
     """libcosim's fixed-step master: plant outputs `*_meas` to the
     controller's inputs, the controller's `u<i>` to the plant's."""
