@@ -1,6 +1,7 @@
 //! Inner-loop benchmarks: one right-hand side of the robot (also with
 //! single-rod cylinders, lap, a pump supply) and of the three-link arm, one
-//! Heun, SSPRK3 and RK4 step, one step of each controller, one laboratory sensor sample.
+//! Heun, SSPRK3 and RK4 step, one 1 ms sample of ten SSPRK3 and of ten AB3
+//! steps, one step of each controller, one laboratory sensor sample.
 
 use std::hint::black_box;
 
@@ -18,7 +19,7 @@ use hydroservo::plant::two_link::TwoLinkArm;
 use hydroservo::reference;
 use hydroservo::sensing::{LabSensors, SensorModel};
 use hydroservo::signals::{Measurement, RefSample};
-use hydroservo::sim::integrator::{heun_step, rk4_step, ssprk3_step};
+use hydroservo::sim::integrator::{Integrator, Stepper, heun_step, rk4_step, ssprk3_step};
 
 fn plant(c: &mut Criterion) {
     let robot = reference::robot();
@@ -38,6 +39,16 @@ fn plant(c: &mut Criterion) {
     c.bench_function("robot RK4 step", |b| {
         b.iter(|| rk4_step(&robot, black_box(0.5), black_box(&x), black_box(&u), 1e-4))
     });
+    // A whole sample at the peer's 1e-4 s step: 30 evaluations against 14.
+    for (name, method) in [
+        ("robot 1 ms sample, 10 SSPRK3 steps", Integrator::Ssprk3 { substeps: 10 }),
+        ("robot 1 ms sample, 10 AB3 steps", Integrator::Ab3 { substeps: 10 }),
+    ] {
+        let mut stepper = Stepper::new(method, robot.state_scales());
+        c.bench_function(name, |b| {
+            b.iter(|| stepper.advance(&robot, black_box(0.5), black_box(0.501), black_box(&x), black_box(&u)))
+        });
+    }
     // The same robot with single-rod cylinders (alpha = 0.6), then also
     // with overlapped valves (four metering edges instead of two).
     let mut single_rod = robot.clone();
