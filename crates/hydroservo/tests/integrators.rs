@@ -139,6 +139,12 @@ fn ab3s_growth_is_the_largest_root_of_its_polynomial() {
         let (a, s) = (ab3.amplification(z).unwrap(), ssprk3.amplification(z).unwrap());
         assert!(a >= s && a >= ab3_growth(z) && (a == s || a == ab3_growth(z)), "{z}: {a} {s}");
     }
+    // Far out the start's cubic outgrows the recurrence's roots (about 19
+    // at z = -10): there the amplification is SSPRK3's
+    // |1 - 10 + 50 - 1000/6| = 125.67.
+    let far = Complex::new(-10.0, 0.0);
+    assert!(ab3_growth(far) < 20.0, "{}", ab3_growth(far));
+    assert!((ab3.amplification(far).unwrap() - (1000.0 / 6.0 - 41.0)).abs() < 1e-12);
 }
 
 /// On `x' = f(t)` a Runge-Kutta step is a quadrature rule: Heun's is the
